@@ -1,0 +1,34 @@
+# Quick start: `make demo` runs HRP-4 standing in MuJoCo; `make test` runs every test.
+# Both fetch MuJoCo 3.17.0 into .mujoco/lib first if it is missing. To use a MuJoCo 3.17.0 of
+# your own instead, set MUJOCO_DYNAMIC_LINK_DIR to its lib/ folder (absolute path).
+
+CARGO ?= cargo
+ifeq ($(strip $(MUJOCO_DYNAMIC_LINK_DIR)),)
+MUJOCO := .mujoco/lib/libmujoco.so
+else
+MUJOCO := $(MUJOCO_DYNAMIC_LINK_DIR)/libmujoco.so
+endif
+
+.PHONY: demo test lint build mujoco clean
+
+demo: $(MUJOCO)
+	$(CARGO) run --release --locked -- sim stand --seconds 10
+
+test: $(MUJOCO)
+	$(CARGO) test --workspace --release --locked
+
+lint: $(MUJOCO)
+	$(CARGO) fmt --all -- --check
+	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
+	$(CARGO) check -p wbc-player --no-default-features --locked
+
+build: $(MUJOCO)
+	$(CARGO) build --release --locked
+
+mujoco: $(MUJOCO)
+
+.mujoco/lib/libmujoco.so: scripts/fetch-mujoco.sh
+	bash scripts/fetch-mujoco.sh
+
+clean:
+	$(CARGO) clean

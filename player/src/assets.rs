@@ -1,0 +1,37 @@
+//! The model files under `models/`, compiled into the binary so that `wbc` runs from any
+//! directory and a copied binary still finds its robot.
+
+/// One bundled file: its name under `models/` and its text.
+#[derive(Debug, Clone, Copy)]
+pub struct Asset {
+    /// File name, as other model files refer to it (e.g. in `<include file=…>`).
+    pub name: &'static str,
+    /// The file's content.
+    pub text: &'static str,
+}
+
+/// HRP-4 in MJCF (`models/hrp4.xml`).
+pub const HRP4: Asset = Asset {
+    name: "hrp4.xml",
+    text: include_str!("../../models/hrp4.xml"),
+};
+
+/// HRP-4 standing on a floor (`models/scene_floor.xml`, includes `hrp4.xml`).
+pub const SCENE_FLOOR: Asset = Asset {
+    name: "scene_floor.xml",
+    text: include_str!("../../models/scene_floor.xml"),
+};
+
+/// Every bundled file, for loaders that resolve includes among them.
+pub const ALL: &[Asset] = &[HRP4, SCENE_FLOOR];
+
+/// The bundled scenes by the name the CLI takes.
+pub fn scene(name: &str) -> Option<Asset> {
+    match name {
+        "floor" => Some(SCENE_FLOOR),
+        _ => None,
+    }
+}
+
+/// Names accepted by [`scene`].
+pub const SCENE_NAMES: &[&str] = &["floor"];

@@ -1,0 +1,10 @@
+//! The runtime half of wbc.
+//!
+//! - [`assets`]: the bundled HRP-4 model and scenes, compiled into the binary.
+//! - [`sim`] (feature `mujoco`, on by default): the MuJoCo adapter — loading models, reading
+//!   them, and simulating HRP-4. It is the only module that touches mujoco-rs; everything else
+//!   in this crate is pure Rust so that it can run on a real robot.
+
+pub mod assets;
+#[cfg(feature = "mujoco")]
+pub mod sim;

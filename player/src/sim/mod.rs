@@ -1,0 +1,72 @@
+//! The MuJoCo adapter: the only module of wbc that touches mujoco-rs.
+//!
+//! - [`load`]: MJCF files and the bundled scenes → `MjModel`, with errors that say what is wrong.
+//! - [`info`]: what a model contains (`wbc model info`).
+//! - [`robot`]: the named parts of HRP-4 that the simulation reads (feet, sensors, waist).
+//! - [`measure`]: what the simulation measures from those parts (ZMP, support polygon, falls).
+//! - [`stand`]: HRP-4 holding a key-frame posture (`wbc sim stand`).
+
+pub mod info;
+pub mod load;
+pub mod measure;
+pub mod robot;
+pub mod stand;
+
+pub use mujoco_rs::prelude::{MjData, MjModel};
+
+/// Errors of the simulation adapter. Each names the file, element or argument at fault.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The model file cannot be read.
+    #[error("cannot read {path}: {cause}")]
+    Read {
+        /// The file.
+        path: String,
+        /// What the OS said.
+        cause: std::io::Error,
+    },
+    /// MuJoCo refused the model.
+    #[error("MuJoCo cannot load {path}: {message}")]
+    Load {
+        /// The file (or bundled scene).
+        path: String,
+        /// MuJoCo's message, on one line.
+        message: String,
+    },
+    /// The model lacks an element that wbc needs.
+    #[error("the model has no {kind} named '{name}' ({why})")]
+    Missing {
+        /// Element kind: body, site, sensor, geom, key frame…
+        kind: &'static str,
+        /// The name looked for.
+        name: String,
+        /// What it is needed for.
+        why: &'static str,
+    },
+    /// An argument is outside its allowed range.
+    #[error("{field} = {value} is outside the allowed range {allowed}")]
+    OutOfRange {
+        /// The argument's name as the user wrote it.
+        field: &'static str,
+        /// The value given.
+        value: String,
+        /// The allowed range, with units.
+        allowed: &'static str,
+    },
+    /// A name that is not among the allowed ones.
+    #[error("{field} '{value}' is not one of: {allowed}")]
+    Unknown {
+        /// The argument's name as the user wrote it.
+        field: &'static str,
+        /// The value given.
+        value: String,
+        /// The names allowed.
+        allowed: String,
+    },
+    /// The simulation produced a non-finite state (it diverged).
+    #[error("the simulation diverged at t = {time_s:.4} s (non-finite state)")]
+    Diverged {
+        /// Simulated time [s].
+        time_s: f64,
+    },
+}

@@ -1,0 +1,50 @@
+//! `wbc`: whole-body motion toolchain for humanoid robots.
+//!
+//! Exit codes: 0 success; 1 the run completed but failed its check (e.g. the robot fell);
+//! 2 bad input (unreadable or invalid file, argument out of range).
+
+mod cli;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "wbc",
+    version,
+    about = "Whole-body motion toolchain for humanoid robots (HRP-4, MuJoCo)",
+    long_about = "Whole-body motion toolchain for humanoid robots.\n\n\
+        Plans motions from prior knowledge of the manipulated object and plays them through \
+        Resolved Momentum Control with analytical IK against a MuJoCo HRP-4.\n\n\
+        Exit codes: 0 success, 1 the run finished but failed its check, 2 bad input."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Inspect robot models.
+    #[command(subcommand)]
+    Model(cli::model::ModelCommand),
+    /// Simulate HRP-4 in MuJoCo (headless).
+    #[command(subcommand)]
+    Sim(cli::sim::SimCommand),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Model(c) => cli::model::run(c),
+        Command::Sim(c) => cli::sim::run(c),
+    };
+    match result {
+        Ok(outcome) => outcome.into(),
+        Err(e) => {
+            eprintln!("wbc: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,161 @@
+//! The `wbc` binary as a user meets it: help, version, `model info`, and bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn wbc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(args)
+        // Run from elsewhere: the binary must not depend on the working directory.
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("wbc runs")
+}
+
+fn repo(p: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(p)
+        .display()
+        .to_string()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A scratch file for one test, removed when dropped.
+struct Scratch(PathBuf);
+impl Scratch {
+    fn new(name: &str, text: &str) -> Self {
+        let p = std::env::temp_dir().join(format!("wbc-cli-{}-{name}", std::process::id()));
+        std::fs::write(&p, text).unwrap();
+        Self(p)
+    }
+    fn path(&self) -> String {
+        self.0.display().to_string()
+    }
+}
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+#[test]
+fn help_and_version() {
+    let o = wbc(&["--help"]);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    for sub in ["model", "sim"] {
+        assert!(out.contains(sub), "--help lists {sub}: {out}");
+    }
+    let o = wbc(&["--version"]);
+    assert!(o.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        format!("wbc {}", env!("CARGO_PKG_VERSION"))
+    );
+}
+
+#[test]
+fn model_info_json_has_the_documented_fields() {
+    let o = wbc(&["model", "info", &repo("models/hrp4.xml"), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["dof"], 40);
+    assert_eq!(v["actuators"], 34);
+    assert!((v["mass_kg"].as_f64().unwrap() - 38.055).abs() < 0.01);
+    assert!((v["com_m"][2].as_f64().unwrap() - 0.76).abs() < 0.005);
+    let joints = v["joints"].as_array().unwrap();
+    let knee = joints.iter().find(|j| j["name"] == "R_KNEE_P").unwrap();
+    assert_eq!(knee["axis"], serde_json::json!([0.0, 1.0, 0.0]));
+    assert!(knee["range"][1].as_f64().unwrap() > 2.17);
+}
+
+#[test]
+fn model_info_text_gives_units() {
+    let o = wbc(&["model", "info", &repo("models/scene_floor.xml")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("kg") && out.contains(" m at key frame 'half_sitting'"),
+        "{out}"
+    );
+    assert!(out.contains("[rad]") && out.contains("[rad/s]") && out.contains("[N m]"));
+}
+
+/// Bad input: one line on stderr naming the file and the cause, exit code 2, no panic.
+fn assert_bad_input(o: &Output, needles: &[&str]) {
+    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {}", stderr(o));
+    let err = stderr(o);
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr should contain {n:?}: {err}");
+    }
+}
+
+#[test]
+fn model_info_on_a_missing_file() {
+    let missing = repo("models/does-not-exist.xml");
+    let o = wbc(&["model", "info", &missing]);
+    assert_bad_input(&o, &[&missing, "No such file"]);
+}
+
+#[test]
+fn model_info_on_malformed_xml() {
+    let f = Scratch::new(
+        "malformed.xml",
+        "<mujoco>\n  <worldbody>\n    <body>\n</mujoco>\n",
+    );
+    let o = wbc(&["model", "info", &f.path()]);
+    assert_bad_input(&o, &[&f.path(), "MuJoCo cannot load", "XML"]);
+}
+
+#[test]
+fn model_info_on_a_model_mujoco_rejects() {
+    // Well-formed XML, but a hinge on the world body is not a valid model.
+    let f = Scratch::new(
+        "rejected.xml",
+        "<mujoco>\n  <worldbody>\n    <geom type=\"sphere\" size=\"-1\"/>\n    <joint type=\"hinge\"/>\n  </worldbody>\n</mujoco>\n",
+    );
+    let o = wbc(&["model", "info", &f.path()]);
+    assert_bad_input(&o, &[&f.path(), "MuJoCo cannot load"]);
+}
+
+#[test]
+fn model_info_on_a_directory() {
+    let dir = repo("models");
+    let o = wbc(&["model", "info", &dir]);
+    assert_bad_input(&o, &[&dir]);
+}
+
+#[test]
+fn sim_stand_rejects_out_of_range_seconds() {
+    for s in ["0", "-1", "NaN", "inf", "7200"] {
+        let o = wbc(&["sim", "stand", "--seconds", s]);
+        assert_bad_input(&o, &["--seconds", "(0, 3600] s"]);
+    }
+}
+
+#[test]
+fn sim_stand_rejects_an_unknown_key_frame() {
+    let o = wbc(&["sim", "stand", "--key", "crouch", "--seconds", "0.1"]);
+    assert_bad_input(&o, &["key frame", "crouch"]);
+}
+
+#[test]
+fn sim_stand_rejects_a_model_without_the_robot() {
+    let f = Scratch::new(
+        "no-robot.xml",
+        "<mujoco><worldbody><geom name=\"floor\" type=\"plane\" size=\"1 1 0.1\"/></worldbody></mujoco>",
+    );
+    let o = wbc(&["sim", "stand", "--model", &f.path(), "--seconds", "0.1"]);
+    assert_bad_input(&o, &["waist"]);
+}
+
+#[test]
+fn unknown_subcommand_is_a_usage_error() {
+    let o = wbc(&["fly"]);
+    assert_eq!(o.status.code(), Some(2));
+}
