@@ -1,0 +1,122 @@
+//! The robot as the controller sees it: an immutable [`RobotModel`] (kinematic tree, joint
+//! limits, inertias) and the per-cycle [`RobotState`] (base pose, joint angles). Pure Rust, read
+//! from the same MJCF file MuJoCo simulates ([`mjcf`]).
+//!
+//! Conventions: lengths in metres, angles in radians, masses in kilograms, inertias in kg m²;
+//! world frame z up. Links are ordered parent before child, link 0 is the floating base.
+
+pub mod mjcf;
+mod state;
+
+use nalgebra::{Matrix3, Vector3};
+
+pub use mjcf::MjcfError;
+pub use state::RobotState;
+
+/// A rigid body of the tree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Link {
+    /// Body name in the MJCF file.
+    pub name: String,
+    /// Parent link; `None` for the floating base.
+    pub parent: Option<usize>,
+    /// The hinge joint between this link and its parent; `None` if welded (or the base).
+    pub joint: Option<usize>,
+    /// Position of the link frame in the parent's frame at zero joint angle [m].
+    pub pos: Vector3<f64>,
+    /// Orientation of the link frame in the parent's frame at zero joint angle.
+    pub rot: Matrix3<f64>,
+    /// Mass [kg].
+    pub mass: f64,
+    /// Centre of mass in the link frame [m].
+    pub com: Vector3<f64>,
+    /// Inertia about the centre of mass, in the link frame [kg m²].
+    pub inertia: Matrix3<f64>,
+}
+
+/// A hinge joint. Joint `i` is `q[i]` of [`RobotState`] and `qpos[7 + i]` in MuJoCo.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// Joint name.
+    pub name: String,
+    /// The link it moves.
+    pub link: usize,
+    /// Rotation axis in the link frame (unit).
+    pub axis: Vector3<f64>,
+    /// Lower position limit [rad].
+    pub lower: f64,
+    /// Upper position limit [rad].
+    pub upper: f64,
+    /// Velocity limit [rad/s]; infinite when the model gives none.
+    pub velocity_limit: f64,
+    /// Effort limit [N m]; infinite when the model gives none.
+    pub effort_limit: f64,
+}
+
+/// A named frame attached to a link (sole, hand, sensor).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Site {
+    /// Site name.
+    pub name: String,
+    /// The link it is attached to.
+    pub link: usize,
+    /// Position in the link frame [m].
+    pub pos: Vector3<f64>,
+    /// Orientation in the link frame.
+    pub rot: Matrix3<f64>,
+}
+
+/// The immutable robot model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotModel {
+    /// Model name.
+    pub name: String,
+    /// Links, parent before child; link 0 is the floating base.
+    pub links: Vec<Link>,
+    /// Hinge joints, in MJCF document order (= MuJoCo's qpos order).
+    pub joints: Vec<Joint>,
+    /// Sites, in document order.
+    pub sites: Vec<Site>,
+    /// Total mass [kg].
+    pub mass: f64,
+}
+
+impl RobotModel {
+    /// Number of joints `n` (the floating base not counted).
+    pub fn nq(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Degrees of freedom with the floating base: `6 + n`.
+    pub fn nv(&self) -> usize {
+        6 + self.joints.len()
+    }
+
+    /// Index of the link named `name`.
+    pub fn link_id(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// Index of the joint named `name`.
+    pub fn joint_id(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Index of the site named `name`.
+    pub fn site_id(&self, name: &str) -> Option<usize> {
+        self.sites.iter().position(|s| s.name == name)
+    }
+
+    /// Whether link `ancestor` is `link` or lies on its path to the base.
+    pub fn is_ancestor(&self, ancestor: usize, mut link: usize) -> bool {
+        loop {
+            if link == ancestor {
+                return true;
+            }
+            match self.links[link].parent {
+                Some(p) => link = p,
+                None => return false,
+            }
+        }
+    }
+}
