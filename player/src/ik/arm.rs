@@ -1,0 +1,625 @@
+//! Closed-form IK of HRP-4's 7-DoF arm, parametrised by the arm angle ψ (Shimizu et al. 2008,
+//! thesis §3.2, Eqs. 14–41).
+//!
+//! Chain from the torso: shoulder pitch (y), roll (x), yaw (z) meeting at the shoulder; the
+//! elbow pitch (y) d_se below it; wrist yaw (z) along the forearm; wrist pitch (y) and roll (x)
+//! meeting d_ew below the elbow; the hand frame fixed to the last link. Shoulder and wrist are
+//! spherical, so for a hand pose the elbow angle is fixed (Eq. 17) and the elbow is free to
+//! swing about the shoulder–wrist axis: the arm angle ψ. Shoulder and wrist angles are then
+//! closed-form in ψ (Eqs. 30–41), each of the form atan2(a sinψ + b cosψ + c, …) or
+//! asin(a sinψ + b cosψ + c), so the ψ at which a joint meets a limit is closed-form too, and
+//! the joint-limit-feasible ψ set is a union of intervals (Shimizu's method).
+//!
+//! ψ is measured about the shoulder→wrist axis (right-hand rule) from the thesis's reference
+//! plane, the arm plane at θ3 = 0. Where the wrist lies farther sideways than θ3 = 0 allows,
+//! that plane does not exist, and ψ is measured from the plane of the shortest shoulder
+//! rotation instead. Either way the solutions are the same; only the label moves.
+//!
+//! Each (elbow sign, shoulder branch, wrist branch) is a solution branch; [`solve`] returns
+//! the in-limit solution nearest the current angles, at the feasible ψ nearest the preferred
+//! one. Note the thesis's Eq. (41) indexes (2,2)/(2,3): θ7 is atan2(W₃₂, W₃₃).
+
+use std::f64::consts::PI;
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{GeometryError, IkError, Pose, Side, chain, geometry_error, site_in_link, wrap};
+use crate::kinematics::skew;
+use crate::model::RobotModel;
+
+/// Joint names after the `R_`/`L_` prefix, shoulder to wrist.
+pub const JOINTS: [&str; 7] = [
+    "SHOULDER_P",
+    "SHOULDER_R",
+    "SHOULDER_Y",
+    "ELBOW_P",
+    "WRIST_Y",
+    "WRIST_P",
+    "WRIST_R",
+];
+
+/// One arm's geometry, read from the model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmGeometry {
+    /// Which arm.
+    pub side: Side,
+    /// Model joint ids, shoulder pitch to wrist roll.
+    pub joints: [usize; 7],
+    /// The link the arm hangs from (HRP-4: the torso); targets are in its frame.
+    pub base_link: usize,
+    /// Shoulder centre in the base link's frame [m].
+    pub shoulder: Vector3<f64>,
+    /// Upper arm length, shoulder to elbow [m].
+    pub d_se: f64,
+    /// Forearm length, elbow to wrist centre [m].
+    pub d_ew: f64,
+    /// The hand frame in the wrist-roll link's frame (the wrist centre is its origin).
+    pub hand: Pose,
+    /// Lower joint limits [rad].
+    pub lower: [f64; 7],
+    /// Upper joint limits [rad].
+    pub upper: [f64; 7],
+}
+
+impl ArmGeometry {
+    /// Reads arm `side` of `model`: joints `{R,L}_SHOULDER_P … _WRIST_R`, hand site `{r,l}_hand`.
+    pub fn from_model(model: &RobotModel, side: Side) -> Result<Self, GeometryError> {
+        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+        let joints = chain(model, side.joint_prefix(), JOINTS, [y, x, z, y, z, y, x])?;
+        let link = |i: usize| &model.links[model.joints[joints[i]].link];
+        let name = |i: usize| model.joints[joints[i]].name.as_str();
+        for i in [1, 2, 4, 6] {
+            if link(i).pos.norm() > 1e-12 {
+                return Err(geometry_error(
+                    name(i),
+                    "must sit at its parent joint (spherical shoulder and wrist)",
+                ));
+            }
+        }
+        let along = |i: usize| -> Result<f64, GeometryError> {
+            let p = link(i).pos;
+            if p.x.abs() > 1e-12 || p.y.abs() > 1e-12 || p.z >= 0.0 {
+                return Err(geometry_error(
+                    name(i),
+                    format!("offset {p:?} from its parent, expected (0, 0, −d)"),
+                ));
+            }
+            Ok(-p.z)
+        };
+        let (d_se, d_ew) = (along(3)?, along(5)?);
+        let base_link = link(0)
+            .parent
+            .ok_or_else(|| geometry_error(name(0), "has no parent link"))?;
+        let hand = site_in_link(
+            model,
+            model.joints[joints[6]].link,
+            &format!("{}_hand", side.site_prefix()),
+        )?;
+        Ok(Self {
+            side,
+            joints,
+            base_link,
+            shoulder: link(0).pos,
+            d_se,
+            d_ew,
+            hand,
+            lower: joints.map(|j| model.joints[j].lower),
+            upper: joints.map(|j| model.joints[j].upper),
+        })
+    }
+
+    fn within(&self, q: &[f64; 7]) -> bool {
+        (0..7).all(|i| q[i] >= self.lower[i] && q[i] <= self.upper[i])
+    }
+
+    /// Largest limit violation of `q` [rad] (≤ 0 when within the limits).
+    fn violation(&self, q: &[f64; 7]) -> (usize, f64) {
+        (0..7)
+            .map(|i| (i, (self.lower[i] - q[i]).max(q[i] - self.upper[i])))
+            .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a })
+    }
+}
+
+fn rot_x(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+fn rot_z(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Forward kinematics of the arm alone: the hand frame in the base link's frame.
+pub fn forward(g: &ArmGeometry, q: &[f64; 7]) -> Pose {
+    let r3 = rot_y(q[0]) * rot_x(q[1]) * rot_z(q[2]);
+    let r4 = r3 * rot_y(q[3]);
+    let wrist =
+        g.shoulder + r3 * Vector3::new(0.0, 0.0, -g.d_se) + r4 * Vector3::new(0.0, 0.0, -g.d_ew);
+    let r7 = r4 * rot_z(q[4]) * rot_y(q[5]) * rot_x(q[6]);
+    Pose {
+        pos: wrist,
+        rot: r7,
+    }
+    .compose(&g.hand)
+}
+
+/// Everything about one target and one elbow sign that does not depend on ψ.
+#[derive(Debug, Clone, Copy)]
+struct Family {
+    theta4: f64,
+    /// R_03(ψ) = A_s sinψ + B_s cosψ + C_s (Eq. 30), ψ internal (from `r0`).
+    a_s: Matrix3<f64>,
+    b_s: Matrix3<f64>,
+    c_s: Matrix3<f64>,
+    /// R_47(ψ) = A_w sinψ + B_w cosψ + C_w (Eq. 37).
+    a_w: Matrix3<f64>,
+    b_w: Matrix3<f64>,
+    c_w: Matrix3<f64>,
+    /// Internal ψ of the reference plane (θ3 = 0): public ψ = internal − psi0.
+    psi0: f64,
+}
+
+/// Shoulder-to-wrist vector and the wrist-roll link orientation for a hand target.
+fn wrist_of(g: &ArmGeometry, target: &Pose) -> (Vector3<f64>, Matrix3<f64>) {
+    let r7 = target.rot * g.hand.rot.transpose();
+    let wrist = target.pos - r7 * g.hand.pos;
+    (wrist - g.shoulder, r7) // Eq. (14)
+}
+
+/// The smallest rotation taking unit vector `a` to unit vector `b`.
+fn rotation_between(a: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
+    let c = a.dot(b);
+    let axis = a.cross(b);
+    if c > -1.0 + 1e-9 {
+        // Rodrigues with sinθ folded in: R = I + [k]× + [k]×² / (1 + c), k = a × b.
+        let k = skew(&axis);
+        Matrix3::identity() + k + k * k / (1.0 + c)
+    } else {
+        // Opposite: half a turn about any axis perpendicular to a.
+        let p = if a.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let n = a.cross(&p).normalize();
+        2.0 * n * n.transpose() - Matrix3::identity()
+    }
+}
+
+/// Roots ψ of α sinψ + β cosψ + γ = 0 (none, or two).
+fn roots(alpha: f64, beta: f64, gamma: f64) -> Option<[f64; 2]> {
+    let r = alpha.hypot(beta);
+    if r < 1e-12 || gamma.abs() > r {
+        return None;
+    }
+    let phi = beta.atan2(alpha);
+    let s = (-gamma / r).asin();
+    Some([wrap(s - phi), wrap(PI - s - phi)])
+}
+
+impl Family {
+    fn new(x_sw: &Vector3<f64>, r7: &Matrix3<f64>, g: &ArmGeometry, theta4: f64) -> Self {
+        let (s4, c4) = theta4.sin_cos();
+        // Shoulder-to-wrist in the shoulder-yaw frame (Eq. 15): (0,0,−d_se) + R_y(θ4)(0,0,−d_ew).
+        let v = Vector3::new(-g.d_ew * s4, 0.0, -g.d_se - g.d_ew * c4);
+        let u = x_sw.normalize();
+        let r0 = rotation_between(&v.normalize(), &u);
+        let k = skew(&u);
+        let a_s = k * r0;
+        let b_s = -(k * k) * r0;
+        let c_s = u * u.transpose() * r0;
+        let r4t = rot_y(theta4).transpose();
+        let a_w = r4t * a_s.transpose() * r7;
+        let b_w = r4t * b_s.transpose() * r7;
+        let c_w = r4t * c_s.transpose() * r7;
+        // Reference plane: θ3 = atan2(R₁₀, R₁₁) = 0, i.e. R₁₀ = 0 with R₁₁ > 0.
+        let psi0 = roots(a_s[(1, 0)], b_s[(1, 0)], c_s[(1, 0)])
+            .and_then(|rs| {
+                rs.into_iter().find(|&p| {
+                    let (s, c) = p.sin_cos();
+                    a_s[(1, 1)] * s + b_s[(1, 1)] * c + c_s[(1, 1)] > 0.0
+                })
+            })
+            .unwrap_or(0.0);
+        Self {
+            theta4,
+            a_s,
+            b_s,
+            c_s,
+            a_w,
+            b_w,
+            c_w,
+            psi0,
+        }
+    }
+
+    /// All four branches' joint angles at internal ψ: [shoulder branch][wrist branch].
+    fn angles(&self, psi: f64) -> [[[f64; 7]; 2]; 2] {
+        let (s, c) = psi.sin_cos();
+        let m = |a: &Matrix3<f64>, b: &Matrix3<f64>, k: &Matrix3<f64>, i: usize, j: usize| {
+            a[(i, j)] * s + b[(i, j)] * c + k[(i, j)]
+        };
+        let sh = |i, j| m(&self.a_s, &self.b_s, &self.c_s, i, j);
+        let wr = |i, j| m(&self.a_w, &self.b_w, &self.c_w, i, j);
+        // Eqs. (33)–(35), with θ2 by atan2 so that it stays exact near ±π/2.
+        let (s02, s22, s12, s10, s11) = (sh(0, 2), sh(2, 2), sh(1, 2), sh(1, 0), sh(1, 1));
+        let c2 = s02.hypot(s22);
+        let t1 = s02.atan2(s22);
+        let t2 = (-s12).atan2(c2);
+        let t3 = s10.atan2(s11);
+        // Eqs. (39)–(41).
+        let (w00, w10, w20, w21, w22) = (wr(0, 0), wr(1, 0), wr(2, 0), wr(2, 1), wr(2, 2));
+        let c6 = w00.hypot(w10);
+        let t5 = w10.atan2(w00);
+        let t6 = (-w20).atan2(c6);
+        let t7 = w21.atan2(w22);
+        let shoulder = [[t1, t2, t3], [wrap(t1 + PI), wrap(PI - t2), wrap(t3 + PI)]];
+        let wrist = [[t5, t6, t7], [wrap(t5 + PI), wrap(PI - t6), wrap(t7 + PI)]];
+        let mut out = [[[0.0; 7]; 2]; 2];
+        for (bs, sh) in shoulder.iter().enumerate() {
+            for (bw, wr) in wrist.iter().enumerate() {
+                out[bs][bw] = [sh[0], sh[1], sh[2], self.theta4, wr[0], wr[1], wr[2]];
+            }
+        }
+        out
+    }
+
+    /// Every ψ at which some shoulder or wrist joint meets one of its limits (the same ψ for
+    /// both branches of a joint), sorted, with −π and π.
+    fn limit_crossings(&self, g: &ArmGeometry, out: &mut [f64; 2 + 6 * 2 * 2]) -> usize {
+        let mut n = 0;
+        out[n] = -PI;
+        n += 1;
+        let mut push = |r: Option<[f64; 2]>| {
+            if let Some(r) = r {
+                out[n] = r[0];
+                out[n + 1] = r[1];
+                n += 2;
+            }
+        };
+        // (joint index, matrix set, numerator entry, denominator entry) for atan2 joints;
+        // (joint index, matrix set, entry) for the asin joints θ2 = asin(−R₁₂), θ6 = asin(−W₂₀).
+        let sets = [
+            (&self.a_s, &self.b_s, &self.c_s),
+            (&self.a_w, &self.b_w, &self.c_w),
+        ];
+        let tan_joints = [
+            (0, 0, (0, 2), (2, 2)),
+            (2, 0, (1, 0), (1, 1)),
+            (4, 1, (1, 0), (0, 0)),
+            (6, 1, (2, 1), (2, 2)),
+        ];
+        for (j, set, num, den) in tan_joints {
+            let (a, b, c) = sets[set];
+            for lim in [g.lower[j], g.upper[j]] {
+                if !lim.is_finite() {
+                    continue;
+                }
+                let (sl, cl) = lim.sin_cos();
+                // atan2(u, v) = lim  ⇒  u cos(lim) − v sin(lim) = 0.
+                push(roots(
+                    a[num] * cl - a[den] * sl,
+                    b[num] * cl - b[den] * sl,
+                    c[num] * cl - c[den] * sl,
+                ));
+            }
+        }
+        for (j, set, e) in [(1, 0, (1, 2)), (5, 1, (2, 0))] {
+            let (a, b, c) = sets[set];
+            for lim in [g.lower[j], g.upper[j]] {
+                if !lim.is_finite() {
+                    continue;
+                }
+                // −R(ψ) = sin(lim), for θ and for π − θ alike.
+                push(roots(-a[e], -b[e], -c[e] - lim.sin()));
+            }
+        }
+        out[n] = PI;
+        n += 1;
+        out[..n].sort_unstable_by(f64::total_cmp);
+        n
+    }
+}
+
+/// How to choose ψ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PsiPreference {
+    /// Keep the elbow as near as possible to where it is at these joint angles (the usual
+    /// choice in a control loop: the current ψ).
+    Current,
+    /// Prefer this arm angle [rad].
+    Value(f64),
+}
+
+/// An arm solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmSolution {
+    /// Joint angles, shoulder pitch to wrist roll [rad], within the limits.
+    pub q: [f64; 7],
+    /// The arm angle ψ of the solution [rad].
+    pub psi: f64,
+}
+
+/// Internal ψ at which the elbow comes nearest to the elbow of `current`.
+fn psi_nearest_elbow(g: &ArmGeometry, f: &Family, x_sw: &Vector3<f64>, current: &[f64; 7]) -> f64 {
+    let r3 = rot_y(current[0]) * rot_x(current[1]) * rot_z(current[2]);
+    let elbow = r3 * Vector3::new(0.0, 0.0, -g.d_se);
+    // The elbow at internal ψ = 0, and the swing axis.
+    let e0 = f.c_s * Vector3::new(0.0, 0.0, -g.d_se) + f.b_s * Vector3::new(0.0, 0.0, -g.d_se);
+    let u = x_sw.normalize();
+    let a = e0 - u * u.dot(&e0);
+    let b = elbow - u * u.dot(&elbow);
+    u.dot(&a.cross(&b)).atan2(a.dot(&b))
+}
+
+fn distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+/// The candidate families (elbow signs) whose elbow angle is within its limits.
+fn families(
+    g: &ArmGeometry,
+    x_sw: &Vector3<f64>,
+    r7: &Matrix3<f64>,
+    out: &mut [Option<Family>; 2],
+) {
+    let l = x_sw.norm();
+    let c4 =
+        ((l * l - g.d_se * g.d_se - g.d_ew * g.d_ew) / (2.0 * g.d_se * g.d_ew)).clamp(-1.0, 1.0);
+    let t4 = c4.acos(); // Eq. (17), both signs
+    for (k, sign) in [-1.0, 1.0].into_iter().enumerate() {
+        let theta4 = sign * t4;
+        out[k] = (theta4 >= g.lower[3] && theta4 <= g.upper[3] && !(k == 1 && t4 == 0.0))
+            .then(|| Family::new(x_sw, r7, g, theta4));
+    }
+}
+
+/// Reach of the arm: (longest, shortest) shoulder–wrist distance [m].
+fn reach(g: &ArmGeometry) -> (f64, f64) {
+    (g.d_se + g.d_ew, (g.d_se - g.d_ew).abs())
+}
+
+/// The exact in-limit solution nearest the current angles for the hand at `target` (in the
+/// base link's frame), at the feasible arm angle nearest the preferred one.
+pub fn solve(
+    g: &ArmGeometry,
+    target: &Pose,
+    current: &[f64; 7],
+    prefer: PsiPreference,
+) -> Result<ArmSolution, IkError> {
+    if !target.is_finite() || current.iter().any(|x| !x.is_finite()) {
+        return Err(IkError::NonFinite);
+    }
+    let (x_sw, r7) = wrist_of(g, target);
+    let l = x_sw.norm();
+    let (far, near) = reach(g);
+    if l > far {
+        return Err(IkError::OutOfReach { beyond_m: l - far });
+    }
+    if l < near {
+        return Err(IkError::OutOfReach { beyond_m: near - l });
+    }
+    solve_reachable(g, &x_sw, &r7, current, prefer).map_err(|(joint, angle)| IkError::JointLimits {
+        joint: g.joints[joint],
+        angle_rad: angle,
+        lower: g.lower[joint],
+        upper: g.upper[joint],
+    })
+}
+
+/// A solution that may miss the target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmNearest {
+    /// Joint angles within the limits [rad].
+    pub q: [f64; 7],
+    /// Arm angle used [rad].
+    pub psi: f64,
+    /// How far the wrist target was beyond reach (0 when reachable) [m].
+    pub beyond_reach_m: f64,
+    /// Whether joints had to be clamped at their limits (no ψ kept them all within).
+    pub clamped: bool,
+}
+
+/// Like [`solve`], but never fails on a finite target: an out-of-reach wrist is pulled onto
+/// the reachable shell along the shoulder–wrist line, and when no arm angle keeps every joint
+/// within its limits the least-violating one is taken and the joints are clamped.
+pub fn solve_nearest(
+    g: &ArmGeometry,
+    target: &Pose,
+    current: &[f64; 7],
+    prefer: PsiPreference,
+) -> Result<ArmNearest, IkError> {
+    if !target.is_finite() || current.iter().any(|x| !x.is_finite()) {
+        return Err(IkError::NonFinite);
+    }
+    let (mut x_sw, r7) = wrist_of(g, target);
+    let l = x_sw.norm();
+    let (far, near) = reach(g);
+    let beyond = (l - far).max(near - l).max(0.0);
+    if beyond > 0.0 {
+        let dir = if l > 1e-12 {
+            x_sw / l
+        } else {
+            Vector3::new(0.0, 0.0, -1.0)
+        };
+        x_sw = dir * l.clamp(near, far);
+    }
+    match solve_reachable(g, &x_sw, &r7, current, prefer) {
+        Ok(s) => Ok(ArmNearest {
+            q: s.q,
+            psi: s.psi,
+            beyond_reach_m: beyond,
+            clamped: false,
+        }),
+        Err(_) => {
+            let (q, psi) = least_violating(g, &x_sw, &r7, current);
+            Ok(ArmNearest {
+                q,
+                psi,
+                beyond_reach_m: beyond,
+                clamped: true,
+            })
+        }
+    }
+}
+
+/// The fast path at the preferred ψ, then Shimizu's feasible-interval search.
+/// On failure: (joint, angle) of the least bad violation seen.
+fn solve_reachable(
+    g: &ArmGeometry,
+    x_sw: &Vector3<f64>,
+    r7: &Matrix3<f64>,
+    current: &[f64; 7],
+    prefer: PsiPreference,
+) -> Result<ArmSolution, (usize, f64)> {
+    let mut fams = [None, None];
+    families(g, x_sw, r7, &mut fams);
+    let pref = |f: &Family| match prefer {
+        PsiPreference::Current => psi_nearest_elbow(g, f, x_sw, current),
+        PsiPreference::Value(p) => wrap(p + f.psi0),
+    };
+    // Fast path: some branch is within the limits at the preferred ψ.
+    let mut best: Option<(f64, ArmSolution)> = None;
+    let mut worst_seen = (3, g.lower[3] - 1.0);
+    let mut least = f64::INFINITY;
+    for f in fams.iter().flatten() {
+        let psi = pref(f);
+        for q in f.angles(psi).iter().flatten() {
+            if g.within(q) {
+                let d = distance(q, current);
+                if best.is_none_or(|(bd, _)| d < bd) {
+                    best = Some((
+                        d,
+                        ArmSolution {
+                            q: *q,
+                            psi: wrap(psi - f.psi0),
+                        },
+                    ));
+                }
+            } else {
+                let (j, v) = g.violation(q);
+                if v < least {
+                    least = v;
+                    worst_seen = (j, q[j]);
+                }
+            }
+        }
+    }
+    if let Some((_, s)) = best {
+        return Ok(s);
+    }
+    // Feasible ψ intervals: split the circle at every limit crossing, test each piece's midpoint.
+    let mut crossings = [0.0; 2 + 6 * 2 * 2];
+    let mut best: Option<(f64, f64, ArmSolution)> = None; // (|Δψ|, joint distance, solution)
+    for f in fams.iter().flatten() {
+        let psi_pref = pref(f);
+        let n = f.limit_crossings(g, &mut crossings);
+        for w in crossings[..n].windows(2) {
+            let (lo, hi) = (w[0], w[1]);
+            if hi - lo < 1e-9 {
+                continue;
+            }
+            let mid = 0.5 * (lo + hi);
+            let mid_angles = f.angles(mid);
+            for (bs, row) in mid_angles.iter().enumerate() {
+                for (bw, q_mid) in row.iter().enumerate() {
+                    if !g.within(q_mid) {
+                        continue;
+                    }
+                    // Feasible on (lo, hi): the ψ there nearest the preferred one, kept off the
+                    // ends where a joint sits exactly on its limit.
+                    let margin = (1e-7f64).min(0.25 * (hi - lo));
+                    let psi = if in_arc(psi_pref, lo, hi) {
+                        psi_pref
+                    } else if arc_distance(psi_pref, lo) <= arc_distance(psi_pref, hi) {
+                        lo + margin
+                    } else {
+                        hi - margin
+                    };
+                    let mut q = f.angles(psi)[bs][bw];
+                    if !g.within(&q) {
+                        q = *q_mid;
+                    }
+                    let key = (arc_distance(psi_pref, psi), distance(&q, current));
+                    let better = best.is_none_or(|(dp, dq, _)| {
+                        key.0 < dp - 1e-12 || (key.0 <= dp + 1e-12 && key.1 < dq)
+                    });
+                    if better {
+                        best = Some((
+                            key.0,
+                            key.1,
+                            ArmSolution {
+                                q,
+                                psi: wrap(psi - f.psi0),
+                            },
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    best.map(|(_, _, s)| s).ok_or(worst_seen)
+}
+
+fn in_arc(p: f64, lo: f64, hi: f64) -> bool {
+    p >= lo && p <= hi
+}
+
+fn arc_distance(a: f64, b: f64) -> f64 {
+    wrap(a - b).abs()
+}
+
+/// When no ψ is feasible: the ψ (among crossings and midpoints) with the smallest worst
+/// violation, joints clamped.
+fn least_violating(
+    g: &ArmGeometry,
+    x_sw: &Vector3<f64>,
+    r7: &Matrix3<f64>,
+    current: &[f64; 7],
+) -> ([f64; 7], f64) {
+    let mut fams = [None, None];
+    families(g, x_sw, r7, &mut fams);
+    if fams.iter().all(Option::is_none) {
+        // Even the elbow is out of its range: take the nearest elbow limit.
+        let l = x_sw.norm();
+        let c4 = ((l * l - g.d_se * g.d_se - g.d_ew * g.d_ew) / (2.0 * g.d_se * g.d_ew))
+            .clamp(-1.0, 1.0);
+        let t4 = (-c4.acos()).clamp(g.lower[3], g.upper[3]);
+        fams[0] = Some(Family::new(x_sw, r7, g, t4));
+    }
+    let mut crossings = [0.0; 2 + 6 * 2 * 2];
+    let mut best = (f64::INFINITY, [0.0; 7], 0.0);
+    for f in fams.iter().flatten() {
+        let n = f.limit_crossings(g, &mut crossings);
+        let mut consider = |psi: f64| {
+            for q in f.angles(psi).iter().flatten() {
+                let v = g.violation(q).1;
+                let key = v + 1e-6 * distance(q, current).sqrt();
+                if key < best.0 {
+                    best = (key, *q, wrap(psi - f.psi0));
+                }
+            }
+        };
+        for w in crossings[..n].windows(2) {
+            consider(w[0]);
+            consider(0.5 * (w[0] + w[1]));
+        }
+    }
+    let mut q = best.1;
+    for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
+        *qi = qi.clamp(lo, hi);
+    }
+    (q, best.2)
+}
+
+/// The arm angle ψ of a configuration [rad] (the label [`solve`] would give it).
+pub fn arm_angle(g: &ArmGeometry, q: &[f64; 7]) -> f64 {
+    let target = forward(g, q);
+    let (x_sw, r7) = wrist_of(g, &target);
+    let f = Family::new(&x_sw, &r7, g, q[3]);
+    wrap(psi_nearest_elbow(g, &f, &x_sw, q) - f.psi0)
+}

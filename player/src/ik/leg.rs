@@ -1,0 +1,240 @@
+//! Closed-form IK of HRP-4's 6-DoF leg (thesis §3.3).
+//!
+//! Chain from the waist: hip yaw (z), hip roll (x) and hip pitch (y) meeting at the hip centre;
+//! the knee (y) at (0, d_hk_y, −d_hk_z) from it (HRP-4's thigh is offset sideways by 0.01905 m);
+//! ankle pitch (y) and roll (x) meeting d_ka below the knee; the sole frame fixed below.
+//!
+//! The solver works from the foot (as in Kajita's textbook solution, extended with the offset):
+//! the hip seen from the ankle, in the foot frame, fixes ankle roll (the offset lies along the
+//! pitch axes, so it only shifts the roll triangle), then knee and ankle pitch by the triangle
+//! in the leg's sagittal plane, and the hip's yaw-roll-pitch from the remaining rotation. That
+//! is exact, where the thesis's Eq. (43) takes hip yaw from the rotation vector.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{GeometryError, IkError, Pose, Side, chain, geometry_error, site_in_link, wrap};
+use crate::model::RobotModel;
+
+/// Joint names after the `R_`/`L_` prefix, hip to ankle.
+pub const JOINTS: [&str; 6] = ["HIP_Y", "HIP_R", "HIP_P", "KNEE_P", "ANKLE_P", "ANKLE_R"];
+
+/// One leg's geometry, read from the model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegGeometry {
+    /// Which leg.
+    pub side: Side,
+    /// Model joint ids, hip yaw to ankle roll.
+    pub joints: [usize; 6],
+    /// Hip centre in the base (waist) frame [m].
+    pub hip: Vector3<f64>,
+    /// Sideways offset of the knee from the hip, along the pitch axes [m].
+    pub d_hk_y: f64,
+    /// Thigh length, hip to knee, vertical at zero angles [m].
+    pub d_hk_z: f64,
+    /// Shank length, knee to ankle [m].
+    pub d_ka: f64,
+    /// The sole frame in the ankle-roll link's frame.
+    pub sole: Pose,
+    /// Lower joint limits [rad].
+    pub lower: [f64; 6],
+    /// Upper joint limits [rad].
+    pub upper: [f64; 6],
+}
+
+impl LegGeometry {
+    /// Reads leg `side` of `model`: joints `{R,L}_HIP_Y … _ANKLE_R`, sole site `{r,l}_sole`.
+    pub fn from_model(model: &RobotModel, side: Side) -> Result<Self, GeometryError> {
+        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+        let p = side.joint_prefix();
+        let joints = chain(model, p, JOINTS, [z, x, y, y, y, x])?;
+        let link = |i: usize| &model.links[model.joints[joints[i]].link];
+        let hip_link = link(0);
+        if hip_link.parent != Some(0) {
+            return Err(geometry_error(
+                &model.joints[joints[0]].name,
+                "is not attached to the base link",
+            ));
+        }
+        let at_origin = |i: usize| -> Result<(), GeometryError> {
+            if link(i).pos.norm() > 1e-12 {
+                return Err(geometry_error(
+                    &model.joints[joints[i]].name,
+                    "must sit at its parent joint",
+                ));
+            }
+            Ok(())
+        };
+        for i in [1, 2, 5] {
+            at_origin(i)?;
+        }
+        let knee = link(3).pos;
+        if knee.x.abs() > 1e-12 || knee.z >= 0.0 {
+            return Err(geometry_error(
+                &model.joints[joints[3]].name,
+                format!("offset {knee:?} from the hip, expected (0, y, −z)"),
+            ));
+        }
+        let ankle = link(4).pos;
+        if ankle.x.abs() > 1e-12 || ankle.y.abs() > 1e-12 || ankle.z >= 0.0 {
+            return Err(geometry_error(
+                &model.joints[joints[4]].name,
+                format!("offset {ankle:?} from the knee, expected (0, 0, −z)"),
+            ));
+        }
+        let sole = site_in_link(
+            model,
+            model.joints[joints[5]].link,
+            &format!("{}_sole", side.site_prefix()),
+        )?;
+        Ok(Self {
+            side,
+            joints,
+            hip: hip_link.pos,
+            d_hk_y: knee.y,
+            d_hk_z: -knee.z,
+            d_ka: -ankle.z,
+            sole,
+            lower: joints.map(|j| model.joints[j].lower),
+            upper: joints.map(|j| model.joints[j].upper),
+        })
+    }
+}
+
+/// A leg solution that may not reach the target exactly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegSolution {
+    /// Joint angles, hip yaw to ankle roll [rad], within the limits.
+    pub q: [f64; 6],
+    /// How far the target lies beyond the leg's reach (0 when reachable) [m].
+    pub beyond_reach_m: f64,
+    /// Whether a joint was clamped at a limit.
+    pub clamped: bool,
+}
+
+fn rot_x(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+/// The joint angles that put the sole at `target` (in the base frame), clamped into the limits;
+/// never NaN. An out-of-reach target gets the knee at its limit (stretched or folded) with the
+/// leg pointing at the target, and says by how much it is beyond reach.
+pub fn solve_nearest(g: &LegGeometry, target: &Pose) -> Result<LegSolution, IkError> {
+    if !target.is_finite() {
+        return Err(IkError::NonFinite);
+    }
+    let (dy, dz, dka) = (g.d_hk_y, g.d_hk_z, g.d_ka);
+    let r_ank = target.rot * g.sole.rot.transpose();
+    let p_ank = target.pos - r_ank * g.sole.pos;
+    // m: the ankle seen from the hip, in the foot frame: m = R_x(q6)^T h, h = (h_x, d_y, h_z).
+    let m = r_ank.transpose() * (p_ank - g.hip);
+    let rho2 = m.y * m.y + m.z * m.z;
+    let mut beyond: f64 = 0.0;
+    let hz2 = rho2 - dy * dy;
+    if hz2 < 0.0 {
+        beyond = beyond.max(dy - rho2.sqrt());
+    }
+    let hz = -hz2.max(0.0).sqrt(); // the hip is above the ankle
+    // Ankle roll: (m_y, m_z) = R_x(−q6) (d_y, h_z).
+    let q6 = if rho2 > 0.0 {
+        (m.y * hz - m.z * dy).atan2(m.y * dy + m.z * hz)
+    } else {
+        0.0
+    };
+    let hx = m.x;
+    // Knee by the triangle: |h_xz|² = d_z² + d_ka² + 2 d_z d_ka cos q4.
+    let l = hx.hypot(hz);
+    let (reach_max, reach_min) = (dz + dka, (dz - dka).abs());
+    if l > reach_max {
+        beyond = beyond.max(l - reach_max);
+    } else if l < reach_min {
+        beyond = beyond.max(reach_min - l);
+    }
+    let c4 = ((l * l - dz * dz - dka * dka) / (2.0 * dz * dka)).clamp(-1.0, 1.0);
+    let mut q = [0.0; 6];
+    q[3] = c4.acos().clamp(g.lower[3], g.upper[3]);
+    // Ankle pitch: h = R_y(q5)^T g_k with g_k = R_y(q4)^T (0, d_y, −d_z) + (0, 0, −d_ka).
+    let (s4, c4) = q[3].sin_cos();
+    let (gx, gz) = (dz * s4, -dz * c4 - dka);
+    q[4] = wrap(hz.atan2(hx) - gz.atan2(gx));
+    q[5] = q6;
+    // Hip: R_z(q1) R_x(q2) R_y(q3) = R_ank R_x(q6)^T R_y(q4 + q5)^T.
+    let r_hip = r_ank * rot_x(-q[5]) * rot_y(-(q[3] + q[4]));
+    q[1] = r_hip[(2, 1)].clamp(-1.0, 1.0).asin();
+    q[0] = (-r_hip[(0, 1)]).atan2(r_hip[(1, 1)]);
+    q[2] = (-r_hip[(2, 0)]).atan2(r_hip[(2, 2)]);
+    let mut clamped = false;
+    for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
+        let c = qi.clamp(lo, hi);
+        clamped |= c != *qi;
+        *qi = c;
+    }
+    Ok(LegSolution {
+        q,
+        beyond_reach_m: beyond,
+        clamped,
+    })
+}
+
+/// The exact in-limit solution for the sole at `target` (in the base frame), or why there is
+/// none.
+pub fn solve(g: &LegGeometry, target: &Pose) -> Result<[f64; 6], IkError> {
+    let s = solve_nearest(g, target)?;
+    if s.beyond_reach_m > 0.0 {
+        return Err(IkError::OutOfReach {
+            beyond_m: s.beyond_reach_m,
+        });
+    }
+    if s.clamped {
+        // Report the joint that needed clamping, from the unclamped angles.
+        let raw = raw_angles(g, target);
+        let (i, a) = raw
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (i, *a))
+            .max_by(|x, y| violation(g, x.0, x.1).total_cmp(&violation(g, y.0, y.1)))
+            .unwrap_or((0, 0.0));
+        return Err(IkError::JointLimits {
+            joint: g.joints[i],
+            angle_rad: a,
+            lower: g.lower[i],
+            upper: g.upper[i],
+        });
+    }
+    Ok(s.q)
+}
+
+fn violation(g: &LegGeometry, i: usize, a: f64) -> f64 {
+    (g.lower[i] - a).max(a - g.upper[i])
+}
+
+/// The solution with no limits at all (for error reports).
+fn raw_angles(g: &LegGeometry, target: &Pose) -> [f64; 6] {
+    let unlimited = LegGeometry {
+        lower: [-f64::INFINITY; 6],
+        upper: [f64::INFINITY; 6],
+        ..g.clone()
+    };
+    solve_nearest(&unlimited, target).map_or([0.0; 6], |s| s.q)
+}
+
+/// Forward kinematics of the leg alone: the sole frame in the base frame at joint angles `q`.
+pub fn forward(g: &LegGeometry, q: &[f64; 6]) -> Pose {
+    let (s1, c1) = q[0].sin_cos();
+    let r_z = Matrix3::new(c1, -s1, 0.0, s1, c1, 0.0, 0.0, 0.0, 1.0);
+    let r_hip = r_z * rot_x(q[1]) * rot_y(q[2]);
+    let knee = g.hip + r_hip * Vector3::new(0.0, g.d_hk_y, -g.d_hk_z);
+    let r_knee = r_hip * rot_y(q[3]);
+    let ankle = knee + r_knee * Vector3::new(0.0, 0.0, -g.d_ka);
+    let r_ank = r_knee * rot_y(q[4]) * rot_x(q[5]);
+    Pose {
+        pos: ankle,
+        rot: r_ank,
+    }
+    .compose(&g.sole)
+}
