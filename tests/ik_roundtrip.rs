@@ -44,11 +44,10 @@ fn legs_round_trip() {
             let (p, r) = site_pose(&model, &data, sole);
             let target = Pose { pos: p, rot: r };
             let q = leg::solve(&g, &target).unwrap_or_else(|e| panic!("{side:?} target {k}: {e}"));
-            for i in 0..6 {
+            for (i, qi) in q.iter().enumerate() {
                 assert!(
-                    q[i] >= g.lower[i] && q[i] <= g.upper[i],
-                    "{side:?} target {k}: joint {i} = {}",
-                    q[i]
+                    *qi >= g.lower[i] && *qi <= g.upper[i],
+                    "{side:?} target {k}: joint {i} = {qi}"
                 );
             }
             let mut check = RobotState::zero(&model);
@@ -100,11 +99,10 @@ fn arms_round_trip() {
             // ψ free: prefer the elbow of the previous solution, as a control loop would.
             let s = arm::solve(&g, &target, &current, arm::PsiPreference::Current)
                 .unwrap_or_else(|e| panic!("{side:?} target {k} (q = {q0:?}): {e}"));
-            for i in 0..7 {
+            for (i, qi) in s.q.iter().enumerate() {
                 assert!(
-                    s.q[i] >= g.lower[i] && s.q[i] <= g.upper[i],
-                    "{side:?} target {k}: joint {i} = {} outside [{}, {}]",
-                    s.q[i],
+                    *qi >= g.lower[i] && *qi <= g.upper[i],
+                    "{side:?} target {k}: joint {i} = {qi} outside [{}, {}]",
                     g.lower[i],
                     g.upper[i]
                 );
