@@ -29,6 +29,9 @@ enum Command {
     /// Inspect robot models.
     #[command(subcommand)]
     Model(cli::model::ModelCommand),
+    /// Measure the speed of the hot paths on this machine.
+    #[command(subcommand)]
+    Bench(cli::bench::BenchCommand),
     /// Simulate HRP-4 in MuJoCo (headless).
     #[command(subcommand)]
     Sim(cli::sim::SimCommand),
@@ -37,6 +40,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Bench(c) => cli::bench::run(c),
         Command::Model(c) => cli::model::run(c),
         Command::Sim(c) => cli::sim::run(c),
     };

@@ -159,3 +159,33 @@ fn unknown_subcommand_is_a_usage_error() {
     let o = wbc(&["fly"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn bench_ik_json_reports_the_documented_fields() {
+    let o = wbc(&["bench", "ik", "--json", "--targets", "50", "--rounds", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "arm_analytic_ns",
+        "leg_analytic_ns",
+        "fk_momentum_ns",
+        "roundtrip_max_err_m",
+    ] {
+        assert!(v[k].as_f64().is_some_and(|x| x >= 0.0), "{k}: {v}");
+    }
+    for n in ["10", "50", "100"] {
+        assert!(v["numeric_ns"][n].as_f64().is_some(), "numeric_ns[{n}]");
+        assert!(
+            v["numeric_max_err_m"][n].as_f64().is_some(),
+            "numeric_max_err_m[{n}]"
+        );
+    }
+    assert!(v["roundtrip_max_err_m"].as_f64().unwrap() < 1e-9);
+    assert_eq!(v["analytic_failures"], 0);
+}
+
+#[test]
+fn bench_ik_rejects_zero_targets() {
+    let o = wbc(&["bench", "ik", "--targets", "0"]);
+    assert_bad_input(&o, &["--targets", "[1, 1000000]"]);
+}

@@ -3,53 +3,19 @@
 //! matrices of thesis Eq. (1), all within 1e-9.
 
 use mujoco_rs::prelude::MjtObjBase;
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion};
 use wbc_player::assets;
 use wbc_player::kinematics::{
     KinematicsData, Matrix6xN, Momentum, forward_kinematics, link_jacobian, momentum_matrices,
     site_pose, skew,
 };
-use wbc_player::model::{RobotModel, RobotState};
+use wbc_player::model::RobotModel;
 use wbc_player::sim::load;
 
 const TOL: f64 = 1e-9;
 const CONFIGS: usize = 1000;
 
-/// splitmix64: a small seeded generator, so that failures reproduce.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
-
-fn random_state(model: &RobotModel, rng: &mut Rng) -> RobotState {
-    let mut s = RobotState::zero(model);
-    s.base_pos = Vector3::new(
-        rng.range(-1.0, 1.0),
-        rng.range(-1.0, 1.0),
-        rng.range(0.0, 1.5),
-    );
-    let axis = Vector3::new(
-        rng.range(-1.0, 1.0),
-        rng.range(-1.0, 1.0),
-        rng.range(-1.0, 1.0),
-    );
-    s.base_rot = *UnitQuaternion::from_scaled_axis(axis * 2.0)
-        .to_rotation_matrix()
-        .matrix();
-    for (q, j) in s.q.iter_mut().zip(&model.joints) {
-        *q = rng.range(j.lower, j.upper);
-    }
-    s
-}
+use wbc_player::bench;
 
 fn max_abs_diff(a: impl IntoIterator<Item = f64>, b: impl IntoIterator<Item = f64>) -> f64 {
     a.into_iter()
@@ -96,10 +62,8 @@ fn kinematics_and_momentum_match_mujoco() {
     let mut angmom = vec![0.0; 3 * nv];
     let mut jac_com = vec![0.0; 3 * nv];
 
-    let mut rng = Rng(0x5eed_2026);
     let mut worst = [0.0f64; 6];
-    for _ in 0..CONFIGS {
-        let s = random_state(&ours, &mut rng);
+    for s in bench::states(&ours, CONFIGS, 0x5eed_2026) {
         let quat = UnitQuaternion::from_matrix(&s.base_rot);
         {
             let qpos = data.qpos_mut();

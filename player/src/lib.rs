@@ -6,6 +6,7 @@
 //!   in this crate is pure Rust so that it can run on a real robot.
 
 pub mod assets;
+pub mod bench;
 pub mod ik;
 pub mod kinematics;
 pub mod model;

@@ -11,6 +11,7 @@ macro_rules! w {
     }};
 }
 
+pub mod bench;
 pub mod model;
 pub mod sim;
 

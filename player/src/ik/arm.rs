@@ -23,6 +23,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::numeric::Limb;
 use super::{GeometryError, IkError, Pose, Side, chain, geometry_error, site_in_link, wrap};
 use crate::kinematics::skew;
 use crate::model::RobotModel;
@@ -135,16 +136,39 @@ fn rot_z(a: f64) -> Matrix3<f64> {
 
 /// Forward kinematics of the arm alone: the hand frame in the base link's frame.
 pub fn forward(g: &ArmGeometry, q: &[f64; 7]) -> Pose {
-    let r3 = rot_y(q[0]) * rot_x(q[1]) * rot_z(q[2]);
-    let r4 = r3 * rot_y(q[3]);
-    let wrist =
-        g.shoulder + r3 * Vector3::new(0.0, 0.0, -g.d_se) + r4 * Vector3::new(0.0, 0.0, -g.d_ew);
-    let r7 = r4 * rot_z(q[4]) * rot_y(q[5]) * rot_x(q[6]);
-    Pose {
-        pos: wrist,
-        rot: r7,
+    g.frames(q, &mut [(Vector3::zeros(), Vector3::zeros()); 7])
+}
+
+impl super::numeric::Limb<7> for ArmGeometry {
+    fn frames(&self, q: &[f64; 7], joints: &mut [(Vector3<f64>, Vector3<f64>); 7]) -> Pose {
+        let r1 = rot_y(q[0]);
+        let r2 = r1 * rot_x(q[1]);
+        let r3 = r2 * rot_z(q[2]);
+        let r4 = r3 * rot_y(q[3]);
+        let r5 = r4 * rot_z(q[4]);
+        let r6 = r5 * rot_y(q[5]);
+        let r7 = r6 * rot_x(q[6]);
+        let elbow = self.shoulder + r3 * Vector3::new(0.0, 0.0, -self.d_se);
+        let wrist = elbow + r4 * Vector3::new(0.0, 0.0, -self.d_ew);
+        *joints = [
+            (self.shoulder, Vector3::y()),
+            (self.shoulder, r1.column(0).into()),
+            (self.shoulder, r2.column(2).into()),
+            (elbow, r3.column(1).into()),
+            (elbow, r4.column(2).into()),
+            (wrist, r5.column(1).into()),
+            (wrist, r6.column(0).into()),
+        ];
+        Pose {
+            pos: wrist,
+            rot: r7,
+        }
+        .compose(&self.hand)
     }
-    .compose(&g.hand)
+
+    fn limits(&self) -> (&[f64; 7], &[f64; 7]) {
+        (&self.lower, &self.upper)
+    }
 }
 
 /// Everything about one target and one elbow sign that does not depend on ψ.
@@ -155,10 +179,10 @@ struct Family {
     a_s: Matrix3<f64>,
     b_s: Matrix3<f64>,
     c_s: Matrix3<f64>,
-    /// R_47(ψ) = A_w sinψ + B_w cosψ + C_w (Eq. 37).
-    a_w: Matrix3<f64>,
-    b_w: Matrix3<f64>,
-    c_w: Matrix3<f64>,
+    /// R_y(θ4)ᵀ and the wrist-roll link's target orientation: R_47(ψ) = R_y(θ4)ᵀ R_03(ψ)ᵀ R_7
+    /// (Eq. 36), whose coefficients A_w, B_w, C_w (Eq. 37) only the interval search needs.
+    r4t: Matrix3<f64>,
+    r7: Matrix3<f64>,
     /// Internal ψ of the reference plane (θ3 = 0): public ψ = internal − psi0.
     psi0: f64,
 }
@@ -192,7 +216,7 @@ fn rotation_between(a: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
 
 /// Roots ψ of α sinψ + β cosψ + γ = 0 (none, or two).
 fn roots(alpha: f64, beta: f64, gamma: f64) -> Option<[f64; 2]> {
-    let r = alpha.hypot(beta);
+    let r = (alpha * alpha + beta * beta).sqrt();
     if r < 1e-12 || gamma.abs() > r {
         return None;
     }
@@ -211,11 +235,8 @@ impl Family {
         let k = skew(&u);
         let a_s = k * r0;
         let b_s = -(k * k) * r0;
-        let c_s = u * u.transpose() * r0;
+        let c_s = r0 - b_s; // u uᵀ R° = (I + [u]×²) R°
         let r4t = rot_y(theta4).transpose();
-        let a_w = r4t * a_s.transpose() * r7;
-        let b_w = r4t * b_s.transpose() * r7;
-        let c_w = r4t * c_s.transpose() * r7;
         // Reference plane: θ3 = atan2(R₁₀, R₁₁) = 0, i.e. R₁₀ = 0 with R₁₁ > 0.
         let psi0 = roots(a_s[(1, 0)], b_s[(1, 0)], c_s[(1, 0)])
             .and_then(|rs| {
@@ -230,9 +251,8 @@ impl Family {
             a_s,
             b_s,
             c_s,
-            a_w,
-            b_w,
-            c_w,
+            r4t,
+            r7: *r7,
             psi0,
         }
     }
@@ -240,25 +260,26 @@ impl Family {
     /// All four branches' joint angles at internal ψ: [shoulder branch][wrist branch].
     fn angles(&self, psi: f64) -> [[[f64; 7]; 2]; 2] {
         let (s, c) = psi.sin_cos();
-        let m = |a: &Matrix3<f64>, b: &Matrix3<f64>, k: &Matrix3<f64>, i: usize, j: usize| {
-            a[(i, j)] * s + b[(i, j)] * c + k[(i, j)]
-        };
-        let sh = |i, j| m(&self.a_s, &self.b_s, &self.c_s, i, j);
-        let wr = |i, j| m(&self.a_w, &self.b_w, &self.c_w, i, j);
+        // Eq. (30), then Eq. (36) directly (A_w sinψ + B_w cosψ + C_w, evaluated).
+        let r03 = self.a_s * s + self.b_s * c + self.c_s;
+        let w = self.r4t * r03.transpose() * self.r7;
+        let sh = |i: usize, j: usize| r03[(i, j)];
+        let wr = |i: usize, j: usize| w[(i, j)];
         // Eqs. (33)–(35), with θ2 by atan2 so that it stays exact near ±π/2.
         let (s02, s22, s12, s10, s11) = (sh(0, 2), sh(2, 2), sh(1, 2), sh(1, 0), sh(1, 1));
-        let c2 = s02.hypot(s22);
+        let c2 = (s02 * s02 + s22 * s22).sqrt();
         let t1 = s02.atan2(s22);
         let t2 = (-s12).atan2(c2);
         let t3 = s10.atan2(s11);
         // Eqs. (39)–(41).
         let (w00, w10, w20, w21, w22) = (wr(0, 0), wr(1, 0), wr(2, 0), wr(2, 1), wr(2, 2));
-        let c6 = w00.hypot(w10);
+        let c6 = (w00 * w00 + w10 * w10).sqrt();
         let t5 = w10.atan2(w00);
         let t6 = (-w20).atan2(c6);
         let t7 = w21.atan2(w22);
-        let shoulder = [[t1, t2, t3], [wrap(t1 + PI), wrap(PI - t2), wrap(t3 + PI)]];
-        let wrist = [[t5, t6, t7], [wrap(t5 + PI), wrap(PI - t6), wrap(t7 + PI)]];
+        // The other branch of each spherical joint: (θa + π, π − θb, θc + π).
+        let shoulder = [[t1, t2, t3], [flip(t1), mirror(t2), flip(t3)]];
+        let wrist = [[t5, t6, t7], [flip(t5), mirror(t6), flip(t7)]];
         let mut out = [[[0.0; 7]; 2]; 2];
         for (bs, sh) in shoulder.iter().enumerate() {
             for (bw, wr) in wrist.iter().enumerate() {
@@ -283,10 +304,13 @@ impl Family {
         };
         // (joint index, matrix set, numerator entry, denominator entry) for atan2 joints;
         // (joint index, matrix set, entry) for the asin joints θ2 = asin(−R₁₂), θ6 = asin(−W₂₀).
-        let sets = [
-            (&self.a_s, &self.b_s, &self.c_s),
-            (&self.a_w, &self.b_w, &self.c_w),
-        ];
+        // Eq. (37): the wrist's coefficient matrices.
+        let (a_w, b_w, c_w) = (
+            self.r4t * self.a_s.transpose() * self.r7,
+            self.r4t * self.b_s.transpose() * self.r7,
+            self.r4t * self.c_s.transpose() * self.r7,
+        );
+        let sets = [(&self.a_s, &self.b_s, &self.c_s), (&a_w, &b_w, &c_w)];
         let tan_joints = [
             (0, 0, (0, 2), (2, 2)),
             (2, 0, (1, 0), (1, 1)),
@@ -325,6 +349,17 @@ impl Family {
     }
 }
 
+/// θ + π wrapped to (−π, π], for θ in (−π, π].
+fn flip(t: f64) -> f64 {
+    if t > 0.0 { t - PI } else { t + PI }
+}
+
+/// π − θ wrapped to (−π, π], for θ in [−π/2, π/2].
+fn mirror(t: f64) -> f64 {
+    let m = PI - t;
+    if m > PI { m - 2.0 * PI } else { m }
+}
+
 /// How to choose ψ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PsiPreference {
@@ -346,8 +381,9 @@ pub struct ArmSolution {
 
 /// Internal ψ at which the elbow comes nearest to the elbow of `current`.
 fn psi_nearest_elbow(g: &ArmGeometry, f: &Family, x_sw: &Vector3<f64>, current: &[f64; 7]) -> f64 {
-    let r3 = rot_y(current[0]) * rot_x(current[1]) * rot_z(current[2]);
-    let elbow = r3 * Vector3::new(0.0, 0.0, -g.d_se);
+    // R_y(θ1) R_x(θ2) R_z(θ3) (0, 0, −d_se) = −d_se (sin θ1 cos θ2, −sin θ2, cos θ1 cos θ2).
+    let ((s1, c1), (s2, c2)) = (current[0].sin_cos(), current[1].sin_cos());
+    let elbow = -g.d_se * Vector3::new(s1 * c2, -s2, c1 * c2);
     // The elbow at internal ψ = 0, and the swing axis.
     let e0 = f.c_s * Vector3::new(0.0, 0.0, -g.d_se) + f.b_s * Vector3::new(0.0, 0.0, -g.d_se);
     let u = x_sw.normalize();
@@ -512,51 +548,63 @@ fn solve_reachable(
     if let Some((_, s)) = best {
         return Ok(s);
     }
-    // Feasible ψ intervals: split the circle at every limit crossing, test each piece's midpoint.
+    // Feasible ψ intervals: split the circle at every limit crossing; a piece is feasible for a
+    // branch when its midpoint is. Pieces are visited nearest-first from the preferred ψ, and
+    // the search stops once no nearer feasible ψ can remain.
     let mut crossings = [0.0; 2 + 6 * 2 * 2];
+    let mut order = [(0.0, 0usize); 1 + 6 * 2 * 2];
     let mut best: Option<(f64, f64, ArmSolution)> = None; // (|Δψ|, joint distance, solution)
     for f in fams.iter().flatten() {
         let psi_pref = pref(f);
         let n = f.limit_crossings(g, &mut crossings);
-        for w in crossings[..n].windows(2) {
-            let (lo, hi) = (w[0], w[1]);
+        let pieces = n - 1;
+        for (k, w) in crossings[..n].windows(2).enumerate() {
+            let d = if in_arc(psi_pref, w[0], w[1]) {
+                0.0
+            } else {
+                arc_distance(psi_pref, w[0]).min(arc_distance(psi_pref, w[1]))
+            };
+            order[k] = (d, k);
+        }
+        order[..pieces].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for &(d, k) in &order[..pieces] {
+            if best.is_some_and(|(dp, _, _)| d > dp + 1e-12) {
+                break;
+            }
+            let (lo, hi) = (crossings[k], crossings[k + 1]);
             if hi - lo < 1e-9 {
                 continue;
             }
             let mid = 0.5 * (lo + hi);
             let mid_angles = f.angles(mid);
-            for (bs, row) in mid_angles.iter().enumerate() {
-                for (bw, q_mid) in row.iter().enumerate() {
-                    if !g.within(q_mid) {
+            // The ψ in this piece nearest the preferred one, kept off the ends, where a joint
+            // sits exactly on its limit.
+            let margin = (1e-7f64).min(0.25 * (hi - lo));
+            let psi = if in_arc(psi_pref, lo, hi) {
+                psi_pref
+            } else if arc_distance(psi_pref, lo) <= arc_distance(psi_pref, hi) {
+                lo + margin
+            } else {
+                hi - margin
+            };
+            let at_psi = f.angles(psi);
+            for bs in 0..2 {
+                for bw in 0..2 {
+                    if !g.within(&mid_angles[bs][bw]) {
                         continue;
                     }
-                    // Feasible on (lo, hi): the ψ there nearest the preferred one, kept off the
-                    // ends where a joint sits exactly on its limit.
-                    let margin = (1e-7f64).min(0.25 * (hi - lo));
-                    let psi = if in_arc(psi_pref, lo, hi) {
-                        psi_pref
-                    } else if arc_distance(psi_pref, lo) <= arc_distance(psi_pref, hi) {
-                        lo + margin
+                    let (psi, q) = if g.within(&at_psi[bs][bw]) {
+                        (psi, at_psi[bs][bw])
                     } else {
-                        hi - margin
+                        (mid, mid_angles[bs][bw])
                     };
-                    let mut q = f.angles(psi)[bs][bw];
-                    if !g.within(&q) {
-                        q = *q_mid;
-                    }
                     let key = (arc_distance(psi_pref, psi), distance(&q, current));
                     let better = best.is_none_or(|(dp, dq, _)| {
                         key.0 < dp - 1e-12 || (key.0 <= dp + 1e-12 && key.1 < dq)
                     });
                     if better {
-                        best = Some((
-                            key.0,
-                            key.1,
-                            ArmSolution {
-                                q,
-                                psi: wrap(psi - f.psi0),
-                            },
-                        ));
+                        let psi = wrap(psi - f.psi0);
+                        best = Some((key.0, key.1, ArmSolution { q, psi }));
                     }
                 }
             }

@@ -12,6 +12,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::numeric::Limb;
 use super::{GeometryError, IkError, Pose, Side, chain, geometry_error, site_in_link, wrap};
 use crate::model::RobotModel;
 
@@ -225,16 +226,36 @@ fn raw_angles(g: &LegGeometry, target: &Pose) -> [f64; 6] {
 
 /// Forward kinematics of the leg alone: the sole frame in the base frame at joint angles `q`.
 pub fn forward(g: &LegGeometry, q: &[f64; 6]) -> Pose {
-    let (s1, c1) = q[0].sin_cos();
-    let r_z = Matrix3::new(c1, -s1, 0.0, s1, c1, 0.0, 0.0, 0.0, 1.0);
-    let r_hip = r_z * rot_x(q[1]) * rot_y(q[2]);
-    let knee = g.hip + r_hip * Vector3::new(0.0, g.d_hk_y, -g.d_hk_z);
-    let r_knee = r_hip * rot_y(q[3]);
-    let ankle = knee + r_knee * Vector3::new(0.0, 0.0, -g.d_ka);
-    let r_ank = r_knee * rot_y(q[4]) * rot_x(q[5]);
-    Pose {
-        pos: ankle,
-        rot: r_ank,
+    g.frames(q, &mut [(Vector3::zeros(), Vector3::zeros()); 6])
+}
+
+impl super::numeric::Limb<6> for LegGeometry {
+    fn frames(&self, q: &[f64; 6], joints: &mut [(Vector3<f64>, Vector3<f64>); 6]) -> Pose {
+        let (s1, c1) = q[0].sin_cos();
+        let r1 = Matrix3::new(c1, -s1, 0.0, s1, c1, 0.0, 0.0, 0.0, 1.0);
+        let r2 = r1 * rot_x(q[1]);
+        let r3 = r2 * rot_y(q[2]);
+        let r4 = r3 * rot_y(q[3]);
+        let r5 = r4 * rot_y(q[4]);
+        let r6 = r5 * rot_x(q[5]);
+        let knee = self.hip + r3 * Vector3::new(0.0, self.d_hk_y, -self.d_hk_z);
+        let ankle = knee + r4 * Vector3::new(0.0, 0.0, -self.d_ka);
+        *joints = [
+            (self.hip, Vector3::z()),
+            (self.hip, r1.column(0).into()),
+            (self.hip, r2.column(1).into()),
+            (knee, r3.column(1).into()),
+            (ankle, r4.column(1).into()),
+            (ankle, r5.column(0).into()),
+        ];
+        Pose {
+            pos: ankle,
+            rot: r6,
+        }
+        .compose(&self.sole)
     }
-    .compose(&g.sole)
+
+    fn limits(&self) -> (&[f64; 6], &[f64; 6]) {
+        (&self.lower, &self.upper)
+    }
 }

@@ -1,0 +1,267 @@
+//! Workloads and a timing harness for `wbc bench` and the criterion benches: the closed-form
+//! limb IK, the iterative baseline, and whole-body FK with the momentum matrices.
+//!
+//! Timing: each workload runs over a fixed set of seeded targets, every call timed on its own
+//! (less the clock's own cost), several passes; medians, means and 99th percentiles per call.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use crate::ik::{Pose, Side, arm, leg, numeric};
+use crate::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
+use crate::model::{RobotModel, RobotState};
+
+/// splitmix64: small, seeded, reproducible.
+#[derive(Debug, Clone)]
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+}
+
+/// One IK problem: a target made by FK of random in-limit angles, and a start near them (a
+/// control cycle's previous angles: each joint off by up to `perturbation` rad).
+#[derive(Debug, Clone, Copy)]
+pub struct Problem<const N: usize> {
+    /// Target pose of the limb's tip, in the limb's base frame.
+    pub target: Pose,
+    /// The angles that made it [rad].
+    pub q_true: [f64; N],
+    /// The start (current) angles [rad].
+    pub start: [f64; N],
+}
+
+fn problems<const N: usize>(
+    lower: &[f64; N],
+    upper: &[f64; N],
+    fk: impl Fn(&[f64; N]) -> Pose,
+    n: usize,
+    perturbation: f64,
+    seed: u64,
+) -> Vec<Problem<N>> {
+    let mut rng = Rng(seed);
+    (0..n)
+        .map(|_| {
+            let mut q = [0.0; N];
+            let mut start = [0.0; N];
+            for i in 0..N {
+                q[i] = rng.range(lower[i], upper[i]);
+                start[i] =
+                    (q[i] + rng.range(-perturbation, perturbation)).clamp(lower[i], upper[i]);
+            }
+            Problem {
+                target: fk(&q),
+                q_true: q,
+                start,
+            }
+        })
+        .collect()
+}
+
+/// Seeded arm problems for `g`.
+pub fn arm_problems(
+    g: &arm::ArmGeometry,
+    n: usize,
+    perturbation: f64,
+    seed: u64,
+) -> Vec<Problem<7>> {
+    problems(
+        &g.lower,
+        &g.upper,
+        |q| arm::forward(g, q),
+        n,
+        perturbation,
+        seed,
+    )
+}
+
+/// Seeded leg problems for `g`.
+pub fn leg_problems(
+    g: &leg::LegGeometry,
+    n: usize,
+    perturbation: f64,
+    seed: u64,
+) -> Vec<Problem<6>> {
+    problems(
+        &g.lower,
+        &g.upper,
+        |q| leg::forward(g, q),
+        n,
+        perturbation,
+        seed,
+    )
+}
+
+/// Seeded whole-body states: random base pose, random in-limit joints.
+pub fn states(model: &RobotModel, n: usize, seed: u64) -> Vec<RobotState> {
+    let mut rng = Rng(seed);
+    (0..n)
+        .map(|_| {
+            let mut s = RobotState::zero(model);
+            s.base_pos = nalgebra::Vector3::new(
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+                rng.range(0.5, 1.0),
+            );
+            let axis = nalgebra::Vector3::new(
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+            );
+            s.base_rot = *nalgebra::Rotation3::new(axis).matrix();
+            for (q, j) in s.q.iter_mut().zip(&model.joints) {
+                *q = rng.range(j.lower, j.upper);
+            }
+            s
+        })
+        .collect()
+}
+
+/// Per-call times of a workload [ns].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Timing {
+    /// Median call [ns].
+    pub median_ns: f64,
+    /// Mean call [ns].
+    pub mean_ns: f64,
+    /// 99th percentile [ns].
+    pub p99_ns: f64,
+}
+
+/// Times every call of `f` over `items`, `rounds` times after one warm-up pass, less the cost
+/// of reading the clock.
+pub fn time_calls<T>(items: &[T], rounds: usize, mut f: impl FnMut(&T)) -> Timing {
+    for it in items {
+        f(it);
+    }
+    let clock = clock_overhead_ns();
+    let mut samples = Vec::with_capacity(items.len() * rounds.max(1));
+    for _ in 0..rounds.max(1) {
+        for it in items {
+            let t = Instant::now();
+            f(black_box(it));
+            samples.push((t.elapsed().as_nanos() as f64 - clock).max(0.0));
+        }
+    }
+    samples.sort_unstable_by(f64::total_cmp);
+    let n = samples.len().max(1);
+    Timing {
+        median_ns: samples[n / 2],
+        mean_ns: samples.iter().sum::<f64>() / n as f64,
+        p99_ns: samples[(n * 99 / 100).min(n - 1)],
+    }
+}
+
+/// Median cost of `Instant::now()` + `elapsed()` around nothing [ns].
+fn clock_overhead_ns() -> f64 {
+    let mut v: Vec<f64> = (0..10_001)
+        .map(|_| {
+            let t = Instant::now();
+            black_box(());
+            t.elapsed().as_nanos() as f64
+        })
+        .collect();
+    v.sort_unstable_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// One numeric-IK configuration's outcome.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct NumericPoint {
+    /// Time per solve.
+    pub time: Timing,
+    /// Worst final position error over the targets [m].
+    pub max_err_m: f64,
+    /// Worst final orientation error [rad].
+    pub max_err_rad: f64,
+    /// Share of targets that reached the tolerance.
+    pub converged: f64,
+}
+
+/// Times the numeric IK on the arm problems and measures where it ends.
+pub fn numeric_point(
+    g: &arm::ArmGeometry,
+    problems: &[Problem<7>],
+    p: &numeric::NumericIk,
+    rounds: usize,
+) -> NumericPoint {
+    let time = time_calls(problems, rounds, |pr| {
+        black_box(numeric::solve(g, &pr.target, &pr.start, p));
+    });
+    let (mut ep, mut er, mut ok) = (0.0f64, 0.0f64, 0usize);
+    for pr in problems {
+        let r = numeric::solve(g, &pr.target, &pr.start, p);
+        let (a, b) = pr.target.error_to(&arm::forward(g, &r.q));
+        ep = ep.max(a);
+        er = er.max(b);
+        ok += usize::from(r.converged);
+    }
+    NumericPoint {
+        time,
+        max_err_m: ep,
+        max_err_rad: er,
+        converged: ok as f64 / problems.len().max(1) as f64,
+    }
+}
+
+/// Worst FK(IK(x)) error of the closed-form solvers over the problems: (m, rad, failures).
+pub fn analytic_roundtrip(
+    ga: &arm::ArmGeometry,
+    arms: &[Problem<7>],
+    gl: &leg::LegGeometry,
+    legs: &[Problem<6>],
+) -> (f64, f64, usize) {
+    let (mut ep, mut er, mut failed) = (0.0f64, 0.0f64, 0);
+    for pr in arms {
+        match arm::solve(ga, &pr.target, &pr.start, arm::PsiPreference::Current) {
+            Ok(s) => {
+                let (a, b) = pr.target.error_to(&arm::forward(ga, &s.q));
+                ep = ep.max(a);
+                er = er.max(b);
+            }
+            Err(_) => failed += 1,
+        }
+    }
+    for pr in legs {
+        match leg::solve(gl, &pr.target) {
+            Ok(q) => {
+                let (a, b) = pr.target.error_to(&leg::forward(gl, &q));
+                ep = ep.max(a);
+                er = er.max(b);
+            }
+            Err(_) => failed += 1,
+        }
+    }
+    (ep, er, failed)
+}
+
+/// Whole-body FK plus momentum matrices, once per state.
+pub fn fk_momentum(model: &RobotModel, states: &[RobotState], rounds: usize) -> Timing {
+    let mut data = KinematicsData::new(model);
+    let mut mom = Momentum::new(model);
+    time_calls(states, rounds, |s| {
+        forward_kinematics(model, s, &mut data);
+        momentum_matrices(model, &data, &mut mom);
+        black_box(&mom);
+    })
+}
+
+/// The right arm and leg geometry of HRP-4.
+pub fn hrp4_limbs(model: &RobotModel) -> (arm::ArmGeometry, leg::LegGeometry) {
+    (
+        arm::ArmGeometry::from_model(model, Side::Right).expect("HRP-4 right arm"),
+        leg::LegGeometry::from_model(model, Side::Right).expect("HRP-4 right leg"),
+    )
+}

@@ -1,0 +1,250 @@
+//! `wbc bench …`: medians of the hot paths on this machine.
+
+use std::collections::BTreeMap;
+use std::hint::black_box;
+
+use anyhow::{Result, bail};
+use clap::Subcommand;
+use serde::Serialize;
+use wbc_player::bench::{self, NumericPoint, Timing};
+use wbc_player::ik::{arm, leg, numeric::NumericIk};
+use wbc_player::model::RobotModel;
+
+use super::{Outcome, emit, emit_json};
+
+#[derive(Subcommand)]
+pub enum BenchCommand {
+    /// Closed-form arm and leg IK, whole-body FK + momentum matrices, and the iterative IK
+    /// baseline at 10/50/100 iterations (HRP-4's right limbs; medians per call).
+    Ik {
+        /// Targets per workload (random in-limit configurations, seeded).
+        #[arg(long, default_value_t = 2000)]
+        targets: usize,
+        /// Timed passes over the targets; the median pass is reported.
+        #[arg(long, default_value_t = 31)]
+        rounds: usize,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// `wbc bench ik` results. Times in nanoseconds per call, errors in metres and radians.
+#[derive(Debug, Serialize)]
+struct IkBench {
+    targets: usize,
+    rounds: usize,
+    /// Closed-form arm IK, starting from angles near the solution (a control cycle), median [ns].
+    arm_analytic_ns: f64,
+    /// Closed-form leg IK, median [ns].
+    leg_analytic_ns: f64,
+    /// Whole-body FK, CoM, subtree inertias and the momentum matrices of Eq. (1), median [ns].
+    fk_momentum_ns: f64,
+    /// The same four workloads in full (median, mean, 99th percentile); `arm_far` starts the
+    /// arm from the zero posture, far from the solution, so the ψ-interval search runs more.
+    timings: BTreeMap<&'static str, Timing>,
+    /// Iterative IK with the thesis's gain K_p = 0.1, by iteration count [ns].
+    numeric_ns: BTreeMap<usize, f64>,
+    /// Its worst final position error, by iteration count [m].
+    numeric_max_err_m: BTreeMap<usize, f64>,
+    /// The same with K_p = 0.1 in full, and with full Gauss–Newton steps (K_p = 1).
+    numeric_gain_0_1: BTreeMap<usize, NumericPoint>,
+    numeric_gain_1: BTreeMap<usize, NumericPoint>,
+    /// Worst FK(IK(x)) error of the closed-form solvers [m] and [rad].
+    roundtrip_max_err_m: f64,
+    roundtrip_max_err_rad: f64,
+    /// Targets the closed-form solvers failed on.
+    analytic_failures: usize,
+    /// The fastest iterative configuration that reaches the closed form's accuracy (1e-9 m and
+    /// 1e-9 rad) on at least 95 % of the targets, if any.
+    numeric_same_accuracy: Option<String>,
+    /// Its median time over the closed-form arm IK's.
+    speedup_vs_numeric_same_accuracy: Option<f64>,
+}
+
+const ITERATIONS: [usize; 3] = [10, 50, 100];
+
+pub fn run(cmd: BenchCommand) -> Result<Outcome> {
+    match cmd {
+        BenchCommand::Ik {
+            targets,
+            rounds,
+            json,
+        } => {
+            if targets == 0 || targets > 1_000_000 {
+                bail!("--targets = {targets} is outside the allowed range [1, 1000000]");
+            }
+            if rounds == 0 || rounds > 10_000 {
+                bail!("--rounds = {rounds} is outside the allowed range [1, 10000]");
+            }
+            let r = ik(targets, rounds);
+            if json {
+                emit_json(&r)?;
+            } else {
+                emit(&text(&r))?;
+            }
+            Ok(Outcome::Success)
+        }
+    }
+}
+
+fn ik(targets: usize, rounds: usize) -> IkBench {
+    let model = RobotModel::hrp4();
+    let (ga, gl) = bench::hrp4_limbs(&model);
+    let arms = bench::arm_problems(&ga, targets, 0.05, 1);
+    let legs = bench::leg_problems(&gl, targets, 0.05, 2);
+    let states = bench::states(&model, targets, 3);
+
+    let arm_t = bench::time_calls(&arms, rounds, |p| {
+        black_box(arm::solve(
+            &ga,
+            &p.target,
+            &p.start,
+            arm::PsiPreference::Current,
+        ))
+        .ok();
+    });
+    let zero = [0.0; 7];
+    let arm_far = bench::time_calls(&arms, rounds, |p| {
+        black_box(arm::solve(
+            &ga,
+            &p.target,
+            &zero,
+            arm::PsiPreference::Current,
+        ))
+        .ok();
+    });
+    let leg_t = bench::time_calls(&legs, rounds, |p| {
+        black_box(leg::solve(&gl, &p.target)).ok();
+    });
+    let fk_t = bench::fk_momentum(&model, &states, rounds);
+    let (roundtrip_max_err_m, roundtrip_max_err_rad, analytic_failures) =
+        bench::analytic_roundtrip(&ga, &arms, &gl, &legs);
+
+    // The iterative baseline is slower: time it on a subset so the run stays short.
+    let subset = &arms[..arms.len().min(500)];
+    let point = |gain: f64, n: usize| {
+        let p = NumericIk {
+            max_iterations: n,
+            gain,
+            ..Default::default()
+        };
+        bench::numeric_point(&ga, subset, &p, rounds.min(11))
+    };
+    let numeric_gain_0_1: BTreeMap<usize, NumericPoint> =
+        ITERATIONS.iter().map(|&n| (n, point(0.1, n))).collect();
+    let numeric_gain_1: BTreeMap<usize, NumericPoint> =
+        ITERATIONS.iter().map(|&n| (n, point(1.0, n))).collect();
+    let same = numeric_gain_0_1
+        .iter()
+        .map(|(n, p)| (format!("K_p = 0.1, {n} iterations"), p))
+        .chain(
+            numeric_gain_1
+                .iter()
+                .map(|(n, p)| (format!("K_p = 1, {n} iterations"), p)),
+        )
+        .filter(|(_, p)| p.converged >= 0.95)
+        .min_by(|a, b| a.1.time.median_ns.total_cmp(&b.1.time.median_ns));
+    IkBench {
+        targets,
+        rounds,
+        arm_analytic_ns: arm_t.median_ns,
+        leg_analytic_ns: leg_t.median_ns,
+        fk_momentum_ns: fk_t.median_ns,
+        timings: [
+            ("arm", arm_t),
+            ("arm_far", arm_far),
+            ("leg", leg_t),
+            ("fk_momentum", fk_t),
+        ]
+        .into_iter()
+        .collect(),
+        numeric_ns: numeric_gain_0_1
+            .iter()
+            .map(|(n, p)| (*n, p.time.median_ns))
+            .collect(),
+        numeric_max_err_m: numeric_gain_0_1
+            .iter()
+            .map(|(n, p)| (*n, p.max_err_m))
+            .collect(),
+        numeric_same_accuracy: same.as_ref().map(|(name, _)| name.clone()),
+        speedup_vs_numeric_same_accuracy: same.map(|(_, p)| p.time.median_ns / arm_t.median_ns),
+        numeric_gain_0_1,
+        numeric_gain_1,
+        roundtrip_max_err_m,
+        roundtrip_max_err_rad,
+        analytic_failures,
+    }
+}
+
+fn text(r: &IkBench) -> String {
+    let mut o = String::new();
+    w!(
+        o,
+        "HRP-4 right limbs, {} targets x {} passes, each call timed",
+        r.targets,
+        r.rounds
+    );
+    w!(
+        o,
+        "{:<34} {:>11} {:>11} {:>11}",
+        "",
+        "median [ns]",
+        "mean [ns]",
+        "p99 [ns]"
+    );
+    let rows = [
+        ("arm", "arm IK, closed form"),
+        ("arm_far", "arm IK, closed form, from far"),
+        ("leg", "leg IK, closed form"),
+        ("fk_momentum", "FK + CoM + momentum matrices"),
+    ];
+    for (key, label) in rows {
+        if let Some(t) = r.timings.get(key) {
+            w!(
+                o,
+                "{label:<34} {:>11.0} {:>11.0} {:>11.0}",
+                t.median_ns,
+                t.mean_ns,
+                t.p99_ns
+            );
+        }
+    }
+    w!(
+        o,
+        "closed-form round trip: worst {:.1e} m, {:.1e} rad; {} failures",
+        r.roundtrip_max_err_m,
+        r.roundtrip_max_err_rad,
+        r.analytic_failures
+    );
+    w!(o);
+    w!(
+        o,
+        "arm IK, iterative (DLS)           median [ns]   worst error [m]   converged"
+    );
+    for (label, table) in [
+        ("K_p = 0.1", &r.numeric_gain_0_1),
+        ("K_p = 1  ", &r.numeric_gain_1),
+    ] {
+        for (n, p) in table {
+            w!(
+                o,
+                "  {label}, {n:>3} iterations      {:>11.0}   {:>15.2e}   {:>7.1} %",
+                p.time.median_ns,
+                p.max_err_m,
+                100.0 * p.converged
+            );
+        }
+    }
+    match (&r.numeric_same_accuracy, r.speedup_vs_numeric_same_accuracy) {
+        (Some(name), Some(x)) => w!(
+            o,
+            "closed form is {x:.1}x faster than the fastest iterative IK that reaches 1e-9 m, 1e-9 rad on ≥ 95 % of targets ({name})"
+        ),
+        _ => w!(
+            o,
+            "no iterative configuration reached 1e-9 m on every target"
+        ),
+    }
+    o
+}

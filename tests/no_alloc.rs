@@ -1,0 +1,91 @@
+//! The kinematics hot paths allocate nothing: a counting global allocator watches the closed-
+//! form IK (fast path and ψ-interval search), the iterative IK, and whole-body FK + momentum.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use wbc_player::bench;
+use wbc_player::ik::{arm, leg, numeric};
+use wbc_player::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
+use wbc_player::model::RobotModel;
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Only this thread's allocations count: the test harness's own threads allocate too.
+    static WATCHED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if WATCHED.with(|w| w.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    WATCHED.with(|w| w.set(true));
+    f();
+    WATCHED.with(|w| w.set(false));
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
+
+#[test]
+fn hot_paths_do_not_allocate() {
+    let model = RobotModel::hrp4();
+    let (ga, gl) = bench::hrp4_limbs(&model);
+    let arms = bench::arm_problems(&ga, 500, 0.05, 7);
+    let legs = bench::leg_problems(&gl, 500, 0.05, 8);
+    let states = bench::states(&model, 100, 9);
+    let mut data = KinematicsData::new(&model);
+    let mut mom = Momentum::new(&model);
+    let zero = [0.0; 7];
+    let p = numeric::NumericIk::default();
+
+    let n = allocations_in(|| {
+        for pr in &arms {
+            // From nearby (mostly the fast path) and from far (the ψ-interval search).
+            std::hint::black_box(arm::solve(
+                &ga,
+                &pr.target,
+                &pr.start,
+                arm::PsiPreference::Current,
+            ))
+            .ok();
+            std::hint::black_box(arm::solve(
+                &ga,
+                &pr.target,
+                &zero,
+                arm::PsiPreference::Current,
+            ))
+            .ok();
+            std::hint::black_box(arm::solve_nearest(
+                &ga,
+                &pr.target,
+                &zero,
+                arm::PsiPreference::Value(2.0),
+            ))
+            .ok();
+            std::hint::black_box(numeric::solve(&ga, &pr.target, &pr.start, &p));
+        }
+        for pr in &legs {
+            std::hint::black_box(leg::solve(&gl, &pr.target)).ok();
+            std::hint::black_box(leg::solve_nearest(&gl, &pr.target)).ok();
+        }
+        for s in &states {
+            forward_kinematics(&model, s, &mut data);
+            momentum_matrices(&model, &data, &mut mom);
+        }
+    });
+    assert_eq!(n, 0, "allocations in the hot paths");
+}
