@@ -191,18 +191,21 @@ pub struct NumericPoint {
 }
 
 /// Times the numeric IK on the arm problems and measures where it ends.
+///
+/// Each solve starts from the problem's start angles, or from `from` for all when given.
 pub fn numeric_point(
     g: &arm::ArmGeometry,
     problems: &[Problem<7>],
     p: &numeric::NumericIk,
+    from: Option<&[f64; 7]>,
     rounds: usize,
 ) -> NumericPoint {
     let time = time_calls(problems, rounds, |pr| {
-        black_box(numeric::solve(g, &pr.target, &pr.start, p));
+        black_box(numeric::solve(g, &pr.target, from.unwrap_or(&pr.start), p));
     });
     let (mut ep, mut er, mut ok) = (0.0f64, 0.0f64, 0usize);
     for pr in problems {
-        let r = numeric::solve(g, &pr.target, &pr.start, p);
+        let r = numeric::solve(g, &pr.target, from.unwrap_or(&pr.start), p);
         let (a, b) = pr.target.error_to(&arm::forward(g, &r.q));
         ep = ep.max(a);
         er = er.max(b);

@@ -50,6 +50,8 @@ struct IkBench {
     /// The same with K_p = 0.1 in full, and with full Gauss–Newton steps (K_p = 1).
     numeric_gain_0_1: BTreeMap<usize, NumericPoint>,
     numeric_gain_1: BTreeMap<usize, NumericPoint>,
+    /// K_p = 1, at most 100 iterations, from the zero posture (compare `timings.arm_far`).
+    numeric_far: NumericPoint,
     /// Worst FK(IK(x)) error of the closed-form solvers [m] and [rad].
     roundtrip_max_err_m: f64,
     roundtrip_max_err_rad: f64,
@@ -129,12 +131,19 @@ fn ik(targets: usize, rounds: usize) -> IkBench {
             gain,
             ..Default::default()
         };
-        bench::numeric_point(&ga, subset, &p, rounds.min(11))
+        bench::numeric_point(&ga, subset, &p, None, rounds.min(11))
     };
     let numeric_gain_0_1: BTreeMap<usize, NumericPoint> =
         ITERATIONS.iter().map(|&n| (n, point(0.1, n))).collect();
     let numeric_gain_1: BTreeMap<usize, NumericPoint> =
         ITERATIONS.iter().map(|&n| (n, point(1.0, n))).collect();
+    let numeric_far = bench::numeric_point(
+        &ga,
+        subset,
+        &NumericIk::default(),
+        Some(&zero),
+        rounds.min(11),
+    );
     let same = numeric_gain_0_1
         .iter()
         .map(|(n, p)| (format!("K_p = 0.1, {n} iterations"), p))
@@ -171,6 +180,7 @@ fn ik(targets: usize, rounds: usize) -> IkBench {
         speedup_vs_numeric_same_accuracy: same.map(|(_, p)| p.time.median_ns / arm_t.median_ns),
         numeric_gain_0_1,
         numeric_gain_1,
+        numeric_far,
         roundtrip_max_err_m,
         roundtrip_max_err_rad,
         analytic_failures,
@@ -236,6 +246,17 @@ fn text(r: &IkBench) -> String {
             );
         }
     }
+    w!(
+        o,
+        "  K_p = 1, from far, max 100 it. {:>11.0}   {:>15.2e}   {:>7.1} %",
+        r.numeric_far.time.median_ns,
+        r.numeric_far.max_err_m,
+        100.0 * r.numeric_far.converged
+    );
+    w!(
+        o,
+        "  (iterative runs start 0.05 rad per joint from the solution, unless from far: the zero posture)"
+    );
     match (&r.numeric_same_accuracy, r.speedup_vs_numeric_same_accuracy) {
         (Some(name), Some(x)) => w!(
             o,
