@@ -26,6 +26,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Compile a task spec (TOML) into reference trajectories (one MCAP file).
+    Compile(cli::compile::CompileArgs),
+    /// Summarise a trajectory or log file: channels, duration, peaks, ZMP margin.
+    Inspect(cli::inspect::InspectArgs),
+    /// Compare two trajectory files field by field; exit 0 within tolerance, 1 not, 2 unreadable.
+    Diff(cli::diff::DiffArgs),
     /// Inspect robot models.
     #[command(subcommand)]
     Model(cli::model::ModelCommand),
@@ -41,6 +47,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench(c) => cli::bench::run(c),
+        Command::Compile(c) => cli::compile::run(c),
+        Command::Inspect(c) => cli::inspect::run(c),
+        Command::Diff(c) => cli::diff::run(c),
         Command::Model(c) => cli::model::run(c),
         Command::Sim(c) => cli::sim::run(c),
     };

@@ -1,7 +1,19 @@
 //! The planning half of wbc, in pure Rust with no MuJoCo dependency.
 //!
-//! So far it holds the balance primitives that the planner, the player and the balance
-//! analysis share: convex support polygons ([`balance::polygon`]) and the ZMP of a set of
-//! contact wrenches ([`balance::zmp`]).
+//! - [`task`]: task specs (TOML) — what the user knows about the object and the motion.
+//! - [`preview`]: preview control of the cart-table model (thesis Eqs. 59–62).
+//! - [`plan`]: spec → reference trajectories: force profile, CoM, hands (thesis §4).
+//! - [`trajectory`]: the compiled samples.
+//! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
+//! - [`mcap_io`]: the MCAP file: writing (deterministic, atomic), reading, comparing.
+//! - [`robot`]: what the planner needs to know about the robot.
+//! - [`balance`]: support polygons and the ZMP.
 
 pub mod balance;
+pub mod diff;
+pub mod mcap_io;
+pub mod plan;
+pub mod preview;
+pub mod robot;
+pub mod task;
+pub mod trajectory;

@@ -12,6 +12,9 @@ macro_rules! w {
 }
 
 pub mod bench;
+pub mod compile;
+pub mod diff;
+pub mod inspect;
 pub mod model;
 pub mod sim;
 

@@ -61,6 +61,8 @@ struct Reader<'a> {
     doc: &'a Document<'a>,
     /// Class name → (parent class, joint attribute defaults).
     classes: HashMap<&'a str, (Option<&'a str>, Attrs<'a>)>,
+    /// Class name → geom attribute defaults.
+    geom_classes: HashMap<&'a str, Attrs<'a>>,
     degrees: bool,
     inertia_from_geoms: bool,
     model: RobotModel,
@@ -152,12 +154,19 @@ impl<'a> Reader<'a> {
     fn read_defaults(&mut self, node: Node<'a, 'a>, parent: Option<&'a str>) {
         let name = node.attribute("class").unwrap_or("main");
         let mut attrs = Attrs::new();
+        let mut geom = Attrs::new();
         for child in node.children().filter(|c| c.has_tag_name("joint")) {
             for a in child.attributes() {
                 attrs.insert(a.name(), a.value());
             }
         }
+        for child in node.children().filter(|c| c.has_tag_name("geom")) {
+            for a in child.attributes() {
+                geom.insert(a.name(), a.value());
+            }
+        }
         self.classes.insert(name, (parent, attrs));
+        self.geom_classes.insert(name, geom);
         for child in node.children().filter(|c| c.has_tag_name("default")) {
             self.read_defaults(child, Some(name));
         }
@@ -180,6 +189,21 @@ impl<'a> Reader<'a> {
                 return Some(v);
             }
             c = *parent;
+        }
+        None
+    }
+
+    /// A geom attribute: on the element, else from its class and the classes above it.
+    fn geom_attr(&self, node: Node<'a, 'a>, name: &str) -> Option<&'a str> {
+        if let Some(v) = node.attribute(name) {
+            return Some(v);
+        }
+        let mut c = Some(node.attribute("class").unwrap_or("main"));
+        while let Some(cls) = c {
+            if let Some(v) = self.geom_classes.get(cls).and_then(|a| a.get(name)) {
+                return Some(v);
+            }
+            c = self.classes.get(cls).and_then(|(p, _)| *p);
         }
         None
     }
@@ -235,7 +259,31 @@ impl<'a> Reader<'a> {
                     has_inertial = true;
                     self.read_inertial(child, &mut link)?;
                 }
-                "geom" => has_geom = true,
+                "geom" => {
+                    has_geom = true;
+                    let is_box = self.geom_attr(child, "type") == Some("box");
+                    if let (Some(name), true) = (child.attribute("name"), is_box)
+                        && let Some(size) = self.geom_attr(child, "size")
+                    {
+                        {
+                            let half = Vector3::from(self.numbers::<3>(
+                                child,
+                                "size",
+                                size,
+                                "3 half sizes [m]",
+                            )?);
+                            let pos = self.vec3(child, "pos")?.unwrap_or_else(Vector3::zeros);
+                            let rot = self.rotation(child)?;
+                            self.model.boxes.push(super::BoxGeom {
+                                name: name.to_string(),
+                                link: id,
+                                pos,
+                                rot,
+                                half,
+                            });
+                        }
+                    }
+                }
                 _ => {}
             }
         }
@@ -389,6 +437,7 @@ pub fn from_str(text: &str) -> Result<RobotModel, MjcfError> {
     let mut reader = Reader {
         doc: &doc,
         classes: HashMap::new(),
+        geom_classes: HashMap::new(),
         degrees: true,
         inertia_from_geoms: true,
         model: RobotModel {
@@ -396,6 +445,8 @@ pub fn from_str(text: &str) -> Result<RobotModel, MjcfError> {
             links: Vec::new(),
             joints: Vec::new(),
             sites: Vec::new(),
+            boxes: Vec::new(),
+            keyframes: Vec::new(),
             mass: 0.0,
         },
     };
@@ -431,6 +482,25 @@ pub fn from_str(text: &str) -> Result<RobotModel, MjcfError> {
         })
         .ok_or(MjcfError::NoFloatingBase)?;
     reader.read_body(base, None, None)?;
+    for key in root
+        .children()
+        .filter(|c| c.has_tag_name("keyframe"))
+        .flat_map(|k| k.children().filter(|c| c.has_tag_name("key")))
+    {
+        let text = key.attribute("qpos").unwrap_or("");
+        let qpos: Result<Vec<f64>, _> = text
+            .split_ascii_whitespace()
+            .map(str::parse::<f64>)
+            .collect();
+        let qpos = qpos
+            .ok()
+            .filter(|q| q.len() == 7 + reader.model.joints.len() && q.iter().all(|x| x.is_finite()))
+            .ok_or_else(|| reader.err_attr(key, "qpos", text, "7 + one finite number per joint"))?;
+        reader.model.keyframes.push(super::Keyframe {
+            name: key.attribute("name").unwrap_or("").to_string(),
+            qpos,
+        });
+    }
     Ok(reader.model)
 }
 

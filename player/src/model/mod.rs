@@ -11,6 +11,9 @@ mod state;
 use nalgebra::{Matrix3, Vector3};
 
 pub use mjcf::MjcfError;
+
+mod describe;
+pub use describe::{DescribeError, describe, lean_available};
 pub use state::RobotState;
 
 /// A rigid body of the tree.
@@ -66,6 +69,30 @@ pub struct Site {
     pub rot: Matrix3<f64>,
 }
 
+/// A box geom (the soles' contact boxes), as the planner needs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoxGeom {
+    /// Geom name.
+    pub name: String,
+    /// The link it is attached to.
+    pub link: usize,
+    /// Centre in the link frame [m].
+    pub pos: Vector3<f64>,
+    /// Orientation in the link frame.
+    pub rot: Matrix3<f64>,
+    /// Half sizes [m].
+    pub half: Vector3<f64>,
+}
+
+/// A named key frame: MuJoCo's `qpos` layout (base position, base quaternion w x y z, joints).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Keyframe {
+    /// Key name.
+    pub name: String,
+    /// Generalized coordinates.
+    pub qpos: Vec<f64>,
+}
+
 /// The immutable robot model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotModel {
@@ -77,6 +104,10 @@ pub struct RobotModel {
     pub joints: Vec<Joint>,
     /// Sites, in document order.
     pub sites: Vec<Site>,
+    /// Named box geoms, in document order.
+    pub boxes: Vec<BoxGeom>,
+    /// Key frames, in document order.
+    pub keyframes: Vec<Keyframe>,
     /// Total mass [kg].
     pub mass: f64,
 }
@@ -100,6 +131,11 @@ impl RobotModel {
     /// Index of the joint named `name`.
     pub fn joint_id(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// The key frame named `name`.
+    pub fn keyframe(&self, name: &str) -> Option<&Keyframe> {
+        self.keyframes.iter().find(|k| k.name == name)
     }
 
     /// Index of the site named `name`.

@@ -1,0 +1,403 @@
+//! From a task spec to reference trajectories (thesis §4): the force profile (Eq. 66, then
+//! μ M g + M a while the object moves), the CoM by preview control against that force
+//! (Eqs. 58–62), and the hands from the object's dynamics (Eqs. 63–65).
+
+use std::f64::consts::PI;
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::balance::{BalanceError, ConvexPolygon};
+use crate::preview::{self, CartTable, PreviewError, PreviewGains};
+use crate::robot::RobotDescription;
+use crate::task::{ActiveHands, G, TaskSpec};
+use crate::trajectory::{
+    ComRef, ForceRef, Gains, HandRef, ObjectRef, Phase, Sample, Trajectory, ZmpRef,
+};
+
+/// What the caller knows beyond the spec.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlanOptions {
+    /// The range of CoM x (min, max) the legs reach with the feet at the stance and the CoM
+    /// at its height [m] (from the robot's kinematics and joint limits). `None`: not checked.
+    pub com_x_range_m: Option<(f64, f64)>,
+}
+
+/// Why no plan was made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// The preview gains could not be computed.
+    #[error(transparent)]
+    Preview(#[from] PreviewError),
+    /// The stance gives no support polygon.
+    #[error("stance: {0}")]
+    Stance(#[from] BalanceError),
+    /// Balancing the force needs the CoM farther from the ZMP than the legs allow.
+    #[error(
+        "infeasible lean: balancing {force_n:.1} N at the hands {z_hand_m:.2} m high needs the CoM {needed_m:.3} m {direction} of the ZMP, \
+         but the robot can lean only {available_m:.3} m that way; lower the hands, raise the CoM, or widen the stance (thesis §6.4.3)"
+    )]
+    InfeasibleLean {
+        /// The largest force to balance [N].
+        force_n: f64,
+        /// Hand height [m].
+        z_hand_m: f64,
+        /// The lean the plan needs [m].
+        needed_m: f64,
+        /// The lean available [m].
+        available_m: f64,
+        /// `ahead` or `behind`.
+        direction: &'static str,
+    },
+}
+
+/// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ over `duration`: (s, ds/dt, d²s/dt²).
+fn min_jerk(t: f64, duration: f64) -> (f64, f64, f64) {
+    let tau = (t / duration).clamp(0.0, 1.0);
+    if t <= 0.0 || t >= duration {
+        return (tau, 0.0, 0.0);
+    }
+    let (t2, t3) = (tau * tau, tau * tau * tau);
+    let s = 10.0 * t3 - 15.0 * t3 * tau + 6.0 * t3 * t2;
+    let ds = (30.0 * t2 - 60.0 * t3 + 30.0 * t3 * tau) / duration;
+    let dds = (60.0 * tau - 180.0 * t2 + 120.0 * t3) / (duration * duration);
+    (s, ds, dds)
+}
+
+/// The planned object acceleration along its direction of motion during the move: a smooth
+/// speed-up over the first quarter, then constant speed, covering `distance` in `duration`
+/// [m/s²]. (The object slows down and stops by friction when the force is released.)
+fn move_acceleration(t: f64, duration: f64, distance: f64) -> f64 {
+    let ta = 0.25 * duration;
+    let v_cruise = distance / (duration - ta / 2.0);
+    if (0.0..ta).contains(&t) {
+        v_cruise / ta * (1.0 - (2.0 * PI * t / ta).cos())
+    } else {
+        0.0
+    }
+}
+
+/// The phase boundaries [s].
+#[derive(Debug, Clone, Copy)]
+struct Timeline {
+    contact: f64,
+    breakaway: f64,
+    move_end: f64,
+    arc_end: f64,
+    release_end: f64,
+    end: f64,
+}
+
+impl Timeline {
+    fn new(spec: &TaskSpec) -> Self {
+        let p = &spec.phases;
+        let contact = p.approach_s;
+        let breakaway = contact + spec.object.t_max_s;
+        let move_end = breakaway + p.move_s;
+        let arc_end = move_end + spec.arc.as_ref().map_or(0.0, |a| a.duration_s);
+        let release_end = arc_end + p.release_s;
+        Self {
+            contact,
+            breakaway,
+            move_end,
+            arc_end,
+            release_end,
+            end: release_end + p.hold_s,
+        }
+    }
+
+    fn phases(&self, arc: bool) -> Vec<Phase> {
+        let mut v = vec![
+            ("approach", 0.0, self.contact),
+            ("preload", self.contact, self.breakaway),
+            ("move", self.breakaway, self.move_end),
+        ];
+        if arc {
+            v.push(("arc", self.move_end, self.arc_end));
+        }
+        v.push(("release", self.arc_end, self.release_end));
+        if self.end > self.release_end {
+            v.push(("hold", self.release_end, self.end));
+        }
+        v.into_iter()
+            .map(|(n, s, e)| Phase {
+                name: n.to_string(),
+                start: s,
+                end: e,
+            })
+            .collect()
+    }
+}
+
+/// The force reference on the object along x at time `t` [N].
+fn force_reference(spec: &TaskSpec, tl: &Timeline, t: f64) -> f64 {
+    let o = &spec.object;
+    let sign = spec.kind.sign();
+    let sliding = o.sliding_force();
+    if t < tl.contact {
+        0.0
+    } else if t < tl.breakaway {
+        // Eq. (66): F_max sin(π t / (2 t_max)), the ramp until the object gives way.
+        sign * o.breakaway_force() * (PI / (2.0 * o.t_max_s) * (t - tl.contact)).sin()
+    } else if t < tl.move_end {
+        // Eq. (63): μ M g + M a, a the planned acceleration.
+        let a = move_acceleration(t - tl.breakaway, spec.phases.move_s, spec.phases.distance_m);
+        sign * (sliding + o.mass_kg * a)
+    } else if t < tl.arc_end {
+        0.0 // the door swings freely once unlatched
+    } else if t < tl.release_end {
+        let f_end = if spec.arc.is_some() {
+            0.0
+        } else {
+            sign * sliding
+        };
+        f_end * (PI / (2.0 * spec.phases.release_s) * (t - tl.arc_end)).cos()
+    } else {
+        0.0
+    }
+}
+
+fn arr3(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// The sole frame origins (x, y) of the stance: the spec's, else the initial posture's [m].
+pub fn stance_feet(spec: &TaskSpec, robot: &RobotDescription) -> [Vector2<f64>; 2] {
+    [
+        spec.stance
+            .right_m
+            .map_or(robot.initial_feet[0], Vector2::from),
+        spec.stance
+            .left_m
+            .map_or(robot.initial_feet[1], Vector2::from),
+    ]
+}
+
+/// Plans the task. Deterministic: the same inputs give bit-identical samples.
+pub fn plan(
+    spec: &TaskSpec,
+    robot: &RobotDescription,
+    opts: &PlanOptions,
+) -> Result<Trajectory, PlanError> {
+    let dt = spec.dt_s;
+    let m = robot.mass_kg;
+    let (z_c, z_h) = (spec.com.height_m, spec.hands.height_m);
+    let sign = spec.kind.sign();
+    let tl = Timeline::new(spec);
+    let steps = (tl.end / dt).round() as usize + 1;
+
+    // Stance and support polygon.
+    let feet = stance_feet(spec, robot);
+    let mut corners = [Vector2::zeros(); 8];
+    for (i, (f, sole)) in feet.iter().zip(&robot.soles).enumerate() {
+        corners[4 * i..4 * i + 4].copy_from_slice(&sole.corners(f));
+    }
+    let polygon = ConvexPolygon::hull_of(&corners)?;
+    let centre = (feet[0] + robot.soles[0].centre + feet[1] + robot.soles[1].centre) / 2.0;
+    let zmp_ref = spec.stance.zmp_m.map_or(centre, Vector2::from);
+
+    // Preview control in x (Eqs. 59–62): y_ref = ZMP_ref + z_hand F_ref / (m g).
+    let model = CartTable::new(dt, z_c, G);
+    let n_preview = (spec.preview.horizon_s / dt).round() as usize;
+    let gains = PreviewGains::new(&model, spec.preview.q, spec.preview.r, n_preview, dt)?;
+    let force_ref: Vec<f64> = (0..steps + n_preview)
+        .map(|k| force_reference(spec, &tl, k as f64 * dt))
+        .collect();
+    let y_ref: Vec<f64> = force_ref
+        .iter()
+        .map(|f| zmp_ref.x + z_h * f / (m * G))
+        .collect();
+    let mut xs = Vec::new();
+    let x0 = Vector3::new(robot.initial_com.x, 0.0, 0.0);
+    preview::run(&model, &gains, x0, &y_ref, steps, &mut xs);
+
+    // Hands' contact points.
+    let active = match spec.hands.active {
+        ActiveHands::Both => [true, true],
+        ActiveHands::Right => [true, false],
+        ActiveHands::Left => [false, true],
+    };
+    let contact_points = [-1.0, 1.0].map(|side: f64| {
+        Vector3::new(
+            spec.hands.contact_x_m,
+            zmp_ref.y + side * spec.hands.half_width_m,
+            z_h,
+        )
+    });
+
+    let o = &spec.object;
+    let (breakaway, sliding) = (o.breakaway_force(), o.sliding_force());
+    let (mut s, mut v, mut moving) = (0.0f64, 0.0f64, false);
+    let mut samples = Vec::with_capacity(steps);
+    let mut warnings = Vec::new();
+    let mut worst_margin: Option<(f64, f64)> = None;
+    let mut lean_max: f64 = 0.0;
+    let (com0, approach) = (robot.initial_com, spec.phases.approach_s);
+    for (k, x) in xs.iter().enumerate() {
+        let t = k as f64 * dt;
+        let in_contact = t >= tl.contact;
+        // CoM: x from the preview servo; y and z blend to the stance centre and the task
+        // height during the approach, then hold.
+        let (b, db, ddb) = min_jerk(t, approach);
+        let com_y = com0.y + (zmp_ref.y - com0.y) * b;
+        let com_z = com0.z + (z_c - com0.z) * b;
+        let (vy, ay) = ((zmp_ref.y - com0.y) * db, (zmp_ref.y - com0.y) * ddb);
+        let (vz, az) = ((z_c - com0.z) * db, (z_c - com0.z) * ddb);
+        let y_out = (model.c * x)[0];
+        let f_ref = force_ref[k];
+        // Eq. (64): the force the CoM motion balances with the ZMP at its reference.
+        let f_planned = if in_contact {
+            m * G / z_h * (y_out - zmp_ref.x)
+        } else {
+            0.0
+        };
+        let zmp = Vector2::new(y_out - z_h * f_ref / (m * G), com_y - z_c / G * ay);
+        let margin = polygon.signed_distance(&zmp);
+        if margin < spec.stance.margin_m && worst_margin.is_none_or(|(_, w)| margin < w) {
+            worst_margin = Some((t, margin));
+        }
+        lean_max = lean_max.max(sign * (x.x - zmp_ref.x));
+
+        // The object (Eqs. 63–65), Coulomb friction with static = dynamic μ: at rest until the
+        // planned force reaches F_max, then a = (F − μ M g sgn v) / M until it stops again.
+        let in_straight = in_contact && t < tl.move_end.max(tl.breakaway);
+        let mut a = 0.0;
+        if in_contact && t < tl.release_end {
+            if !moving && sign * f_planned >= breakaway * (1.0 - 1e-12) && in_straight {
+                moving = true;
+            }
+            if moving {
+                a = (f_planned - sign * sliding) / o.mass_kg; // Eq. (65)
+            }
+        }
+        let object = ObjectRef {
+            displacement: s,
+            velocity: v,
+            acceleration: a,
+            moving,
+            hinge_angle: 0.0,
+        };
+
+        // Hands.
+        let mut hands = [HandRef {
+            pos: [0.0; 3],
+            quat: [1.0, 0.0, 0.0, 0.0],
+            vel: [0.0; 3],
+            acc: [0.0; 3],
+            active: false,
+            contact: false,
+        }; 2];
+        let mut hinge_angle = 0.0;
+        for i in 0..2 {
+            let init = robot.initial_hands[i];
+            let h = &mut hands[i];
+            h.quat = init.quat;
+            h.active = active[i];
+            if !active[i] {
+                h.pos = arr3(&init.pos);
+                continue;
+            }
+            let p_c = contact_points[i];
+            if !in_contact {
+                let d = p_c - init.pos;
+                h.pos = arr3(&(init.pos + d * b));
+                h.vel = arr3(&(d * db));
+                h.acc = arr3(&(d * ddb));
+                continue;
+            }
+            h.contact = true;
+            let straight = p_c + Vector3::new(s, 0.0, 0.0);
+            match spec.arc.as_ref().filter(|_| t >= tl.move_end) {
+                Some(arc) => {
+                    let (phi_s, dphi, ddphi) = min_jerk(t - tl.move_end, arc.duration_s);
+                    let phi = arc.angle_rad * phi_s;
+                    let (w, alpha) = (arc.angle_rad * dphi, arc.angle_rad * ddphi);
+                    let hinge = Vector3::new(arc.hinge_m[0], arc.hinge_m[1], straight.z);
+                    let r0 = straight - hinge;
+                    let (sn, cs) = phi.sin_cos();
+                    let r = Vector3::new(cs * r0.x - sn * r0.y, sn * r0.x + cs * r0.y, 0.0);
+                    let tangent = Vector3::new(-r.y, r.x, 0.0);
+                    h.pos = arr3(&(hinge + r));
+                    h.vel = arr3(&(tangent * w));
+                    h.acc = arr3(&(tangent * alpha - r * (w * w)));
+                    hinge_angle = phi;
+                }
+                None => {
+                    h.pos = arr3(&straight);
+                    h.vel = [v, 0.0, 0.0];
+                    h.acc = [a, 0.0, 0.0];
+                }
+            }
+        }
+        samples.push(Sample {
+            t,
+            com: ComRef {
+                pos: [x.x, com_y, com_z],
+                vel: [x.y, vy, vz],
+                acc: [x.z, ay, az],
+            },
+            zmp: ZmpRef {
+                planned: [zmp.x, zmp.y],
+                reference: [zmp_ref.x, zmp_ref.y],
+                support_margin: margin,
+            },
+            force: ForceRef {
+                reference: f_ref,
+                planned: f_planned,
+            },
+            hands,
+            object: ObjectRef {
+                hinge_angle,
+                ..object
+            },
+        });
+        if moving && sign * (v + a * dt) <= 0.0 && sign * a < 0.0 {
+            // Friction stops it within this period: it comes to rest where v reaches 0.
+            s += -v * v / (2.0 * a);
+            v = 0.0;
+            moving = false;
+        } else {
+            s += v * dt + 0.5 * a * dt * dt;
+            v += a * dt;
+        }
+    }
+
+    if let Some((t, w)) = worst_margin {
+        warnings.push(format!(
+            "the planned ZMP comes within {:.4} m of the support polygon's edge at t = {t:.3} s (margin wanted: {:.3} m){}",
+            w,
+            spec.stance.margin_m,
+            if w < 0.0 { "; it leaves the polygon" } else { "" }
+        ));
+    }
+    if let Some((x_min, x_max)) = opts.com_x_range_m {
+        let available = if sign > 0.0 {
+            x_max - zmp_ref.x
+        } else {
+            zmp_ref.x - x_min
+        };
+        if lean_max > available {
+            let f_max = force_ref.iter().fold(0.0f64, |a, f| a.max(f.abs()));
+            return Err(PlanError::InfeasibleLean {
+                force_n: f_max,
+                z_hand_m: z_h,
+                needed_m: lean_max,
+                available_m: available,
+                direction: if sign > 0.0 { "ahead" } else { "behind" },
+            });
+        }
+    }
+    Ok(Trajectory {
+        dt,
+        samples,
+        phases: tl.phases(spec.arc.is_some()),
+        gains: Gains {
+            g_i: gains.g_i,
+            g_x: [gains.g_x[0], gains.g_x[1], gains.g_x[2]],
+            g_p: gains.g_p.clone(),
+            robot_mass_kg: m,
+            support_polygon: polygon.vertices().iter().map(|p| [p.x, p.y]).collect(),
+            lean_max_m: lean_max,
+        },
+        warnings,
+    })
+}

@@ -1,0 +1,202 @@
+//! Preview control of the cart-table model with integral action (Katayama et al. 1985,
+//! Kajita et al. 2003), as the thesis uses it for the CoM (Eqs. 59–62).
+//!
+//! State x = [x, ẋ, ẍ] of the CoM, input u = x⃛ (Eq. 60), output y = c x = x − (z_com/g) ẍ
+//! (Eq. 61). With the hand force, y = ZMP_x + z_hand F / (m g) (Eq. 59): tracking a y reference
+//! built from the planned force leans the CoM against the force ahead of time.
+
+use nalgebra::{Matrix1, Matrix3, Matrix4, RowVector3, Vector3, Vector4};
+
+/// Why gains could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PreviewError {
+    /// The Riccati iteration did not converge (weights too extreme for the time step).
+    #[error("the Riccati equation did not converge (dt = {dt_s} s, Q = {q}, R = {r})")]
+    NoConvergence {
+        /// Time step [s].
+        dt_s: f64,
+        /// Output weight.
+        q: f64,
+        /// Input weight.
+        r: f64,
+    },
+}
+
+/// The discrete cart-table model of Eq. (61).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CartTable {
+    /// A.
+    pub a: Matrix3<f64>,
+    /// b.
+    pub b: Vector3<f64>,
+    /// c.
+    pub c: RowVector3<f64>,
+}
+
+impl CartTable {
+    /// For time step `dt` [s], CoM height `z_com` [m], gravity `g` [m/s²].
+    pub fn new(dt: f64, z_com: f64, g: f64) -> Self {
+        Self {
+            a: Matrix3::new(1.0, dt, dt * dt / 2.0, 0.0, 1.0, dt, 0.0, 0.0, 1.0),
+            b: Vector3::new(dt * dt * dt / 6.0, dt * dt / 2.0, dt),
+            c: RowVector3::new(1.0, 0.0, -z_com / g),
+        }
+    }
+}
+
+/// The preview servo's gains: u_k = −G_I Σ e_i − G_x x_k − Σ_j G_p(j) y_ref,k+j.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreviewGains {
+    /// Integral gain G_I.
+    pub g_i: f64,
+    /// State gain G_x.
+    pub g_x: RowVector3<f64>,
+    /// Preview gains G_p(1..=N).
+    pub g_p: Vec<f64>,
+}
+
+/// Solves the DARE P = Aᵀ P A − Aᵀ P B (R + Bᵀ P B)⁻¹ Bᵀ P A + Q by the structure-preserving
+/// doubling algorithm (quadratic convergence; Chu, Fan & Lin 2005).
+fn dare(a: &Matrix4<f64>, b: &Vector4<f64>, q: &Matrix4<f64>, r: f64) -> Option<Matrix4<f64>> {
+    let mut ak = *a;
+    let mut gk = b * b.transpose() / r;
+    let mut hk = *q;
+    let id = Matrix4::identity();
+    for _ in 0..100 {
+        let w = (id + gk * hk).try_inverse()?;
+        let a_next = ak * w * ak;
+        let g_next = gk + ak * w * gk * ak.transpose();
+        let h_next = hk + ak.transpose() * hk * w * ak;
+        let change = (h_next - hk).norm();
+        ak = a_next;
+        gk = g_next;
+        hk = h_next;
+        if !hk.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        if change <= 1e-13 * hk.norm() {
+            return Some((hk + hk.transpose()) / 2.0);
+        }
+    }
+    None
+}
+
+impl PreviewGains {
+    /// Gains for `model`, output weight `q`, input weight `r` and `n` preview steps.
+    pub fn new(model: &CartTable, q: f64, r: f64, n: usize, dt: f64) -> Result<Self, PreviewError> {
+        let (a, b, c) = (model.a, model.b, model.c);
+        let ca = c * a;
+        let cb = (c * b)[0];
+        // Augmented system on [e_k; Δx_k] (Katayama): the output error and the state increment.
+        let mut at = Matrix4::zeros();
+        at[(0, 0)] = 1.0;
+        at.fixed_view_mut::<1, 3>(0, 1).copy_from(&ca);
+        at.fixed_view_mut::<3, 3>(1, 1).copy_from(&a);
+        let bt = Vector4::new(cb, b[0], b[1], b[2]);
+        let mut qt = Matrix4::zeros();
+        qt[(0, 0)] = q;
+        let p = dare(&at, &bt, &qt, r).ok_or(PreviewError::NoConvergence { dt_s: dt, q, r })?;
+        let s = 1.0 / (r + (bt.transpose() * p * bt)[0]);
+        let it = Vector4::new(1.0, 0.0, 0.0, 0.0);
+        let g_i = s * (bt.transpose() * p * it)[0];
+        let mut ft = Matrix4::zeros();
+        ft.fixed_view_mut::<1, 3>(0, 1).copy_from(&ca);
+        ft.fixed_view_mut::<3, 3>(1, 1).copy_from(&a);
+        let gx4 = s * bt.transpose() * p * ft;
+        let g_x = RowVector3::new(gx4[1], gx4[2], gx4[3]);
+        let k: Matrix1<f64> = Matrix1::new(s);
+        let ac = at - bt * (k * bt.transpose() * p * at);
+        let mut x = -(ac.transpose() * p * it);
+        let mut g_p = Vec::with_capacity(n);
+        g_p.push(-g_i);
+        for _ in 1..n {
+            g_p.push(s * (bt.transpose() * x)[0]);
+            x = ac.transpose() * x;
+        }
+        Ok(Self { g_i, g_x, g_p })
+    }
+}
+
+/// Runs the preview servo from state `x0` over `steps` steps, with the output reference
+/// `y_ref` (at least `steps + N` samples; the last value is held beyond its end).
+/// Writes the state at every step (including k = 0) into `states`.
+pub fn run(
+    model: &CartTable,
+    gains: &PreviewGains,
+    x0: Vector3<f64>,
+    y_ref: &[f64],
+    steps: usize,
+    states: &mut Vec<Vector3<f64>>,
+) {
+    states.clear();
+    states.reserve(steps);
+    let n = gains.g_p.len();
+    let last = *y_ref.last().unwrap_or(&0.0);
+    let at = |k: usize| *y_ref.get(k).unwrap_or(&last);
+    let mut x = x0;
+    let mut sum_e = 0.0;
+    for k in 0..steps {
+        states.push(x);
+        let e = (model.c * x)[0] - at(k);
+        sum_e += e;
+        let mut preview = 0.0;
+        for j in 1..=n {
+            preview += gains.g_p[j - 1] * at(k + j);
+        }
+        let u = -gains.g_i * sum_e - (gains.g_x * x)[0] - preview;
+        x = model.a * x + model.b * u;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn riccati_solution_satisfies_the_equation() {
+        let m = CartTable::new(0.005, 0.8, 9.81);
+        let (a, b, c) = (m.a, m.b, m.c);
+        let mut at = Matrix4::zeros();
+        at[(0, 0)] = 1.0;
+        at.fixed_view_mut::<1, 3>(0, 1).copy_from(&(c * a));
+        at.fixed_view_mut::<3, 3>(1, 1).copy_from(&a);
+        let bt = Vector4::new((c * b)[0], b[0], b[1], b[2]);
+        let mut qt = Matrix4::zeros();
+        qt[(0, 0)] = 1.0;
+        let r = 1e-6;
+        let p = dare(&at, &bt, &qt, r).unwrap();
+        let s = 1.0 / (r + (bt.transpose() * p * bt)[0]);
+        let rhs =
+            at.transpose() * p * at - at.transpose() * p * bt * s * bt.transpose() * p * at + qt;
+        assert!(
+            (rhs - p).norm() < 1e-9 * p.norm(),
+            "residual {}",
+            (rhs - p).norm()
+        );
+    }
+
+    #[test]
+    fn tracks_a_step_with_zero_steady_state_error_and_anticipates_it() {
+        let dt = 0.005;
+        let m = CartTable::new(dt, 0.8, 9.81);
+        let g = PreviewGains::new(&m, 1.0, 1e-6, (1.6 / dt) as usize, dt).unwrap();
+        let steps = 1200;
+        let y_ref: Vec<f64> = (0..steps + 400)
+            .map(|k| if k >= 600 { 0.1 } else { 0.0 })
+            .collect();
+        let mut xs = Vec::new();
+        run(&m, &g, Vector3::zeros(), &y_ref, steps, &mut xs);
+        let y = |k: usize| (m.c * xs[k])[0];
+        assert!(
+            (y(steps - 1) - 0.1).abs() < 1e-4,
+            "steady state {}",
+            y(steps - 1)
+        );
+        // The CoM starts moving before the step (preview), and the output stays near its reference.
+        assert!(xs[550].x.abs() > 1e-3, "no anticipation: {}", xs[550].x);
+        let worst = (0..steps)
+            .map(|k| (y(k) - y_ref[k]).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 0.02, "tracking error {worst}");
+    }
+}

@@ -1,0 +1,57 @@
+//! What the planner needs to know about the robot. Built by the caller from the robot model
+//! (the `wbc` binary reads the MJCF with the player's model and kinematics), so the planner
+//! itself stays free of any model format.
+
+use nalgebra::{Vector2, Vector3};
+
+/// A sole's contact outline: a rectangle in the sole frame (axes aligned with the world when
+/// the foot is flat and not yawed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SoleOutline {
+    /// Rectangle centre in the sole frame [m].
+    pub centre: Vector2<f64>,
+    /// Half length (x) and half width (y) [m].
+    pub half: Vector2<f64>,
+}
+
+impl SoleOutline {
+    /// The four corners with the sole frame's origin at `origin` [m].
+    pub fn corners(&self, origin: &Vector2<f64>) -> [Vector2<f64>; 4] {
+        let c = origin + self.centre;
+        let (hx, hy) = (self.half.x, self.half.y);
+        [
+            c + Vector2::new(hx, hy),
+            c + Vector2::new(-hx, hy),
+            c + Vector2::new(-hx, -hy),
+            c + Vector2::new(hx, -hy),
+        ]
+    }
+}
+
+/// A hand's pose: position [m] and orientation as a unit quaternion (w, x, y, z).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandPose {
+    /// Position [m].
+    pub pos: Vector3<f64>,
+    /// Orientation (w, x, y, z).
+    pub quat: [f64; 4],
+}
+
+/// The robot, as the planner sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotDescription {
+    /// Model name.
+    pub model_name: String,
+    /// SHA-256 of the model file (hex), so a compiled file names the robot it was made for.
+    pub model_sha256: String,
+    /// Total mass m [kg].
+    pub mass_kg: f64,
+    /// Right, left sole outlines.
+    pub soles: [SoleOutline; 2],
+    /// Right, left sole frame origins (x, y) in the initial posture [m].
+    pub initial_feet: [Vector2<f64>; 2],
+    /// Whole-body CoM in the initial posture [m].
+    pub initial_com: Vector3<f64>,
+    /// Right, left hand poses in the initial posture.
+    pub initial_hands: [HandPose; 2],
+}

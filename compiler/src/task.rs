@@ -1,0 +1,510 @@
+//! Task specs: what the user knows about the object and the motion, read from TOML.
+//!
+//! Every field is documented in `docs/task-format.md`, with its unit, default and range.
+//! Unknown fields are rejected; each invalid value is reported with its field name, the value
+//! and the allowed range.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+/// Standard gravity [m/s²].
+pub const G: f64 = 9.80665;
+
+/// Push (the hands press the object away, +x) or pull (towards the robot, −x).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TaskKind {
+    /// Force on the object along +x.
+    Push,
+    /// Force on the object along −x.
+    Pull,
+}
+
+impl TaskKind {
+    /// +1 for push, −1 for pull: the sign of the hand force on the object along x.
+    pub fn sign(self) -> f64 {
+        match self {
+            TaskKind::Push => 1.0,
+            TaskKind::Pull => -1.0,
+        }
+    }
+}
+
+/// Which hands touch the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ActiveHands {
+    /// Both hands share the force.
+    #[default]
+    Both,
+    /// Right hand only; the left holds its initial pose.
+    Right,
+    /// Left hand only; the right holds its initial pose.
+    Left,
+}
+
+/// A task spec, as written in `tasks/*.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    /// Task name.
+    pub name: String,
+    /// `push` or `pull`.
+    pub kind: TaskKind,
+    /// Control period [s], in (0, 0.05]. HRP-4: 0.005.
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    /// The robot's MJCF file, relative to the task file.
+    #[serde(default = "default_model")]
+    pub model: PathBuf,
+    /// The model's key frame the robot starts from.
+    #[serde(default = "default_key")]
+    pub initial_key: String,
+    /// Centre of mass.
+    pub com: ComSpec,
+    /// Hands.
+    pub hands: HandsSpec,
+    /// Prior knowledge of the object.
+    pub object: ObjectSpec,
+    /// Durations of the phases.
+    pub phases: PhaseSpec,
+    /// Optional: after the straight part, the hand follows a circle about a vertical hinge
+    /// (a door).
+    #[serde(default)]
+    pub arc: Option<ArcSpec>,
+    /// Where the feet stand; defaults to the model's key-frame stance.
+    #[serde(default)]
+    pub stance: StanceSpec,
+    /// The player's hand-speed limiter (thesis Eq. 70).
+    #[serde(default)]
+    pub limiter: LimiterSpec,
+    /// Preview controller weights and horizon.
+    #[serde(default)]
+    pub preview: PreviewSpec,
+}
+
+fn default_dt() -> f64 {
+    0.005
+}
+fn default_key() -> String {
+    "half_sitting".to_string()
+}
+fn default_model() -> PathBuf {
+    PathBuf::from("../models/hrp4.xml")
+}
+
+/// Centre of mass.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ComSpec {
+    /// CoM height z_com during the task [m], in [0.3, 1.2].
+    pub height_m: f64,
+}
+
+/// Hands.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HandsSpec {
+    /// Hand height z_hand at the contact [m], in [0, 2].
+    pub height_m: f64,
+    /// x of the contact points (the object's face) at the start [m], in [0, 1.5].
+    pub contact_x_m: f64,
+    /// |y| of each hand's contact point from the stance centre [m], in [0, 0.5].
+    #[serde(default = "default_half_width")]
+    pub half_width_m: f64,
+    /// `both`, `right` or `left`.
+    #[serde(default)]
+    pub active: ActiveHands,
+}
+
+fn default_half_width() -> f64 {
+    0.15
+}
+
+/// What the robot knows about the object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Mass M [kg], > 0.
+    pub mass_kg: f64,
+    /// Friction coefficient μ against the floor, static = dynamic, in [0, 2].
+    pub friction: f64,
+    /// Force F_max needed to set it moving [N], > 0; default μ M g (a box). Larger than μ M g
+    /// for a latch that gives way, as on the fridge door.
+    #[serde(default)]
+    pub force_n: Option<f64>,
+    /// Rise time t_max of the force ramp F_max sin(π t / (2 t_max)) (Eq. 66) [s], > 0.
+    pub t_max_s: f64,
+}
+
+impl ObjectSpec {
+    /// F_max [N].
+    pub fn breakaway_force(&self) -> f64 {
+        self.force_n.unwrap_or(self.friction * self.mass_kg * G)
+    }
+
+    /// μ M g: what the object resists with while sliding [N].
+    pub fn sliding_force(&self) -> f64 {
+        self.friction * self.mass_kg * G
+    }
+}
+
+/// Phase durations [s]. The timeline: approach, preload (`object.t_max_s`), move, release,
+/// hold, then the arc if any.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseSpec {
+    /// Approach: CoM and hands from the initial posture to the start pose [s], in [0.1, 30].
+    pub approach_s: f64,
+    /// Move: the object travels `distance_m` in this time [s], in [0.1, 30].
+    pub move_s: f64,
+    /// Distance the object travels during the move [m], in (0, 1].
+    pub distance_m: f64,
+    /// Release: the force ramps back to zero [s], in [0.05, 10].
+    #[serde(default = "default_release")]
+    pub release_s: f64,
+    /// Hold at the end, force zero [s], in [0, 30].
+    #[serde(default)]
+    pub hold_s: f64,
+}
+
+fn default_release() -> f64 {
+    0.4
+}
+
+/// A circle about a vertical hinge, after the straight part (thesis §6.2.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArcSpec {
+    /// Hinge axis position (x, y) on the floor [m].
+    pub hinge_m: [f64; 2],
+    /// Angle swept about the hinge [rad], in (−π, π], positive counter-clockwise seen from above.
+    pub angle_rad: f64,
+    /// Duration [s], in [0.1, 30].
+    pub duration_s: f64,
+}
+
+/// Stance. The support polygon follows from the model's soles placed here.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StanceSpec {
+    /// Right sole frame origin (x, y) [m]; default: the model's key frame.
+    #[serde(default)]
+    pub right_m: Option<[f64; 2]>,
+    /// Left sole frame origin (x, y) [m]; default: the model's key frame.
+    #[serde(default)]
+    pub left_m: Option<[f64; 2]>,
+    /// ZMP reference (x, y) [m]; default: the centre of the support polygon.
+    #[serde(default)]
+    pub zmp_m: Option<[f64; 2]>,
+    /// Margin kept between the planned ZMP and the support polygon's edges [m], in [0, 0.1].
+    #[serde(default = "default_margin")]
+    pub margin_m: f64,
+}
+
+fn default_margin() -> f64 {
+    0.02
+}
+
+/// The player's hand-speed limiter, V_limit = (x_ref − x) / t (thesis Eq. 70).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimiterSpec {
+    /// Horizon t [s], in (0, 10].
+    #[serde(default = "default_limiter")]
+    pub horizon_s: f64,
+}
+
+fn default_limiter() -> f64 {
+    1.0
+}
+
+impl Default for LimiterSpec {
+    fn default() -> Self {
+        Self {
+            horizon_s: default_limiter(),
+        }
+    }
+}
+
+/// Preview control (Kajita's preview servo with integral action).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PreviewSpec {
+    /// Weight Q on the output error y − y_ref [1/m²], > 0. (The thesis's Eq. 62 weighs the force
+    /// error; with ZMP_x fixed, F error = (m g / z_hand) y error, so the two differ by a factor.)
+    #[serde(default = "default_q")]
+    pub q: f64,
+    /// Weight R on the change of jerk [s⁶/m²], > 0.
+    #[serde(default = "default_r")]
+    pub r: f64,
+    /// Preview horizon [s], in [0.1, 5].
+    #[serde(default = "default_horizon")]
+    pub horizon_s: f64,
+}
+
+fn default_q() -> f64 {
+    1.0
+}
+fn default_r() -> f64 {
+    1e-6
+}
+fn default_horizon() -> f64 {
+    1.6
+}
+
+impl Default for PreviewSpec {
+    fn default() -> Self {
+        Self {
+            q: default_q(),
+            r: default_r(),
+            horizon_s: default_horizon(),
+        }
+    }
+}
+
+/// Why a task spec is refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TaskError {
+    /// The file cannot be read.
+    #[error("cannot read {path}: {message}")]
+    Read {
+        /// The file.
+        path: String,
+        /// What the OS said.
+        message: String,
+    },
+    /// Not valid TOML, or not the task format (unknown or missing field, wrong type).
+    #[error("{path}:{line}:{column}: {message}")]
+    Syntax {
+        /// The file.
+        path: String,
+        /// Line, from 1.
+        line: usize,
+        /// Column, from 1.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A value outside its allowed range.
+    #[error("{field} = {value} is outside the allowed range {allowed}")]
+    Range {
+        /// Dotted field name, e.g. `object.mass_kg`.
+        field: &'static str,
+        /// The value given.
+        value: String,
+        /// The allowed range, with units.
+        allowed: &'static str,
+    },
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// Checks `value` against a range; NaN and infinities are always out.
+fn check(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    allowed: &'static str,
+) -> Result<(), TaskError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(TaskError::Range {
+            field,
+            value: format!("{value}"),
+            allowed,
+        })
+    }
+}
+
+impl TaskSpec {
+    /// Parses and validates TOML text; `path` is only used in messages.
+    pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
+        let spec: TaskSpec = toml::from_str(text).map_err(|e| {
+            let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
+            TaskError::Syntax {
+                path: path.to_string(),
+                line,
+                column,
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// Reads and validates a task file.
+    pub fn from_file(path: &Path) -> Result<(Self, String), TaskError> {
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| TaskError::Read {
+            path: shown.clone(),
+            message: e.to_string(),
+        })?;
+        Ok((Self::from_toml(&text, &shown)?, text))
+    }
+
+    /// Every range check of `docs/task-format.md`.
+    pub fn validate(&self) -> Result<(), TaskError> {
+        check(
+            "dt_s",
+            self.dt_s,
+            self.dt_s > 0.0 && self.dt_s <= 0.05,
+            "(0, 0.05] s",
+        )?;
+        let c = &self.com;
+        check(
+            "com.height_m",
+            c.height_m,
+            (0.3..=1.2).contains(&c.height_m),
+            "[0.3, 1.2] m",
+        )?;
+        let h = &self.hands;
+        check(
+            "hands.height_m",
+            h.height_m,
+            (0.0..=2.0).contains(&h.height_m),
+            "[0, 2] m",
+        )?;
+        check(
+            "hands.contact_x_m",
+            h.contact_x_m,
+            (0.0..=1.5).contains(&h.contact_x_m),
+            "[0, 1.5] m",
+        )?;
+        check(
+            "hands.half_width_m",
+            h.half_width_m,
+            (0.0..=0.5).contains(&h.half_width_m),
+            "[0, 0.5] m",
+        )?;
+        let o = &self.object;
+        check(
+            "object.mass_kg",
+            o.mass_kg,
+            o.mass_kg > 0.0 && o.mass_kg <= 1e4,
+            "(0, 10000] kg",
+        )?;
+        check(
+            "object.friction",
+            o.friction,
+            (0.0..=2.0).contains(&o.friction),
+            "[0, 2]",
+        )?;
+        if let Some(f) = o.force_n {
+            check("object.force_n", f, f > 0.0 && f <= 1e4, "(0, 10000] N")?;
+        }
+        if o.breakaway_force() <= 0.0 {
+            return Err(TaskError::Range {
+                field: "object.force_n",
+                value: "μ M g = 0".into(),
+                allowed: "(0, 10000] N (give force_n when the friction is 0)",
+            });
+        }
+        check(
+            "object.t_max_s",
+            o.t_max_s,
+            o.t_max_s > 0.0 && o.t_max_s <= 30.0,
+            "(0, 30] s",
+        )?;
+        let p = &self.phases;
+        check(
+            "phases.approach_s",
+            p.approach_s,
+            (0.1..=30.0).contains(&p.approach_s),
+            "[0.1, 30] s",
+        )?;
+        check(
+            "phases.move_s",
+            p.move_s,
+            (0.1..=30.0).contains(&p.move_s),
+            "[0.1, 30] s",
+        )?;
+        check(
+            "phases.distance_m",
+            p.distance_m,
+            p.distance_m > 0.0 && p.distance_m <= 1.0,
+            "(0, 1] m",
+        )?;
+        check(
+            "phases.release_s",
+            p.release_s,
+            (0.05..=10.0).contains(&p.release_s),
+            "[0.05, 10] s",
+        )?;
+        check(
+            "phases.hold_s",
+            p.hold_s,
+            (0.0..=30.0).contains(&p.hold_s),
+            "[0, 30] s",
+        )?;
+        if let Some(a) = &self.arc {
+            check(
+                "arc.hinge_m[0]",
+                a.hinge_m[0],
+                a.hinge_m[0].abs() <= 5.0,
+                "[-5, 5] m",
+            )?;
+            check(
+                "arc.hinge_m[1]",
+                a.hinge_m[1],
+                a.hinge_m[1].abs() <= 5.0,
+                "[-5, 5] m",
+            )?;
+            check(
+                "arc.angle_rad",
+                a.angle_rad,
+                a.angle_rad > -std::f64::consts::PI
+                    && a.angle_rad <= std::f64::consts::PI
+                    && a.angle_rad != 0.0,
+                "(-π, π] rad, not 0",
+            )?;
+            check(
+                "arc.duration_s",
+                a.duration_s,
+                (0.1..=30.0).contains(&a.duration_s),
+                "[0.1, 30] s",
+            )?;
+        }
+        let s = &self.stance;
+        for (field_x, field_y, v) in [
+            ("stance.right_m[0]", "stance.right_m[1]", s.right_m),
+            ("stance.left_m[0]", "stance.left_m[1]", s.left_m),
+            ("stance.zmp_m[0]", "stance.zmp_m[1]", s.zmp_m),
+        ] {
+            if let Some([x, y]) = v {
+                check(field_x, x, x.abs() <= 2.0, "[-2, 2] m")?;
+                check(field_y, y, y.abs() <= 2.0, "[-2, 2] m")?;
+            }
+        }
+        check(
+            "stance.margin_m",
+            s.margin_m,
+            (0.0..=0.1).contains(&s.margin_m),
+            "[0, 0.1] m",
+        )?;
+        let l = &self.limiter;
+        check(
+            "limiter.horizon_s",
+            l.horizon_s,
+            l.horizon_s > 0.0 && l.horizon_s <= 10.0,
+            "(0, 10] s",
+        )?;
+        let pr = &self.preview;
+        check("preview.q", pr.q, pr.q > 0.0, "(0, ∞)")?;
+        check("preview.r", pr.r, pr.r > 0.0, "(0, ∞)")?;
+        check(
+            "preview.horizon_s",
+            pr.horizon_s,
+            (0.1..=5.0).contains(&pr.horizon_s),
+            "[0.1, 5] s",
+        )?;
+        Ok(())
+    }
+}

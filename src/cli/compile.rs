@@ -1,0 +1,177 @@
+//! `wbc compile`: task spec → reference trajectories in one MCAP file.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+use wbc_compiler::{mcap_io, plan, task::TaskSpec};
+use wbc_player::model::{self, mjcf};
+
+use super::{Outcome, emit, emit_json};
+
+/// `wbc compile` arguments.
+#[derive(clap::Args)]
+pub struct CompileArgs {
+    /// The task spec (TOML), e.g. tasks/push_box_10kg.toml.
+    pub task: PathBuf,
+    /// The MCAP file to write (written atomically: nothing is left on failure).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Compile even when balancing the force needs more lean than the legs allow (a warning
+    /// instead of an error), e.g. to play the thesis's heavy-box experiments.
+    #[arg(long)]
+    pub allow_infeasible: bool,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Serialize)]
+struct Summary {
+    task: String,
+    output: String,
+    samples: usize,
+    dt_s: f64,
+    duration_s: f64,
+    bytes: usize,
+    robot_mass_kg: f64,
+    lean_max_m: f64,
+    com_x_range_m: (f64, f64),
+    zmp_margin_min_m: f64,
+    force_reference_peak_n: f64,
+    warnings: Vec<String>,
+}
+
+/// A compiled task and what it was made from.
+pub struct Compiled {
+    /// The spec.
+    pub spec: TaskSpec,
+    /// The spec's source text.
+    pub source: String,
+    /// The robot as the planner saw it.
+    pub robot: wbc_compiler::robot::RobotDescription,
+    /// The plan.
+    pub traj: wbc_compiler::trajectory::Trajectory,
+    /// The CoM x range the legs reach (min, max) [m].
+    pub com_x_range: (f64, f64),
+}
+
+/// Reads the task and its robot and plans. With `allow_infeasible`, a lean beyond what the
+/// legs reach is a warning in the trajectory instead of an error.
+pub fn compile_task(path: &Path, allow_infeasible: bool) -> Result<Compiled> {
+    let (spec, source) = TaskSpec::from_file(path)?;
+    let model_path = path.parent().unwrap_or(Path::new(".")).join(&spec.model);
+    let text = std::fs::read_to_string(&model_path).with_context(|| {
+        format!(
+            "model = {:?}: cannot read {}",
+            spec.model,
+            model_path.display()
+        )
+    })?;
+    let robot = mjcf::from_str(&text).with_context(|| format!("model {}", model_path.display()))?;
+    let desc = model::describe(&robot, &text, &spec.initial_key)
+        .with_context(|| format!("model {}", model_path.display()))?;
+    let feet = plan::stance_feet(&spec, &desc);
+    let range = model::lean_available(&robot, &spec.initial_key, feet, spec.com.height_m)
+        .with_context(|| {
+            format!(
+                "{}: stance and com.height_m = {} m",
+                path.display(),
+                spec.com.height_m
+            )
+        })?;
+    let opts = plan::PlanOptions {
+        com_x_range_m: Some(range),
+    };
+    let traj = match plan::plan(&spec, &desc, &opts) {
+        Err(e @ plan::PlanError::InfeasibleLean { .. }) if allow_infeasible => {
+            let mut t = plan::plan(&spec, &desc, &plan::PlanOptions::default())?;
+            t.warnings
+                .push(format!("compiled with --allow-infeasible: {e}"));
+            t
+        }
+        other => other.with_context(|| path.display().to_string())?,
+    };
+    Ok(Compiled {
+        spec,
+        source,
+        robot: desc,
+        traj,
+        com_x_range: range,
+    })
+}
+
+pub fn run(args: CompileArgs) -> Result<Outcome> {
+    let Compiled {
+        spec,
+        source,
+        robot: desc,
+        traj,
+        com_x_range: range,
+    } = compile_task(&args.task, args.allow_infeasible)?;
+    let bytes = mcap_io::to_bytes(&spec, &source, &desc, &traj).map_err(anyhow::Error::msg)?;
+    mcap_io::write_atomic(&args.output, &bytes)?;
+    for w in &traj.warnings {
+        eprintln!("wbc: warning: {w}");
+    }
+    let summary = Summary {
+        task: spec.name.clone(),
+        output: args.output.display().to_string(),
+        samples: traj.samples.len(),
+        dt_s: traj.dt,
+        duration_s: traj.samples.last().map_or(0.0, |s| s.t),
+        bytes: bytes.len(),
+        robot_mass_kg: desc.mass_kg,
+        lean_max_m: traj.gains.lean_max_m,
+        com_x_range_m: range,
+        zmp_margin_min_m: traj
+            .samples
+            .iter()
+            .map(|s| s.zmp.support_margin)
+            .fold(f64::INFINITY, f64::min),
+        force_reference_peak_n: traj
+            .samples
+            .iter()
+            .map(|s| s.force.reference.abs())
+            .fold(0.0, f64::max),
+        warnings: traj.warnings.clone(),
+    };
+    if args.json {
+        emit_json(&summary)?;
+    } else {
+        let mut o = String::new();
+        w!(
+            o,
+            "compiled '{}' → {} ({} bytes)",
+            summary.task,
+            summary.output,
+            summary.bytes
+        );
+        w!(
+            o,
+            "samples       {} × {} s = {:.3} s",
+            summary.samples,
+            summary.dt_s,
+            summary.duration_s
+        );
+        w!(
+            o,
+            "force peak    {:.2} N (reference)",
+            summary.force_reference_peak_n
+        );
+        w!(
+            o,
+            "CoM lean      {:.4} m max from the ZMP reference (legs reach CoM x in [{:.3}, {:.3}] m)",
+            summary.lean_max_m,
+            range.0,
+            range.1
+        );
+        w!(
+            o,
+            "ZMP margin    {:.4} m min (planned ZMP inside the support polygon)",
+            summary.zmp_margin_min_m
+        );
+        emit(&o)?;
+    }
+    Ok(Outcome::Success)
+}

@@ -1,0 +1,81 @@
+//! `wbc diff`: compare two trajectory files field by field (exit 0 within tolerance, 1 not).
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use wbc_compiler::{diff, mcap_io};
+
+use super::{Outcome, emit, emit_json};
+
+/// `wbc diff` arguments.
+#[derive(clap::Args)]
+pub struct DiffArgs {
+    /// The reference file.
+    pub a: PathBuf,
+    /// The file to compare with it.
+    pub b: PathBuf,
+    /// Largest absolute difference accepted, in each field's own unit (m, N, s, …).
+    #[arg(long, default_value_t = 1e-6)]
+    pub tol: f64,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: DiffArgs) -> Result<Outcome> {
+    if !(args.tol.is_finite() && args.tol >= 0.0) {
+        bail!("--tol = {} is outside the allowed range [0, ∞)", args.tol);
+    }
+    let a = mcap_io::read(&args.a)?;
+    let b = mcap_io::read(&args.b)?;
+    let report = diff::diff(&a, &b, args.tol);
+    if args.json {
+        emit_json(&report)?;
+    } else {
+        let mut o = String::new();
+        w!(
+            o,
+            "{:<14} {:>9} {:>9} {:>14}  {:<22} first over {}",
+            "channel",
+            "msgs A",
+            "msgs B",
+            "max |A − B|",
+            "field",
+            args.tol
+        );
+        for c in &report.channels {
+            w!(
+                o,
+                "{:<14} {:>9} {:>9} {:>14.3e}  {:<22} {}",
+                c.topic,
+                c.messages[0],
+                c.messages[1],
+                c.max_abs_error,
+                c.worst_field,
+                c.first_exceeded_s
+                    .map_or("-".into(), |t| format!("{t:.3} s"))
+            );
+        }
+        for t in &report.only_in_a {
+            w!(o, "{t:<14} only in {}", args.a.display());
+        }
+        for t in &report.only_in_b {
+            w!(o, "{t:<14} only in {}", args.b.display());
+        }
+        w!(
+            o,
+            "{}",
+            if report.within_tolerance {
+                "within tolerance"
+            } else {
+                "DIFFERENT"
+            }
+        );
+        emit(&o)?;
+    }
+    Ok(if report.within_tolerance {
+        Outcome::Success
+    } else {
+        Outcome::CheckFailed
+    })
+}

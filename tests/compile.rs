@@ -1,0 +1,437 @@
+//! `wbc compile` and its file: the plan's physics (thesis Eqs. 58–66), determinism, `wbc diff`
+//! as a CI gate, and bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use wbc_compiler::plan::{self, PlanOptions};
+use wbc_compiler::robot::RobotDescription;
+use wbc_compiler::task::{G, TaskSpec};
+use wbc_compiler::trajectory::Trajectory;
+use wbc_player::model::{self, mjcf};
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+fn wbc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(args)
+        .output()
+        .expect("wbc runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Plans a task in-process, as `wbc compile` does.
+fn planned(task: &str) -> (TaskSpec, RobotDescription, Trajectory) {
+    let path = repo(task);
+    let (spec, _) = TaskSpec::from_file(&path).unwrap();
+    let text = std::fs::read_to_string(path.parent().unwrap().join(&spec.model)).unwrap();
+    let robot = mjcf::from_str(&text).unwrap();
+    let desc = model::describe(&robot, &text, &spec.initial_key).unwrap();
+    let feet = plan::stance_feet(&spec, &desc);
+    let range = model::lean_available(&robot, &spec.initial_key, feet, spec.com.height_m).unwrap();
+    let traj = plan::plan(
+        &spec,
+        &desc,
+        &PlanOptions {
+            com_x_range_m: Some(range),
+        },
+    )
+    .unwrap();
+    (spec, desc, traj)
+}
+
+/// A scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("wbc-compile-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn push_box_10kg_leans_by_z_hand_f_over_mg_while_the_force_is_constant() {
+    let (spec, desc, traj) = planned("tasks/push_box_10kg.toml");
+    let m = desc.mass_kg;
+    let f = spec.object.friction * spec.object.mass_kg * G; // 3 kgf = μ M g
+    let expected = spec.hands.height_m * f / (m * G);
+    // The box slides at constant speed from 4.4 s to 5.6 s: the force is μ M g there. The
+    // CoM settles from the speed-up by 4.55 s; from about 4.85 s it already moves back ahead
+    // of the release at 5.6 s (the cart-table's ZMP needs the CoM to move first).
+    let mut checked = 0;
+    for s in traj.samples.iter().filter(|s| s.t >= 4.55 && s.t <= 4.85) {
+        assert!(
+            (s.force.reference - f).abs() < 1e-9,
+            "t = {}: F_ref {}",
+            s.t,
+            s.force.reference
+        );
+        let lean = s.com.pos[0] - s.zmp.reference[0];
+        assert!(
+            (lean - expected).abs() < 1e-3,
+            "t = {:.3} s: lean {lean:.5} m, expected {expected:.5} m",
+            s.t
+        );
+        checked += 1;
+    }
+    assert!(checked > 30);
+}
+
+#[test]
+fn planned_zmp_settles_on_its_reference() {
+    let (_, _, traj) = planned("tasks/push_box_10kg.toml");
+    for s in traj
+        .samples
+        .iter()
+        .filter(|s| s.t >= 4.6 && s.t <= 5.0 || s.t >= 6.8)
+    {
+        let e = ((s.zmp.planned[0] - s.zmp.reference[0]).powi(2)
+            + (s.zmp.planned[1] - s.zmp.reference[1]).powi(2))
+        .sqrt();
+        assert!(
+            e < 1e-3,
+            "t = {:.3} s: planned ZMP {:?} vs reference {:?}",
+            s.t,
+            s.zmp.planned,
+            s.zmp.reference
+        );
+    }
+}
+
+#[test]
+fn hand_acceleration_follows_eq_65_and_the_box_starts_at_rest() {
+    let (spec, _, traj) = planned("tasks/push_box_10kg.toml");
+    let (mu, mass) = (spec.object.friction, spec.object.mass_kg);
+    assert_eq!(traj.samples[0].object.velocity, 0.0);
+    let mut moving = 0;
+    for s in &traj.samples {
+        let a = s.object.acceleration;
+        let hand = s.hands[0];
+        if s.object.moving && s.object.velocity > 0.0 {
+            // Eq. (65): a = −μ g − F_hand / M, with F_hand = −(planned hand force).
+            let eq65 = -mu * G + s.force.planned / mass;
+            assert!(
+                (a - eq65).abs() < 1e-9,
+                "t = {:.3}: a = {a}, Eq. 65 gives {eq65}",
+                s.t
+            );
+            moving += 1;
+        } else if !s.object.moving {
+            assert_eq!(a, 0.0, "t = {:.3}: at rest but accelerating", s.t);
+        }
+        if hand.contact {
+            assert_eq!(
+                hand.acc[0], a,
+                "t = {:.3}: hand and box accelerations differ",
+                s.t
+            );
+        }
+    }
+    assert!(
+        moving > 100,
+        "the box should slide for a while ({moving} samples)"
+    );
+    let end = traj.samples.last().unwrap();
+    // distance_m during the move, and a little more while friction stops it.
+    let slid = end.object.displacement;
+    assert!(
+        slid > spec.phases.distance_m && slid < spec.phases.distance_m + 0.03,
+        "slid {slid} m"
+    );
+    assert!(end.object.velocity.abs() < 1e-9);
+}
+
+#[test]
+fn push_box_10kg_ends_by_6_s() {
+    let (_, _, traj) = planned("tasks/push_box_10kg.toml");
+    let release = traj.phases.iter().find(|p| p.name == "release").unwrap();
+    assert!(
+        release.end <= 6.0 + 1e-9,
+        "the push ends at {} s",
+        release.end
+    );
+    // The box is at rest by then, the hands too.
+    let at_6 = traj.samples.iter().find(|s| s.t >= 6.0 - 1e-9).unwrap();
+    assert_eq!(at_6.object.velocity, 0.0);
+    assert!(at_6.hands.iter().all(|h| h.vel.iter().all(|v| *v == 0.0)));
+}
+
+#[test]
+fn same_task_compiles_to_the_same_bytes_and_diff_agrees() {
+    let d = scratch("determinism");
+    let (a, b) = (d.join("a.mcap"), d.join("b.mcap"));
+    for out in [&a, &b] {
+        let o = wbc(&[
+            "compile",
+            repo("tasks/push_box_10kg.toml").to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert_eq!(
+        std::fs::read(&a).unwrap(),
+        std::fs::read(&b).unwrap(),
+        "not byte-identical"
+    );
+    let o = wbc(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+
+    // The same task with the box 1 % heavier is a different plan.
+    let text = std::fs::read_to_string(repo("tasks/push_box_10kg.toml")).unwrap();
+    let heavier = text.replace("mass_kg = 10.0", "mass_kg = 10.1").replace(
+        "model = \"../models/hrp4.xml\"",
+        &format!("model = {:?}", repo("models/hrp4.xml")),
+    );
+    assert_ne!(heavier, text);
+    let task = d.join("heavier.toml");
+    std::fs::write(&task, heavier).unwrap();
+    let c = d.join("c.mcap");
+    let o = wbc(&["compile", task.to_str().unwrap(), "-o", c.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wbc(&["diff", a.to_str().unwrap(), c.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let force = report["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["topic"] == "/force")
+        .unwrap();
+    assert!(force["max_abs_error"].as_f64().unwrap() > 0.1, "{force}");
+    assert!(
+        force["first_exceeded_s"].as_f64().unwrap() >= 2.0,
+        "{force}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_file_carries_the_task_and_is_readable() {
+    let d = scratch("inspect");
+    let out = d.join("t.mcap");
+    let o = wbc(&[
+        "compile",
+        repo("tasks/pull_fridge_door.toml").to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wbc(&["inspect", out.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["duration_s"].as_f64().unwrap() - 12.0).abs() < 1e-6);
+    assert_eq!(v["metadata"]["task_name"], "pull_fridge_door");
+    let topics: Vec<&str> = v["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["topic"].as_str().unwrap())
+        .collect();
+    for t in [
+        "/com",
+        "/zmp",
+        "/force",
+        "/hand/right",
+        "/hand/left",
+        "/object",
+        "/phase",
+    ] {
+        assert!(topics.contains(&t), "{t} missing: {topics:?}");
+    }
+    let contents = wbc_compiler::mcap_io::read(&out).unwrap();
+    let meta = &contents.metadata[wbc_compiler::mcap_io::METADATA_NAME];
+    let source = std::fs::read_to_string(repo("tasks/pull_fridge_door.toml")).unwrap();
+    assert_eq!(meta["task_source"], source);
+    assert_eq!(
+        meta["task_sha256"],
+        wbc_compiler::mcap_io::sha256_hex(source.as_bytes())
+    );
+    // Pulling: the force is negative, the CoM leans back.
+    let f = contents
+        .messages("/force")
+        .iter()
+        .map(|(_, v)| v["reference"].as_f64().unwrap())
+        .fold(0.0, f64::min);
+    assert!((f + 14.71).abs() < 0.01, "peak pull {f} N");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A task file with one line changed, in a scratch folder (model path made absolute).
+fn variant(d: &Path, name: &str, from: &str, to: &str) -> PathBuf {
+    let text = std::fs::read_to_string(repo("tasks/push_box_10kg.toml")).unwrap();
+    assert!(text.contains(from), "{from}");
+    let text = text.replace(from, to).replace(
+        "model = \"../models/hrp4.xml\"",
+        &format!("model = {:?}", repo("models/hrp4.xml")),
+    );
+    let p = d.join(format!("{name}.toml"));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn bad_task_files_are_refused_with_the_field_and_range() {
+    let d = scratch("bad");
+    let cases: &[(&str, &str, &str, &[&str])] = &[
+        ("syntax", "[object]\n", "[object\n", &["heavier", ":"]),
+        (
+            "unknown",
+            "friction = 0.3",
+            "friction = 0.3\ncolour = \"red\"",
+            &["unknown field", "colour"],
+        ),
+        ("missing", "t_max_s = 2.0\n", "\n", &["t_max_s"]),
+        (
+            "mass0",
+            "mass_kg = 10.0",
+            "mass_kg = 0.0",
+            &["object.mass_kg", "(0, 10000] kg"],
+        ),
+        (
+            "massneg",
+            "mass_kg = 10.0",
+            "mass_kg = -3.0",
+            &["object.mass_kg"],
+        ),
+        (
+            "mu",
+            "friction = 0.3",
+            "friction = 2.5",
+            &["object.friction", "[0, 2]"],
+        ),
+        (
+            "muneg",
+            "friction = 0.3",
+            "friction = -0.1",
+            &["object.friction"],
+        ),
+        (
+            "tmax",
+            "t_max_s = 2.0",
+            "t_max_s = 0.0",
+            &["object.t_max_s", "(0, 30] s"],
+        ),
+        ("dt", "dt_s = 0.005", "dt_s = 0.1", &["dt_s", "(0, 0.05] s"]),
+        ("dt0", "dt_s = 0.005", "dt_s = 0.0", &["dt_s"]),
+        (
+            "nan",
+            "mass_kg = 10.0",
+            "mass_kg = nan",
+            &["object.mass_kg", "NaN"],
+        ),
+        (
+            "inf",
+            "height_m = 1.23",
+            "height_m = inf",
+            &["hands.height_m"],
+        ),
+        (
+            "hands",
+            "height_m = 1.23",
+            "height_m = -0.2",
+            &["hands.height_m", "[0, 2] m"],
+        ),
+        (
+            "lean",
+            "friction = 0.3",
+            "friction = 1.2",
+            &["infeasible lean", "lower the hands"],
+        ),
+    ];
+    for (name, from, to, needles) in cases {
+        let task = variant(&d, name, from, to);
+        let out = d.join(format!("{name}.mcap"));
+        let o = wbc(&[
+            "compile",
+            task.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+        for n in needles.iter().filter(|n| **n != "heavier") {
+            assert!(
+                err.contains(n),
+                "{name}: stderr should mention {n:?}: {err}"
+            );
+        }
+        assert!(!out.exists(), "{name}: an output file was left");
+        let leftovers: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty(), "{name}: temporary files left");
+    }
+    // Syntax errors give the line and column.
+    let task = variant(&d, "syntax2", "[object]\n", "[object\n");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        d.join("x.mcap").to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("{}:", task.display())) && err.matches(':').count() >= 3,
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn truncated_or_corrupt_files_are_refused_by_inspect_and_diff() {
+    let d = scratch("corrupt");
+    let good = d.join("good.mcap");
+    let o = wbc(&[
+        "compile",
+        repo("tasks/push_box_10kg.toml").to_str().unwrap(),
+        "-o",
+        good.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&good).unwrap();
+    let truncated = d.join("truncated.mcap");
+    std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let corrupt = d.join("corrupt.mcap");
+    let mut c = bytes.clone();
+    for b in c.iter_mut().skip(100).take(200) {
+        *b ^= 0x5a;
+    }
+    std::fs::write(&corrupt, &c).unwrap();
+    let text = d.join("text.mcap");
+    std::fs::write(&text, "not an mcap file").unwrap();
+    for bad in [&truncated, &corrupt, &text, &d.join("missing.mcap")] {
+        let b = bad.to_str().unwrap();
+        for args in [
+            vec!["inspect", b],
+            vec!["diff", good.to_str().unwrap(), b],
+            vec!["diff", b, good.to_str().unwrap()],
+        ] {
+            let o = wbc(&args);
+            let err = stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+            assert!(
+                err.contains(b) && !err.contains("panicked"),
+                "{args:?}: {err}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
