@@ -39,6 +39,7 @@ fn planned(task: &str) -> (TaskSpec, RobotDescription, Trajectory) {
         &desc,
         &PlanOptions {
             com_x_range_m: Some(range),
+            ..Default::default()
         },
     )
     .unwrap();
@@ -434,4 +435,114 @@ fn truncated_or_corrupt_files_are_refused_by_inspect_and_diff() {
         }
     }
     let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn lq_warns_where_qp_keeps_the_zmp_inside_and_qp_refuses_the_impossible() {
+    // The force arrives 0.2 s after the start: the LQ plan has no time to lean and its ZMP
+    // leaves the feet; the QP keeps the ZMP inside (by braking the CoM hard instead).
+    let d = scratch("fast");
+    let t1 = variant(&d, "fast1", "approach_s = 2.0", "approach_s = 0.1");
+    let text = std::fs::read_to_string(&t1)
+        .unwrap()
+        .replace("t_max_s = 2.0", "t_max_s = 0.1");
+    std::fs::write(&t1, text).unwrap();
+    let out = d.join("lq.mcap");
+    let o = wbc(&["compile", t1.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning") && stderr(&o).contains("leaves the polygon"),
+        "{}",
+        stderr(&o)
+    );
+    let out = d.join("qp.mcap");
+    let o = wbc(&[
+        "compile",
+        t1.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--solver",
+        "qp",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let c = wbc_compiler::mcap_io::read(&out).unwrap();
+    let worst = c
+        .messages("/zmp")
+        .iter()
+        .map(|(_, v)| v["support_margin"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert!(worst >= 0.02 - 1e-6, "QP margin {worst} m");
+    // A force that needs more lean than the legs give has no QP plan either.
+    let t2 = variant(&d, "heavy", "friction = 0.3", "friction = 1.2");
+    let out = d.join("heavy.mcap");
+    let o = wbc(&[
+        "compile",
+        t2.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--solver",
+        "qp",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("no CoM trajectory keeps the planned ZMP inside"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn qp_keeps_the_zmp_inside_the_margin_and_stays_close_to_lq() {
+    let path = repo("tasks/push_box_10kg.toml");
+    let (spec, _) = TaskSpec::from_file(&path).unwrap();
+    let text = std::fs::read_to_string(repo("models/hrp4.xml")).unwrap();
+    let robot = mjcf::from_str(&text).unwrap();
+    let desc = model::describe(&robot, &text, &spec.initial_key).unwrap();
+    let range = model::lean_available(
+        &robot,
+        &spec.initial_key,
+        plan::stance_feet(&spec, &desc),
+        spec.com.height_m,
+    )
+    .unwrap();
+    let lq = plan::plan(
+        &spec,
+        &desc,
+        &PlanOptions {
+            com_x_range_m: Some(range),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let qp = plan::plan(
+        &spec,
+        &desc,
+        &PlanOptions {
+            com_x_range_m: Some(range),
+            solver: plan::Solver::Qp,
+        },
+    )
+    .unwrap();
+    assert_eq!(qp.gains.solver, "qp");
+    for s in &qp.samples {
+        assert!(
+            s.zmp.support_margin >= spec.stance.margin_m - 1e-6,
+            "t = {}: margin {}",
+            s.t,
+            s.zmp.support_margin
+        );
+        assert!(s.com.pos[0] <= range.1 + 1e-6);
+    }
+    let diff = lq
+        .samples
+        .iter()
+        .zip(&qp.samples)
+        .map(|(a, b)| (a.com.pos[0] - b.com.pos[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        diff < 0.01,
+        "QP and LQ CoM differ by {diff} m on an easy task"
+    );
 }

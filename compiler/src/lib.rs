@@ -2,6 +2,7 @@
 //!
 //! - [`task`]: task specs (TOML) — what the user knows about the object and the motion.
 //! - [`preview`]: preview control of the cart-table model (thesis Eqs. 59–62).
+//! - [`qp`]: the same plan as a constrained QP over the whole horizon (clarabel).
 //! - [`plan`]: spec → reference trajectories: force profile, CoM, hands (thesis §4).
 //! - [`trajectory`]: the compiled samples.
 //! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
@@ -14,6 +15,7 @@ pub mod diff;
 pub mod mcap_io;
 pub mod plan;
 pub mod preview;
+pub mod qp;
 pub mod robot;
 pub mod task;
 pub mod trajectory;

@@ -14,9 +14,23 @@ use crate::trajectory::{
     ComRef, ForceRef, Gains, HandRef, ObjectRef, Phase, Sample, Trajectory, ZmpRef,
 };
 
+/// How the CoM is planned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Solver {
+    /// Preview control (the thesis's method): fast, unconstrained; warns when its ZMP comes
+    /// near the support polygon's edge.
+    #[default]
+    Lq,
+    /// The same cost as a QP over the whole horizon with the ZMP kept inside the support
+    /// polygon minus the margin and the CoM within the legs' reach.
+    Qp,
+}
+
 /// What the caller knows beyond the spec.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlanOptions {
+    /// LQ preview control or the constrained QP.
+    pub solver: Solver,
     /// The range of CoM x (min, max) the legs reach with the feet at the stance and the CoM
     /// at its height [m] (from the robot's kinematics and joint limits). `None`: not checked.
     pub com_x_range_m: Option<(f64, f64)>,
@@ -28,6 +42,9 @@ pub enum PlanError {
     /// The preview gains could not be computed.
     #[error(transparent)]
     Preview(#[from] PreviewError),
+    /// The constrained QP found no plan.
+    #[error(transparent)]
+    Qp(#[from] crate::qp::QpError),
     /// The stance gives no support polygon.
     #[error("stance: {0}")]
     Stance(#[from] BalanceError),
@@ -208,7 +225,36 @@ pub fn plan(
         .collect();
     let mut xs = Vec::new();
     let x0 = Vector3::new(robot.initial_com.x, 0.0, 0.0);
-    preview::run(&model, &gains, x0, &y_ref, steps, &mut xs);
+    let (com0, approach) = (robot.initial_com, spec.phases.approach_s);
+    match opts.solver {
+        Solver::Lq => preview::run(&model, &gains, x0, &y_ref, steps, &mut xs),
+        Solver::Qp => {
+            // Bounds on y_k = c x_k: the planned ZMP (y_k − z_hand F_ref / (m g)) inside the
+            // polygon's x extent at the ZMP's lateral position, minus the margin.
+            let margin = spec.stance.margin_m;
+            let mut bounds = Vec::with_capacity(steps);
+            for (k, f_ref) in force_ref.iter().enumerate().take(steps) {
+                let t = k as f64 * dt;
+                let (b, _, ddb) = min_jerk(t, approach);
+                let zmp_y =
+                    com0.y + (zmp_ref.y - com0.y) * b - z_c / G * (zmp_ref.y - com0.y) * ddb;
+                let (lo, hi) = polygon.x_extent_at(zmp_y).ok_or(crate::qp::QpError::Infeasible {
+                    status: format!("the lateral ZMP {zmp_y:.3} m is outside the support polygon at t = {t:.3} s"),
+                })?;
+                let shift = z_h * f_ref / (m * G);
+                bounds.push((lo + margin + shift, hi - margin + shift));
+            }
+            xs = crate::qp::solve(&crate::qp::QpProblem {
+                model: &model,
+                x0,
+                y_ref: &y_ref[..steps],
+                q: spec.preview.q,
+                r: spec.preview.r,
+                y_bounds: &bounds,
+                com_bounds: opts.com_x_range_m,
+            })?;
+        }
+    }
 
     // Hands' contact points.
     let active = match spec.hands.active {
@@ -231,7 +277,6 @@ pub fn plan(
     let mut warnings = Vec::new();
     let mut worst_margin: Option<(f64, f64)> = None;
     let mut lean_max: f64 = 0.0;
-    let (com0, approach) = (robot.initial_com, spec.phases.approach_s);
     for (k, x) in xs.iter().enumerate() {
         let t = k as f64 * dt;
         let in_contact = t >= tl.contact;
@@ -391,6 +436,11 @@ pub fn plan(
         samples,
         phases: tl.phases(spec.arc.is_some()),
         gains: Gains {
+            solver: match opts.solver {
+                Solver::Lq => "lq",
+                Solver::Qp => "qp",
+            }
+            .to_string(),
             g_i: gains.g_i,
             g_x: [gains.g_x[0], gains.g_x[1], gains.g_x[2]],
             g_p: gains.g_p.clone(),

@@ -5,7 +5,7 @@
 //! (Eq. 61). With the hand force, y = ZMP_x + z_hand F / (m g) (Eq. 59): tracking a y reference
 //! built from the planned force leans the CoM against the force ahead of time.
 
-use nalgebra::{Matrix1, Matrix3, Matrix4, RowVector3, Vector3, Vector4};
+use nalgebra::{Matrix1, Matrix3, Matrix4, RowVector3, SMatrix, SVector, Vector3, Vector4};
 
 /// Why gains could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -55,9 +55,46 @@ pub struct PreviewGains {
     pub g_p: Vec<f64>,
 }
 
-/// Solves the DARE P = Aᵀ P A − Aᵀ P B (R + Bᵀ P B)⁻¹ Bᵀ P A + Q by the structure-preserving
-/// doubling algorithm (quadratic convergence; Chu, Fan & Lin 2005).
+/// Solves the DARE P = Aᵀ P A − Aᵀ P B (R + Bᵀ P B)⁻¹ Bᵀ P A + Q: the structure-preserving
+/// doubling algorithm (Chu, Fan & Lin 2005) for a stabilising first guess, then Newton's
+/// method (Hewer 1971) to full precision, each step a 16 × 16 Stein equation.
 fn dare(a: &Matrix4<f64>, b: &Vector4<f64>, q: &Matrix4<f64>, r: f64) -> Option<Matrix4<f64>> {
+    let mut p = doubling(a, b, q, r)?;
+    for _ in 0..50 {
+        let s = 1.0 / (r + (b.transpose() * p * b)[0]);
+        let k = s * b.transpose() * p * a; // 1 × 4
+        let ac = a - b * k;
+        let rhs = q + k.transpose() * r * k;
+        // P = A_cᵀ P A_c + rhs  ⇔  (I − A_cᵀ ⊗ A_cᵀ) vec(P) = vec(rhs).
+        let mut m = SMatrix::<f64, 16, 16>::identity();
+        for i in 0..4 {
+            for j in 0..4 {
+                for k2 in 0..4 {
+                    for l in 0..4 {
+                        // vec index (column-major): P[k2, l] ↔ 4 l + k2; term ac[k2, i] ac[l, j].
+                        m[(4 * j + i, 4 * l + k2)] -= ac[(k2, i)] * ac[(l, j)];
+                    }
+                }
+            }
+        }
+        let v = SVector::<f64, 16>::from_column_slice(rhs.as_slice());
+        let x = m.lu().solve(&v)?;
+        let next = Matrix4::from_column_slice(x.as_slice());
+        let next = (next + next.transpose()) / 2.0;
+        let change = (next - p).norm();
+        p = next;
+        if !p.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        if change <= 1e-14 * p.norm() {
+            break;
+        }
+    }
+    Some(p)
+}
+
+/// The doubling algorithm alone (a close first guess).
+fn doubling(a: &Matrix4<f64>, b: &Vector4<f64>, q: &Matrix4<f64>, r: f64) -> Option<Matrix4<f64>> {
     let mut ak = *a;
     let mut gk = b * b.transpose() / r;
     let mut hk = *q;
@@ -117,6 +154,24 @@ impl PreviewGains {
     }
 }
 
+/// Σ aᵢ bᵢ with four running sums (in a fixed order, so results are reproducible).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for i in 0..4 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 /// Runs the preview servo from state `x0` over `steps` steps, with the output reference
 /// `y_ref` (at least `steps + N` samples; the last value is held beyond its end).
 /// Writes the state at every step (including k = 0) into `states`.
@@ -131,18 +186,17 @@ pub fn run(
     states.clear();
     states.reserve(steps);
     let n = gains.g_p.len();
+    // The reference padded with its last value, so every preview window is a plain slice.
     let last = *y_ref.last().unwrap_or(&0.0);
-    let at = |k: usize| *y_ref.get(k).unwrap_or(&last);
+    let mut padded = Vec::with_capacity(steps + n + 1);
+    padded.extend((0..steps + n + 1).map(|k| *y_ref.get(k).unwrap_or(&last)));
     let mut x = x0;
     let mut sum_e = 0.0;
     for k in 0..steps {
         states.push(x);
-        let e = (model.c * x)[0] - at(k);
+        let e = (model.c * x)[0] - padded[k];
         sum_e += e;
-        let mut preview = 0.0;
-        for j in 1..=n {
-            preview += gains.g_p[j - 1] * at(k + j);
-        }
+        let preview = dot(&gains.g_p, &padded[k + 1..k + 1 + n]);
         let u = -gains.g_i * sum_e - (gains.g_x * x)[0] - preview;
         x = model.a * x + model.b * u;
     }
@@ -168,10 +222,11 @@ mod tests {
         let s = 1.0 / (r + (bt.transpose() * p * bt)[0]);
         let rhs =
             at.transpose() * p * at - at.transpose() * p * bt * s * bt.transpose() * p * at + qt;
+        let rel = (rhs - p).norm() / p.norm();
         assert!(
-            (rhs - p).norm() < 1e-9 * p.norm(),
-            "residual {}",
-            (rhs - p).norm()
+            rel < 1e-9,
+            "relative residual {rel:e}, |P| = {:e}",
+            p.norm()
         );
     }
 
@@ -194,9 +249,11 @@ mod tests {
         );
         // The CoM starts moving before the step (preview), and the output stays near its reference.
         assert!(xs[550].x.abs() > 1e-3, "no anticipation: {}", xs[550].x);
+        // Away from the step (more than 1 s), the output sits on its reference.
         let worst = (0..steps)
+            .filter(|k| k.abs_diff(600) > 200)
             .map(|k| (y(k) - y_ref[k]).abs())
             .fold(0.0, f64::max);
-        assert!(worst < 0.02, "tracking error {worst}");
+        assert!(worst < 1e-3, "tracking error {worst}");
     }
 }

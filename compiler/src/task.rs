@@ -186,7 +186,7 @@ pub struct ArcSpec {
 }
 
 /// Stance. The support polygon follows from the model's soles placed here.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StanceSpec {
     /// Right sole frame origin (x, y) [m]; default: the model's key frame.
@@ -205,6 +205,17 @@ pub struct StanceSpec {
 
 fn default_margin() -> f64 {
     0.02
+}
+
+impl Default for StanceSpec {
+    fn default() -> Self {
+        Self {
+            right_m: None,
+            left_m: None,
+            zmp_m: None,
+            margin_m: default_margin(),
+        }
+    }
 }
 
 /// The player's hand-speed limiter, V_limit = (x_ref − x) / t (thesis Eq. 70).
@@ -506,5 +517,40 @@ impl TaskSpec {
             "[0.1, 5] s",
         )?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = "name = \"t\"\nkind = \"push\"\n[com]\nheight_m = 0.76\n[hands]\nheight_m = 1.2\ncontact_x_m = 0.3\n\
+        [object]\nmass_kg = 5.0\nfriction = 0.2\nt_max_s = 1.0\n[phases]\napproach_s = 1.0\nmove_s = 1.0\ndistance_m = 0.1\n";
+
+    #[test]
+    fn omitted_sections_take_their_documented_defaults() {
+        let s = TaskSpec::from_toml(MINIMAL, "t.toml").unwrap();
+        assert_eq!(s.dt_s, 0.005);
+        assert_eq!(s.stance.margin_m, 0.02);
+        assert_eq!(s.limiter.horizon_s, 1.0);
+        assert_eq!(
+            (s.preview.q, s.preview.r, s.preview.horizon_s),
+            (1.0, 1e-6, 1.6)
+        );
+        assert_eq!(s.hands.half_width_m, 0.15);
+        assert_eq!(s.phases.release_s, 0.4);
+        assert!((s.object.breakaway_force() - 0.2 * 5.0 * G).abs() < 1e-12);
+        assert_eq!(s.initial_key, "half_sitting");
+    }
+
+    #[test]
+    fn syntax_errors_carry_line_and_column() {
+        let text = MINIMAL.replace("[object]", "[object");
+        match TaskSpec::from_toml(&text, "t.toml") {
+            Err(TaskError::Syntax { line, column, .. }) => {
+                assert_eq!((line, column), (8, 8), "{text}")
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }

@@ -112,6 +112,8 @@ pub struct Trajectory {
 /// The planner's constants, recorded in the file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Gains {
+    /// `lq` (preview control) or `qp`.
+    pub solver: String,
     /// Preview integral gain G_I.
     pub g_i: f64,
     /// Preview state gain G_x.

@@ -268,3 +268,31 @@ pub fn hrp4_limbs(model: &RobotModel) -> (arm::ArmGeometry, leg::LegGeometry) {
         leg::LegGeometry::from_model(model, Side::Right).expect("HRP-4 right leg"),
     )
 }
+
+/// The bundled push_box_10kg task, for the compile benches.
+pub const PUSH_BOX_10KG: &str = include_str!("../../tasks/push_box_10kg.toml");
+
+/// push_box_10kg at control period `dt` [s], planned for the bundled HRP-4: the spec, the
+/// robot description and the options `wbc compile` would use.
+pub fn compile_inputs(
+    dt: f64,
+) -> (
+    wbc_compiler::task::TaskSpec,
+    wbc_compiler::robot::RobotDescription,
+    wbc_compiler::plan::PlanOptions,
+) {
+    let mut spec = wbc_compiler::task::TaskSpec::from_toml(PUSH_BOX_10KG, "push_box_10kg.toml")
+        .expect("bundled task");
+    spec.dt_s = dt;
+    let model = RobotModel::hrp4();
+    let desc = crate::model::describe(&model, crate::assets::HRP4.text, &spec.initial_key)
+        .expect("HRP-4 describes");
+    let feet = wbc_compiler::plan::stance_feet(&spec, &desc);
+    let range = crate::model::lean_available(&model, &spec.initial_key, feet, spec.com.height_m)
+        .expect("HRP-4 stands");
+    let opts = wbc_compiler::plan::PlanOptions {
+        com_x_range_m: Some(range),
+        ..Default::default()
+    };
+    (spec, desc, opts)
+}

@@ -14,6 +14,16 @@ use super::{Outcome, emit, emit_json};
 
 #[derive(Subcommand)]
 pub enum BenchCommand {
+    /// Planning push_box_10kg (preview control, hands, checks; no file writing) at 5 ms and
+    /// 1 ms control periods, and the process's peak memory.
+    Compile {
+        /// Timed runs per configuration; the median is reported.
+        #[arg(long, default_value_t = 51)]
+        rounds: usize,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Closed-form arm and leg IK, whole-body FK + momentum matrices, and the iterative IK
     /// baseline at 10/50/100 iterations (HRP-4's right limbs; medians per call).
     Ik {
@@ -66,8 +76,89 @@ struct IkBench {
 
 const ITERATIONS: [usize; 3] = [10, 50, 100];
 
+/// `wbc bench compile` results.
+#[derive(Debug, Serialize)]
+struct CompileBench {
+    rounds: usize,
+    /// push_box_10kg at dt = 5 ms: median time to plan [ms].
+    lq_5ms_ms: f64,
+    /// The same at dt = 1 ms [ms].
+    lq_1ms_ms: f64,
+    /// `--solver qp` at dt = 5 ms [ms].
+    qp_5ms_ms: f64,
+    /// Samples planned at 5 ms and at 1 ms.
+    samples: [usize; 2],
+    /// Peak resident memory of this process [MB].
+    peak_memory_mb: Option<f64>,
+}
+
+/// Peak resident set size [MB] (Linux: VmHWM).
+fn peak_memory_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+fn compile_bench(rounds: usize) -> CompileBench {
+    let time = |dt: f64, solver: wbc_compiler::plan::Solver| {
+        let (spec, desc, mut opts) = bench::compile_inputs(dt);
+        opts.solver = solver;
+        let samples = wbc_compiler::plan::plan(&spec, &desc, &opts).map_or(0, |t| t.samples.len());
+        let t = bench::time_calls(&[()], rounds, |_| {
+            black_box(wbc_compiler::plan::plan(&spec, &desc, &opts)).ok();
+        });
+        (t.median_ns * 1e-6, samples)
+    };
+    use wbc_compiler::plan::Solver;
+    let (lq_5ms_ms, n5) = time(0.005, Solver::Lq);
+    let (lq_1ms_ms, n1) = time(0.001, Solver::Lq);
+    let (qp_5ms_ms, _) = time(0.005, Solver::Qp);
+    CompileBench {
+        rounds,
+        lq_5ms_ms,
+        lq_1ms_ms,
+        qp_5ms_ms,
+        samples: [n5, n1],
+        peak_memory_mb: peak_memory_mb(),
+    }
+}
+
 pub fn run(cmd: BenchCommand) -> Result<Outcome> {
     match cmd {
+        BenchCommand::Compile { rounds, json } => {
+            if rounds == 0 || rounds > 10_000 {
+                bail!("--rounds = {rounds} is outside the allowed range [1, 10000]");
+            }
+            let r = compile_bench(rounds);
+            if json {
+                emit_json(&r)?;
+            } else {
+                let mut o = String::new();
+                w!(o, "planning push_box_10kg, median of {} runs", r.rounds);
+                w!(
+                    o,
+                    "  LQ preview, dt = 5 ms   {:>8.3} ms   ({} samples)",
+                    r.lq_5ms_ms,
+                    r.samples[0]
+                );
+                w!(
+                    o,
+                    "  LQ preview, dt = 1 ms   {:>8.3} ms   ({} samples)",
+                    r.lq_1ms_ms,
+                    r.samples[1]
+                );
+                w!(o, "  QP, dt = 5 ms           {:>8.3} ms", r.qp_5ms_ms);
+                w!(
+                    o,
+                    "peak memory               {}",
+                    r.peak_memory_mb
+                        .map_or("-".into(), |m| format!("{m:.1} MB"))
+                );
+                emit(&o)?;
+            }
+            Ok(Outcome::Success)
+        }
         BenchCommand::Ik {
             targets,
             rounds,

@@ -17,6 +17,10 @@ pub struct CompileArgs {
     /// The MCAP file to write (written atomically: nothing is left on failure).
     #[arg(short, long)]
     pub output: PathBuf,
+    /// How the CoM is planned: `lq`, the thesis's preview control, or `qp`, the same cost over
+    /// the whole horizon with the ZMP kept inside the support polygon (clarabel).
+    #[arg(long, value_enum, default_value_t = SolverArg::Lq)]
+    pub solver: SolverArg,
     /// Compile even when balancing the force needs more lean than the legs allow (a warning
     /// instead of an error), e.g. to play the thesis's heavy-box experiments.
     #[arg(long)]
@@ -24,6 +28,25 @@ pub struct CompileArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--solver`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum SolverArg {
+    /// Preview control.
+    Lq,
+    /// Constrained QP.
+    Qp,
+}
+
+/// How the QP plan differs from the LQ one.
+#[derive(Serialize)]
+struct QpVsLq {
+    /// Largest |x_com(QP) − x_com(LQ)| [m].
+    com_x_max_diff_m: f64,
+    /// Smallest ZMP margin of each [m].
+    zmp_margin_min_lq_m: f64,
+    zmp_margin_min_qp_m: f64,
 }
 
 #[derive(Serialize)]
@@ -39,7 +62,16 @@ struct Summary {
     com_x_range_m: (f64, f64),
     zmp_margin_min_m: f64,
     force_reference_peak_n: f64,
+    solver: String,
+    qp_vs_lq: Option<QpVsLq>,
     warnings: Vec<String>,
+}
+
+fn min_margin(t: &wbc_compiler::trajectory::Trajectory) -> f64 {
+    t.samples
+        .iter()
+        .map(|s| s.zmp.support_margin)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// A compiled task and what it was made from.
@@ -58,7 +90,7 @@ pub struct Compiled {
 
 /// Reads the task and its robot and plans. With `allow_infeasible`, a lean beyond what the
 /// legs reach is a warning in the trajectory instead of an error.
-pub fn compile_task(path: &Path, allow_infeasible: bool) -> Result<Compiled> {
+pub fn compile_task(path: &Path, allow_infeasible: bool, solver: plan::Solver) -> Result<Compiled> {
     let (spec, source) = TaskSpec::from_file(path)?;
     let model_path = path.parent().unwrap_or(Path::new(".")).join(&spec.model);
     let text = std::fs::read_to_string(&model_path).with_context(|| {
@@ -81,11 +113,19 @@ pub fn compile_task(path: &Path, allow_infeasible: bool) -> Result<Compiled> {
             )
         })?;
     let opts = plan::PlanOptions {
+        solver,
         com_x_range_m: Some(range),
     };
     let traj = match plan::plan(&spec, &desc, &opts) {
         Err(e @ plan::PlanError::InfeasibleLean { .. }) if allow_infeasible => {
-            let mut t = plan::plan(&spec, &desc, &plan::PlanOptions::default())?;
+            let mut t = plan::plan(
+                &spec,
+                &desc,
+                &plan::PlanOptions {
+                    solver,
+                    com_x_range_m: None,
+                },
+            )?;
             t.warnings
                 .push(format!("compiled with --allow-infeasible: {e}"));
             t
@@ -108,7 +148,30 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
         robot: desc,
         traj,
         com_x_range: range,
-    } = compile_task(&args.task, args.allow_infeasible)?;
+    } = compile_task(
+        &args.task,
+        args.allow_infeasible,
+        match args.solver {
+            SolverArg::Lq => plan::Solver::Lq,
+            SolverArg::Qp => plan::Solver::Qp,
+        },
+    )?;
+    let qp_vs_lq = match args.solver {
+        SolverArg::Lq => None,
+        SolverArg::Qp => {
+            let lq = compile_task(&args.task, true, plan::Solver::Lq)?.traj;
+            Some(QpVsLq {
+                com_x_max_diff_m: lq
+                    .samples
+                    .iter()
+                    .zip(&traj.samples)
+                    .map(|(a, b)| (a.com.pos[0] - b.com.pos[0]).abs())
+                    .fold(0.0, f64::max),
+                zmp_margin_min_lq_m: min_margin(&lq),
+                zmp_margin_min_qp_m: min_margin(&traj),
+            })
+        }
+    };
     let bytes = mcap_io::to_bytes(&spec, &source, &desc, &traj).map_err(anyhow::Error::msg)?;
     mcap_io::write_atomic(&args.output, &bytes)?;
     for w in &traj.warnings {
@@ -124,16 +187,14 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
         robot_mass_kg: desc.mass_kg,
         lean_max_m: traj.gains.lean_max_m,
         com_x_range_m: range,
-        zmp_margin_min_m: traj
-            .samples
-            .iter()
-            .map(|s| s.zmp.support_margin)
-            .fold(f64::INFINITY, f64::min),
+        zmp_margin_min_m: min_margin(&traj),
         force_reference_peak_n: traj
             .samples
             .iter()
             .map(|s| s.force.reference.abs())
             .fold(0.0, f64::max),
+        solver: traj.gains.solver.clone(),
+        qp_vs_lq,
         warnings: traj.warnings.clone(),
     };
     if args.json {
@@ -171,6 +232,15 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
             "ZMP margin    {:.4} m min (planned ZMP inside the support polygon)",
             summary.zmp_margin_min_m
         );
+        if let Some(d) = &summary.qp_vs_lq {
+            w!(
+                o,
+                "QP vs LQ      CoM x differs by {:.4} m at most; ZMP margin min {:.4} m (QP) vs {:.4} m (LQ)",
+                d.com_x_max_diff_m,
+                d.zmp_margin_min_qp_m,
+                d.zmp_margin_min_lq_m
+            );
+        }
         emit(&o)?;
     }
     Ok(Outcome::Success)

@@ -103,6 +103,29 @@ impl ConvexPolygon {
         if inside { nearest } else { -nearest }
     }
 
+    /// Where the horizontal line at `y` crosses the polygon: (x_min, x_max) [m], or `None` when
+    /// it misses.
+    pub fn x_extent_at(&self, y: f64) -> Option<(f64, f64)> {
+        let v = &self.vertices;
+        let n = v.len();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..n {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            if (a.y - y) * (b.y - y) <= 0.0 {
+                let x = if (b.y - a.y).abs() < EPS {
+                    lo = lo.min(a.x.min(b.x));
+                    hi = hi.max(a.x.max(b.x));
+                    continue;
+                } else {
+                    a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x)
+                };
+                lo = lo.min(x);
+                hi = hi.max(x);
+            }
+        }
+        (lo <= hi).then_some((lo, hi))
+    }
+
     /// Whether `p` lies inside or on the boundary.
     pub fn contains(&self, p: &Vector2<f64>) -> bool {
         self.signed_distance(p) >= 0.0
@@ -170,6 +193,14 @@ mod tests {
         // Outside a corner, the distance is to the corner.
         assert!((p.signed_distance(&v(2.0, 2.0)) + 2f64.sqrt()).abs() < 1e-12);
         assert!(p.contains(&v(1.0, 0.5)));
+    }
+
+    #[test]
+    fn x_extent_of_a_square() {
+        let p = square();
+        assert_eq!(p.x_extent_at(0.5), Some((0.0, 1.0)));
+        assert_eq!(p.x_extent_at(1.0), Some((0.0, 1.0)));
+        assert_eq!(p.x_extent_at(1.5), None);
     }
 
     #[test]
