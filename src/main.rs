@@ -32,6 +32,8 @@ enum Command {
     Inspect(cli::inspect::InspectArgs),
     /// Compare two trajectory files field by field; exit 0 within tolerance, 1 not, 2 unreadable.
     Diff(cli::diff::DiffArgs),
+    /// Plot CoM, ZMP, hand force and hands over time as SVG.
+    Plot(cli::plot::PlotArgs),
     /// Inspect robot models.
     #[command(subcommand)]
     Model(cli::model::ModelCommand),
@@ -50,6 +52,7 @@ fn main() -> ExitCode {
         Command::Compile(c) => cli::compile::run(c),
         Command::Inspect(c) => cli::inspect::run(c),
         Command::Diff(c) => cli::diff::run(c),
+        Command::Plot(c) => cli::plot::run(c),
         Command::Model(c) => cli::model::run(c),
         Command::Sim(c) => cli::sim::run(c),
     };

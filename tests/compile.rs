@@ -546,3 +546,41 @@ fn qp_keeps_the_zmp_inside_the_margin_and_stays_close_to_lq() {
         "QP and LQ CoM differ by {diff} m on an easy task"
     );
 }
+
+#[test]
+fn plot_draws_the_three_panels_and_refuses_bad_files() {
+    let d = scratch("plot");
+    let mcap = d.join("p.mcap");
+    let o = wbc(&[
+        "compile",
+        repo("tasks/push_box_10kg.toml").to_str().unwrap(),
+        "-o",
+        mcap.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = d.join("p.svg");
+    let o = wbc(&["plot", mcap.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+    for needle in [
+        "push_box_10kg: CoM and ZMP along x",
+        "hand force on the object",
+        "hands along x",
+        "F [N]",
+        "t [s]",
+    ] {
+        assert!(text.contains(needle), "{needle} missing from the SVG");
+    }
+    assert!(
+        text.matches("<polyline").count() >= 7,
+        "expected the seven curves"
+    );
+    let bad = d.join("bad.mcap");
+    std::fs::write(&bad, b"\x89MCAP0\r\ngarbage").unwrap();
+    let out = d.join("bad.svg");
+    let o = wbc(&["plot", bad.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&d);
+}

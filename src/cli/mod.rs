@@ -16,6 +16,7 @@ pub mod compile;
 pub mod diff;
 pub mod inspect;
 pub mod model;
+pub mod plot;
 pub mod sim;
 
 use std::process::ExitCode;

@@ -1,0 +1,187 @@
+//! `wbc plot`: CoM, ZMP and hand force over time from a trajectory or log file, as SVG (the
+//! layout of thesis Figs. 17, 18 and 22).
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use plotters::prelude::*;
+use wbc_compiler::mcap_io;
+
+use super::Outcome;
+
+/// `wbc plot` arguments.
+#[derive(clap::Args)]
+pub struct PlotArgs {
+    /// An MCAP file written by `wbc compile` (or `wbc play --log`).
+    pub file: PathBuf,
+    /// The SVG to write (atomically).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Width × height in pixels.
+    #[arg(long, default_value_t = 900)]
+    pub width: u32,
+    #[arg(long, default_value_t = 900)]
+    pub height: u32,
+}
+
+/// One curve: label, colour, (t [s], value) points.
+type Curve = (&'static str, RGBColor, Vec<(f64, f64)>);
+
+fn series(c: &mcap_io::McapContents, topic: &str, path: &[&str]) -> Vec<(f64, f64)> {
+    c.messages(topic)
+        .iter()
+        .filter_map(|(t, v)| {
+            let mut v = v;
+            for p in path {
+                v = match p.parse::<usize>() {
+                    Ok(i) => v.get(i)?,
+                    Err(_) => v.get(*p)?,
+                };
+            }
+            Some((*t as f64 * 1e-9, v.as_f64()?))
+        })
+        .collect()
+}
+
+fn panel(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    title: &str,
+    unit: &str,
+    curves: &[Curve],
+) -> Result<()> {
+    let pts = curves.iter().flat_map(|c| c.2.iter());
+    let (mut t0, mut t1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (t, y) in pts {
+        t0 = t0.min(*t);
+        t1 = t1.max(*t);
+        y0 = y0.min(*y);
+        y1 = y1.max(*y);
+    }
+    if !t0.is_finite() {
+        return Ok(());
+    }
+    let pad = ((y1 - y0) * 0.08).max(1e-3);
+    let e = |x: DrawingAreaErrorKind<std::io::Error>| anyhow::anyhow!("drawing: {x}");
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(70)
+        .build_cartesian_2d(t0..t1.max(t0 + 1e-3), (y0 - pad)..(y1 + pad))
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(unit)
+        .draw()
+        .map_err(e)?;
+    for (label, colour, data) in curves {
+        let c = *colour;
+        chart
+            .draw_series(LineSeries::new(data.iter().copied(), c.stroke_width(2)))
+            .map_err(e)?
+            .label(*label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}
+
+pub fn run(args: PlotArgs) -> Result<Outcome> {
+    if !(200..=8000).contains(&args.width) || !(200..=8000).contains(&args.height) {
+        bail!(
+            "--width/--height = {}×{} is outside the allowed range [200, 8000] px",
+            args.width,
+            args.height
+        );
+    }
+    let c = mcap_io::read(&args.file)?;
+    let name = c
+        .metadata
+        .get(mcap_io::METADATA_NAME)
+        .and_then(|m| m.get("task_name"))
+        .cloned()
+        .unwrap_or_else(|| args.file.display().to_string());
+    let blue = RGBColor(31, 119, 180);
+    let orange = RGBColor(255, 127, 14);
+    let green = RGBColor(44, 160, 44);
+    let red = RGBColor(214, 39, 40);
+    let com = vec![
+        ("CoM x (reference)", blue, series(&c, "/com", &["pos", "0"])),
+        (
+            "ZMP x (planned)",
+            orange,
+            series(&c, "/zmp", &["planned", "0"]),
+        ),
+        (
+            "ZMP x (reference)",
+            green,
+            series(&c, "/zmp", &["reference", "0"]),
+        ),
+    ];
+    let force = vec![
+        (
+            "force (reference)",
+            blue,
+            series(&c, "/force", &["reference"]),
+        ),
+        (
+            "force (planned, Eq. 64)",
+            orange,
+            series(&c, "/force", &["planned"]),
+        ),
+    ];
+    let hands = vec![
+        (
+            "right hand x",
+            red,
+            series(&c, "/hand/right", &["pos", "0"]),
+        ),
+        ("left hand x", blue, series(&c, "/hand/left", &["pos", "0"])),
+    ];
+    if com
+        .iter()
+        .chain(&force)
+        .chain(&hands)
+        .all(|c| c.2.is_empty())
+    {
+        bail!(
+            "{}: no /com, /zmp, /force or /hand channel to plot",
+            args.file.display()
+        );
+    }
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (args.width, args.height)).into_drawing_area();
+        root.fill(&WHITE)
+            .map_err(|x| anyhow::anyhow!("drawing: {x}"))?;
+        let rows = root.split_evenly((3, 1));
+        panel(
+            &rows[0],
+            &format!("{name}: CoM and ZMP along x"),
+            "x [m]",
+            &com,
+        )?;
+        panel(
+            &rows[1],
+            "hand force on the object along x (push > 0)",
+            "F [N]",
+            &force,
+        )?;
+        panel(&rows[2], "hands along x", "x [m]", &hands)?;
+        root.present()
+            .map_err(|x| anyhow::anyhow!("drawing: {x}"))?;
+    }
+    mcap_io::write_atomic(&args.output, svg.as_bytes())?;
+    Ok(Outcome::Success)
+}
