@@ -584,3 +584,69 @@ fn plot_draws_the_three_panels_and_refuses_bad_files() {
     assert!(!out.exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn kick_moves_the_com_onto_the_stance_foot_and_swings_the_other() {
+    let d = scratch("kick");
+    let out = d.join("kick.mcap");
+    let o = wbc(&[
+        "compile",
+        repo("tasks/kick.toml").to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let c = wbc_compiler::mcap_io::read(&out).unwrap();
+    let com = c.messages("/com");
+    let right = c.messages("/foot/right");
+    let left = c.messages("/foot/left");
+    assert_eq!(com.len(), 901);
+    let v = |m: &serde_json::Value, f: &str, i: usize| m[f][i].as_f64().unwrap();
+    // The stance (right) foot never moves; the CoM ends above it by 1 s.
+    let r0 = &right[0].1;
+    for (_, r) in right {
+        assert_eq!(r["pos"], r0["pos"]);
+        assert_eq!(r["support"], true);
+    }
+    let at = |t: f64| {
+        com.iter()
+            .position(|(ns, _)| *ns as f64 * 1e-9 >= t - 1e-9)
+            .unwrap()
+    };
+    // (Above the centre of the right sole's box, 0.01 m outward of the sole frame.)
+    let dy = v(&com[at(1.0)].1, "pos", 1) - v(r0, "pos", 1);
+    assert!(
+        (dy + 0.01).abs() < 1e-9,
+        "CoM y {dy} m from the right sole frame"
+    );
+    // The left foot: raised by 2 s, behind by 3 s, kicked forward by 4 s.
+    let (l0, l2, l3, l4) = (
+        &left[0].1,
+        &left[at(2.0)].1,
+        &left[at(3.0)].1,
+        &left[at(4.0)].1,
+    );
+    assert!((v(l2, "pos", 2) - v(l0, "pos", 2) - 0.08).abs() < 1e-9);
+    assert!((v(l3, "pos", 0) - v(l0, "pos", 0) + 0.12).abs() < 1e-9);
+    assert!((v(l4, "pos", 0) - v(l0, "pos", 0) - 0.20).abs() < 1e-9);
+    assert_eq!(l2["support"], false);
+    // Bad kick fields are refused like any other.
+    let text = std::fs::read_to_string(repo("tasks/kick.toml"))
+        .unwrap()
+        .replace("raise_m = 0.08", "raise_m = 0.8");
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, text).unwrap();
+    let o = wbc(&[
+        "compile",
+        bad.to_str().unwrap(),
+        "-o",
+        d.join("b.mcap").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("kick.raise_m") && stderr(&o).contains("(0, 0.3] m"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

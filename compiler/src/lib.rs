@@ -5,6 +5,7 @@
 //! - [`qp`]: the same plan as a constrained QP over the whole horizon (clarabel).
 //! - [`plan`]: spec → reference trajectories: force profile, CoM, hands (thesis §4).
 //! - [`trajectory`]: the compiled samples.
+//! - [`kick`]: the kicking motion of the RMC experiment (thesis §6.1).
 //! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
 //! - [`mcap_io`]: the MCAP file: writing (deterministic, atomic), reading, comparing.
 //! - [`robot`]: what the planner needs to know about the robot.
@@ -12,6 +13,7 @@
 
 pub mod balance;
 pub mod diff;
+pub mod kick;
 pub mod mcap_io;
 pub mod plan;
 pub mod preview;

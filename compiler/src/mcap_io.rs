@@ -94,6 +94,98 @@ fn ns(t: f64) -> u64 {
     (t * 1e9).round().max(0.0) as u64
 }
 
+/// An MCAP file of JSON channels being written in memory, deterministically: no wall-clock
+/// time anywhere, log times as given.
+pub struct JsonMcap {
+    w: mcap::Writer<Cursor<Vec<u8>>>,
+    ids: Vec<u16>,
+    seq: Vec<u32>,
+}
+
+impl JsonMcap {
+    /// A file with these (topic, schema name, JSON schema) channels.
+    pub fn new(channels: &[(&str, &str, &str)]) -> Result<Self, String> {
+        let e = |x: mcap::McapError| x.to_string();
+        let opts = mcap::WriteOptions::new()
+            .compression(None)
+            .profile("")
+            .library(format!("wbc-compiler {}", env!("CARGO_PKG_VERSION")));
+        let mut w = opts.create(Cursor::new(Vec::new())).map_err(e)?;
+        let mut ids = Vec::new();
+        for (topic, schema_name, schema) in channels {
+            let sid = w
+                .add_schema(schema_name, "jsonschema", schema.as_bytes())
+                .map_err(e)?;
+            ids.push(
+                w.add_channel(sid, topic, "json", &BTreeMap::new())
+                    .map_err(e)?,
+            );
+        }
+        let seq = vec![0; ids.len()];
+        Ok(Self { w, ids, seq })
+    }
+
+    /// Writes `msg` as JSON on channel `ch` (its index in the list given to [`JsonMcap::new`])
+    /// at trajectory time `t` [s].
+    pub fn put<T: Serialize>(&mut self, ch: usize, t: f64, msg: &T) -> Result<(), String> {
+        let data = serde_json::to_vec(msg).map_err(|x| x.to_string())?;
+        let header = mcap::records::MessageHeader {
+            channel_id: self.ids[ch],
+            sequence: self.seq[ch],
+            log_time: ns(t),
+            publish_time: ns(t),
+        };
+        self.seq[ch] += 1;
+        self.w
+            .write_to_known_channel(&header, &data)
+            .map_err(|x| x.to_string())
+    }
+
+    /// Adds the metadata record `name` and returns the file's bytes.
+    pub fn finish(
+        mut self,
+        name: &str,
+        metadata: BTreeMap<String, String>,
+    ) -> Result<Vec<u8>, String> {
+        let e = |x: mcap::McapError| x.to_string();
+        self.w
+            .write_metadata(&mcap::records::Metadata {
+                name: name.to_string(),
+                metadata,
+            })
+            .map_err(e)?;
+        self.w.finish().map_err(e)?;
+        Ok(self.w.into_inner().into_inner())
+    }
+}
+
+/// The metadata every compiled file carries: the task (name, kind, full source and its
+/// SHA-256), the compiler version, dt and the robot.
+pub fn task_metadata(
+    name: &str,
+    kind: &str,
+    source: &str,
+    dt: f64,
+    duration: f64,
+    robot: &RobotDescription,
+) -> BTreeMap<String, String> {
+    let mut meta = BTreeMap::new();
+    let mut add = |k: &str, v: String| {
+        meta.insert(k.to_string(), v);
+    };
+    add("task_name", name.to_string());
+    add("task_kind", kind.to_string());
+    add("task_source", source.to_string());
+    add("task_sha256", sha256_hex(source.as_bytes()));
+    add("compiler_version", env!("CARGO_PKG_VERSION").to_string());
+    add("dt_s", format!("{dt}"));
+    add("duration_s", format!("{duration}"));
+    add("model_name", robot.model_name.clone());
+    add("model_sha256", robot.model_sha256.clone());
+    add("robot_mass_kg", format!("{}", robot.mass_kg));
+    meta
+}
+
 /// The compiled file's bytes.
 pub fn to_bytes(
     spec: &TaskSpec,
@@ -101,74 +193,35 @@ pub fn to_bytes(
     robot: &RobotDescription,
     traj: &Trajectory,
 ) -> Result<Vec<u8>, String> {
-    let e = |x: mcap::McapError| x.to_string();
-    let opts = mcap::WriteOptions::new()
-        .compression(None)
-        .profile("")
-        .library(format!("wbc-compiler {}", env!("CARGO_PKG_VERSION")));
-    let mut w = opts.create(Cursor::new(Vec::new())).map_err(e)?;
-    let mut ids = Vec::new();
-    for (topic, schema_name, schema) in CHANNELS {
-        let sid = w
-            .add_schema(schema_name, "jsonschema", schema.as_bytes())
-            .map_err(e)?;
-        ids.push(
-            w.add_channel(sid, topic, "json", &BTreeMap::new())
-                .map_err(e)?,
-        );
-    }
-    let mut seq = [0u32; 7];
-    let mut put = |w: &mut mcap::Writer<Cursor<Vec<u8>>>,
-                   ch: usize,
-                   t: f64,
-                   msg: &dyn erased::Json|
-     -> Result<(), String> {
-        let data = msg.json().map_err(|x| x.to_string())?;
-        let header = mcap::records::MessageHeader {
-            channel_id: ids[ch],
-            sequence: seq[ch],
-            log_time: ns(t),
-            publish_time: ns(t),
-        };
-        seq[ch] += 1;
-        w.write_to_known_channel(&header, &data)
-            .map_err(|x| x.to_string())
-    };
+    let mut f = JsonMcap::new(CHANNELS)?;
     let mut phase = 0;
     for s in &traj.samples {
         while phase < traj.phases.len() && traj.phases[phase].start <= s.t + 1e-12 {
-            put(&mut w, 6, s.t, &traj.phases[phase])?;
+            f.put(6, s.t, &traj.phases[phase])?;
             phase += 1;
         }
-        put(&mut w, 0, s.t, &s.com)?;
-        put(&mut w, 1, s.t, &s.zmp)?;
-        put(&mut w, 2, s.t, &s.force)?;
-        put(&mut w, 3, s.t, &s.hands[0])?;
-        put(&mut w, 4, s.t, &s.hands[1])?;
-        put(&mut w, 5, s.t, &s.object)?;
+        f.put(0, s.t, &s.com)?;
+        f.put(1, s.t, &s.zmp)?;
+        f.put(2, s.t, &s.force)?;
+        f.put(3, s.t, &s.hands[0])?;
+        f.put(4, s.t, &s.hands[1])?;
+        f.put(5, s.t, &s.object)?;
     }
-    let json = |v: &dyn erased::Json| {
-        v.json()
-            .map(|b| String::from_utf8_lossy(&b).into_owned())
-            .unwrap_or_default()
+    let kind = match spec.kind {
+        crate::task::TaskKind::Push => "push",
+        crate::task::TaskKind::Pull => "pull",
     };
-    let mut meta = BTreeMap::new();
+    let mut meta = task_metadata(
+        &spec.name,
+        kind,
+        source,
+        traj.dt,
+        traj.samples.last().map_or(0.0, |s| s.t),
+        robot,
+    );
     let mut add = |k: &str, v: String| {
         meta.insert(k.to_string(), v);
     };
-    add("task_name", spec.name.clone());
-    add("task_kind", json(&spec.kind));
-    add("task_source", source.to_string());
-    add("task_sha256", sha256_hex(source.as_bytes()));
-    add("compiler_version", env!("CARGO_PKG_VERSION").to_string());
-    add("dt_s", format!("{}", traj.dt));
-    add(
-        "duration_s",
-        format!("{}", traj.samples.last().map_or(0.0, |s| s.t)),
-    );
-    add("model_name", robot.model_name.clone());
-    add("model_sha256", robot.model_sha256.clone());
-    add("robot_mass_kg", format!("{}", robot.mass_kg));
     add("com_height_m", format!("{}", spec.com.height_m));
     add("hand_height_m", format!("{}", spec.hands.height_m));
     add("limiter_horizon_s", format!("{}", spec.limiter.horizon_s));
@@ -176,25 +229,7 @@ pub fn to_bytes(
     add("gains", json(&traj.gains));
     add("phases", json(&traj.phases));
     add("warnings", json(&traj.warnings));
-    w.write_metadata(&mcap::records::Metadata {
-        name: METADATA_NAME.to_string(),
-        metadata: meta,
-    })
-    .map_err(e)?;
-    w.finish().map_err(e)?;
-    Ok(w.into_inner().into_inner())
-}
-
-mod erased {
-    /// Object-safe JSON serialisation.
-    pub trait Json {
-        fn json(&self) -> serde_json::Result<Vec<u8>>;
-    }
-    impl<T: serde::Serialize> Json for T {
-        fn json(&self) -> serde_json::Result<Vec<u8>> {
-            serde_json::to_vec(self)
-        }
-    }
+    f.finish(METADATA_NAME, meta)
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename.

@@ -50,6 +50,8 @@ pub struct RobotDescription {
     pub soles: [SoleOutline; 2],
     /// Right, left sole frame origins (x, y) in the initial posture [m].
     pub initial_feet: [Vector2<f64>; 2],
+    /// Right, left sole frame heights in the initial posture [m].
+    pub initial_sole_height: [f64; 2],
     /// Whole-body CoM in the initial posture [m].
     pub initial_com: Vector3<f64>,
     /// Right, left hand poses in the initial posture.

@@ -335,18 +335,41 @@ fn check(
     }
 }
 
+/// Deserialises TOML, with the line and column of any error.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &str,
+) -> Result<T, TaskError> {
+    toml::from_str(text).map_err(|e| {
+        let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
+        TaskError::Syntax {
+            path: path.to_string(),
+            line,
+            column,
+            message: e.message().trim().to_string(),
+        }
+    })
+}
+
+/// The `kind` of a task file, read before the rest (push and pull tasks and kick tasks have
+/// different fields).
+pub fn kind_of(text: &str, path: &str) -> Result<String, TaskError> {
+    let table: toml::Table = parse_toml(text, path)?;
+    match table.get("kind").and_then(|k| k.as_str()) {
+        Some(k) => Ok(k.to_string()),
+        None => Err(TaskError::Syntax {
+            path: path.to_string(),
+            line: 1,
+            column: 1,
+            message: "missing field `kind` (push, pull or kick)".into(),
+        }),
+    }
+}
+
 impl TaskSpec {
     /// Parses and validates TOML text; `path` is only used in messages.
     pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
-        let spec: TaskSpec = toml::from_str(text).map_err(|e| {
-            let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
-            TaskError::Syntax {
-                path: path.to_string(),
-                line,
-                column,
-                message: e.message().trim().to_string(),
-            }
-        })?;
+        let spec: TaskSpec = parse_toml(text, path)?;
         spec.validate()?;
         Ok(spec)
     }

@@ -141,7 +141,63 @@ pub fn compile_task(path: &Path, allow_infeasible: bool, solver: plan::Solver) -
     })
 }
 
+/// A kick task (thesis §6.1): CoM and feet references, no object.
+fn run_kick(args: &CompileArgs, text: &str) -> Result<Outcome> {
+    let path = &args.task;
+    let spec = wbc_compiler::kick::KickSpec::from_toml(text, &path.display().to_string())?;
+    let model_path = path.parent().unwrap_or(Path::new(".")).join(&spec.model);
+    let model_text = std::fs::read_to_string(&model_path).with_context(|| {
+        format!(
+            "model = {:?}: cannot read {}",
+            spec.model,
+            model_path.display()
+        )
+    })?;
+    let robot =
+        mjcf::from_str(&model_text).with_context(|| format!("model {}", model_path.display()))?;
+    let desc = model::describe(&robot, &model_text, &spec.initial_key)
+        .with_context(|| format!("model {}", model_path.display()))?;
+    let traj = wbc_compiler::kick::plan(&spec, &desc);
+    let bytes =
+        wbc_compiler::kick::to_bytes(&spec, text, &desc, &traj).map_err(anyhow::Error::msg)?;
+    mcap_io::write_atomic(&args.output, &bytes)?;
+    let duration = traj.samples.last().map_or(0.0, |s| s.t);
+    if args.json {
+        emit_json(&serde_json::json!({
+            "task": spec.name,
+            "output": args.output.display().to_string(),
+            "samples": traj.samples.len(),
+            "dt_s": traj.dt,
+            "duration_s": duration,
+            "bytes": bytes.len(),
+        }))?;
+    } else {
+        let mut o = String::new();
+        w!(
+            o,
+            "compiled '{}' → {} ({} bytes)",
+            spec.name,
+            args.output.display(),
+            bytes.len()
+        );
+        w!(
+            o,
+            "samples       {} × {} s = {:.3} s",
+            traj.samples.len(),
+            traj.dt,
+            duration
+        );
+        emit(&o)?;
+    }
+    Ok(Outcome::Success)
+}
+
 pub fn run(args: CompileArgs) -> Result<Outcome> {
+    let text = std::fs::read_to_string(&args.task)
+        .with_context(|| format!("cannot read {}", args.task.display()))?;
+    if wbc_compiler::task::kind_of(&text, &args.task.display().to_string())? == "kick" {
+        return run_kick(&args, &text);
+    }
     let Compiled {
         spec,
         source,

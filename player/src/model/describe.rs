@@ -60,6 +60,7 @@ pub fn describe(
         half: Vector2::zeros(),
     }; 2];
     let mut feet = [Vector2::zeros(); 2];
+    let mut sole_z = [0.0; 2];
     let mut hands = [HandPose {
         pos: Vector3::zeros(),
         quat: [1.0, 0.0, 0.0, 0.0],
@@ -79,7 +80,9 @@ pub fn describe(
             centre: centre.xy(),
             half: b.half.xy(),
         };
-        feet[i] = site_pose(model, &data, sole).0.xy();
+        let p_sole = site_pose(model, &data, sole).0;
+        feet[i] = p_sole.xy();
+        sole_z[i] = p_sole.z;
         let (p, r) = site_pose(model, &data, site(format!("{s}_hand"))?);
         let q = UnitQuaternion::from_matrix(&r);
         hands[i] = HandPose {
@@ -93,6 +96,7 @@ pub fn describe(
         mass_kg: model.mass,
         soles,
         initial_feet: feet,
+        initial_sole_height: sole_z,
         initial_com: data.com(),
         initial_hands: hands,
     })

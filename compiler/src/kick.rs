@@ -1,0 +1,357 @@
+//! The kicking motion of the thesis's RMC experiment (§6.1, Table 4): 0–1 s the CoM moves
+//! onto the stance foot, 1–2 s the swing foot rises, 2–3 s it moves behind, 3–4 s it kicks.
+//! References for the CoM and both feet, for the RMC benches and the player.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::mcap_io::{self, JsonMcap};
+use crate::robot::RobotDescription;
+use crate::task::{G, TaskError};
+use crate::trajectory::{ComRef, Phase};
+
+/// Which foot stands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Foot {
+    /// The right foot.
+    Right,
+    /// The left foot.
+    Left,
+}
+
+/// A kick task (`kind = "kick"`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KickSpec {
+    /// Task name.
+    pub name: String,
+    /// `kick`.
+    pub kind: String,
+    /// Control period [s], in (0, 0.05].
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    /// The robot's MJCF file, relative to the task file.
+    #[serde(default = "default_model")]
+    pub model: std::path::PathBuf,
+    /// The key frame the robot starts from.
+    #[serde(default = "default_key")]
+    pub initial_key: String,
+    /// The motion.
+    pub kick: KickMotion,
+}
+
+/// The phases of the kick (Table 4), distances from the swing foot's initial position.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KickMotion {
+    /// The foot that stands.
+    pub stance_foot: Foot,
+    /// CoM onto the stance foot [s], in [0.1, 10].
+    pub shift_s: f64,
+    /// Swing foot raised vertically by this much [m], in (0, 0.3].
+    pub raise_m: f64,
+    /// Duration [s], in [0.1, 10].
+    pub raise_s: f64,
+    /// Then moved behind by this much [m], in [0, 0.4].
+    pub back_m: f64,
+    /// Duration [s], in [0.1, 10].
+    pub back_s: f64,
+    /// Then kicked forward to this far ahead of its initial position [m], in [0, 0.5].
+    pub kick_m: f64,
+    /// Duration [s], in [0.1, 10].
+    pub kick_s: f64,
+    /// Hold at the end [s], in [0, 10].
+    #[serde(default)]
+    pub hold_s: f64,
+}
+
+fn default_dt() -> f64 {
+    0.005
+}
+fn default_model() -> std::path::PathBuf {
+    "../models/hrp4.xml".into()
+}
+fn default_key() -> String {
+    "half_sitting".into()
+}
+
+fn check(field: &'static str, v: f64, ok: bool, allowed: &'static str) -> Result<(), TaskError> {
+    if v.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(TaskError::Range {
+            field,
+            value: format!("{v}"),
+            allowed,
+        })
+    }
+}
+
+impl KickSpec {
+    /// Parses and validates TOML text (`path` for messages).
+    pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
+        let spec: KickSpec = crate::task::parse_toml(text, path)?;
+        let k = &spec.kick;
+        check(
+            "dt_s",
+            spec.dt_s,
+            spec.dt_s > 0.0 && spec.dt_s <= 0.05,
+            "(0, 0.05] s",
+        )?;
+        for (f, v) in [
+            ("kick.shift_s", k.shift_s),
+            ("kick.raise_s", k.raise_s),
+            ("kick.back_s", k.back_s),
+            ("kick.kick_s", k.kick_s),
+        ] {
+            check(f, v, (0.1..=10.0).contains(&v), "[0.1, 10] s")?;
+        }
+        check(
+            "kick.raise_m",
+            k.raise_m,
+            k.raise_m > 0.0 && k.raise_m <= 0.3,
+            "(0, 0.3] m",
+        )?;
+        check(
+            "kick.back_m",
+            k.back_m,
+            (0.0..=0.4).contains(&k.back_m),
+            "[0, 0.4] m",
+        )?;
+        check(
+            "kick.kick_m",
+            k.kick_m,
+            (0.0..=0.5).contains(&k.kick_m),
+            "[0, 0.5] m",
+        )?;
+        check(
+            "kick.hold_s",
+            k.hold_s,
+            (0.0..=10.0).contains(&k.hold_s),
+            "[0, 10] s",
+        )?;
+        if spec.kind != "kick" {
+            return Err(TaskError::Range {
+                field: "kind",
+                value: spec.kind.clone(),
+                allowed: "kick",
+            });
+        }
+        Ok(spec)
+    }
+}
+
+/// A foot's reference (`/foot/right`, `/foot/left`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FootRef {
+    /// Sole frame position [m].
+    pub pos: [f64; 3],
+    /// Orientation (w, x, y, z).
+    pub quat: [f64; 4],
+    /// Velocity [m/s].
+    pub vel: [f64; 3],
+    /// Acceleration [m/s²].
+    pub acc: [f64; 3],
+    /// Whether the foot is on the ground.
+    pub support: bool,
+}
+
+/// One sample of the kick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KickSample {
+    /// Time [s].
+    pub t: f64,
+    /// CoM.
+    pub com: ComRef,
+    /// ZMP of the cart-table model, (x, y) [m].
+    pub zmp: [f64; 2],
+    /// Right, left foot.
+    pub feet: [FootRef; 2],
+}
+
+/// The planned kick.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KickTrajectory {
+    /// Control period [s].
+    pub dt: f64,
+    /// Samples from t = 0.
+    pub samples: Vec<KickSample>,
+    /// Phases.
+    pub phases: Vec<Phase>,
+}
+
+fn blend(t: f64, d: f64) -> (f64, f64, f64) {
+    let tau = (t / d).clamp(0.0, 1.0);
+    if t <= 0.0 || t >= d {
+        return (tau, 0.0, 0.0);
+    }
+    let (t2, t3) = (tau * tau, tau * tau * tau);
+    (
+        10.0 * t3 - 15.0 * t3 * tau + 6.0 * t3 * t2,
+        (30.0 * t2 - 60.0 * t3 + 30.0 * t3 * tau) / d,
+        (60.0 * tau - 180.0 * t2 + 120.0 * t3) / (d * d),
+    )
+}
+
+/// Plans the kick: the CoM moves (minimum jerk) above the stance sole's outline centre, at its
+/// initial height; the swing foot goes up, back, then forward, each leg of the path minimum
+/// jerk; the stance foot stays.
+pub fn plan(spec: &KickSpec, robot: &RobotDescription) -> KickTrajectory {
+    let k = &spec.kick;
+    let dt = spec.dt_s;
+    let (stance, swing) = match k.stance_foot {
+        Foot::Right => (0, 1),
+        Foot::Left => (1, 0),
+    };
+    let feet0: [Vector3<f64>; 2] = [0, 1].map(|i| {
+        let f = robot.initial_feet[i];
+        Vector3::new(f.x, f.y, robot.initial_sole_height[i])
+    });
+    let target: Vector2<f64> = robot.initial_feet[stance] + robot.soles[stance].centre;
+    let com0 = robot.initial_com;
+    let t1 = k.shift_s;
+    let t2 = t1 + k.raise_s;
+    let t3 = t2 + k.back_s;
+    let t4 = t3 + k.kick_s;
+    let end = t4 + k.hold_s;
+    let w0 = feet0[swing];
+    let waypoints = [
+        (t1, k.raise_s, w0, w0 + Vector3::new(0.0, 0.0, k.raise_m)),
+        (
+            t2,
+            k.back_s,
+            w0 + Vector3::new(0.0, 0.0, k.raise_m),
+            w0 + Vector3::new(-k.back_m, 0.0, k.raise_m),
+        ),
+        (
+            t3,
+            k.kick_s,
+            w0 + Vector3::new(-k.back_m, 0.0, k.raise_m),
+            w0 + Vector3::new(k.kick_m, 0.0, k.raise_m),
+        ),
+    ];
+    let steps = (end / dt).round() as usize + 1;
+    let mut samples = Vec::with_capacity(steps);
+    for n in 0..steps {
+        let t = n as f64 * dt;
+        let (b, db, ddb) = blend(t, t1);
+        let d = Vector3::new(target.x - com0.x, target.y - com0.y, 0.0);
+        let (c, v, a) = (com0 + d * b, d * db, d * ddb);
+        let mut feet = [0, 1].map(|i| FootRef {
+            pos: [feet0[i].x, feet0[i].y, feet0[i].z],
+            quat: [1.0, 0.0, 0.0, 0.0],
+            vel: [0.0; 3],
+            acc: [0.0; 3],
+            support: true,
+        });
+        if t > t1 {
+            let seg = waypoints
+                .iter()
+                .rev()
+                .find(|w| t >= w.0)
+                .unwrap_or(&waypoints[0]);
+            let (s, ds, dds) = blend(t - seg.0, seg.1);
+            let (p, dv, da) = (
+                seg.2 + (seg.3 - seg.2) * s,
+                (seg.3 - seg.2) * ds,
+                (seg.3 - seg.2) * dds,
+            );
+            feet[swing] = FootRef {
+                pos: [p.x, p.y, p.z],
+                quat: [1.0, 0.0, 0.0, 0.0],
+                vel: [dv.x, dv.y, dv.z],
+                acc: [da.x, da.y, da.z],
+                support: false,
+            };
+        }
+        samples.push(KickSample {
+            t,
+            com: ComRef {
+                pos: [c.x, c.y, c.z],
+                vel: [v.x, v.y, v.z],
+                acc: [a.x, a.y, a.z],
+            },
+            zmp: [c.x - c.z / G * a.x, c.y - c.z / G * a.y],
+            feet,
+        });
+    }
+    let phase = |name: &str, start: f64, end: f64| Phase {
+        name: name.to_string(),
+        start,
+        end,
+    };
+    let mut phases = vec![
+        phase("shift", 0.0, t1),
+        phase("raise", t1, t2),
+        phase("back", t2, t3),
+        phase("kick", t3, t4),
+    ];
+    if end > t4 {
+        phases.push(phase("hold", t4, end));
+    }
+    KickTrajectory {
+        dt,
+        samples,
+        phases,
+    }
+}
+
+const CHANNELS: &[(&str, &str, &str)] = &[
+    (
+        "/com",
+        "wbc.ComRef",
+        r#"{"type":"object","title":"CoM reference","properties":{"pos":{"type":"array","items":{"type":"number"}},"vel":{"type":"array","items":{"type":"number"}},"acc":{"type":"array","items":{"type":"number"}}}}"#,
+    ),
+    (
+        "/zmp",
+        "wbc.KickZmp",
+        r#"{"type":"object","title":"cart-table ZMP of the CoM reference","properties":{"planned":{"type":"array","items":{"type":"number"},"description":"(x, y) [m]"}}}"#,
+    ),
+    ("/foot/right", "wbc.FootRef", FOOT_SCHEMA),
+    ("/foot/left", "wbc.FootRef", FOOT_SCHEMA),
+    (
+        "/phase",
+        "wbc.Phase",
+        r#"{"type":"object","properties":{"name":{"type":"string"},"start":{"type":"number"},"end":{"type":"number"}}}"#,
+    ),
+];
+const FOOT_SCHEMA: &str = r#"{"type":"object","title":"foot reference","properties":{"pos":{"type":"array","items":{"type":"number"},"description":"sole position [m]"},"quat":{"type":"array","items":{"type":"number"}},"vel":{"type":"array","items":{"type":"number"}},"acc":{"type":"array","items":{"type":"number"}},"support":{"type":"boolean"}}}"#;
+
+#[derive(Serialize)]
+struct Zmp {
+    planned: [f64; 2],
+}
+
+/// The kick file's bytes (same conventions as [`mcap_io::to_bytes`]).
+pub fn to_bytes(
+    spec: &KickSpec,
+    source: &str,
+    robot: &RobotDescription,
+    traj: &KickTrajectory,
+) -> Result<Vec<u8>, String> {
+    let mut f = JsonMcap::new(CHANNELS)?;
+    let mut phase = 0;
+    for s in &traj.samples {
+        while phase < traj.phases.len() && traj.phases[phase].start <= s.t + 1e-12 {
+            f.put(4, s.t, &traj.phases[phase])?;
+            phase += 1;
+        }
+        f.put(0, s.t, &s.com)?;
+        f.put(1, s.t, &Zmp { planned: s.zmp })?;
+        f.put(2, s.t, &s.feet[0])?;
+        f.put(3, s.t, &s.feet[1])?;
+    }
+    let mut meta: BTreeMap<String, String> = mcap_io::task_metadata(
+        &spec.name,
+        "kick",
+        source,
+        traj.dt,
+        traj.samples.last().map_or(0.0, |s| s.t),
+        robot,
+    );
+    meta.insert("phases".into(), mcap_io::json(&traj.phases));
+    f.finish(mcap_io::METADATA_NAME, meta)
+}
