@@ -10,5 +10,6 @@ pub mod bench;
 pub mod ik;
 pub mod kinematics;
 pub mod model;
+pub mod rmc;
 #[cfg(feature = "mujoco")]
 pub mod sim;

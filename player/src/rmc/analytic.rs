@@ -1,0 +1,351 @@
+//! The thesis's RMC with closed-form IK (§3.1.2, Eqs. 10–13):
+//! 1. IK joints from the closed-form IK with ξ_B = ξ_com^ref and θ̇_free = 0 (Eq. 10);
+//! 2. ξ_B and θ̇_free from the momentum equation, [ξ_B; θ̇_free] = A⁺ y (Eqs. 11–13);
+//! 3. IK joints again for the new base, so the limbs land exactly on their targets.
+//!
+//! With `refinements > 0`, steps 2–3 repeat with the θ̇_IK of the last step 3: the momentum
+//! then matches its target more closely (the thesis's method is `refinements = 0`).
+
+use nalgebra::{Matrix6, Vector3, Vector6};
+
+use super::{RmcModel, StepReport, Targets, dls_6, rotation_exp};
+use crate::ik::{IkError, Pose, arm, leg};
+use crate::kinematics::{
+    KinematicsData, Matrix6xN, Momentum, forward_kinematics, momentum_matrices, skew,
+};
+use crate::model::{RobotModel, RobotState};
+
+/// Preallocated buffers for one robot.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    kin: KinematicsData,
+    mom: Momentum,
+    /// A of Eq. (13), 6 × (6 + n_free).
+    a: Matrix6xN,
+    q0: Vec<f64>,
+    qdot_ik: Vec<f64>,
+    z: Vec<f64>,
+    jac: Matrix6xN,
+}
+
+impl Workspace {
+    /// Buffers for `model` and the joint split of `rmc`.
+    pub fn new(model: &RobotModel, rmc: &RmcModel) -> Self {
+        Self {
+            kin: KinematicsData::new(model),
+            mom: Momentum::new(model),
+            a: Matrix6xN::zeros(6 + rmc.free.len()),
+            q0: vec![0.0; model.nq()],
+            qdot_ik: vec![0.0; model.nq()],
+            z: vec![0.0; 6 + rmc.free.len()],
+            jac: Matrix6xN::zeros(model.nv()),
+        }
+    }
+
+    /// The kinematics of the last state seen (after [`step`], of the state it produced).
+    pub fn kinematics(&self) -> &KinematicsData {
+        &self.kin
+    }
+
+    /// The momentum matrices at the start of the last step.
+    pub fn momentum(&self) -> &Momentum {
+        &self.mom
+    }
+}
+
+/// How step 2 accounts for the IK joints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MomentumSolve {
+    /// The thesis's Eq. (12): θ̇_IK from step 1 (base moving with the CoM reference) is taken
+    /// as given. The momentum is then off by about (k/m)² of its target, k the mass the limbs
+    /// move against the base; a CoM feedback (Eqs. 67–68) corrects the drift over cycles.
+    #[default]
+    Thesis,
+    /// θ̇_IK as the limbs' Jacobians say it follows from ξ_B and θ̇_free (the substitution of
+    /// Eq. 5 into Eq. 1, as in Eq. 6), solved once; step 3 still places the limbs by
+    /// closed-form IK. The momentum then matches its target to first order in dt.
+    LimbJacobians,
+}
+
+/// Options of the analytic method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Step 2's treatment of the IK joints.
+    pub momentum: MomentumSolve,
+    /// Repetitions of steps 2–3 (0: the thesis's method).
+    pub refinements: usize,
+    /// Damping λ of the momentum solve's pseudo-inverse.
+    pub damping: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            momentum: MomentumSolve::Thesis,
+            refinements: 0,
+            damping: 1e-9,
+        }
+    }
+}
+
+/// Closed-form IK of every IK limb for the base at `base` (world), writing the joint angles
+/// into `state.q`. The arms' base link (torso) is placed from the current free joints.
+fn solve_limbs(
+    model: &RobotModel,
+    rmc: &RmcModel,
+    state: &mut RobotState,
+    kin: &mut KinematicsData,
+    targets: &Targets,
+    report: &mut StepReport,
+) -> Result<(), IkError> {
+    let base = Pose {
+        pos: state.base_pos,
+        rot: state.base_rot,
+    };
+    let inv = base.inverse();
+    for (g, target) in rmc.legs.iter().zip(&targets.feet) {
+        let s = leg::solve_nearest(g, &inv.compose(target))?;
+        note(report, s.beyond_reach_m, s.clamped);
+        for (i, &j) in g.joints.iter().enumerate() {
+            state.q[j] = s.q[i];
+        }
+    }
+    if rmc.arms_ik {
+        // The torso follows the base and the (already updated) chest joints.
+        forward_kinematics(model, state, kin);
+        for (g, target) in rmc.arms.iter().zip(&targets.hands) {
+            let torso = Pose {
+                pos: kin.link_pos[g.base_link],
+                rot: kin.link_rot[g.base_link],
+            };
+            let current = g.joints.map(|j| state.q[j]);
+            let s = arm::solve_nearest(
+                g,
+                &torso.inverse().compose(target),
+                &current,
+                arm::PsiPreference::Current,
+            )?;
+            note(report, s.beyond_reach_m, s.clamped);
+            for (i, &j) in g.joints.iter().enumerate() {
+                state.q[j] = s.q[i];
+            }
+        }
+    }
+    Ok(())
+}
+
+fn note(report: &mut StepReport, beyond: f64, clamped: bool) {
+    if beyond > 0.0 {
+        report.unreachable += 1;
+        report.beyond_reach_m = report.beyond_reach_m.max(beyond);
+    }
+    report.clamped += usize::from(clamped);
+}
+
+/// The 6-vector twist that takes `from` to `to` in `dt` [m/s, rad/s] (world).
+fn twist_between(from: &Pose, to: &Pose, dt: f64) -> Vector6<f64> {
+    let dp = (to.pos - from.pos) / dt;
+    let dr = to.rot * from.rot.transpose();
+    let w = nalgebra::Rotation3::from_matrix_unchecked(dr).scaled_axis() / dt;
+    Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z)
+}
+
+/// The substitution θ̇_limb = J_limb⁺ (ξ_tip,ref − J_rest [ξ_B; θ̇_free]) for every IK limb
+/// (Eq. 5, generalised to arms on the chest): A ← A − M_limb J_limb⁺ J_rest, and
+/// `y_limbs` = Σ M_limb J_limb⁺ ξ_tip,ref. Uses the kinematics of the cycle's start.
+fn limb_substitution(
+    model: &RobotModel,
+    rmc: &RmcModel,
+    work: &mut Workspace,
+    state: &mut RobotState,
+    targets: &Targets,
+    dt: f64,
+    y_limbs: &mut Vector6<f64>,
+) {
+    forward_kinematics(model, state, &mut work.kin);
+    let sites = [["r_sole", "l_sole"], ["r_hand", "l_hand"]];
+    let limbs: [(&[usize], usize, &Pose); 4] = [
+        (&rmc.legs[0].joints, 0, &targets.feet[0]),
+        (&rmc.legs[1].joints, 0, &targets.feet[1]),
+        (&rmc.arms[0].joints, 1, &targets.hands[0]),
+        (&rmc.arms[1].joints, 1, &targets.hands[1]),
+    ];
+    let n_limbs = if rmc.arms_ik { 4 } else { 2 };
+    for (li, &(joints, kind, target)) in limbs.iter().enumerate().take(n_limbs) {
+        let Some(site) = model.site_id(sites[kind][li % 2]) else {
+            continue;
+        };
+        let (pos, rot) = crate::kinematics::site_pose(model, &work.kin, site);
+        let link = model.sites[site].link;
+        crate::kinematics::point_jacobian(model, &work.kin, link, &pos, &mut work.jac);
+        let xi_ref = twist_between(&Pose { pos, rot }, target, dt);
+        // J_limb (6 × n_l, n_l = 6 or 7) and its pseudo-inverse via (J Jᵀ)⁻¹.
+        let mut jjt = Matrix6::zeros();
+        for &j in joints {
+            let c = work.jac.column(6 + j);
+            jjt += c * c.transpose();
+        }
+        let Some(inv) = jjt.try_inverse() else {
+            continue;
+        };
+        // M_limb Jᵀ (J Jᵀ)⁻¹: the momentum per unit tip twist.
+        let mut mj = Matrix6::zeros();
+        for &j in joints {
+            let c = work.jac.column(6 + j);
+            let mcol = Vector6::new(
+                work.mom.m_theta[(0, j)],
+                work.mom.m_theta[(1, j)],
+                work.mom.m_theta[(2, j)],
+                work.mom.h_theta[(0, j)],
+                work.mom.h_theta[(1, j)],
+                work.mom.h_theta[(2, j)],
+            );
+            mj += mcol * c.transpose();
+        }
+        let g = mj * inv;
+        *y_limbs += g * xi_ref;
+        // A ← A − G J_rest, J_rest: the tip Jacobian's base and free-joint columns.
+        for col in 0..6 + rmc.free.len() {
+            let jc = if col < 6 {
+                work.jac.column(col).into_owned()
+            } else {
+                work.jac.column(6 + rmc.free[col - 6]).into_owned()
+            };
+            let delta = g * jc;
+            for r in 0..6 {
+                work.a[(r, col)] -= delta[r];
+            }
+        }
+    }
+}
+
+/// One control cycle of `dt` [s]: updates `state` (base pose and joint angles) towards
+/// `targets`. Joint velocities are limited to each joint's velocity limit and positions to
+/// its range (counted in the report); the result is never NaN.
+pub fn step(
+    model: &RobotModel,
+    rmc: &RmcModel,
+    work: &mut Workspace,
+    state: &mut RobotState,
+    targets: &Targets,
+    dt: f64,
+    opts: &Options,
+) -> Result<StepReport, IkError> {
+    let mut report = StepReport::default();
+    work.q0.copy_from_slice(&state.q);
+    let (p0, r0) = (state.base_pos, state.base_rot);
+    forward_kinematics(model, state, &mut work.kin);
+    momentum_matrices(model, &work.kin, &mut work.mom);
+    let m = work.mom.mass;
+
+    // A (Eq. 13) at the state the cycle started from.
+    let a = &mut work.a;
+    a.fill(0.0);
+    for i in 0..3 {
+        a[(i, i)] = m;
+    }
+    a.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&(-m * skew(&work.mom.r_b_to_c)));
+    a.fixed_view_mut::<3, 3>(3, 3).copy_from(&work.mom.inertia);
+    for (c, &j) in rmc.free.iter().enumerate() {
+        a.fixed_view_mut::<3, 1>(0, 6 + c)
+            .copy_from(&work.mom.m_theta.column(j));
+        a.fixed_view_mut::<3, 1>(3, 6 + c)
+            .copy_from(&work.mom.h_theta.column(j));
+    }
+    let mut y_limbs = Vector6::zeros();
+    if opts.momentum == MomentumSolve::LimbJacobians {
+        limb_substitution(model, rmc, work, state, targets, dt, &mut y_limbs);
+    } else {
+        // Step 1 (Eq. 10): the base moves with the CoM reference, the free joints stay.
+        state.base_pos = p0 + targets.com_velocity * dt;
+        solve_limbs(model, rmc, state, &mut work.kin, targets, &mut report)?;
+    }
+    let a = &work.a;
+    let mut aat = Matrix6::zeros();
+    for c in 0..a.ncols() {
+        for i in 0..6 {
+            for k in i..6 {
+                aat[(i, k)] += a[(i, c)] * a[(k, c)];
+            }
+        }
+    }
+    for i in 0..6 {
+        for k in 0..i {
+            aat[(i, k)] = aat[(k, i)];
+        }
+    }
+
+    let mut twist = Vector6::zeros();
+    for pass in 0..=opts.refinements {
+        // θ̇_IK from this pass's IK solution.
+        for j in rmc.ik_joints() {
+            work.qdot_ik[j] = (state.q[j] - work.q0[j]) / dt;
+        }
+        // Eq. (12): y = [P_ref; L_ref] − [M_IK; H_IK] θ̇_IK.
+        let mut y = Vector6::new(
+            targets.momentum.p.x,
+            targets.momentum.p.y,
+            targets.momentum.p.z,
+            targets.momentum.l.x,
+            targets.momentum.l.y,
+            targets.momentum.l.z,
+        );
+        if opts.momentum == MomentumSolve::LimbJacobians {
+            y -= y_limbs;
+        } else {
+            for j in rmc.ik_joints() {
+                let qd = work.qdot_ik[j];
+                for r in 0..3 {
+                    y[r] -= work.mom.m_theta[(r, j)] * qd;
+                    y[3 + r] -= work.mom.h_theta[(r, j)] * qd;
+                }
+            }
+        }
+        // Eq. (11): [ξ_B; θ̇_free] = A⁺ y (min-norm, damped).
+        let w6 = dls_6(&aat, &y, opts.damping);
+        for (c, z) in work.z.iter_mut().enumerate() {
+            *z = (0..6).map(|r| a[(r, c)] * w6[r]).sum();
+        }
+        twist = Vector6::from_column_slice(&work.z[..6]);
+        // Step 3: move the base and the free joints, then the limbs again.
+        state.base_pos = p0 + Vector3::new(twist[0], twist[1], twist[2]) * dt;
+        state.base_rot = rotation_exp(&(Vector3::new(twist[3], twist[4], twist[5]) * dt)) * r0;
+        for (c, &j) in rmc.free.iter().enumerate() {
+            let jt = &model.joints[j];
+            let v = work.z[6 + c].clamp(-jt.velocity_limit, jt.velocity_limit);
+            let q = (work.q0[j] + v * dt).clamp(jt.lower, jt.upper);
+            if pass == opts.refinements && (v != work.z[6 + c] || q != work.q0[j] + v * dt) {
+                report.clamped += 1;
+            }
+            state.q[j] = q;
+        }
+        solve_limbs(model, rmc, state, &mut work.kin, targets, &mut report)?;
+    }
+    // Velocity limits on the IK joints.
+    for j in rmc.ik_joints() {
+        let jt = &model.joints[j];
+        let max = jt.velocity_limit * dt;
+        let d = state.q[j] - work.q0[j];
+        if d.abs() > max {
+            state.q[j] = work.q0[j] + d.clamp(-max, max);
+            report.clamped += 1;
+        }
+    }
+    if !(state
+        .base_pos
+        .iter()
+        .chain(state.base_rot.iter())
+        .chain(state.q.iter())
+        .all(|x| x.is_finite()))
+    {
+        // Never stream NaN: hold the previous configuration.
+        state.base_pos = p0;
+        state.base_rot = r0;
+        state.q.copy_from_slice(&work.q0);
+        return Err(IkError::NonFinite);
+    }
+    report.base_twist = twist;
+    forward_kinematics(model, state, &mut work.kin);
+    Ok(report)
+}

@@ -1,0 +1,155 @@
+//! Resolved Momentum Control (Kajita et al. 2003; thesis §3.1): from target momenta and limb
+//! targets to whole-body joint motion, each control cycle.
+//!
+//! - [`analytic`]: the thesis's method (Eqs. 10–13): closed-form limb IK, one momentum solve
+//!   for the base and the free joints, closed-form IK again. No iteration.
+//!
+//! Joints are split into IK joints (the limbs given targets: both legs, and the arms when
+//! they have hand targets) and free joints (chest, neck, and the arms when they have none),
+//! which the momentum solve moves. Joints in neither set hold still.
+
+pub mod analytic;
+
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+use crate::ik::{GeometryError, Pose, Side, arm::ArmGeometry, leg::LegGeometry};
+use crate::model::RobotModel;
+
+/// Which joints the IK drives and which the momentum solve moves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RmcModel {
+    /// Right, left leg.
+    pub legs: [LegGeometry; 2],
+    /// Right, left arm.
+    pub arms: [ArmGeometry; 2],
+    /// Whether the arms are IK joints (hand targets) or free.
+    pub arms_ik: bool,
+    /// Free joint ids (model joint indices), in model order.
+    pub free: Vec<usize>,
+}
+
+impl RmcModel {
+    /// HRP-4's limbs from `model`; free joints: chest and neck, plus the arms when `arms_ik`
+    /// is false (the kick: legs only). The hand joints hold still.
+    pub fn new(model: &RobotModel, arms_ik: bool) -> Result<Self, GeometryError> {
+        let legs = [
+            LegGeometry::from_model(model, Side::Right)?,
+            LegGeometry::from_model(model, Side::Left)?,
+        ];
+        let arms = [
+            ArmGeometry::from_model(model, Side::Right)?,
+            ArmGeometry::from_model(model, Side::Left)?,
+        ];
+        let mut free: Vec<usize> = ["CHEST_P", "CHEST_Y", "NECK_Y", "NECK_P"]
+            .iter()
+            .filter_map(|n| model.joint_id(n))
+            .collect();
+        if !arms_ik {
+            free.extend(arms.iter().flat_map(|a| a.joints));
+        }
+        free.sort_unstable();
+        Ok(Self {
+            legs,
+            arms,
+            arms_ik,
+            free,
+        })
+    }
+
+    /// The IK joint ids, legs then (if IK) arms.
+    pub fn ik_joints(&self) -> impl Iterator<Item = usize> + '_ {
+        self.legs.iter().flat_map(|l| l.joints).chain(
+            self.arms
+                .iter()
+                .filter(|_| self.arms_ik)
+                .flat_map(|a| a.joints),
+        )
+    }
+}
+
+/// The momentum targets of one cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MomentumTarget {
+    /// Linear momentum P_ref [kg m/s].
+    pub p: Vector3<f64>,
+    /// Angular momentum about the CoM L_ref [kg m²/s] (thesis Eq. 69: 0).
+    pub l: Vector3<f64>,
+}
+
+impl MomentumTarget {
+    /// P_ref = m ξ_com^ref, L_ref = 0 (thesis §3.1).
+    pub fn from_com_velocity(mass: f64, v: Vector3<f64>) -> Self {
+        Self {
+            p: v * mass,
+            l: Vector3::zeros(),
+        }
+    }
+
+    /// The feedback form of Eqs. (67)–(68): P_xy = m K_p (c_ref − c), P_z = m K_p (z_B,ref −
+    /// z_B), L_ref = 0.
+    pub fn feedback(
+        mass: f64,
+        kp: f64,
+        com_ref: Vector3<f64>,
+        com: Vector3<f64>,
+        z_base_ref: f64,
+        z_base: f64,
+    ) -> Self {
+        Self {
+            p: Vector3::new(com_ref.x - com.x, com_ref.y - com.y, z_base_ref - z_base)
+                * (mass * kp),
+            l: Vector3::zeros(),
+        }
+    }
+}
+
+/// One cycle's targets, in world coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Targets {
+    /// ξ_com^ref: the CoM velocity reference [m/s] (step 1 moves the base by it).
+    pub com_velocity: Vector3<f64>,
+    /// P_ref and L_ref.
+    pub momentum: MomentumTarget,
+    /// Right, left sole poses.
+    pub feet: [Pose; 2],
+    /// Right, left hand poses (used when the arms are IK joints).
+    pub hands: [Pose; 2],
+}
+
+/// What one cycle did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepReport {
+    /// The base twist ξ_B = [v_B; ω_B] applied [m/s, rad/s].
+    pub base_twist: Vector6<f64>,
+    /// Joints clamped at a position or velocity limit this cycle.
+    pub clamped: usize,
+    /// Limb targets out of reach this cycle (solved to the nearest pose).
+    pub unreachable: usize,
+    /// Largest distance beyond reach among them [m].
+    pub beyond_reach_m: f64,
+}
+
+/// Damped least-squares solve x = Aᵀ (A Aᵀ + λ² I)⁻¹ y for a 6-row A given as A Aᵀ; returns
+/// (A Aᵀ + λ² I)⁻¹ y. Never NaN: a singular system gets the damped answer, λ grows if needed.
+pub fn dls_6(aat: &Matrix6<f64>, y: &Vector6<f64>, lambda: f64) -> Vector6<f64> {
+    let mut l2 = lambda * lambda;
+    for _ in 0..8 {
+        let mut m = *aat;
+        for i in 0..6 {
+            m[(i, i)] += l2;
+        }
+        if let Some(c) = m.cholesky() {
+            let x = c.solve(y);
+            if x.iter().all(|v| v.is_finite()) {
+                return x;
+            }
+        }
+        l2 = (l2 * 100.0).max(1e-12);
+    }
+    Vector6::zeros()
+}
+
+/// exp([ω]×): rotation by the vector ω [rad].
+pub fn rotation_exp(w: &Vector3<f64>) -> Matrix3<f64> {
+    *nalgebra::Rotation3::new(*w).matrix()
+}

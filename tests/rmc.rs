@@ -1,0 +1,171 @@
+//! Resolved Momentum Control with closed-form IK (thesis Eqs. 10–13): zero motion stays put,
+//! a CoM translation with the feet planted gives that CoM velocity, and with the arms free
+//! the angular momentum stays at zero.
+
+use nalgebra::{Vector3, Vector6};
+use wbc_player::ik::Pose;
+use wbc_player::kinematics::{
+    KinematicsData, Momentum, forward_kinematics, momentum_matrices, site_pose, skew,
+};
+use wbc_player::model::{RobotModel, RobotState};
+use wbc_player::rmc::{MomentumTarget, RmcModel, Targets, analytic};
+
+const DT: f64 = 0.005;
+
+fn half_sitting(model: &RobotModel) -> RobotState {
+    RobotState::from_qpos(model, &model.keyframe("half_sitting").unwrap().qpos).unwrap()
+}
+
+/// The current sole and hand poses, as targets that hold them.
+fn holding(model: &RobotModel, state: &RobotState) -> Targets {
+    let mut kin = KinematicsData::new(model);
+    forward_kinematics(model, state, &mut kin);
+    let pose = |name: &str| {
+        let (pos, rot) = site_pose(model, &kin, model.site_id(name).unwrap());
+        Pose { pos, rot }
+    };
+    Targets {
+        com_velocity: Vector3::zeros(),
+        momentum: MomentumTarget::from_com_velocity(model.mass, Vector3::zeros()),
+        feet: [pose("r_sole"), pose("l_sole")],
+        hands: [pose("r_hand"), pose("l_hand")],
+    }
+}
+
+/// P and L (about the CoM) produced by the step from `before` to `after` over DT.
+fn momentum_of_step(
+    model: &RobotModel,
+    before: &RobotState,
+    after: &RobotState,
+    twist: &Vector6<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let mut kin = KinematicsData::new(model);
+    let mut mom = Momentum::new(model);
+    forward_kinematics(model, before, &mut kin);
+    momentum_matrices(model, &kin, &mut mom);
+    let (v, w) = (
+        twist.fixed_rows::<3>(0).into_owned(),
+        twist.fixed_rows::<3>(3).into_owned(),
+    );
+    let mut p = mom.mass * v - mom.mass * skew(&mom.r_b_to_c) * w;
+    let mut l = mom.inertia * w;
+    for j in 0..model.nq() {
+        let qd = (after.q[j] - before.q[j]) / DT;
+        p += mom.m_theta.column(j) * qd;
+        l += mom.h_theta.column(j) * qd;
+    }
+    (p, l)
+}
+
+fn feet_error(model: &RobotModel, state: &RobotState, targets: &Targets) -> f64 {
+    let mut kin = KinematicsData::new(model);
+    forward_kinematics(model, state, &mut kin);
+    ["r_sole", "l_sole"]
+        .iter()
+        .zip(&targets.feet)
+        .map(|(n, t)| {
+            let (pos, rot) = site_pose(model, &kin, model.site_id(n).unwrap());
+            let (ep, er) = t.error_to(&Pose { pos, rot });
+            ep.max(er)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn zero_motion_gives_zero_velocities() {
+    let model = RobotModel::hrp4();
+    for arms_ik in [true, false] {
+        let rmc = RmcModel::new(&model, arms_ik).unwrap();
+        let mut work = analytic::Workspace::new(&model, &rmc);
+        let start = half_sitting(&model);
+        let mut state = start.clone();
+        let targets = holding(&model, &state);
+        let r = analytic::step(
+            &model,
+            &rmc,
+            &mut work,
+            &mut state,
+            &targets,
+            DT,
+            &analytic::Options::default(),
+        )
+        .unwrap();
+        assert!(r.base_twist.norm() < 1e-9, "base twist {:?}", r.base_twist);
+        let dq = state
+            .q
+            .iter()
+            .zip(&start.q)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(dq < 1e-9, "joints moved by {dq} rad");
+        assert_eq!(r.clamped, 0);
+    }
+}
+
+#[test]
+fn com_translation_with_feet_planted() {
+    // The feet land exactly on their targets (closed-form IK); the momentum solve with the
+    // limbs' Jacobians tracks the CoM velocity much better than the thesis's step 2. (Neither
+    // reaches 1e-6 m/s in one cycle yet: see the RMC issue's notes.)
+    let model = RobotModel::hrp4();
+    let rmc = RmcModel::new(&model, true).unwrap();
+    let mut work = analytic::Workspace::new(&model, &rmc);
+    let v_ref = Vector3::new(0.05, -0.03, 0.0);
+    let mut errors = Vec::new();
+    for momentum in [
+        analytic::MomentumSolve::Thesis,
+        analytic::MomentumSolve::LimbJacobians,
+    ] {
+        let mut state = half_sitting(&model);
+        let mut targets = holding(&model, &state);
+        targets.com_velocity = v_ref;
+        targets.momentum = MomentumTarget::from_com_velocity(model.mass, v_ref);
+        let before = state.clone();
+        let opts = analytic::Options {
+            momentum,
+            ..Default::default()
+        };
+        let r = analytic::step(&model, &rmc, &mut work, &mut state, &targets, DT, &opts).unwrap();
+        let (p, _) = momentum_of_step(&model, &before, &state, &r.base_twist);
+        let e = (p / model.mass - v_ref).norm();
+        println!("{momentum:?}: CoM velocity error {e:.3e} m/s");
+        assert!(
+            feet_error(&model, &state, &targets) < 1e-9,
+            "{momentum:?}: feet moved"
+        );
+        errors.push(e);
+    }
+    assert!(
+        errors[1] < errors[0] / 3.0,
+        "limb Jacobians {:.3e} vs thesis {:.3e} m/s",
+        errors[1],
+        errors[0]
+    );
+}
+
+#[test]
+fn with_the_arms_free_the_angular_momentum_stays_small() {
+    let model = RobotModel::hrp4();
+    let rmc = RmcModel::new(&model, false).unwrap();
+    let mut work = analytic::Workspace::new(&model, &rmc);
+    let mut state = half_sitting(&model);
+    let targets0 = holding(&model, &state);
+    // Swing the left foot up and forward while the arms and chest are free.
+    let mut worst: f64 = 0.0;
+    for k in 0..100 {
+        let mut targets = targets0;
+        let s = (k as f64 + 1.0) / 100.0;
+        targets.feet[1].pos += Vector3::new(0.10 * s, 0.0, 0.05 * s);
+        let before = state.clone();
+        let opts = analytic::Options {
+            momentum: analytic::MomentumSolve::LimbJacobians,
+            ..Default::default()
+        };
+        let r = analytic::step(&model, &rmc, &mut work, &mut state, &targets, DT, &opts).unwrap();
+        let (_, l) = momentum_of_step(&model, &before, &state, &r.base_twist);
+        worst = worst.max(l.norm());
+        assert!(feet_error(&model, &state, &targets) < 1e-9);
+    }
+    println!("worst |L| {worst:.3e} kg m²/s");
+    assert!(worst < 1e-3, "|L| reached {worst:e} kg m²/s");
+}
