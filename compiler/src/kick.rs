@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::mcap_io::{self, JsonMcap};
 use crate::robot::RobotDescription;
-use crate::task::{G, TaskError};
+use crate::task::{G, TaskError, check};
 use crate::trajectory::{ComRef, Phase};
 
 /// Which foot stands.
@@ -76,18 +76,6 @@ fn default_model() -> std::path::PathBuf {
 }
 fn default_key() -> String {
     "half_sitting".into()
-}
-
-fn check(field: &'static str, v: f64, ok: bool, allowed: &'static str) -> Result<(), TaskError> {
-    if v.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(TaskError::Range {
-            field,
-            value: format!("{v}"),
-            allowed,
-        })
-    }
 }
 
 impl KickSpec {

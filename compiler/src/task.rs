@@ -318,7 +318,7 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// Checks `value` against a range; NaN and infinities are always out.
-fn check(
+pub(crate) fn check(
     field: &'static str,
     value: f64,
     ok: bool,

@@ -24,7 +24,10 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Vector3};
 
 use super::numeric::Limb;
-use super::{GeometryError, IkError, Pose, Side, chain, geometry_error, site_in_link, wrap};
+use super::{
+    GeometryError, IkError, Pose, Side, chain, geometry_error, rot_x, rot_y, rot_z, site_in_link,
+    wrap,
+};
 use crate::kinematics::skew;
 use crate::model::RobotModel;
 
@@ -119,19 +122,6 @@ impl ArmGeometry {
             .map(|i| (i, (self.lower[i] - q[i]).max(q[i] - self.upper[i])))
             .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a })
     }
-}
-
-fn rot_x(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
-}
-fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
-}
-fn rot_z(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
 /// Forward kinematics of the arm alone: the hand frame in the base link's frame.

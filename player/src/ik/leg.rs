@@ -10,10 +10,13 @@
 //! in the leg's sagittal plane, and the hip's yaw-roll-pitch from the remaining rotation. That
 //! is exact, where the thesis's Eq. (43) takes hip yaw from the rotation vector.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use super::numeric::Limb;
-use super::{GeometryError, IkError, Pose, Side, chain, geometry_error, site_in_link, wrap};
+use super::{
+    GeometryError, IkError, Pose, Side, chain, geometry_error, rot_x, rot_y, rot_z, site_in_link,
+    wrap,
+};
 use crate::model::RobotModel;
 
 /// Joint names after the `R_`/`L_` prefix, hip to ankle.
@@ -110,16 +113,6 @@ pub struct LegSolution {
     pub beyond_reach_m: f64,
     /// Whether a joint was clamped at a limit.
     pub clamped: bool,
-}
-
-fn rot_x(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
-}
-
-fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
 /// The joint angles that put the sole at `target` (in the base frame), clamped into the limits;
@@ -231,8 +224,7 @@ pub fn forward(g: &LegGeometry, q: &[f64; 6]) -> Pose {
 
 impl super::numeric::Limb<6> for LegGeometry {
     fn frames(&self, q: &[f64; 6], joints: &mut [(Vector3<f64>, Vector3<f64>); 6]) -> Pose {
-        let (s1, c1) = q[0].sin_cos();
-        let r1 = Matrix3::new(c1, -s1, 0.0, s1, c1, 0.0, 0.0, 0.0, 1.0);
+        let r1 = rot_z(q[0]);
         let r2 = r1 * rot_x(q[1]);
         let r3 = r2 * rot_y(q[2]);
         let r4 = r3 * rot_y(q[3]);

@@ -227,6 +227,24 @@ pub(crate) fn site_in_link(
     Ok(pose)
 }
 
+/// Rotation about x by `a` [rad].
+pub(crate) fn rot_x(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+/// Rotation about y by `a` [rad].
+pub(crate) fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+/// Rotation about z by `a` [rad].
+pub(crate) fn rot_z(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
 /// Wraps an angle to (−π, π] [rad].
 pub(crate) fn wrap(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
