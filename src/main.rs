@@ -32,6 +32,9 @@ enum Command {
     Inspect(cli::inspect::InspectArgs),
     /// Compare two trajectory files field by field; exit 0 within tolerance, 1 not, 2 unreadable.
     Diff(cli::diff::DiffArgs),
+    /// Check a compiled plan's balance with the generalized ZMP (Harada et al. 2006); exit 1
+    /// when it leaves its region.
+    Check(cli::check::CheckArgs),
     /// Plot CoM, ZMP, hand force and hands over time as SVG.
     Plot(cli::plot::PlotArgs),
     /// Inspect robot models.
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Inspect(c) => cli::inspect::run(c),
         Command::Diff(c) => cli::diff::run(c),
         Command::Plot(c) => cli::plot::run(c),
+        Command::Check(c) => cli::check::run(c),
         Command::Model(c) => cli::model::run(c),
         Command::Sim(c) => cli::sim::run(c),
     };

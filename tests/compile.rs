@@ -650,3 +650,62 @@ fn kick_moves_the_com_onto_the_stance_foot_and_swings_the_other() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
+    let d = scratch("check");
+    let ok = d.join("ok.mcap");
+    let o = wbc(&[
+        "compile",
+        repo("tasks/push_box_20kg.toml").to_str().unwrap(),
+        "-o",
+        ok.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wbc(&["check", ok.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["balanced"], true);
+    // The 20 kg push leans the CoM past the toes: the feet alone would not hold it, the hands do.
+    assert!(v["feet_only_margin_min_m"].as_f64().unwrap() < 0.0, "{v}");
+    assert!(v["margin_min_m"].as_f64().unwrap() > 0.0, "{v}");
+
+    let heavy = d.join("heavy.mcap");
+    let o = wbc(&[
+        "compile",
+        repo("tasks/push_heavy_50kg.toml").to_str().unwrap(),
+        "-o",
+        heavy.to_str().unwrap(),
+        "--allow-infeasible",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wbc(&["check", heavy.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["balanced"], false);
+    let t = v["first_unbalanced_s"].as_f64().unwrap();
+    assert!(t > 2.0 && t < 6.0, "leaves the region at {t} s");
+
+    let kick = d.join("kick.mcap");
+    let o = wbc(&[
+        "compile",
+        repo("tasks/kick.toml").to_str().unwrap(),
+        "-o",
+        kick.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wbc(&["check", kick.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("push or pull"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}

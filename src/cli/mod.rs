@@ -12,6 +12,7 @@ macro_rules! w {
 }
 
 pub mod bench;
+pub mod check;
 pub mod compile;
 pub mod diff;
 pub mod inspect;

@@ -1,0 +1,174 @@
+//! `wbc check`: the generalized ZMP and its region (Harada et al. 2006) along a compiled plan.
+//! The contacts: the support polygon's corners on the floor, and each active hand while it
+//! touches the object, with the object's face normal (−x when pushing, +x when pulling).
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use nalgebra::{Vector2, Vector3};
+use serde::Serialize;
+use wbc_compiler::balance::{Contact, GzmpInput, RegionOptions, STANDARD_GRAVITY, analyze};
+use wbc_compiler::mcap_io;
+
+use super::{Outcome, emit, emit_json};
+
+/// `wbc check` arguments.
+#[derive(clap::Args)]
+pub struct CheckArgs {
+    /// A push or pull plan written by `wbc compile`.
+    pub file: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Serialize)]
+struct CheckReport {
+    file: String,
+    samples: usize,
+    /// Whether the GZMP stays inside its region at every sample.
+    balanced: bool,
+    /// Smallest signed margin of the GZMP inside the region [m] and when [s].
+    margin_min_m: f64,
+    margin_min_at_s: f64,
+    /// First time the GZMP leaves the region [s], with the margin then [m].
+    first_unbalanced_s: Option<f64>,
+    first_unbalanced_margin_m: Option<f64>,
+    /// The ZMP of the feet alone (the classic test), its smallest margin [m]: negative where
+    /// only the hands' contact keeps the robot up.
+    feet_only_margin_min_m: f64,
+}
+
+fn v3(v: &serde_json::Value, k: &str) -> Option<Vector3<f64>> {
+    let a = v.get(k)?;
+    Some(Vector3::new(
+        a.get(0)?.as_f64()?,
+        a.get(1)?.as_f64()?,
+        a.get(2)?.as_f64()?,
+    ))
+}
+
+pub fn run(args: CheckArgs) -> Result<Outcome> {
+    let c = mcap_io::read(&args.file)?;
+    let meta = c.metadata.get(mcap_io::METADATA_NAME).with_context(|| {
+        format!(
+            "{}: no {} metadata: not a file from wbc compile",
+            args.file.display(),
+            mcap_io::METADATA_NAME
+        )
+    })?;
+    let kind = meta.get("task_kind").map(String::as_str).unwrap_or("");
+    let normal = match kind {
+        "push" => -Vector3::x(),
+        "pull" => Vector3::x(),
+        other => bail!(
+            "{}: task_kind = {other:?}: wbc check takes push or pull plans",
+            args.file.display()
+        ),
+    };
+    let mass: f64 = meta
+        .get("robot_mass_kg")
+        .and_then(|m| m.parse().ok())
+        .context("robot_mass_kg missing")?;
+    let gains: serde_json::Value =
+        serde_json::from_str(meta.get("gains").map_or("", String::as_str))
+            .context("gains missing")?;
+    let polygon: Vec<Vector2<f64>> = gains["support_polygon"]
+        .as_array()
+        .context("support_polygon missing")?
+        .iter()
+        .filter_map(|p| Some(Vector2::new(p.get(0)?.as_f64()?, p.get(1)?.as_f64()?)))
+        .collect();
+    let feet_only = wbc_compiler::balance::ConvexPolygon::hull_of(&polygon)?;
+    let com = c.messages("/com");
+    let hands = [c.messages("/hand/right"), c.messages("/hand/left")];
+    if com.is_empty() {
+        bail!("{}: no /com channel", args.file.display());
+    }
+    let opts = RegionOptions::default();
+    let mut contacts = Vec::with_capacity(polygon.len() + 2);
+    let mut report = CheckReport {
+        file: args.file.display().to_string(),
+        samples: com.len(),
+        balanced: true,
+        margin_min_m: f64::INFINITY,
+        margin_min_at_s: 0.0,
+        first_unbalanced_s: None,
+        first_unbalanced_margin_m: None,
+        feet_only_margin_min_m: f64::INFINITY,
+    };
+    for (k, (ns, v)) in com.iter().enumerate() {
+        let t = *ns as f64 * 1e-9;
+        let (p_g, acc) = (
+            v3(v, "pos").context("/com pos")?,
+            v3(v, "acc").context("/com acc")?,
+        );
+        contacts.clear();
+        contacts.extend(
+            polygon
+                .iter()
+                .map(|p| Contact::floor(Vector3::new(p.x, p.y, 0.0))),
+        );
+        for h in &hands {
+            if let Some((_, hv)) = h.get(k)
+                && hv["active"] == true
+                && hv["contact"] == true
+            {
+                contacts.push(Contact {
+                    point: v3(hv, "pos").context("hand pos")?,
+                    normal,
+                });
+            }
+        }
+        let input = GzmpInput {
+            mass,
+            p_g,
+            p_g_ddot: acc,
+            l_dot_g: Vector3::zeros(),
+            gravity: STANDARD_GRAVITY,
+        };
+        let a = analyze(&contacts, &input, &opts).with_context(|| format!("t = {t:.3} s"))?;
+        if a.margin < report.margin_min_m {
+            report.margin_min_m = a.margin;
+            report.margin_min_at_s = t;
+        }
+        report.feet_only_margin_min_m = report
+            .feet_only_margin_min_m
+            .min(feet_only.signed_distance(&a.gzmp));
+        if !a.balanced && report.first_unbalanced_s.is_none() {
+            report.balanced = false;
+            report.first_unbalanced_s = Some(t);
+            report.first_unbalanced_margin_m = Some(a.margin);
+        }
+    }
+    if args.json {
+        emit_json(&report)?;
+    } else {
+        let mut o = String::new();
+        w!(o, "{}: {} samples", report.file, report.samples);
+        w!(
+            o,
+            "GZMP margin   {:.4} m min, at {:.3} s (inside the GZMP region)",
+            report.margin_min_m,
+            report.margin_min_at_s
+        );
+        w!(
+            o,
+            "feet alone    {:.4} m min (the classic ZMP test; < 0 where the hands hold the robot)",
+            report.feet_only_margin_min_m
+        );
+        match (report.first_unbalanced_s, report.first_unbalanced_margin_m) {
+            (Some(t), Some(m)) => w!(
+                o,
+                "verdict       LEAVES the region at {t:.3} s (margin {m:.4} m)"
+            ),
+            _ => w!(o, "verdict       balanced throughout"),
+        }
+        emit(&o)?;
+    }
+    Ok(if report.balanced {
+        Outcome::Success
+    } else {
+        Outcome::CheckFailed
+    })
+}
