@@ -576,6 +576,26 @@ fn plot_draws_the_three_panels_and_refuses_bad_files() {
         text.matches("<polyline").count() >= 7,
         "expected the seven curves"
     );
+    // The floor view: feet, CoM, GZMP and its region.
+    let floor = d.join("floor.svg");
+    let o = wbc(&[
+        "plot",
+        mcap.to_str().unwrap(),
+        "--floor",
+        "-o",
+        floor.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&floor).unwrap();
+    for needle in [
+        "support polygon of the feet",
+        "GZMP region",
+        "CoM ground track",
+        "x [m]",
+        "y [m]",
+    ] {
+        assert!(text.contains(needle), "{needle} missing from the floor SVG");
+    }
     let bad = d.join("bad.mcap");
     std::fs::write(&bad, b"\x89MCAP0\r\ngarbage").unwrap();
     let out = d.join("bad.svg");

@@ -48,12 +48,21 @@ fn v3(v: &serde_json::Value, k: &str) -> Option<Vector3<f64>> {
     ))
 }
 
-pub fn run(args: CheckArgs) -> Result<Outcome> {
-    let c = mcap_io::read(&args.file)?;
+/// The GZMP analysis at every sample of a compiled push or pull plan, and the feet's own
+/// support polygon.
+pub struct Along {
+    /// (trajectory time [s], analysis).
+    pub samples: Vec<(f64, wbc_compiler::balance::GzmpAnalysis)>,
+    /// The feet's support polygon.
+    pub feet: wbc_compiler::balance::ConvexPolygon,
+}
+
+/// Runs the GZMP analysis along the plan in `c` (read from `file`).
+pub fn gzmp_along(file: &std::path::Path, c: &mcap_io::McapContents) -> Result<Along> {
     let meta = c.metadata.get(mcap_io::METADATA_NAME).with_context(|| {
         format!(
             "{}: no {} metadata: not a file from wbc compile",
-            args.file.display(),
+            file.display(),
             mcap_io::METADATA_NAME
         )
     })?;
@@ -62,8 +71,8 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         "push" => -Vector3::x(),
         "pull" => Vector3::x(),
         other => bail!(
-            "{}: task_kind = {other:?}: wbc check takes push or pull plans",
-            args.file.display()
+            "{}: task_kind = {other:?}: the GZMP analysis takes push or pull plans",
+            file.display()
         ),
     };
     let mass: f64 = meta
@@ -79,24 +88,15 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         .iter()
         .filter_map(|p| Some(Vector2::new(p.get(0)?.as_f64()?, p.get(1)?.as_f64()?)))
         .collect();
-    let feet_only = wbc_compiler::balance::ConvexPolygon::hull_of(&polygon)?;
+    let feet = wbc_compiler::balance::ConvexPolygon::hull_of(&polygon)?;
     let com = c.messages("/com");
     let hands = [c.messages("/hand/right"), c.messages("/hand/left")];
     if com.is_empty() {
-        bail!("{}: no /com channel", args.file.display());
+        bail!("{}: no /com channel", file.display());
     }
     let opts = RegionOptions::default();
     let mut contacts = Vec::with_capacity(polygon.len() + 2);
-    let mut report = CheckReport {
-        file: args.file.display().to_string(),
-        samples: com.len(),
-        balanced: true,
-        margin_min_m: f64::INFINITY,
-        margin_min_at_s: 0.0,
-        first_unbalanced_s: None,
-        first_unbalanced_margin_m: None,
-        feet_only_margin_min_m: f64::INFINITY,
-    };
+    let mut samples = Vec::with_capacity(com.len());
     for (k, (ns, v)) in com.iter().enumerate() {
         let t = *ns as f64 * 1e-9;
         let (p_g, acc) = (
@@ -127,17 +127,38 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
             l_dot_g: Vector3::zeros(),
             gravity: STANDARD_GRAVITY,
         };
-        let a = analyze(&contacts, &input, &opts).with_context(|| format!("t = {t:.3} s"))?;
+        samples.push((
+            t,
+            analyze(&contacts, &input, &opts).with_context(|| format!("t = {t:.3} s"))?,
+        ));
+    }
+    Ok(Along { samples, feet })
+}
+
+pub fn run(args: CheckArgs) -> Result<Outcome> {
+    let c = mcap_io::read(&args.file)?;
+    let along = gzmp_along(&args.file, &c)?;
+    let mut report = CheckReport {
+        file: args.file.display().to_string(),
+        samples: along.samples.len(),
+        balanced: true,
+        margin_min_m: f64::INFINITY,
+        margin_min_at_s: 0.0,
+        first_unbalanced_s: None,
+        first_unbalanced_margin_m: None,
+        feet_only_margin_min_m: f64::INFINITY,
+    };
+    for (t, a) in &along.samples {
         if a.margin < report.margin_min_m {
             report.margin_min_m = a.margin;
-            report.margin_min_at_s = t;
+            report.margin_min_at_s = *t;
         }
         report.feet_only_margin_min_m = report
             .feet_only_margin_min_m
-            .min(feet_only.signed_distance(&a.gzmp));
+            .min(along.feet.signed_distance(&a.gzmp));
         if !a.balanced && report.first_unbalanced_s.is_none() {
             report.balanced = false;
-            report.first_unbalanced_s = Some(t);
+            report.first_unbalanced_s = Some(*t);
             report.first_unbalanced_margin_m = Some(a.margin);
         }
     }
