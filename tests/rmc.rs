@@ -105,8 +105,8 @@ fn zero_motion_gives_zero_velocities() {
 #[test]
 fn com_translation_with_feet_planted() {
     // The feet land exactly on their targets (closed-form IK); the momentum solve with the
-    // limbs' Jacobians tracks the CoM velocity much better than the thesis's step 2. (Neither
-    // reaches 1e-6 m/s in one cycle yet: see the RMC issue's notes.)
+    // limbs' Jacobians tracks the CoM velocity much better than the thesis's step 2, and with
+    // a few corrections reaches 1e-6 m/s.
     let model = RobotModel::hrp4();
     let rmc = RmcModel::new(&model, true).unwrap();
     let mut work = analytic::Workspace::new(&model, &rmc);
@@ -141,10 +141,30 @@ fn com_translation_with_feet_planted() {
         errors[1],
         errors[0]
     );
+    let mut state = half_sitting(&model);
+    let mut targets = holding(&model, &state);
+    targets.com_velocity = v_ref;
+    targets.momentum = MomentumTarget::from_com_velocity(model.mass, v_ref);
+    let before = state.clone();
+    let opts = analytic::Options {
+        momentum: analytic::MomentumSolve::LimbJacobians,
+        refinements: 6,
+        ..Default::default()
+    };
+    let r = analytic::step(&model, &rmc, &mut work, &mut state, &targets, DT, &opts).unwrap();
+    let (p, l) = momentum_of_step(&model, &before, &state, &r.base_twist);
+    let e = (p / model.mass - v_ref).norm();
+    println!(
+        "limb Jacobians, 6 corrections: CoM velocity error {e:.3e} m/s, |L| {:.3e}",
+        l.norm()
+    );
+    assert!(e < 1e-6, "CoM velocity error {e:e} m/s");
+    assert!(l.norm() < 1e-6, "|L| {:e}", l.norm());
+    assert!(feet_error(&model, &state, &targets) < 1e-9);
 }
 
 #[test]
-fn with_the_arms_free_the_angular_momentum_stays_small() {
+fn with_the_arms_free_the_angular_momentum_stays_zero() {
     let model = RobotModel::hrp4();
     let rmc = RmcModel::new(&model, false).unwrap();
     let mut work = analytic::Workspace::new(&model, &rmc);
@@ -159,6 +179,7 @@ fn with_the_arms_free_the_angular_momentum_stays_small() {
         let before = state.clone();
         let opts = analytic::Options {
             momentum: analytic::MomentumSolve::LimbJacobians,
+            refinements: 6,
             ..Default::default()
         };
         let r = analytic::step(&model, &rmc, &mut work, &mut state, &targets, DT, &opts).unwrap();
@@ -167,5 +188,5 @@ fn with_the_arms_free_the_angular_momentum_stays_small() {
         assert!(feet_error(&model, &state, &targets) < 1e-9);
     }
     println!("worst |L| {worst:.3e} kg m²/s");
-    assert!(worst < 1e-3, "|L| reached {worst:e} kg m²/s");
+    assert!(worst < 1e-6, "|L| reached {worst:e} kg m²/s");
 }

@@ -142,6 +142,31 @@ fn note(report: &mut StepReport, beyond: f64, clamped: bool) {
     report.clamped += usize::from(clamped);
 }
 
+/// [P; L] of the motion from joint angles `q0` to `q` in `dt` with base twist `twist`, by the
+/// momentum matrices of Eq. (1) at the cycle's start.
+fn achieved_momentum(
+    mom: &Momentum,
+    twist: &Vector6<f64>,
+    q: &[f64],
+    q0: &[f64],
+    dt: f64,
+) -> Vector6<f64> {
+    let (v, w) = (
+        twist.fixed_rows::<3>(0).into_owned(),
+        twist.fixed_rows::<3>(3).into_owned(),
+    );
+    let mut p = mom.mass * v - mom.mass * skew(&mom.r_b_to_c) * w;
+    let mut l = mom.inertia * w;
+    for (j, (a, b)) in q.iter().zip(q0).enumerate() {
+        let qd = (a - b) / dt;
+        if qd != 0.0 {
+            p += mom.m_theta.column(j) * qd;
+            l += mom.h_theta.column(j) * qd;
+        }
+    }
+    Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
+}
+
 /// The 6-vector twist that takes `from` to `to` in `dt` [m/s, rad/s] (world).
 fn twist_between(from: &Pose, to: &Pose, dt: f64) -> Vector6<f64> {
     let dp = (to.pos - from.pos) / dt;
@@ -291,7 +316,12 @@ pub fn step(
             targets.momentum.l.y,
             targets.momentum.l.z,
         );
-        if opts.momentum == MomentumSolve::LimbJacobians {
+        let correcting = opts.momentum == MomentumSolve::LimbJacobians && pass > 0;
+        if correcting {
+            // Newton-like correction: what the last pass achieved, against the target.
+            let achieved = achieved_momentum(&work.mom, &twist, &state.q, &work.q0, dt);
+            y -= achieved;
+        } else if opts.momentum == MomentumSolve::LimbJacobians {
             y -= y_limbs;
         } else {
             for j in rmc.ik_joints() {
@@ -305,7 +335,8 @@ pub fn step(
         // Eq. (11): [ξ_B; θ̇_free] = A⁺ y (min-norm, damped).
         let w6 = dls_6(&aat, &y, opts.damping);
         for (c, z) in work.z.iter_mut().enumerate() {
-            *z = (0..6).map(|r| a[(r, c)] * w6[r]).sum();
+            let dz: f64 = (0..6).map(|r| a[(r, c)] * w6[r]).sum();
+            *z = if correcting { *z + dz } else { dz };
         }
         twist = Vector6::from_column_slice(&work.z[..6]);
         // Step 3: move the base and the free joints, then the limbs again.
