@@ -89,3 +89,32 @@ fn hot_paths_do_not_allocate() {
     });
     assert_eq!(n, 0, "allocations in the hot paths");
 }
+
+#[test]
+fn an_rmc_cycle_does_not_allocate() {
+    use wbc_player::rmc::analytic::{self, MomentumSolve, Options};
+    for arms_ik in [true, false] {
+        let (model, rmc, start, targets) = bench::rmc_inputs(arms_ik);
+        let mut work = analytic::Workspace::new(&model, &rmc);
+        let mut state = start.clone();
+        let n = allocations_in(|| {
+            for (momentum, refinements) in [
+                (MomentumSolve::Thesis, 0),
+                (MomentumSolve::LimbJacobians, 2),
+            ] {
+                let opts = Options {
+                    momentum,
+                    refinements,
+                    ..Default::default()
+                };
+                for _ in 0..20 {
+                    std::hint::black_box(analytic::step(
+                        &model, &rmc, &mut work, &mut state, &targets, 0.005, &opts,
+                    ))
+                    .ok();
+                }
+            }
+        });
+        assert_eq!(n, 0, "allocations in an RMC cycle (arms IK: {arms_ik})");
+    }
+}

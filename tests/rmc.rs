@@ -2,11 +2,9 @@
 //! a CoM translation with the feet planted gives that CoM velocity, and with the arms free
 //! the angular momentum stays at zero.
 
-use nalgebra::{Vector3, Vector6};
+use nalgebra::Vector3;
 use wbc_player::ik::Pose;
-use wbc_player::kinematics::{
-    KinematicsData, Momentum, forward_kinematics, momentum_matrices, site_pose, skew,
-};
+use wbc_player::kinematics::{KinematicsData, forward_kinematics, site_pose};
 use wbc_player::model::{RobotModel, RobotState};
 use wbc_player::rmc::{MomentumTarget, RmcModel, Targets, analytic};
 
@@ -37,24 +35,9 @@ fn momentum_of_step(
     model: &RobotModel,
     before: &RobotState,
     after: &RobotState,
-    twist: &Vector6<f64>,
+    twist: &nalgebra::Vector6<f64>,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    let mut kin = KinematicsData::new(model);
-    let mut mom = Momentum::new(model);
-    forward_kinematics(model, before, &mut kin);
-    momentum_matrices(model, &kin, &mut mom);
-    let (v, w) = (
-        twist.fixed_rows::<3>(0).into_owned(),
-        twist.fixed_rows::<3>(3).into_owned(),
-    );
-    let mut p = mom.mass * v - mom.mass * skew(&mom.r_b_to_c) * w;
-    let mut l = mom.inertia * w;
-    for j in 0..model.nq() {
-        let qd = (after.q[j] - before.q[j]) / DT;
-        p += mom.m_theta.column(j) * qd;
-        l += mom.h_theta.column(j) * qd;
-    }
-    (p, l)
+    wbc_player::bench::step_momentum(model, before, after, twist, DT)
 }
 
 fn feet_error(model: &RobotModel, state: &RobotState, targets: &Targets) -> f64 {
@@ -189,4 +172,20 @@ fn with_the_arms_free_the_angular_momentum_stays_zero() {
     }
     println!("worst |L| {worst:.3e} kg m²/s");
     assert!(worst < 1e-6, "|L| reached {worst:e} kg m²/s");
+}
+
+#[test]
+fn link_pose_matches_forward_kinematics() {
+    let model = RobotModel::hrp4();
+    let mut kin = KinematicsData::new(&model);
+    for s in wbc_player::bench::states(&model, 50, 77) {
+        forward_kinematics(&model, &s, &mut kin);
+        for l in 0..model.links.len() {
+            let (p, r) = wbc_player::kinematics::link_pose(&model, &s, l);
+            assert!(
+                (p - kin.link_pos[l]).norm() < 1e-12 && (r - kin.link_rot[l]).norm() < 1e-12,
+                "link {l}"
+            );
+        }
+    }
 }

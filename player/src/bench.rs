@@ -296,3 +296,61 @@ pub fn compile_inputs(
     };
     (spec, desc, opts)
 }
+
+/// One RMC workload: HRP-4 in half-sitting, the CoM moving at 0.05 m/s forward and 0.03 m/s
+/// sideways with the feet (and, when `arms_ik`, the hands) held: (model, RMC split, start, targets).
+pub fn rmc_inputs(
+    arms_ik: bool,
+) -> (
+    RobotModel,
+    crate::rmc::RmcModel,
+    RobotState,
+    crate::rmc::Targets,
+) {
+    let model = RobotModel::hrp4();
+    let rmc = crate::rmc::RmcModel::new(&model, arms_ik).expect("HRP-4 limbs");
+    let key = model.keyframe("half_sitting").expect("half_sitting");
+    let start = RobotState::from_qpos(&model, &key.qpos).expect("key frame qpos");
+    let mut kin = KinematicsData::new(&model);
+    forward_kinematics(&model, &start, &mut kin);
+    let pose = |n: &str| {
+        let (pos, rot) =
+            crate::kinematics::site_pose(&model, &kin, model.site_id(n).expect("site"));
+        Pose { pos, rot }
+    };
+    let v = nalgebra::Vector3::new(0.05, -0.03, 0.0);
+    let targets = crate::rmc::Targets {
+        com_velocity: v,
+        momentum: crate::rmc::MomentumTarget::from_com_velocity(model.mass, v),
+        feet: [pose("r_sole"), pose("l_sole")],
+        hands: [pose("r_hand"), pose("l_hand")],
+    };
+    (model, rmc, start, targets)
+}
+
+/// [P; L] of the step from `before` to `after` over `dt` with base twist `twist`, by the
+/// momentum matrices of Eq. (1) at `before` ([kg m/s], [kg m²/s]).
+pub fn step_momentum(
+    model: &RobotModel,
+    before: &RobotState,
+    after: &RobotState,
+    twist: &nalgebra::Vector6<f64>,
+    dt: f64,
+) -> (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>) {
+    let mut kin = KinematicsData::new(model);
+    let mut mom = Momentum::new(model);
+    forward_kinematics(model, before, &mut kin);
+    momentum_matrices(model, &kin, &mut mom);
+    let (v, w) = (
+        twist.fixed_rows::<3>(0).into_owned(),
+        twist.fixed_rows::<3>(3).into_owned(),
+    );
+    let mut p = mom.mass * v - mom.mass * crate::kinematics::skew(&mom.r_b_to_c) * w;
+    let mut l = mom.inertia * w;
+    for j in 0..model.nq() {
+        let qd = (after.q[j] - before.q[j]) / dt;
+        p += mom.m_theta.column(j) * qd;
+        l += mom.h_theta.column(j) * qd;
+    }
+    (p, l)
+}

@@ -14,6 +14,17 @@ use super::{Outcome, emit, emit_json};
 
 #[derive(Subcommand)]
 pub enum BenchCommand {
+    /// One RMC cycle with closed-form IK (the thesis's method and the limb-Jacobian momentum
+    /// solve with corrections): median time and the CoM-velocity and angular-momentum errors
+    /// it leaves, for pushing (legs and arms IK) and kicking (legs IK, arms free).
+    Rmc {
+        /// Timed cycles per configuration.
+        #[arg(long, default_value_t = 2000)]
+        rounds: usize,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Planning push_box_10kg (preview control, hands, checks; no file writing) at 5 ms and
     /// 1 ms control periods, and the process's peak memory.
     Compile {
@@ -124,8 +135,120 @@ fn compile_bench(rounds: usize) -> CompileBench {
     }
 }
 
+/// One RMC configuration's outcome.
+#[derive(Debug, Serialize)]
+struct RmcPoint {
+    /// `push` (legs and arms IK, chest and neck free) or `kick` (legs IK, arms, chest, neck free).
+    split: &'static str,
+    /// `thesis` or `limb_jacobians`.
+    momentum: &'static str,
+    /// Corrections of steps 2–3.
+    refinements: usize,
+    /// Median time per cycle [µs].
+    cycle_us: f64,
+    /// |v_CoM − ξ_com^ref| after one cycle [m/s].
+    com_velocity_error_m_s: f64,
+    /// |L| produced, the target being 0 [kg m²/s].
+    angular_momentum: f64,
+}
+
+/// `wbc bench rmc` results.
+#[derive(Debug, Serialize)]
+struct RmcBench {
+    rounds: usize,
+    /// The thesis's method, pushing split, median per whole-body cycle [µs].
+    analytic_us: f64,
+    points: Vec<RmcPoint>,
+}
+
+fn rmc_bench(rounds: usize) -> RmcBench {
+    use wbc_player::rmc::analytic::{self, MomentumSolve, Options};
+    let mut points = Vec::new();
+    for (arms_ik, split) in [(true, "push"), (false, "kick")] {
+        let (model, rmc, start, targets) = bench::rmc_inputs(arms_ik);
+        let mut work = analytic::Workspace::new(&model, &rmc);
+        for (momentum, name, refinements) in [
+            (MomentumSolve::Thesis, "thesis", 0),
+            (MomentumSolve::LimbJacobians, "limb_jacobians", 0),
+            (MomentumSolve::LimbJacobians, "limb_jacobians", 2),
+            (MomentumSolve::LimbJacobians, "limb_jacobians", 6),
+        ] {
+            let opts = Options {
+                momentum,
+                refinements,
+                ..Default::default()
+            };
+            let mut state = start.clone();
+            let t = bench::time_calls(&[()], rounds, |_| {
+                state.clone_from(&start);
+                black_box(analytic::step(
+                    &model, &rmc, &mut work, &mut state, &targets, 0.005, &opts,
+                ))
+                .ok();
+            });
+            state.clone_from(&start);
+            let r = analytic::step(&model, &rmc, &mut work, &mut state, &targets, 0.005, &opts)
+                .unwrap_or_default();
+            let (p, l) = bench::step_momentum(&model, &start, &state, &r.base_twist, 0.005);
+            points.push(RmcPoint {
+                split,
+                momentum: name,
+                refinements,
+                cycle_us: t.median_ns * 1e-3,
+                com_velocity_error_m_s: (p / model.mass - targets.com_velocity).norm(),
+                angular_momentum: l.norm(),
+            });
+        }
+    }
+    RmcBench {
+        rounds,
+        analytic_us: points[0].cycle_us,
+        points,
+    }
+}
+
 pub fn run(cmd: BenchCommand) -> Result<Outcome> {
     match cmd {
+        BenchCommand::Rmc { rounds, json } => {
+            if rounds == 0 || rounds > 1_000_000 {
+                bail!("--rounds = {rounds} is outside the allowed range [1, 1000000]");
+            }
+            let r = rmc_bench(rounds);
+            if json {
+                emit_json(&r)?;
+            } else {
+                let mut o = String::new();
+                w!(
+                    o,
+                    "one RMC cycle (dt = 5 ms), HRP-4 from half-sitting, CoM at (0.05, -0.03, 0) m/s, median of {} cycles",
+                    r.rounds
+                );
+                w!(
+                    o,
+                    "{:<6} {:<16} {:>11} {:>12} {:>20} {:>14}",
+                    "split",
+                    "momentum",
+                    "corrections",
+                    "cycle [µs]",
+                    "CoM vel. err [m/s]",
+                    "|L| [kg m²/s]"
+                );
+                for p in &r.points {
+                    w!(
+                        o,
+                        "{:<6} {:<16} {:>11} {:>12.2} {:>20.2e} {:>14.2e}",
+                        p.split,
+                        p.momentum,
+                        p.refinements,
+                        p.cycle_us,
+                        p.com_velocity_error_m_s,
+                        p.angular_momentum
+                    );
+                }
+                emit(&o)?;
+            }
+            Ok(Outcome::Success)
+        }
         BenchCommand::Compile { rounds, json } => {
             if rounds == 0 || rounds > 10_000 {
                 bail!("--rounds = {rounds} is outside the allowed range [1, 10000]");

@@ -72,3 +72,34 @@ pub fn site_pose(
     let (p, r) = (data.link_pos[s.link], data.link_rot[s.link]);
     (p + r * s.pos, r * s.rot)
 }
+
+/// World pose of link `link` alone, composed along its path from the base: cheaper than
+/// [`forward_kinematics`] when only one frame is needed (e.g. the torso the arms hang from).
+pub fn link_pose(
+    model: &RobotModel,
+    state: &RobotState,
+    link: usize,
+) -> (Vector3<f64>, Matrix3<f64>) {
+    // Walk up to the base, then compose downwards: at most the tree's depth (≤ 16 for HRP-4).
+    let mut path = [0usize; 32];
+    let mut n = 0;
+    let mut l = link;
+    while let Some(parent) = model.links[l].parent {
+        if n == path.len() {
+            break;
+        }
+        path[n] = l;
+        n += 1;
+        l = parent;
+    }
+    let (mut p, mut r) = (state.base_pos, state.base_rot);
+    for &i in path[..n].iter().rev() {
+        let lk = &model.links[i];
+        p += r * lk.pos;
+        r *= lk.rot;
+        if let Some(j) = lk.joint {
+            r *= axis_rotation(&model.joints[j].axis, state.q[j]);
+        }
+    }
+    (p, r)
+}

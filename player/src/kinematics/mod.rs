@@ -12,7 +12,7 @@ mod momentum;
 
 use nalgebra::{Dyn, Matrix3, OMatrix, U3, U6, Vector3};
 
-pub use fk::{forward_kinematics, site_pose};
+pub use fk::{forward_kinematics, link_pose, site_pose};
 pub use jacobian::{link_jacobian, point_jacobian};
 pub use momentum::{Momentum, momentum_matrices};
 

@@ -94,7 +94,6 @@ fn solve_limbs(
     model: &RobotModel,
     rmc: &RmcModel,
     state: &mut RobotState,
-    kin: &mut KinematicsData,
     targets: &Targets,
     report: &mut StepReport,
 ) -> Result<(), IkError> {
@@ -111,13 +110,10 @@ fn solve_limbs(
         }
     }
     if rmc.arms_ik {
-        // The torso follows the base and the (already updated) chest joints.
-        forward_kinematics(model, state, kin);
         for (g, target) in rmc.arms.iter().zip(&targets.hands) {
-            let torso = Pose {
-                pos: kin.link_pos[g.base_link],
-                rot: kin.link_rot[g.base_link],
-            };
+            // The torso follows the base and the (already updated) chest joints.
+            let (pos, rot) = crate::kinematics::link_pose(model, state, g.base_link);
+            let torso = Pose { pos, rot };
             let current = g.joints.map(|j| state.q[j]);
             let s = arm::solve_nearest(
                 g,
@@ -182,12 +178,11 @@ fn limb_substitution(
     model: &RobotModel,
     rmc: &RmcModel,
     work: &mut Workspace,
-    state: &mut RobotState,
     targets: &Targets,
     dt: f64,
     y_limbs: &mut Vector6<f64>,
 ) {
-    forward_kinematics(model, state, &mut work.kin);
+    // work.kin holds the kinematics of the cycle's start (state is still unchanged).
     let sites = [["r_sole", "l_sole"], ["r_hand", "l_hand"]];
     let limbs: [(&[usize], usize, &Pose); 4] = [
         (&rmc.legs[0].joints, 0, &targets.feet[0]),
@@ -280,11 +275,11 @@ pub fn step(
     }
     let mut y_limbs = Vector6::zeros();
     if opts.momentum == MomentumSolve::LimbJacobians {
-        limb_substitution(model, rmc, work, state, targets, dt, &mut y_limbs);
+        limb_substitution(model, rmc, work, targets, dt, &mut y_limbs);
     } else {
         // Step 1 (Eq. 10): the base moves with the CoM reference, the free joints stay.
         state.base_pos = p0 + targets.com_velocity * dt;
-        solve_limbs(model, rmc, state, &mut work.kin, targets, &mut report)?;
+        solve_limbs(model, rmc, state, targets, &mut report)?;
     }
     let a = &work.a;
     let mut aat = Matrix6::zeros();
@@ -351,7 +346,7 @@ pub fn step(
             }
             state.q[j] = q;
         }
-        solve_limbs(model, rmc, state, &mut work.kin, targets, &mut report)?;
+        solve_limbs(model, rmc, state, targets, &mut report)?;
     }
     // Velocity limits on the IK joints.
     for j in rmc.ik_joints() {
