@@ -189,3 +189,52 @@ fn link_pose_matches_forward_kinematics() {
         }
     }
 }
+
+#[test]
+fn jacobian_rmc_holds_still_and_translates_the_com() {
+    use wbc_player::rmc::jacobian;
+    let model = RobotModel::hrp4();
+    for arms_ik in [true, false] {
+        let rmc = RmcModel::new(&model, arms_ik).unwrap();
+        let mut work = jacobian::Workspace::new(&model, &rmc);
+        // Zero motion.
+        let start = half_sitting(&model);
+        let mut state = start.clone();
+        let targets = holding(&model, &state);
+        let r = jacobian::step(
+            &model,
+            &rmc,
+            &mut work,
+            &mut state,
+            &targets,
+            DT,
+            &jacobian::Options::default(),
+        )
+        .unwrap();
+        assert!(r.step.base_twist.norm() < 1e-9, "{:?}", r.step.base_twist);
+        // A CoM translation with the limbs held: converges within the cycle.
+        let v_ref = Vector3::new(0.05, -0.03, 0.0);
+        let mut targets = holding(&model, &start);
+        targets.com_velocity = v_ref;
+        targets.momentum = MomentumTarget::from_com_velocity(model.mass, v_ref);
+        let mut state = start.clone();
+        let opts = jacobian::Options {
+            gain: 1.0,
+            max_iterations: 30,
+            ..Default::default()
+        };
+        let r = jacobian::step(&model, &rmc, &mut work, &mut state, &targets, DT, &opts).unwrap();
+        let (p, l) = momentum_of_step(&model, &start, &state, &r.step.base_twist);
+        let e = (p / model.mass - v_ref).norm();
+        println!(
+            "arms IK {arms_ik}: {} iterations, limb error {:.2e}, CoM velocity error {e:.2e} m/s, |L| {:.2e}",
+            r.iterations,
+            r.limb_error,
+            l.norm()
+        );
+        assert!(r.limb_error < 1e-9, "limb error {:e}", r.limb_error);
+        assert!(feet_error(&model, &state, &targets) < 1e-9);
+        assert!(e < 1e-6, "CoM velocity error {e:e} m/s");
+        assert!(l.norm() < 1e-6, "|L| {:e}", l.norm());
+    }
+}

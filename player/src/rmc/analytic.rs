@@ -8,7 +8,7 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::{RmcModel, StepReport, Targets, dls_6, rotation_exp};
+use super::{RmcModel, StepReport, Targets, achieved_momentum, dls_6, rotation_exp, twist_between};
 use crate::ik::{IkError, Pose, arm, leg};
 use crate::kinematics::{
     KinematicsData, Matrix6xN, Momentum, forward_kinematics, momentum_matrices, skew,
@@ -136,39 +136,6 @@ fn note(report: &mut StepReport, beyond: f64, clamped: bool) {
         report.beyond_reach_m = report.beyond_reach_m.max(beyond);
     }
     report.clamped += usize::from(clamped);
-}
-
-/// [P; L] of the motion from joint angles `q0` to `q` in `dt` with base twist `twist`, by the
-/// momentum matrices of Eq. (1) at the cycle's start.
-fn achieved_momentum(
-    mom: &Momentum,
-    twist: &Vector6<f64>,
-    q: &[f64],
-    q0: &[f64],
-    dt: f64,
-) -> Vector6<f64> {
-    let (v, w) = (
-        twist.fixed_rows::<3>(0).into_owned(),
-        twist.fixed_rows::<3>(3).into_owned(),
-    );
-    let mut p = mom.mass * v - mom.mass * skew(&mom.r_b_to_c) * w;
-    let mut l = mom.inertia * w;
-    for (j, (a, b)) in q.iter().zip(q0).enumerate() {
-        let qd = (a - b) / dt;
-        if qd != 0.0 {
-            p += mom.m_theta.column(j) * qd;
-            l += mom.h_theta.column(j) * qd;
-        }
-    }
-    Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
-}
-
-/// The 6-vector twist that takes `from` to `to` in `dt` [m/s, rad/s] (world).
-fn twist_between(from: &Pose, to: &Pose, dt: f64) -> Vector6<f64> {
-    let dp = (to.pos - from.pos) / dt;
-    let dr = to.rot * from.rot.transpose();
-    let w = nalgebra::Rotation3::from_matrix_unchecked(dr).scaled_axis() / dt;
-    Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z)
 }
 
 /// The substitution θ̇_limb = J_limb⁺ (ξ_tip,ref − J_rest [ξ_B; θ̇_free]) for every IK limb

@@ -3,14 +3,19 @@
 //!
 //! - [`analytic`]: the thesis's method (Eqs. 10–13): closed-form limb IK, one momentum solve
 //!   for the base and the free joints, closed-form IK again. No iteration.
+//! - [`jacobian`]: the original method (Kajita et al. 2003; Algorithm 1, Eqs. 5–9): the limbs
+//!   by their Jacobians, iterated within the cycle.
 //!
 //! Joints are split into IK joints (the limbs given targets: both legs, and the arms when
 //! they have hand targets) and free joints (chest, neck, and the arms when they have none),
 //! which the momentum solve moves. Joints in neither set hold still.
 
 pub mod analytic;
+pub mod jacobian;
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+use crate::kinematics::{Momentum, skew};
 
 use crate::ik::{GeometryError, Pose, Side, arm::ArmGeometry, leg::LegGeometry};
 use crate::model::RobotModel;
@@ -152,4 +157,45 @@ pub fn dls_6(aat: &Matrix6<f64>, y: &Vector6<f64>, lambda: f64) -> Vector6<f64> 
 /// exp([ω]×): rotation by the vector ω [rad].
 pub fn rotation_exp(w: &Vector3<f64>) -> Matrix3<f64> {
     *nalgebra::Rotation3::new(*w).matrix()
+}
+
+/// [P; L] of the motion from joint angles `q0` to `q` in `dt` with base twist `twist`, by the
+/// momentum matrices of Eq. (1) at the cycle's start.
+pub fn achieved_momentum(
+    mom: &Momentum,
+    twist: &Vector6<f64>,
+    q: &[f64],
+    q0: &[f64],
+    dt: f64,
+) -> Vector6<f64> {
+    let (v, w) = (
+        twist.fixed_rows::<3>(0).into_owned(),
+        twist.fixed_rows::<3>(3).into_owned(),
+    );
+    let mut p = mom.mass * v - mom.mass * skew(&mom.r_b_to_c) * w;
+    let mut l = mom.inertia * w;
+    for (j, (a, b)) in q.iter().zip(q0).enumerate() {
+        let qd = (a - b) / dt;
+        if qd != 0.0 {
+            p += mom.m_theta.column(j) * qd;
+            l += mom.h_theta.column(j) * qd;
+        }
+    }
+    Vector6::new(p.x, p.y, p.z, l.x, l.y, l.z)
+}
+
+/// The 6-vector twist that takes `from` to `to` in `dt` [m/s, rad/s] (world).
+pub fn twist_between(from: &Pose, to: &Pose, dt: f64) -> Vector6<f64> {
+    let dp = (to.pos - from.pos) / dt;
+    let dr = to.rot * from.rot.transpose();
+    // The rotation vector of dr, by atan2 (exact for small angles, where acos is not).
+    let v = Vector3::new(
+        dr[(2, 1)] - dr[(1, 2)],
+        dr[(0, 2)] - dr[(2, 0)],
+        dr[(1, 0)] - dr[(0, 1)],
+    ) / 2.0;
+    let s = v.norm();
+    let angle = s.atan2((dr.trace() - 1.0) / 2.0);
+    let w = (if s > 1e-300 { v * (angle / s) } else { v }) / dt;
+    Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z)
 }
