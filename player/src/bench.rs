@@ -354,3 +354,135 @@ pub fn step_momentum(
     }
     (p, l)
 }
+
+/// The bundled kick task, for the RMC experiment.
+pub const KICK: &str = include_str!("../../tasks/kick.toml");
+
+/// Which RMC runs the kick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RmcMethod {
+    /// Closed-form IK, [`crate::rmc::analytic`].
+    Analytic(crate::rmc::analytic::Options),
+    /// Jacobians, [`crate::rmc::jacobian`].
+    Jacobian(crate::rmc::jacobian::Options),
+}
+
+/// The kicking experiment's outcome for one method (thesis Tables 5–6, Fig. 13).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct KickResult {
+    /// Cycle time: median, mean, 99th percentile.
+    pub cycle: Timing,
+    /// Max |error| of the swing foot position per 1-s interval (0–1, 1–2, 2–3, 3–4 s), x, y, z [m].
+    pub swing_foot_max_err_m: [[f64; 3]; 4],
+    /// Max |error| of the CoM position per interval, x, y [m].
+    pub com_max_err_m: [[f64; 2]; 4],
+    /// Cycles that failed (non-finite, held still).
+    pub failures: usize,
+    /// Whether the run left the references by more than 5 cm (the solve went unstable).
+    pub diverged: bool,
+}
+
+/// Runs the kick task (thesis §6.1, Table 4) kinematically with `method`: legs as IK joints,
+/// arms, chest and neck free; P_ref = m (ξ_com^ref + K (c_ref − c)) in x, y and
+/// P_z = m K (z_B,ref − z_B) (Eqs. 67–68 with a feedforward term), K = 20 1/s, L_ref = 0.
+pub fn kick_experiment(method: RmcMethod) -> KickResult {
+    use wbc_compiler::kick::{KickSpec, plan};
+    let spec = KickSpec::from_toml(KICK, "kick.toml").expect("bundled kick task");
+    let model = RobotModel::hrp4();
+    let desc = crate::model::describe(&model, crate::assets::HRP4.text, &spec.initial_key)
+        .expect("HRP-4 describes");
+    let traj = plan(&spec, &desc);
+    let rmc = crate::rmc::RmcModel::new(&model, false).expect("HRP-4 limbs");
+    let key = model.keyframe(&spec.initial_key).expect("key frame");
+    let mut state = RobotState::from_qpos(&model, &key.qpos).expect("qpos");
+    let mut aw = crate::rmc::analytic::Workspace::new(&model, &rmc);
+    let mut jw = crate::rmc::jacobian::Workspace::new(&model, &rmc);
+    let mut kin = KinematicsData::new(&model);
+    forward_kinematics(&model, &state, &mut kin);
+    let hands = ["r_hand", "l_hand"].map(|n| {
+        let (pos, rot) =
+            crate::kinematics::site_pose(&model, &kin, model.site_id(n).expect("hand"));
+        Pose { pos, rot }
+    });
+    let z_base_ref = state.base_pos.z;
+    let (dt, k_fb) = (traj.dt, 20.0);
+    let swing = match spec.kick.stance_foot {
+        wbc_compiler::kick::Foot::Right => 1,
+        wbc_compiler::kick::Foot::Left => 0,
+    };
+    let sole_site = model
+        .site_id(if swing == 0 { "r_sole" } else { "l_sole" })
+        .expect("sole");
+    let mut times = Vec::with_capacity(traj.samples.len());
+    let mut foot_err = [[0.0f64; 3]; 4];
+    let mut com_err = [[0.0f64; 2]; 4];
+    let mut failures = 0;
+    for k in 0..traj.samples.len() - 1 {
+        let (now, next) = (&traj.samples[k], &traj.samples[k + 1]);
+        let com = kin.com();
+        let c_ref = nalgebra::Vector3::from(now.com.pos);
+        let v_ref = nalgebra::Vector3::from(now.com.vel);
+        let p = (v_ref + (c_ref - com) * k_fb) * model.mass;
+        let targets = crate::rmc::Targets {
+            com_velocity: v_ref,
+            momentum: crate::rmc::MomentumTarget {
+                p: nalgebra::Vector3::new(
+                    p.x,
+                    p.y,
+                    model.mass * k_fb * (z_base_ref - state.base_pos.z),
+                ),
+                l: nalgebra::Vector3::zeros(),
+            },
+            feet: next.feet.map(|f| Pose {
+                pos: nalgebra::Vector3::from(f.pos),
+                rot: *nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    f.quat[0], f.quat[1], f.quat[2], f.quat[3],
+                ))
+                .to_rotation_matrix()
+                .matrix(),
+            }),
+            hands,
+        };
+        let t0 = Instant::now();
+        let ok = match method {
+            RmcMethod::Analytic(o) => {
+                crate::rmc::analytic::step(&model, &rmc, &mut aw, &mut state, &targets, dt, &o)
+                    .is_ok()
+            }
+            RmcMethod::Jacobian(o) => {
+                crate::rmc::jacobian::step(&model, &rmc, &mut jw, &mut state, &targets, dt, &o)
+                    .is_ok()
+            }
+        };
+        times.push(t0.elapsed().as_nanos() as f64);
+        failures += usize::from(!ok);
+        forward_kinematics(&model, &state, &mut kin);
+        let interval = ((next.t - 1e-9).max(0.0) as usize).min(3);
+        let (foot, _) = crate::kinematics::site_pose(&model, &kin, sole_site);
+        for i in 0..3 {
+            foot_err[interval][i] =
+                foot_err[interval][i].max((foot[i] - next.feet[swing].pos[i]).abs());
+        }
+        let com = kin.com();
+        for i in 0..2 {
+            com_err[interval][i] = com_err[interval][i].max((com[i] - next.com.pos[i]).abs());
+        }
+    }
+    times.sort_unstable_by(f64::total_cmp);
+    let n = times.len().max(1);
+    KickResult {
+        cycle: Timing {
+            median_ns: times[n / 2],
+            mean_ns: times.iter().sum::<f64>() / n as f64,
+            p99_ns: times[(n * 99 / 100).min(n - 1)],
+        },
+        diverged: foot_err
+            .iter()
+            .flatten()
+            .chain(com_err.iter().flatten())
+            .any(|e| e.is_nan() || *e >= 0.05),
+        swing_foot_max_err_m: foot_err,
+        com_max_err_m: com_err,
+        failures,
+    }
+}

@@ -21,6 +21,10 @@ pub enum BenchCommand {
         /// Timed cycles per configuration.
         #[arg(long, default_value_t = 2000)]
         rounds: usize,
+        /// Also write the kicking experiment's tables, beside the thesis's, as markdown here
+        /// (e.g. docs/results/kick.md).
+        #[arg(long)]
+        markdown: Option<std::path::PathBuf>,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -156,9 +160,163 @@ struct RmcPoint {
 #[derive(Debug, Serialize)]
 struct RmcBench {
     rounds: usize,
-    /// The thesis's method, pushing split, median per whole-body cycle [µs].
+    /// The thesis's method on the kick (legs IK, 30 DoF moving), median per cycle [µs].
     analytic_us: f64,
+    /// The Jacobian RMC on the kick at K_p = 0.1 (thesis), median per cycle, by max iterations [µs].
+    jacobian_us: BTreeMap<usize, f64>,
+    /// One cycle from half-sitting, by method.
     points: Vec<RmcPoint>,
+    /// The kicking experiment (thesis §6.1), by method.
+    kick: Vec<KickRow>,
+}
+
+/// One method's kick.
+#[derive(Debug, Serialize)]
+struct KickRow {
+    method: String,
+    result: bench::KickResult,
+}
+
+fn kick_rows() -> Vec<KickRow> {
+    use wbc_player::rmc::{analytic, jacobian};
+    let mut methods: Vec<(String, bench::RmcMethod)> = vec![
+        (
+            "analytic (thesis)".into(),
+            bench::RmcMethod::Analytic(analytic::Options::default()),
+        ),
+        (
+            "analytic, limb Jacobians, 2 corrections".into(),
+            bench::RmcMethod::Analytic(analytic::Options {
+                momentum: analytic::MomentumSolve::LimbJacobians,
+                refinements: 2,
+                ..Default::default()
+            }),
+        ),
+    ];
+    for n in [10, 50, 100] {
+        methods.push((
+            format!("Jacobian, K_p = 0.1, max {n} iterations"),
+            bench::RmcMethod::Jacobian(jacobian::Options {
+                max_iterations: n,
+                gain: 0.1,
+                ..Default::default()
+            }),
+        ));
+    }
+    methods.push((
+        "Jacobian, K_p = 1, max 10 iterations".into(),
+        bench::RmcMethod::Jacobian(jacobian::Options {
+            max_iterations: 10,
+            gain: 1.0,
+            ..Default::default()
+        }),
+    ));
+    methods
+        .into_iter()
+        .map(|(method, m)| KickRow {
+            method,
+            result: bench::kick_experiment(m),
+        })
+        .collect()
+}
+
+/// The thesis's Tables 5 and 6 (max errors per 1-s interval) and its Fig. 13 remark.
+const THESIS_KICK: &str = "\
+Thesis (HRP-4, 5 ms cycle, its own model and solver settings), max error per interval:
+
+| | swing foot x [nm] 0–1/1–2/2–3/3–4 s | swing foot y [nm] | swing foot z [nm] | CoM x [µm] | CoM y [µm] |
+|---|---|---|---|---|---|
+| analytical IK | 628.6 / 377.0 / 370.1 / 452.8 | 756.6 / 701.2 / 616.6 / 807.3 | 130.1 / 147.2 / 129.6 / 161.0 | 7.9 / 88.6 / 94.4 / 231.1 | 142.7 / 4.0 / 6.2 / 57.2 |
+| numerical, 10 iterations | 805.6 / 583.2 / 172.9 / 797.9 | 1989.0 / 1130.6 / 1325.8 / 1175.4 | 1673.9 / 429.4 / 137.1 / 252.3 | 107.7 / 160.2 / 381.9 / 859.4 | 5248.0 / 1149.9 / 235.1 / 359.3 |
+| numerical, 50 iterations | 144.6 / 597.1 / 144.3 / 789.3 | 344.5 / 1160.6 / 1282.8 / 1174.2 | 292.1 / 37.3 / 63.3 / 322.1 | 22.9 / 67.8 / 99.1 / 149.3 | 915.9 / 98.9 / 61.2 / 63.8 |
+| numerical, 100 iterations | 60.7 / 599.2 / 128.7 / 1127.0 | 139.1 / 1164.7 / 1105.7 / 1631.9 | 118.6 / 37.5 / 100.4 / 366.6 | 11.1 / 67.9 / 117.9 / 302.0 | 372.6 / 98.9 / 80.8 / 271.7 |
+
+The thesis's proposed method averaged about 0.3 ms per cycle on a 1.6 GHz Pentium M (Fig. 13),
+with the same accuracy as 50 iterations of the original at about 1/30 of its time.
+";
+
+fn kick_markdown(rows: &[KickRow]) -> String {
+    let mut o = String::new();
+    w!(
+        o,
+        "# The kicking experiment (thesis §6.1, Tables 4–6, Fig. 13)"
+    );
+    w!(o);
+    w!(
+        o,
+        "Regenerate: `wbc bench rmc --markdown docs/results/kick.md`. Kinematic: the RMC's own state"
+    );
+    w!(
+        o,
+        "(no physics), HRP-4 model of `models/hrp4.xml`, 5 ms cycle, task `tasks/kick.toml` (CoM onto"
+    );
+    w!(
+        o,
+        "the right foot 0–1 s, left foot up 0.08 m 1–2 s, back 0.12 m 2–3 s, forward to +0.20 m 3–4 s,"
+    );
+    w!(
+        o,
+        "hold to 4.5 s). Legs are IK joints; arms, chest and neck are free. P_ref = m (ξ_com^ref +"
+    );
+    w!(
+        o,
+        "K (c_ref − c)), P_z = m K (z_B,ref − z_B), K = 20 1/s, L_ref = 0 (Eqs. 67–69). Errors: the"
+    );
+    w!(
+        o,
+        "swing sole and the CoM against their references after each cycle, max per 1-s interval."
+    );
+    w!(o);
+    w!(
+        o,
+        "| method | cycle median [µs] | mean [µs] | swing foot x [nm] 0–1/1–2/2–3/3–4 s | swing foot y [nm] | swing foot z [nm] | CoM x [µm] | CoM y [µm] | failed cycles |"
+    );
+    w!(o, "|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        if r.result.diverged {
+            w!(
+                o,
+                "| {} | {:.1} | {:.1} | diverged (> 5 cm off) | | | | | {} |",
+                r.method,
+                r.result.cycle.median_ns * 1e-3,
+                r.result.cycle.mean_ns * 1e-3,
+                r.result.failures
+            );
+            continue;
+        }
+        let f = |i: usize| {
+            r.result
+                .swing_foot_max_err_m
+                .iter()
+                .map(|e| format!("{:.1}", e[i] * 1e9))
+                .collect::<Vec<_>>()
+                .join(" / ")
+        };
+        let c = |i: usize| {
+            r.result
+                .com_max_err_m
+                .iter()
+                .map(|e| format!("{:.1}", e[i] * 1e6))
+                .collect::<Vec<_>>()
+                .join(" / ")
+        };
+        w!(
+            o,
+            "| {} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {} |",
+            r.method,
+            r.result.cycle.median_ns * 1e-3,
+            r.result.cycle.mean_ns * 1e-3,
+            f(0),
+            f(1),
+            f(2),
+            c(0),
+            c(1),
+            r.result.failures
+        );
+    }
+    w!(o);
+    o.push_str(THESIS_KICK);
+    o
 }
 
 fn rmc_bench(rounds: usize) -> RmcBench {
@@ -200,20 +358,42 @@ fn rmc_bench(rounds: usize) -> RmcBench {
             });
         }
     }
+    let kick = kick_rows();
     RmcBench {
         rounds,
-        analytic_us: points[0].cycle_us,
+        analytic_us: kick[0].result.cycle.median_ns * 1e-3,
+        jacobian_us: kick
+            .iter()
+            .filter_map(|r| {
+                let n = r
+                    .method
+                    .strip_prefix("Jacobian, K_p = 0.1, max ")?
+                    .split(' ')
+                    .next()?
+                    .parse()
+                    .ok()?;
+                Some((n, r.result.cycle.median_ns * 1e-3))
+            })
+            .collect(),
         points,
+        kick,
     }
 }
 
 pub fn run(cmd: BenchCommand) -> Result<Outcome> {
     match cmd {
-        BenchCommand::Rmc { rounds, json } => {
+        BenchCommand::Rmc {
+            rounds,
+            markdown,
+            json,
+        } => {
             if rounds == 0 || rounds > 1_000_000 {
                 bail!("--rounds = {rounds} is outside the allowed range [1, 1000000]");
             }
             let r = rmc_bench(rounds);
+            if let Some(path) = &markdown {
+                wbc_compiler::mcap_io::write_atomic(path, kick_markdown(&r.kick).as_bytes())?;
+            }
             if json {
                 emit_json(&r)?;
             } else {
@@ -244,6 +424,43 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
                         p.com_velocity_error_m_s,
                         p.angular_momentum
                     );
+                }
+                w!(o);
+                w!(
+                    o,
+                    "the kick (thesis §6.1), 900 cycles: median cycle, worst swing-foot and CoM errors"
+                );
+                for k in &r.kick {
+                    let foot = k
+                        .result
+                        .swing_foot_max_err_m
+                        .iter()
+                        .flatten()
+                        .fold(0.0f64, |a, b| a.max(*b));
+                    let com = k
+                        .result
+                        .com_max_err_m
+                        .iter()
+                        .flatten()
+                        .fold(0.0f64, |a, b| a.max(*b));
+                    if k.result.diverged {
+                        w!(
+                            o,
+                            "  {:<42} {:>8.2} µs   diverged (more than 5 cm off the references)",
+                            k.method,
+                            k.result.cycle.median_ns * 1e-3
+                        );
+                    } else {
+                        w!(
+                            o,
+                            "  {:<42} {:>8.2} µs   foot {:>9.3e} m   CoM {:>9.3e} m   failed {}",
+                            k.method,
+                            k.result.cycle.median_ns * 1e-3,
+                            foot,
+                            com,
+                            k.result.failures
+                        );
+                    }
                 }
                 emit(&o)?;
             }

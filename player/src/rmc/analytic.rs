@@ -138,6 +138,10 @@ fn note(report: &mut StepReport, beyond: f64, clamped: bool) {
     report.clamped += usize::from(clamped);
 }
 
+/// Damping λ of the limbs' Jacobian pseudo-inverses, J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹: keeps the
+/// substitution bounded when a leg stretches straight (its Jacobian turns singular).
+pub const LIMB_DAMPING: f64 = 1e-2;
+
 /// The substitution θ̇_limb = J_limb⁺ (ξ_tip,ref − J_rest [ξ_B; θ̇_free]) for every IK limb
 /// (Eq. 5, generalised to arms on the chest): A ← A − M_limb J_limb⁺ J_rest, and
 /// `y_limbs` = Σ M_limb J_limb⁺ ξ_tip,ref. Uses the kinematics of the cycle's start.
@@ -171,6 +175,9 @@ fn limb_substitution(
         for &j in joints {
             let c = work.jac.column(6 + j);
             jjt += c * c.transpose();
+        }
+        for k in 0..6 {
+            jjt[(k, k)] += LIMB_DAMPING * LIMB_DAMPING;
         }
         let Some(inv) = jjt.try_inverse() else {
             continue;

@@ -25,8 +25,10 @@ pub struct Options {
     pub tolerance: f64,
     /// Gain K_p: the share of the remaining error each iteration closes (thesis: 0.1).
     pub gain: f64,
-    /// Damping λ of the pseudo-inverses.
+    /// Damping λ of the momentum solve's pseudo-inverse.
     pub damping: f64,
+    /// Damping λ of the limbs' Jacobian pseudo-inverses [m or rad] (bounded near a straight leg).
+    pub limb_damping: f64,
 }
 
 impl Default for Options {
@@ -36,6 +38,7 @@ impl Default for Options {
             tolerance: 1e-9,
             gain: 0.1,
             damping: 1e-9,
+            limb_damping: super::analytic::LIMB_DAMPING,
         }
     }
 }
@@ -163,7 +166,7 @@ pub fn step(
                 jjt += c * c.transpose();
             }
             for k in 0..6 {
-                jjt[(k, k)] += opts.damping * opts.damping;
+                jjt[(k, k)] += opts.limb_damping * opts.limb_damping;
             }
             let inv = jjt.try_inverse().unwrap_or_else(Matrix6::zeros);
             work.jinv[i].fill(0.0);
