@@ -238,3 +238,38 @@ fn jacobian_rmc_holds_still_and_translates_the_com() {
         assert!(l.norm() < 1e-6, "|L| {:e}", l.norm());
     }
 }
+
+#[test]
+fn the_kick_stays_on_its_references() {
+    use wbc_player::bench::{RmcMethod, kick_experiment};
+    use wbc_player::rmc::jacobian;
+    // The thesis's method: the swing foot exact, the CoM within millimetres.
+    let r = kick_experiment(RmcMethod::Analytic(analytic::Options::default()));
+    assert!(!r.diverged && r.failures == 0, "{r:?}");
+    let foot = r
+        .swing_foot_max_err_m
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, b| a.max(*b));
+    let com = r
+        .com_max_err_m
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, b| a.max(*b));
+    assert!(foot < 1e-9, "swing foot off by {foot} m");
+    assert!(com < 5e-3, "CoM off by {com} m");
+    // The Jacobian RMC with the waist's rotation weighted down converges too.
+    let j = kick_experiment(RmcMethod::Jacobian(jacobian::Options {
+        max_iterations: 10,
+        gain: 1.0,
+        base_rotation_weight: 0.1,
+        ..Default::default()
+    }));
+    assert!(!j.diverged && j.failures == 0, "{j:?}");
+    let foot = j
+        .swing_foot_max_err_m
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, b| a.max(*b));
+    assert!(foot < 1e-6, "Jacobian RMC swing foot off by {foot} m");
+}

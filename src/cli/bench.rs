@@ -192,22 +192,33 @@ fn kick_rows() -> Vec<KickRow> {
                 ..Default::default()
             }),
         ),
+        (
+            "analytic, limb Jacobians, 2 corrections, w_ω 0.1".into(),
+            bench::RmcMethod::Analytic(analytic::Options {
+                momentum: analytic::MomentumSolve::LimbJacobians,
+                refinements: 2,
+                base_rotation_weight: 0.1,
+                ..Default::default()
+            }),
+        ),
     ];
     for n in [10, 50, 100] {
         methods.push((
-            format!("Jacobian, K_p = 0.1, max {n} iterations"),
+            format!("Jacobian, K_p = 0.1, max {n} iterations, w_ω 0.1"),
             bench::RmcMethod::Jacobian(jacobian::Options {
                 max_iterations: n,
                 gain: 0.1,
+                base_rotation_weight: 0.1,
                 ..Default::default()
             }),
         ));
     }
     methods.push((
-        "Jacobian, K_p = 1, max 10 iterations".into(),
+        "Jacobian, K_p = 1, max 10 iterations, w_ω 0.1".into(),
         bench::RmcMethod::Jacobian(jacobian::Options {
             max_iterations: 10,
             gain: 1.0,
+            base_rotation_weight: 0.1,
             ..Default::default()
         }),
     ));
@@ -314,6 +325,36 @@ fn kick_markdown(rows: &[KickRow]) -> String {
             r.result.failures
         );
     }
+    w!(o);
+    w!(
+        o,
+        "Reading: w_ω is the weight of the base's angular velocity in the minimum-norm momentum solve."
+    );
+    w!(
+        o,
+        "Unweighted (w_ω = 1), the solves that satisfy L = 0 exactly roll the waist while the CoM moves"
+    );
+    w!(
+        o,
+        "onto the stance foot, until a leg turns singular and the run diverges; w_ω = 0.1 lets the free"
+    );
+    w!(
+        o,
+        "arms and chest take the angular momentum instead. The thesis's analytic step 2 satisfies the"
+    );
+    w!(
+        o,
+        "momentum only approximately, so it does not roll the waist and needs no weight; its CoM error"
+    );
+    w!(
+        o,
+        "comes from that approximation (the CoM feedback catches it). The swing foot of the analytic"
+    );
+    w!(
+        o,
+        "methods is exact: closed-form IK puts it on its reference every cycle. The dynamic result (ZMP"
+    );
+    w!(o, "deflection in MuJoCo, RMC vs IK only) needs `wbc play`.");
     w!(o);
     o.push_str(THESIS_KICK);
     o

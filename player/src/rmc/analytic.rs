@@ -76,6 +76,10 @@ pub struct Options {
     pub refinements: usize,
     /// Damping λ of the momentum solve's pseudo-inverse.
     pub damping: f64,
+    /// Weight w of the base's angular velocity in the minimum-norm solve (cost ∝ |ω_B|² / w²):
+    /// 1 is the plain pseudo-inverse; below 1 the free joints take more of the angular
+    /// momentum and the waist rolls less.
+    pub base_rotation_weight: f64,
 }
 
 impl Default for Options {
@@ -84,6 +88,7 @@ impl Default for Options {
             momentum: MomentumSolve::Thesis,
             refinements: 0,
             damping: 1e-9,
+            base_rotation_weight: 1.0,
         }
     }
 }
@@ -256,11 +261,20 @@ pub fn step(
         solve_limbs(model, rmc, state, targets, &mut report)?;
     }
     let a = &work.a;
+    // Weighted minimum norm: the base rotation's columns count w² (w = base_rotation_weight).
+    let weight = |c: usize| {
+        if (3..6).contains(&c) {
+            opts.base_rotation_weight.powi(2)
+        } else {
+            1.0
+        }
+    };
     let mut aat = Matrix6::zeros();
     for c in 0..a.ncols() {
+        let wc = weight(c);
         for i in 0..6 {
             for k in i..6 {
-                aat[(i, k)] += a[(i, c)] * a[(k, c)];
+                aat[(i, k)] += wc * a[(i, c)] * a[(k, c)];
             }
         }
     }
@@ -304,7 +318,7 @@ pub fn step(
         // Eq. (11): [ξ_B; θ̇_free] = A⁺ y (min-norm, damped).
         let w6 = dls_6(&aat, &y, opts.damping);
         for (c, z) in work.z.iter_mut().enumerate() {
-            let dz: f64 = (0..6).map(|r| a[(r, c)] * w6[r]).sum();
+            let dz: f64 = weight(c) * (0..6).map(|r| a[(r, c)] * w6[r]).sum::<f64>();
             *z = if correcting { *z + dz } else { dz };
         }
         twist = Vector6::from_column_slice(&work.z[..6]);

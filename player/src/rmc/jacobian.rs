@@ -29,6 +29,8 @@ pub struct Options {
     pub damping: f64,
     /// Damping λ of the limbs' Jacobian pseudo-inverses [m or rad] (bounded near a straight leg).
     pub limb_damping: f64,
+    /// Weight of the base's angular velocity in the minimum-norm solve (1: plain).
+    pub base_rotation_weight: f64,
 }
 
 impl Default for Options {
@@ -39,6 +41,7 @@ impl Default for Options {
             gain: 0.1,
             damping: 1e-9,
             limb_damping: super::analytic::LIMB_DAMPING,
+            base_rotation_weight: 1.0,
         }
     }
 }
@@ -233,14 +236,22 @@ pub fn step(
                 }
             }
         }
+        // Weighted minimum norm (see analytic::Options::base_rotation_weight).
+        let weight = |c: usize| {
+            if (3..6).contains(&c) {
+                opts.base_rotation_weight.powi(2)
+            } else {
+                1.0
+            }
+        };
         let mut aat = Matrix6::zeros();
         for c in 0..a.ncols() {
             let col = a.column(c);
-            aat += col * col.transpose();
+            aat += col * col.transpose() * weight(c);
         }
         let w6 = dls_6(&aat, &y, opts.damping);
         for (c, z) in work.z.iter_mut().enumerate() {
-            *z = (0..6).map(|r| a[(r, c)] * w6[r]).sum();
+            *z = weight(c) * (0..6).map(|r| a[(r, c)] * w6[r]).sum::<f64>();
         }
         // Update (Algorithm 1): base, free joints, then the IK joints by Eq. (5).
         let z6 = Vector6::from_column_slice(&work.z[..6]);
