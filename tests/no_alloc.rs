@@ -116,5 +116,22 @@ fn an_rmc_cycle_does_not_allocate() {
             }
         });
         assert_eq!(n, 0, "allocations in an RMC cycle (arms IK: {arms_ik})");
+        let mut jw = wbc_player::rmc::jacobian::Workspace::new(&model, &rmc);
+        let opts = wbc_player::rmc::jacobian::Options {
+            max_iterations: 10,
+            ..Default::default()
+        };
+        let n = allocations_in(|| {
+            for _ in 0..10 {
+                std::hint::black_box(wbc_player::rmc::jacobian::step(
+                    &model, &rmc, &mut jw, &mut state, &targets, 0.005, &opts,
+                ))
+                .ok();
+            }
+        });
+        assert_eq!(
+            n, 0,
+            "allocations in a Jacobian RMC cycle (arms IK: {arms_ik})"
+        );
     }
 }
