@@ -54,16 +54,8 @@ impl Pose {
     /// Position error [m] and orientation error (rotation angle) [rad] from `self` to `other`.
     pub fn error_to(&self, other: &Pose) -> (f64, f64) {
         let dr = self.rot.transpose() * other.rot;
-        // atan2(sin θ, cos θ): accurate for small angles, where acos of the trace is not.
-        let s = Vector3::new(
-            dr[(2, 1)] - dr[(1, 2)],
-            dr[(0, 2)] - dr[(2, 0)],
-            dr[(1, 0)] - dr[(0, 1)],
-        )
-        .norm()
-            / 2.0;
-        let c = (dr.trace() - 1.0) / 2.0;
-        ((other.pos - self.pos).norm(), s.atan2(c))
+        let angle = crate::kinematics::rotation_log(&dr).norm();
+        ((other.pos - self.pos).norm(), angle)
     }
 
     /// Whether every entry is finite.

@@ -57,15 +57,8 @@ pub struct NumericResult<const N: usize> {
 /// The 6-vector error from `pose` to `target`: position [m], rotation vector [rad] (world).
 fn error(pose: &Pose, target: &Pose) -> (Vector6<f64>, f64, f64) {
     let dp = target.pos - pose.pos;
-    let dr = target.rot * pose.rot.transpose();
-    let v = Vector3::new(
-        dr[(2, 1)] - dr[(1, 2)],
-        dr[(0, 2)] - dr[(2, 0)],
-        dr[(1, 0)] - dr[(0, 1)],
-    ) / 2.0;
-    let s = v.norm();
-    let angle = s.atan2((dr.trace() - 1.0) / 2.0);
-    let w = if s > 1e-15 { v * (angle / s) } else { v };
+    let w = crate::kinematics::rotation_log(&(target.rot * pose.rot.transpose()));
+    let angle = w.norm();
     (
         Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z),
         dp.norm(),

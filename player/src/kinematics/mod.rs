@@ -60,6 +60,19 @@ impl KinematicsData {
     }
 }
 
+/// The rotation vector (axis × angle) of rotation matrix `r` [rad], by atan2 of its skew and
+/// symmetric parts: exact for small angles, where an acos of the trace is not.
+pub fn rotation_log(r: &Matrix3<f64>) -> Vector3<f64> {
+    let v = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) / 2.0;
+    let s = v.norm();
+    let angle = s.atan2((r.trace() - 1.0) / 2.0);
+    if s > 1e-300 { v * (angle / s) } else { v }
+}
+
 /// The skew-symmetric matrix [v]× with [v]× w = v × w.
 pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)

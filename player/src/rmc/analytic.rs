@@ -11,7 +11,7 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 use super::{RmcModel, StepReport, Targets, achieved_momentum, dls_6, rotation_exp, twist_between};
 use crate::ik::{IkError, Pose, arm, leg};
 use crate::kinematics::{
-    KinematicsData, Matrix6xN, Momentum, forward_kinematics, momentum_matrices, skew,
+    KinematicsData, Matrix6xN, Momentum, forward_kinematics, momentum_matrices,
 };
 use crate::model::{RobotModel, RobotState};
 
@@ -191,14 +191,7 @@ fn limb_substitution(
         let mut mj = Matrix6::zeros();
         for &j in joints {
             let c = work.jac.column(6 + j);
-            let mcol = Vector6::new(
-                work.mom.m_theta[(0, j)],
-                work.mom.m_theta[(1, j)],
-                work.mom.m_theta[(2, j)],
-                work.mom.h_theta[(0, j)],
-                work.mom.h_theta[(1, j)],
-                work.mom.h_theta[(2, j)],
-            );
+            let mcol = super::momentum_column(&work.mom, j);
             mj += mcol * c.transpose();
         }
         let g = mj * inv;
@@ -235,23 +228,9 @@ pub fn step(
     let (p0, r0) = (state.base_pos, state.base_rot);
     forward_kinematics(model, state, &mut work.kin);
     momentum_matrices(model, &work.kin, &mut work.mom);
-    let m = work.mom.mass;
 
     // A (Eq. 13) at the state the cycle started from.
-    let a = &mut work.a;
-    a.fill(0.0);
-    for i in 0..3 {
-        a[(i, i)] = m;
-    }
-    a.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&(-m * skew(&work.mom.r_b_to_c)));
-    a.fixed_view_mut::<3, 3>(3, 3).copy_from(&work.mom.inertia);
-    for (c, &j) in rmc.free.iter().enumerate() {
-        a.fixed_view_mut::<3, 1>(0, 6 + c)
-            .copy_from(&work.mom.m_theta.column(j));
-        a.fixed_view_mut::<3, 1>(3, 6 + c)
-            .copy_from(&work.mom.h_theta.column(j));
-    }
+    super::momentum_a(&work.mom, &rmc.free, &mut work.a);
     let mut y_limbs = Vector6::zeros();
     if opts.momentum == MomentumSolve::LimbJacobians {
         limb_substitution(model, rmc, work, targets, dt, &mut y_limbs);

@@ -11,7 +11,7 @@ use super::{RmcModel, StepReport, Targets, achieved_momentum, dls_6, rotation_ex
 use crate::ik::{IkError, Pose};
 use crate::kinematics::{
     KinematicsData, Matrix6xN, Momentum, forward_kinematics, momentum_matrices, point_jacobian,
-    site_pose, skew,
+    site_pose,
 };
 use crate::model::{RobotModel, RobotState};
 
@@ -198,34 +198,14 @@ pub fn step(
             break;
         }
         // A* and y* (Eqs. 6–9) at this iterate.
-        let m = work.mom.mass;
+        super::momentum_a(&work.mom, &rmc.free, &mut work.a);
         let a = &mut work.a;
-        a.fill(0.0);
-        for i in 0..3 {
-            a[(i, i)] = m;
-        }
-        a.fixed_view_mut::<3, 3>(0, 3)
-            .copy_from(&(-m * skew(&work.mom.r_b_to_c)));
-        a.fixed_view_mut::<3, 3>(3, 3).copy_from(&work.mom.inertia);
-        for (c, &j) in rmc.free.iter().enumerate() {
-            a.fixed_view_mut::<3, 1>(0, 6 + c)
-                .copy_from(&work.mom.m_theta.column(j));
-            a.fixed_view_mut::<3, 1>(3, 6 + c)
-                .copy_from(&work.mom.h_theta.column(j));
-        }
         let mut y = residual;
         for i in 0..n_limbs {
             let joints = limb_joints(rmc, i);
             let mut g = Matrix6::zeros(); // M_limb J⁺ (6 × 6)
             for (r, &j) in joints.iter().enumerate() {
-                let mcol = Vector6::new(
-                    work.mom.m_theta[(0, j)],
-                    work.mom.m_theta[(1, j)],
-                    work.mom.m_theta[(2, j)],
-                    work.mom.h_theta[(0, j)],
-                    work.mom.h_theta[(1, j)],
-                    work.mom.h_theta[(2, j)],
-                );
+                let mcol = super::momentum_column(&work.mom, j);
                 g += mcol * work.jinv[i].fixed_view::<1, 6>(r, 0);
             }
             y -= g * work.xi_ref[i];

@@ -134,6 +134,36 @@ pub struct StepReport {
     pub beyond_reach_m: f64,
 }
 
+/// A of Eq. (13) into `a` (6 × (6 + n_free)): [[m E, −m [r_B→C]×, M_free], [0, Ĩ, H_free]].
+pub fn momentum_a(mom: &Momentum, free: &[usize], a: &mut crate::kinematics::Matrix6xN) {
+    let m = mom.mass;
+    a.fill(0.0);
+    for i in 0..3 {
+        a[(i, i)] = m;
+    }
+    a.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&(-m * skew(&mom.r_b_to_c)));
+    a.fixed_view_mut::<3, 3>(3, 3).copy_from(&mom.inertia);
+    for (c, &j) in free.iter().enumerate() {
+        a.fixed_view_mut::<3, 1>(0, 6 + c)
+            .copy_from(&mom.m_theta.column(j));
+        a.fixed_view_mut::<3, 1>(3, 6 + c)
+            .copy_from(&mom.h_theta.column(j));
+    }
+}
+
+/// Joint `j`'s column of [M_θ; H_θ]: the momentum per unit joint velocity.
+pub fn momentum_column(mom: &Momentum, j: usize) -> Vector6<f64> {
+    Vector6::new(
+        mom.m_theta[(0, j)],
+        mom.m_theta[(1, j)],
+        mom.m_theta[(2, j)],
+        mom.h_theta[(0, j)],
+        mom.h_theta[(1, j)],
+        mom.h_theta[(2, j)],
+    )
+}
+
 /// Damped least-squares solve x = Aᵀ (A Aᵀ + λ² I)⁻¹ y for a 6-row A given as A Aᵀ; returns
 /// (A Aᵀ + λ² I)⁻¹ y. Never NaN: a singular system gets the damped answer, λ grows if needed.
 pub fn dls_6(aat: &Matrix6<f64>, y: &Vector6<f64>, lambda: f64) -> Vector6<f64> {
@@ -187,15 +217,6 @@ pub fn achieved_momentum(
 /// The 6-vector twist that takes `from` to `to` in `dt` [m/s, rad/s] (world).
 pub fn twist_between(from: &Pose, to: &Pose, dt: f64) -> Vector6<f64> {
     let dp = (to.pos - from.pos) / dt;
-    let dr = to.rot * from.rot.transpose();
-    // The rotation vector of dr, by atan2 (exact for small angles, where acos is not).
-    let v = Vector3::new(
-        dr[(2, 1)] - dr[(1, 2)],
-        dr[(0, 2)] - dr[(2, 0)],
-        dr[(1, 0)] - dr[(0, 1)],
-    ) / 2.0;
-    let s = v.norm();
-    let angle = s.atan2((dr.trace() - 1.0) / 2.0);
-    let w = (if s > 1e-300 { v * (angle / s) } else { v }) / dt;
+    let w = crate::kinematics::rotation_log(&(to.rot * from.rot.transpose())) / dt;
     Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z)
 }
