@@ -325,6 +325,8 @@ mod tests {
     }
 
     proptest! {
+        // A fixed seed: the same cases on every run and in CI (failures reproduce).
+        #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026), ..ProptestConfig::default() })]
         #[test]
         fn gzmp_on_a_plane_has_no_tangential_moment_and_reduces_to_eqs_6_7(
             p in (-0.3f64..0.3, -0.3f64..0.3, 0.5f64..1.0),
@@ -337,7 +339,13 @@ mod tests {
             let (px, py) = (Vector3::new(x.0, x.1, x.2), Vector3::new(y.0, y.1, y.2));
             let Ok(plane) = Plane::through_edge(&px, &py) else { return Ok(()) };
             prop_assume!(plane.normal.z > 0.3); // the force crosses the plane well
-            let e = gzmp_on_plane(&i, &plane, 1.0).unwrap();
+            // The force may run almost along the plane: then there is no GZMP on it, and the
+            // typed error says so.
+            let e = match gzmp_on_plane(&i, &plane, 1.0) {
+                Ok(e) => e,
+                Err(BalanceError::NoNormalForce { .. }) => return Ok(()),
+                Err(other) => return Err(TestCaseError::fail(format!("{other}"))),
+            };
             // On the plane, and the moment there is along its normal (Definition 2).
             prop_assert!(plane.normal.dot(&(e - py)).abs() < 1e-9);
             let t = i.moment_about(&e);

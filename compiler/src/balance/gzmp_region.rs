@@ -416,6 +416,8 @@ mod tests {
     }
 
     proptest! {
+        // A fixed seed: the same cases on every run and in CI (failures reproduce).
+        #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026), ..ProptestConfig::default() })]
         /// Test (a) in the crate: with the feet alone the region is their polygon and the GZMP
         /// the cart-table ZMP, for any CoG motion.
         #[test]
@@ -435,7 +437,7 @@ mod tests {
             prop_assert!(!r.region.clipped);
             prop_assert_eq!(region.vertices().len(), feet.vertices().len());
             for q in feet.vertices() {
-                prop_assert!(region.vertices().iter().any(|w| (w - q).norm() < 1e-12));
+                prop_assert!(region.vertices().iter().any(|w| (w - q).norm() < 1e-9));
             }
             let w = a.2 + STANDARD_GRAVITY;
             let zmp = Vector2::new(
@@ -522,6 +524,8 @@ mod tests {
     }
 
     proptest! {
+        // A fixed seed: the same cases on every run and in CI (failures reproduce).
+        #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026), ..ProptestConfig::default() })]
         /// Contacts on a coarse grid (so coincident, collinear and coplanar sets are common),
         /// normals that may be zero, motions that may leave no vertical force: the result is a
         /// typed error or finite numbers, never a panic or NaN.

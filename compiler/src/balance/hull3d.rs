@@ -374,6 +374,8 @@ mod tests {
     }
 
     proptest! {
+        // A fixed seed: the same cases on every run and in CI (failures reproduce).
+        #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026), ..ProptestConfig::default() })]
         #[test]
         fn random_hulls_are_closed_convex_and_contain_every_point(
             pts in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), 4..30)

@@ -233,6 +233,8 @@ mod tests {
     }
 
     proptest! {
+        // A fixed seed: the same cases on every run and in CI (failures reproduce).
+        #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026), ..ProptestConfig::default() })]
         #[test]
         fn hull_contains_every_point_and_is_convex(
             pts in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 3..40)
