@@ -729,3 +729,52 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     assert!(stderr(&o).contains("push or pull"), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn the_planned_hand_poses_are_reachable_by_the_arms() {
+    // Every contact pose of the bundled push and pull plans has an in-limit arm solution
+    // (with the torso where the initial posture has it, and moved with the planned CoM lean).
+    use wbc_player::ik::{Pose, Side, arm};
+    use wbc_player::kinematics::{KinematicsData, forward_kinematics};
+    let model = wbc_player::model::RobotModel::hrp4();
+    let start = wbc_player::model::RobotState::from_qpos(
+        &model,
+        &model.keyframe("half_sitting").unwrap().qpos,
+    )
+    .unwrap();
+    let mut kin = KinematicsData::new(&model);
+    forward_kinematics(&model, &start, &mut kin);
+    for task in [
+        "tasks/push_box_10kg.toml",
+        "tasks/pull_fridge_door.toml",
+        "tasks/push_force_sensor_10kg.toml",
+    ] {
+        let (_, _, traj) = planned(task);
+        for (i, side) in [Side::Right, Side::Left].into_iter().enumerate() {
+            let g = arm::ArmGeometry::from_model(&model, side).unwrap();
+            let torso0 = Pose {
+                pos: kin.link_pos[g.base_link],
+                rot: kin.link_rot[g.base_link],
+            };
+            let contact = traj.samples.iter().find(|s| s.hands[i].contact);
+            let Some(s) = contact else { continue };
+            let h = s.hands[i];
+            let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                h.quat[0], h.quat[1], h.quat[2], h.quat[3],
+            ));
+            // The torso moves with the CoM (the lean), upright.
+            let mut torso = torso0;
+            torso.pos.x += s.com.pos[0] - traj.samples[0].com.pos[0];
+            torso.pos.z += s.com.pos[2] - traj.samples[0].com.pos[2];
+            let target = torso.inverse().compose(&Pose {
+                pos: nalgebra::Vector3::from(h.pos),
+                rot: *q.to_rotation_matrix().matrix(),
+            });
+            let r = arm::solve(&g, &target, &[0.0; 7], arm::PsiPreference::Current);
+            assert!(
+                r.is_ok(),
+                "{task}: {side:?} hand at contact unreachable: {r:?}"
+            );
+        }
+    }
+}

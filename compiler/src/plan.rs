@@ -4,7 +4,7 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{Quaternion, UnitQuaternion, Vector2, Vector3};
 
 use crate::balance::{BalanceError, ConvexPolygon};
 use crate::preview::{self, CartTable, PreviewError, PreviewGains};
@@ -177,6 +177,10 @@ fn arr3(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
+fn quat_arr(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
+}
+
 /// The sole frame origins (x, y) of the stance: the spec's, else the initial posture's [m].
 pub fn stance_feet(spec: &TaskSpec, robot: &RobotDescription) -> [Vector2<f64>; 2] {
     [
@@ -270,6 +274,14 @@ pub fn plan(
         )
     });
 
+    // Hand orientations: from the initial posture, turned about the world y axis by
+    // `hands.pitch_rad` at the contact (the default −π/2 points the fingers forward).
+    let hand_start = robot.initial_hands.map(|h| {
+        UnitQuaternion::from_quaternion(Quaternion::new(h.quat[0], h.quat[1], h.quat[2], h.quat[3]))
+    });
+    let pitch = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), spec.hands.pitch_rad);
+    let hand_contact = hand_start.map(|q| pitch * q);
+
     let o = &spec.object;
     let (breakaway, sliding) = (o.breakaway_force(), o.sliding_force());
     let (mut s, mut v, mut moving) = (0.0f64, 0.0f64, false);
@@ -347,8 +359,10 @@ pub fn plan(
                 h.pos = arr3(&(init.pos + d * b));
                 h.vel = arr3(&(d * db));
                 h.acc = arr3(&(d * ddb));
+                h.quat = quat_arr(&hand_start[i].slerp(&hand_contact[i], b));
                 continue;
             }
+            h.quat = quat_arr(&hand_contact[i]);
             h.contact = true;
             let straight = p_c + Vector3::new(s, 0.0, 0.0);
             match spec.arc.as_ref().filter(|_| t >= tl.move_end) {
@@ -364,6 +378,11 @@ pub fn plan(
                     h.pos = arr3(&(hinge + r));
                     h.vel = arr3(&(tangent * w));
                     h.acc = arr3(&(tangent * alpha - r * (w * w)));
+                    // The hand turns with the door.
+                    h.quat = quat_arr(
+                        &(UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi)
+                            * hand_contact[i]),
+                    );
                     hinge_angle = phi;
                 }
                 None => {

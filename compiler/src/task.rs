@@ -116,10 +116,19 @@ pub struct HandsSpec {
     /// `both`, `right` or `left`.
     #[serde(default)]
     pub active: ActiveHands,
+    /// Hand orientation at the contact: the initial posture's, turned about the world y axis
+    /// by this [rad], in [−π, π]. The default −π/2 points the fingers forward (HRP-4's wrist
+    /// cannot hold a hanging hand's orientation at shoulder height).
+    #[serde(default = "default_pitch")]
+    pub pitch_rad: f64,
 }
 
 fn default_half_width() -> f64 {
     0.15
+}
+
+fn default_pitch() -> f64 {
+    -std::f64::consts::FRAC_PI_2
 }
 
 /// What the robot knows about the object.
@@ -417,6 +426,12 @@ impl TaskSpec {
             h.half_width_m,
             (0.0..=0.5).contains(&h.half_width_m),
             "[0, 0.5] m",
+        )?;
+        check(
+            "hands.pitch_rad",
+            h.pitch_rad,
+            h.pitch_rad.abs() <= std::f64::consts::PI,
+            "[-π, π] rad",
         )?;
         let o = &self.object;
         check(
