@@ -159,18 +159,15 @@ fn limb_substitution(
     y_limbs: &mut Vector6<f64>,
 ) {
     // work.kin holds the kinematics of the cycle's start (state is still unchanged).
-    let sites = [["r_sole", "l_sole"], ["r_hand", "l_hand"]];
-    let limbs: [(&[usize], usize, &Pose); 4] = [
-        (&rmc.legs[0].joints, 0, &targets.feet[0]),
-        (&rmc.legs[1].joints, 0, &targets.feet[1]),
-        (&rmc.arms[0].joints, 1, &targets.hands[0]),
-        (&rmc.arms[1].joints, 1, &targets.hands[1]),
+    let limbs: [(&[usize], &Pose); 4] = [
+        (&rmc.legs[0].joints, &targets.feet[0]),
+        (&rmc.legs[1].joints, &targets.feet[1]),
+        (&rmc.arms[0].joints, &targets.hands[0]),
+        (&rmc.arms[1].joints, &targets.hands[1]),
     ];
     let n_limbs = if rmc.arms_ik { 4 } else { 2 };
-    for (li, &(joints, kind, target)) in limbs.iter().enumerate().take(n_limbs) {
-        let Some(site) = model.site_id(sites[kind][li % 2]) else {
-            continue;
-        };
+    for (li, &(joints, target)) in limbs.iter().enumerate().take(n_limbs) {
+        let site = rmc.tip_sites[li];
         let (pos, rot) = crate::kinematics::site_pose(model, &work.kin, site);
         let link = model.sites[site].link;
         crate::kinematics::point_jacobian(model, &work.kin, link, &pos, &mut work.jac);

@@ -98,8 +98,6 @@ impl Workspace {
     }
 }
 
-const SITES: [&str; 4] = ["r_sole", "l_sole", "r_hand", "l_hand"];
-
 fn limb_joints(rmc: &RmcModel, i: usize) -> &[usize] {
     if i < 2 {
         &rmc.legs[i].joints
@@ -146,9 +144,7 @@ pub fn step(
         // Limb errors and Jacobians (Algorithm 1: FK, error vector).
         let mut worst: f64 = 0.0;
         for (i, tip) in tips.iter().enumerate().take(n_limbs) {
-            let Some(site) = model.site_id(SITES[i]) else {
-                continue;
-            };
+            let site = rmc.tip_sites[i];
             let (pos, rot) = site_pose(model, &work.kin, site);
             let e = twist_between(&Pose { pos, rot }, tip, 1.0);
             worst = worst

@@ -31,6 +31,8 @@ pub struct RmcModel {
     pub arms_ik: bool,
     /// Free joint ids (model joint indices), in model order.
     pub free: Vec<usize>,
+    /// The limb tips' sites: right sole, left sole, right hand, left hand.
+    pub tip_sites: [usize; 4],
 }
 
 impl RmcModel {
@@ -53,11 +55,22 @@ impl RmcModel {
             free.extend(arms.iter().flat_map(|a| a.joints));
         }
         free.sort_unstable();
+        let mut tip_sites = [0; 4];
+        for (t, name) in tip_sites
+            .iter_mut()
+            .zip(["r_sole", "l_sole", "r_hand", "l_hand"])
+        {
+            *t = model.site_id(name).ok_or_else(|| GeometryError {
+                joint: name.to_string(),
+                what: "no such site".into(),
+            })?;
+        }
         Ok(Self {
             legs,
             arms,
             arms_ik,
             free,
+            tip_sites,
         })
     }
 
