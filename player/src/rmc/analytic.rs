@@ -312,29 +312,7 @@ pub fn step(
         }
         solve_limbs(model, rmc, state, targets, &mut report)?;
     }
-    // Velocity limits on the IK joints.
-    for j in rmc.ik_joints() {
-        let jt = &model.joints[j];
-        let max = jt.velocity_limit * dt;
-        let d = state.q[j] - work.q0[j];
-        if d.abs() > max {
-            state.q[j] = work.q0[j] + d.clamp(-max, max);
-            report.clamped += 1;
-        }
-    }
-    if !(state
-        .base_pos
-        .iter()
-        .chain(state.base_rot.iter())
-        .chain(state.q.iter())
-        .all(|x| x.is_finite()))
-    {
-        // Never stream NaN: hold the previous configuration.
-        state.base_pos = p0;
-        state.base_rot = r0;
-        state.q.copy_from_slice(&work.q0);
-        return Err(IkError::NonFinite);
-    }
+    super::finish_cycle(model, state, &work.q0, (p0, r0), dt, &mut report.clamped)?;
     report.base_twist = twist;
     forward_kinematics(model, state, &mut work.kin);
     Ok(report)

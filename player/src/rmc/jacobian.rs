@@ -250,27 +250,14 @@ pub fn step(
         }
         report.iterations = it + 1;
     }
-    // Velocity limits over the cycle.
-    for (j, jt) in model.joints.iter().enumerate() {
-        let max = jt.velocity_limit * dt;
-        let d = state.q[j] - work.q0[j];
-        if d.abs() > max {
-            state.q[j] = work.q0[j] + d.clamp(-max, max);
-            report.step.clamped += 1;
-        }
-    }
-    if !(state
-        .base_pos
-        .iter()
-        .chain(state.base_rot.iter())
-        .chain(state.q.iter())
-        .all(|x| x.is_finite()))
-    {
-        state.base_pos = p0;
-        state.base_rot = r0;
-        state.q.copy_from_slice(&work.q0);
-        return Err(IkError::NonFinite);
-    }
+    super::finish_cycle(
+        model,
+        state,
+        &work.q0,
+        (p0, r0),
+        dt,
+        &mut report.step.clamped,
+    )?;
     report.step.base_twist = base_twist(state, p0, r0, dt);
     Ok(report)
 }

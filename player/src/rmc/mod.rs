@@ -233,3 +233,37 @@ pub fn twist_between(from: &Pose, to: &Pose, dt: f64) -> Vector6<f64> {
     let w = crate::kinematics::rotation_log(&(to.rot * from.rot.transpose())) / dt;
     Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z)
 }
+
+/// The end of a cycle: every joint's motion limited to its velocity limit over `dt` (counted
+/// in `clamped`), and a non-finite result refused — the previous configuration (`q0`, `p0`,
+/// `r0`) is restored, so NaN is never streamed to a robot.
+pub(crate) fn finish_cycle(
+    model: &crate::model::RobotModel,
+    state: &mut crate::model::RobotState,
+    q0: &[f64],
+    (p0, r0): (Vector3<f64>, Matrix3<f64>),
+    dt: f64,
+    clamped: &mut usize,
+) -> Result<(), crate::ik::IkError> {
+    for (j, jt) in model.joints.iter().enumerate() {
+        let max = jt.velocity_limit * dt;
+        let d = state.q[j] - q0[j];
+        if d.abs() > max {
+            state.q[j] = q0[j] + d.clamp(-max, max);
+            *clamped += 1;
+        }
+    }
+    let finite = state
+        .base_pos
+        .iter()
+        .chain(state.base_rot.iter())
+        .chain(state.q.iter())
+        .all(|x| x.is_finite());
+    if !finite {
+        state.base_pos = p0;
+        state.base_rot = r0;
+        state.q.copy_from_slice(q0);
+        return Err(crate::ik::IkError::NonFinite);
+    }
+    Ok(())
+}
