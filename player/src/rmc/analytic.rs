@@ -238,27 +238,8 @@ pub fn step(
     }
     let a = &work.a;
     // Weighted minimum norm: the base rotation's columns count w² (w = base_rotation_weight).
-    let weight = |c: usize| {
-        if (3..6).contains(&c) {
-            opts.base_rotation_weight.powi(2)
-        } else {
-            1.0
-        }
-    };
-    let mut aat = Matrix6::zeros();
-    for c in 0..a.ncols() {
-        let wc = weight(c);
-        for i in 0..6 {
-            for k in i..6 {
-                aat[(i, k)] += wc * a[(i, c)] * a[(k, c)];
-            }
-        }
-    }
-    for i in 0..6 {
-        for k in 0..i {
-            aat[(i, k)] = aat[(k, i)];
-        }
-    }
+    let weight = |c: usize| super::column_weight(c, opts.base_rotation_weight);
+    let aat = super::weighted_gram(a, opts.base_rotation_weight);
 
     let mut twist = Vector6::zeros();
     for pass in 0..=opts.refinements {

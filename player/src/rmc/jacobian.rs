@@ -213,18 +213,8 @@ pub fn step(
             }
         }
         // Weighted minimum norm (see analytic::Options::base_rotation_weight).
-        let weight = |c: usize| {
-            if (3..6).contains(&c) {
-                opts.base_rotation_weight.powi(2)
-            } else {
-                1.0
-            }
-        };
-        let mut aat = Matrix6::zeros();
-        for c in 0..a.ncols() {
-            let col = a.column(c);
-            aat += col * col.transpose() * weight(c);
-        }
+        let weight = |c: usize| super::column_weight(c, opts.base_rotation_weight);
+        let aat = super::weighted_gram(a, opts.base_rotation_weight);
         let w6 = dls_6(&aat, &y, opts.damping);
         for (c, z) in work.z.iter_mut().enumerate() {
             *z = weight(c) * (0..6).map(|r| a[(r, c)] * w6[r]).sum::<f64>();

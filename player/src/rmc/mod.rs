@@ -267,3 +267,26 @@ pub(crate) fn finish_cycle(
     }
     Ok(())
 }
+
+/// The weight of column `c` of A in the weighted minimum-norm solve: w² on the base's angular
+/// velocity (columns 3..6), 1 elsewhere.
+pub(crate) fn column_weight(c: usize, base_rotation_weight: f64) -> f64 {
+    if (3..6).contains(&c) {
+        base_rotation_weight * base_rotation_weight
+    } else {
+        1.0
+    }
+}
+
+/// A W Aᵀ with W the column weights of [`column_weight`].
+pub(crate) fn weighted_gram(
+    a: &crate::kinematics::Matrix6xN,
+    base_rotation_weight: f64,
+) -> Matrix6<f64> {
+    let mut aat = Matrix6::zeros();
+    for c in 0..a.ncols() {
+        let col = a.column(c);
+        aat += col * col.transpose() * column_weight(c, base_rotation_weight);
+    }
+    aat
+}
