@@ -35,6 +35,9 @@ enum Command {
     /// Check a compiled plan's balance with the generalized ZMP (Harada et al. 2006); exit 1
     /// when it leaves its region.
     Check(cli::check::CheckArgs),
+    /// Play a compiled plan through RMC with analytical IK against MuJoCo HRP-4 (headless);
+    /// exit 1 when the robot falls.
+    Play(cli::play::PlayArgs),
     /// Plot CoM, ZMP, hand force and hands over time as SVG.
     Plot(cli::plot::PlotArgs),
     /// Inspect robot models.
@@ -55,6 +58,7 @@ fn main() -> ExitCode {
         Command::Compile(c) => cli::compile::run(c),
         Command::Inspect(c) => cli::inspect::run(c),
         Command::Diff(c) => cli::diff::run(c),
+        Command::Play(c) => cli::play::run(c),
         Command::Plot(c) => cli::plot::run(c),
         Command::Check(c) => cli::check::run(c),
         Command::Model(c) => cli::model::run(c),

@@ -320,7 +320,16 @@ pub fn to_bytes(
     robot: &RobotDescription,
     traj: &KickTrajectory,
 ) -> Result<Vec<u8>, String> {
-    let mut f = JsonMcap::new(CHANNELS)?;
+    let mut meta: BTreeMap<String, String> = mcap_io::task_metadata(
+        &spec.name,
+        "kick",
+        source,
+        traj.dt,
+        traj.samples.last().map_or(0.0, |s| s.t),
+        robot,
+    );
+    meta.insert("phases".into(), mcap_io::json(&traj.phases));
+    let mut f = JsonMcap::new(CHANNELS, mcap_io::METADATA_NAME, meta)?;
     let mut phase = 0;
     for s in &traj.samples {
         while phase < traj.phases.len() && traj.phases[phase].start <= s.t + 1e-12 {
@@ -332,14 +341,5 @@ pub fn to_bytes(
         f.put(2, s.t, &s.feet[0])?;
         f.put(3, s.t, &s.feet[1])?;
     }
-    let mut meta: BTreeMap<String, String> = mcap_io::task_metadata(
-        &spec.name,
-        "kick",
-        source,
-        traj.dt,
-        traj.samples.last().map_or(0.0, |s| s.t),
-        robot,
-    );
-    meta.insert("phases".into(), mcap_io::json(&traj.phases));
-    f.finish(mcap_io::METADATA_NAME, meta)
+    f.finish()
 }

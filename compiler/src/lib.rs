@@ -8,6 +8,7 @@
 //! - [`kick`]: the kicking motion of the RMC experiment (thesis §6.1).
 //! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
 //! - [`mcap_io`]: the MCAP file: writing (deterministic, atomic), reading, comparing.
+//! - [`stream`]: a compiled plan read one sample at a time (`wbc play`).
 //! - [`robot`]: what the planner needs to know about the robot.
 //! - [`balance`]: support polygons and the ZMP.
 
@@ -19,5 +20,6 @@ pub mod plan;
 pub mod preview;
 pub mod qp;
 pub mod robot;
+pub mod stream;
 pub mod task;
 pub mod trajectory;

@@ -103,8 +103,13 @@ pub struct JsonMcap {
 }
 
 impl JsonMcap {
-    /// A file with these (topic, schema name, JSON schema) channels.
-    pub fn new(channels: &[(&str, &str, &str)]) -> Result<Self, String> {
+    /// A file with these (topic, schema name, JSON schema) channels and, before any message,
+    /// the metadata record `name`: a reader that streams the file sees it first.
+    pub fn new(
+        channels: &[(&str, &str, &str)],
+        name: &str,
+        metadata: BTreeMap<String, String>,
+    ) -> Result<Self, String> {
         let e = |x: mcap::McapError| x.to_string();
         let opts = mcap::WriteOptions::new()
             .compression(None)
@@ -121,6 +126,11 @@ impl JsonMcap {
                     .map_err(e)?,
             );
         }
+        w.write_metadata(&mcap::records::Metadata {
+            name: name.to_string(),
+            metadata,
+        })
+        .map_err(e)?;
         let seq = vec![0; ids.len()];
         Ok(Self { w, ids, seq })
     }
@@ -141,20 +151,9 @@ impl JsonMcap {
             .map_err(|x| x.to_string())
     }
 
-    /// Adds the metadata record `name` and returns the file's bytes.
-    pub fn finish(
-        mut self,
-        name: &str,
-        metadata: BTreeMap<String, String>,
-    ) -> Result<Vec<u8>, String> {
-        let e = |x: mcap::McapError| x.to_string();
-        self.w
-            .write_metadata(&mcap::records::Metadata {
-                name: name.to_string(),
-                metadata,
-            })
-            .map_err(e)?;
-        self.w.finish().map_err(e)?;
+    /// Ends the file and returns its bytes.
+    pub fn finish(mut self) -> Result<Vec<u8>, String> {
+        self.w.finish().map_err(|x| x.to_string())?;
         Ok(self.w.into_inner().into_inner())
     }
 }
@@ -193,20 +192,6 @@ pub fn to_bytes(
     robot: &RobotDescription,
     traj: &Trajectory,
 ) -> Result<Vec<u8>, String> {
-    let mut f = JsonMcap::new(CHANNELS)?;
-    let mut phase = 0;
-    for s in &traj.samples {
-        while phase < traj.phases.len() && traj.phases[phase].start <= s.t + 1e-12 {
-            f.put(6, s.t, &traj.phases[phase])?;
-            phase += 1;
-        }
-        f.put(0, s.t, &s.com)?;
-        f.put(1, s.t, &s.zmp)?;
-        f.put(2, s.t, &s.force)?;
-        f.put(3, s.t, &s.hands[0])?;
-        f.put(4, s.t, &s.hands[1])?;
-        f.put(5, s.t, &s.object)?;
-    }
     let kind = match spec.kind {
         crate::task::TaskKind::Push => "push",
         crate::task::TaskKind::Pull => "pull",
@@ -229,7 +214,36 @@ pub fn to_bytes(
     add("gains", json(&traj.gains));
     add("phases", json(&traj.phases));
     add("warnings", json(&traj.warnings));
-    f.finish(METADATA_NAME, meta)
+    if let Some(x) = hand_goal_x(spec, traj) {
+        add("hand_goal_x_m", format!("{x}"));
+    }
+    let mut f = JsonMcap::new(CHANNELS, METADATA_NAME, meta)?;
+    let mut phase = 0;
+    for s in &traj.samples {
+        while phase < traj.phases.len() && traj.phases[phase].start <= s.t + 1e-12 {
+            f.put(6, s.t, &traj.phases[phase])?;
+            phase += 1;
+        }
+        f.put(0, s.t, &s.com)?;
+        f.put(1, s.t, &s.zmp)?;
+        f.put(2, s.t, &s.force)?;
+        f.put(3, s.t, &s.hands[0])?;
+        f.put(4, s.t, &s.hands[1])?;
+        f.put(5, s.t, &s.object)?;
+    }
+    f.finish()
+}
+
+/// x_hand^ref of Eq. (70): the farthest x an active hand reaches along the push (or pull)
+/// direction while on the straight part of the motion [m].
+pub fn hand_goal_x(spec: &TaskSpec, traj: &Trajectory) -> Option<f64> {
+    let sign = spec.kind.sign();
+    traj.samples
+        .iter()
+        .filter(|s| s.object.hinge_angle == 0.0)
+        .flat_map(|s| s.hands.iter().filter(|h| h.active && h.contact))
+        .map(|h| h.pos[0])
+        .max_by(|a, b| (sign * a).total_cmp(&(sign * b)))
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename.

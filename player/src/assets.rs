@@ -22,8 +22,32 @@ pub const SCENE_FLOOR: Asset = Asset {
     text: include_str!("../../models/scene_floor.xml"),
 };
 
+/// HRP-4 and a box to push (`models/scene_push_box.xml`).
+pub const SCENE_PUSH_BOX: Asset = Asset {
+    name: "scene_push_box.xml",
+    text: include_str!("../../models/scene_push_box.xml"),
+};
+
+/// HRP-4 and a fridge door (`models/scene_fridge.xml`).
+pub const SCENE_FRIDGE: Asset = Asset {
+    name: "scene_fridge.xml",
+    text: include_str!("../../models/scene_fridge.xml"),
+};
+
+/// HRP-4 and a measuring box with a force sensor (`models/scene_force_sensor.xml`).
+pub const SCENE_FORCE_SENSOR: Asset = Asset {
+    name: "scene_force_sensor.xml",
+    text: include_str!("../../models/scene_force_sensor.xml"),
+};
+
 /// Every bundled file, for loaders that resolve includes among them.
-pub const ALL: &[Asset] = &[HRP4, SCENE_FLOOR];
+pub const ALL: &[Asset] = &[
+    HRP4,
+    SCENE_FLOOR,
+    SCENE_PUSH_BOX,
+    SCENE_FRIDGE,
+    SCENE_FORCE_SENSOR,
+];
 
 /// The bundled scenes by the name the CLI takes.
 pub fn scene(name: &str) -> Option<Asset> {

@@ -10,6 +10,7 @@ pub mod bench;
 pub mod ik;
 pub mod kinematics;
 pub mod model;
+pub mod play;
 pub mod rmc;
 #[cfg(feature = "mujoco")]
 pub mod sim;

@@ -17,6 +17,7 @@ pub mod compile;
 pub mod diff;
 pub mod inspect;
 pub mod model;
+pub mod play;
 pub mod plot;
 pub mod sim;
 

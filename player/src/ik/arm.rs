@@ -493,6 +493,60 @@ pub fn solve_nearest(
     }
 }
 
+/// [`solve_nearest`] for a control loop, where continuity comes first: when its solution is
+/// more than `max_step[i]` [rad] away from `current` in some joint (a jump to another ψ
+/// interval or another branch, which the servos cannot follow in one cycle), the branch
+/// nearest `current` at the current elbow's ψ is taken instead and clamped into the limits
+/// (`clamped` = true). The elbow then slides along the limit rather than flipping over.
+pub fn solve_tracking(
+    g: &ArmGeometry,
+    target: &Pose,
+    current: &[f64; 7],
+    max_step: &[f64; 7],
+) -> Result<ArmNearest, IkError> {
+    let s = solve_nearest(g, target, current, PsiPreference::Current)?;
+    let jumps = |q: &[f64; 7]| {
+        q.iter()
+            .zip(current)
+            .zip(max_step)
+            .any(|((a, b), m)| (a - b).abs() > *m)
+    };
+    if !jumps(&s.q) {
+        return Ok(s);
+    }
+    let (mut x_sw, r7) = wrist_of(g, target);
+    let (far, near) = reach(g);
+    let l = x_sw.norm();
+    if l > 1e-12 {
+        x_sw *= l.clamp(near, far) / l;
+    }
+    let mut fams = [None, None];
+    families(g, &x_sw, &r7, &mut fams);
+    let mut best: Option<(f64, [f64; 7], f64)> = None;
+    for f in fams.iter().flatten() {
+        let psi = psi_nearest_elbow(g, f, &x_sw, current);
+        for q in f.angles(psi).iter().flatten() {
+            let mut q = *q;
+            for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
+                *qi = qi.clamp(lo, hi);
+            }
+            let d = distance(&q, current);
+            if best.is_none_or(|(bd, _, _)| d < bd) {
+                best = Some((d, q, wrap(psi - f.psi0)));
+            }
+        }
+    }
+    Ok(match best {
+        Some((d, q, psi)) if d < distance(&s.q, current) => ArmNearest {
+            q,
+            psi,
+            beyond_reach_m: s.beyond_reach_m,
+            clamped: true,
+        },
+        _ => s,
+    })
+}
+
 /// The fast path at the preferred ψ, then Shimizu's feasible-interval search.
 /// On failure: (joint, angle) of the least bad violation seen.
 fn solve_reachable(

@@ -100,6 +100,7 @@ fn solve_limbs(
     rmc: &RmcModel,
     state: &mut RobotState,
     targets: &Targets,
+    dt: f64,
     report: &mut StepReport,
 ) -> Result<(), IkError> {
     let base = Pose {
@@ -120,12 +121,9 @@ fn solve_limbs(
             let (pos, rot) = crate::kinematics::link_pose(model, state, g.base_link);
             let torso = Pose { pos, rot };
             let current = g.joints.map(|j| state.q[j]);
-            let s = arm::solve_nearest(
-                g,
-                &torso.inverse().compose(target),
-                &current,
-                arm::PsiPreference::Current,
-            )?;
+            // Continuity: no joint may need more than its velocity limit over the cycle.
+            let max_step = g.joints.map(|j| model.joints[j].velocity_limit * dt);
+            let s = arm::solve_tracking(g, &torso.inverse().compose(target), &current, &max_step)?;
             note(report, s.beyond_reach_m, s.clamped);
             for (i, &j) in g.joints.iter().enumerate() {
                 state.q[j] = s.q[i];
@@ -234,7 +232,7 @@ pub fn step(
     } else {
         // Step 1 (Eq. 10): the base moves with the CoM reference, the free joints stay.
         state.base_pos = p0 + targets.com_velocity * dt;
-        solve_limbs(model, rmc, state, targets, &mut report)?;
+        solve_limbs(model, rmc, state, targets, dt, &mut report)?;
     }
     let a = &work.a;
     // Weighted minimum norm: the base rotation's columns count w² (w = base_rotation_weight).
@@ -291,7 +289,7 @@ pub fn step(
             }
             state.q[j] = q;
         }
-        solve_limbs(model, rmc, state, targets, &mut report)?;
+        solve_limbs(model, rmc, state, targets, dt, &mut report)?;
     }
     super::finish_cycle(model, state, &work.q0, (p0, r0), dt, &mut report.clamped)?;
     report.base_twist = twist;

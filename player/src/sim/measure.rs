@@ -41,7 +41,8 @@ pub fn floor_contacts<M: ModelType>(data: &MjData<M>, robot: &SimRobot) -> Floor
         let body = bodies[other] as usize;
         if let Some(i) = robot.feet.iter().position(|f| f.sole_body == body) {
             out.feet[i] = true;
-        } else if !robot.is_foot_body[body] && out.other_body.is_none() {
+        } else if robot.is_robot_body[body] && !robot.is_foot_body[body] && out.other_body.is_none()
+        {
             out.other_body = Some(body);
         }
     }

@@ -4,11 +4,13 @@
 //! - [`info`]: what a model contains (`wbc model info`).
 //! - [`robot`]: the named parts of HRP-4 that the simulation reads (feet, sensors, waist).
 //! - [`measure`]: what the simulation measures from those parts (ZMP, support polygon, falls).
+//! - [`play`]: a compiled plan played through the controller against a scene (`wbc play`).
 //! - [`stand`]: HRP-4 holding a key-frame posture (`wbc sim stand`).
 
 pub mod info;
 pub mod load;
 pub mod measure;
+pub mod play;
 pub mod robot;
 pub mod stand;
 

@@ -37,6 +37,9 @@ pub struct SimRobot {
     pub floor_geom: usize,
     /// For each body id: whether it belongs to a foot (touching the floor with it is not a fall).
     pub is_foot_body: Vec<bool>,
+    /// For each body id: whether it belongs to the robot (scene objects on the floor are not
+    /// falls either).
+    pub is_robot_body: Vec<bool>,
 }
 
 fn id(
@@ -126,7 +129,12 @@ impl SimRobot {
             is_foot_body[f.sole_body] = true;
             is_foot_body[f.ankle_body] = true;
         }
+        let root = model.body_rootid();
+        let is_robot_body = (0..model.ffi().nbody as usize)
+            .map(|b| root[b] == root[waist_body])
+            .collect();
         Ok(Self {
+            is_robot_body,
             waist_body,
             feet,
             floor_geom,

@@ -1,0 +1,278 @@
+//! One control cycle of `wbc play`: the compiled references of this period → hand commands
+//! (acceleration control, Eq. 70) → the thesis's RMC with closed-form IK → joint targets.
+//!
+//! The controller keeps its own reference configuration (base pose and joint angles, as a
+//! position-controlled humanoid does) and reads only the joint encoders: the measured hand
+//! positions of Eq. (70) come from the forward kinematics of the encoder angles.
+
+use nalgebra::{UnitQuaternion, Vector3};
+use wbc_compiler::task::{ActiveHands, TaskKind, TaskSpec};
+use wbc_compiler::trajectory::{HandRef, Sample};
+
+use super::hand::{self, AxisCommand, HandLimits};
+use crate::ik::{IkError, Pose};
+use crate::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use crate::model::{RobotModel, RobotState};
+use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic};
+
+/// Settings of the controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerOptions {
+    /// Apply the hand-speed limit of Eq. (70).
+    pub speed_limit: bool,
+    /// CoM feedback gain K_p of Eqs. (67)–(68) [1/s].
+    pub com_gain: f64,
+    /// Exert the planned hand force by leading the hand command into the object by
+    /// F / K_hand, K_hand the hand's servo stiffness (see [`Controller::set_hand_compliance`]).
+    /// A position-controlled arm pushes only as hard as its command is ahead of the contact.
+    pub force_lead: bool,
+    /// Options of the RMC.
+    pub rmc: analytic::Options,
+}
+
+impl Default for ControllerOptions {
+    fn default() -> Self {
+        Self {
+            speed_limit: true,
+            com_gain: 20.0,
+            force_lead: true,
+            rmc: analytic::Options::default(),
+        }
+    }
+}
+
+/// What one cycle commanded and measured, for the log.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CycleReport {
+    /// The RMC's report.
+    pub rmc: StepReport,
+    /// Commanded hand positions (right, left) [m].
+    pub hand_cmd: [Vector3<f64>; 2],
+    /// Hand positions from the encoders' forward kinematics [m].
+    pub hand_measured: [Vector3<f64>; 2],
+    /// Push-axis command: velocity [m/s], acceleration [m/s²], limited by Eq. (70).
+    pub hand_axis: [AxisCommand; 2],
+    /// The controller's CoM (of its reference configuration) [m].
+    pub com: Vector3<f64>,
+    /// The CoM of the encoder configuration on the controller's base [m].
+    pub com_measured: Vector3<f64>,
+}
+
+/// Why a cycle failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ControlError {
+    /// The RMC refused the cycle (its result was not finite).
+    #[error("RMC at t = {t_s:.3} s: {source}")]
+    Rmc {
+        /// Trajectory time [s].
+        t_s: f64,
+        /// The cause.
+        source: IkError,
+    },
+    /// A setup problem: model, task or limbs.
+    #[error("{0}")]
+    Setup(String),
+}
+
+/// The controller for one played plan.
+pub struct Controller {
+    model: RobotModel,
+    rmc: RmcModel,
+    work: analytic::Workspace,
+    opts: ControllerOptions,
+    /// The reference configuration, sent to the servos.
+    state: RobotState,
+    measured: RobotState,
+    kin: KinematicsData,
+    feet: [Pose; 2],
+    hand_sites: [usize; 2],
+    active: [bool; 2],
+    limits: [HandLimits; 2],
+    axis: [AxisCommand; 2],
+    z_base_ref: f64,
+    mass: f64,
+    /// Hand compliance along x, 1 / K_hand [m/N] (right, left).
+    compliance: [f64; 2],
+}
+
+fn pose_of(h: &HandRef) -> Pose {
+    let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        h.quat[0], h.quat[1], h.quat[2], h.quat[3],
+    ));
+    Pose {
+        pos: Vector3::from(h.pos),
+        rot: *q.to_rotation_matrix().matrix(),
+    }
+}
+
+impl Controller {
+    /// A controller for the plan of `spec`, starting from `start` (the reference
+    /// configuration at t = 0; the feet are held where it puts them). `hand_goal_x` is
+    /// x_hand^ref of Eq. (70) as compiled (`None`: the contact point plus the distance).
+    pub fn new(
+        model: RobotModel,
+        spec: &TaskSpec,
+        start: RobotState,
+        hand_goal_x: Option<f64>,
+        opts: ControllerOptions,
+    ) -> Result<Self, ControlError> {
+        let rmc = RmcModel::new(&model, true).map_err(|e| ControlError::Setup(e.to_string()))?;
+        let work = analytic::Workspace::new(&model, &rmc);
+        let mut kin = KinematicsData::new(&model);
+        forward_kinematics(&model, &start, &mut kin);
+        let site = |n: &str| {
+            model
+                .site_id(n)
+                .ok_or_else(|| ControlError::Setup(format!("the model has no site '{n}'")))
+        };
+        let pose = |s: usize| {
+            let (pos, rot) = site_pose(&model, &kin, s);
+            Pose { pos, rot }
+        };
+        let feet = [pose(site("r_sole")?), pose(site("l_sole")?)];
+        let hand_sites = [site("r_hand")?, site("l_hand")?];
+        let active = match spec.hands.active {
+            ActiveHands::Both => [true, true],
+            ActiveHands::Right => [true, false],
+            ActiveHands::Left => [false, true],
+        };
+        let direction = match spec.kind {
+            TaskKind::Push => 1.0,
+            TaskKind::Pull => -1.0,
+        };
+        let x_goal =
+            hand_goal_x.unwrap_or(spec.hands.contact_x_m + direction * spec.phases.distance_m);
+        let limit = HandLimits {
+            x_goal,
+            direction,
+            horizon_s: opts.speed_limit.then_some(spec.limiter.horizon_s),
+        };
+        let z_base_ref = start.base_pos.z;
+        let mass = model.mass;
+        Ok(Self {
+            measured: start.clone(),
+            state: start,
+            rmc,
+            work,
+            opts,
+            kin,
+            feet,
+            hand_sites,
+            active,
+            limits: [limit; 2],
+            axis: [AxisCommand::default(); 2],
+            z_base_ref,
+            mass,
+            compliance: [0.0; 2],
+            model,
+        })
+    }
+
+    /// The hands' compliance along x [m/N], 1 / K_hand: from the arm servos' stiffness
+    /// (robot facts) at the contact posture. The force lead is F_planned / (n_hands K_hand).
+    pub fn set_hand_compliance(&mut self, compliance: [f64; 2]) {
+        self.compliance = compliance.map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &RobotModel {
+        &self.model
+    }
+
+    /// The reference configuration (what the servos are sent).
+    pub fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    /// One cycle from `now` to `next` (consecutive samples), with the encoder angles
+    /// `encoders` [rad] measured at `now`. Updates the reference configuration; its joint
+    /// angles are the servo targets for `next`.
+    pub fn step(
+        &mut self,
+        now: &Sample,
+        next: &Sample,
+        encoders: &[f64],
+        dt: f64,
+    ) -> Result<CycleReport, ControlError> {
+        let mut report = CycleReport::default();
+        // Measured hands: encoder angles on the controller's base (a robot's kinematic
+        // estimate, the feet flat where they were put).
+        self.measured.base_pos = self.state.base_pos;
+        self.measured.base_rot = self.state.base_rot;
+        self.measured.q.copy_from_slice(encoders);
+        forward_kinematics(&self.model, &self.measured, &mut self.kin);
+        report.com_measured = self.kin.com();
+        for i in 0..2 {
+            report.hand_measured[i] = site_pose(&self.model, &self.kin, self.hand_sites[i]).0;
+        }
+        forward_kinematics(&self.model, &self.state, &mut self.kin);
+        let com = self.kin.com();
+        report.com = com;
+
+        // Hands: compiled poses, except the push axis of a hand working on the object.
+        let mut hands = [pose_of(&next.hands[0]), pose_of(&next.hands[1])];
+        for (i, target) in hands.iter_mut().enumerate() {
+            let on_arc = next.object.hinge_angle != 0.0;
+            let working = self.active[i] && next.hands[i].contact;
+            if working && on_arc {
+                // On the door's arc: the compiled circle, shifted by where the straight pull
+                // ended up.
+                target.pos.x += self.axis[i].x - self.limits[i].x_goal;
+            } else if working && now.hands[i].contact {
+                let a = &mut self.axis[i];
+                hand::step(
+                    a,
+                    now.hands[i].acc[0],
+                    report.hand_measured[i].x,
+                    &self.limits[i],
+                    dt,
+                );
+                target.pos.x = a.x;
+                if self.opts.force_lead {
+                    // The planned force (Eq. 64) shared by the working hands, as a lead.
+                    let n = self.active.iter().filter(|a| **a).count().max(1) as f64;
+                    target.pos.x += self.compliance[i] * next.force.planned / n;
+                }
+            } else {
+                // Free motion: the command is the compiled one.
+                self.axis[i] = AxisCommand {
+                    x: next.hands[i].pos[0],
+                    v: next.hands[i].vel[0],
+                    a: next.hands[i].acc[0],
+                    limited: false,
+                };
+            }
+            report.hand_cmd[i] = target.pos;
+        }
+        report.hand_axis = self.axis;
+
+        // Eqs. (67)–(68): CoM feedback on the compiled velocity, base height held.
+        let c_ref = Vector3::from(now.com.pos);
+        let v_ref = Vector3::from(now.com.vel);
+        let p = (v_ref + (c_ref - com) * self.opts.com_gain) * self.mass;
+        let targets = Targets {
+            com_velocity: v_ref,
+            momentum: MomentumTarget {
+                p: Vector3::new(
+                    p.x,
+                    p.y,
+                    self.mass * self.opts.com_gain * (self.z_base_ref - self.state.base_pos.z),
+                ),
+                l: Vector3::zeros(),
+            },
+            feet: self.feet,
+            hands,
+        };
+        report.rmc = analytic::step(
+            &self.model,
+            &self.rmc,
+            &mut self.work,
+            &mut self.state,
+            &targets,
+            dt,
+            &self.opts.rmc,
+        )
+        .map_err(|source| ControlError::Rmc { t_s: now.t, source })?;
+        Ok(report)
+    }
+}

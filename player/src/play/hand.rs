@@ -1,0 +1,139 @@
+//! Hand control by acceleration (thesis §5.1) with the hand-speed limit of Eq. (70).
+//!
+//! While a hand works on the object along the push axis x, its command is not the compiled
+//! position but the integral of the compiled acceleration: v ← v + a_ref dt, x ← x + v dt.
+//! The limiter caps the target speed at V_limit = (x_hand^ref − x_hand) / t (Eq. 70, t = 1 s),
+//! x_hand from the forward kinematics of the joint encoders: a hand that the object holds back
+//! stops being driven faster towards its goal. The command never passes the goal x_hand^ref.
+
+/// The push axis state of one hand's command.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AxisCommand {
+    /// Commanded position along x [m].
+    pub x: f64,
+    /// Commanded velocity along x [m/s].
+    pub v: f64,
+    /// Commanded acceleration along x in the last cycle [m/s²].
+    pub a: f64,
+    /// Whether Eq. (70) limited the target speed in the last cycle.
+    pub limited: bool,
+}
+
+/// Constants of the law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandLimits {
+    /// Goal of the push along x, x_hand^ref [m].
+    pub x_goal: f64,
+    /// +1 when the hand pushes towards +x, −1 when it pulls.
+    pub direction: f64,
+    /// t of Eq. (70) [s]; `None`: no speed limit.
+    pub horizon_s: Option<f64>,
+}
+
+/// V_limit of Eq. (70) [m/s], along `direction` (never negative: the limit stops the hand, it
+/// does not pull it back).
+pub fn speed_limit(x_goal: f64, x_hand: f64, direction: f64, horizon_s: f64) -> f64 {
+    (direction * (x_goal - x_hand) / horizon_s).max(0.0)
+}
+
+/// One cycle of `dt` [s]: the reference acceleration `a_ref` [m/s²] integrated into `cmd`, the
+/// target speed limited by Eq. (70) with the measured hand position `x_measured` [m].
+pub fn step(cmd: &mut AxisCommand, a_ref: f64, x_measured: f64, lim: &HandLimits, dt: f64) {
+    let v0 = cmd.v;
+    let mut v = cmd.v + a_ref * dt;
+    cmd.limited = false;
+    if let Some(h) = lim.horizon_s {
+        let v_lim = speed_limit(lim.x_goal, x_measured, lim.direction, h);
+        if lim.direction * v > v_lim {
+            v = lim.direction * v_lim;
+            cmd.limited = true;
+        }
+    }
+    // The hand pushes (or pulls) on: it does not back off when the plan decelerates more than
+    // the limited command had accelerated.
+    v = lim.direction * (lim.direction * v).max(0.0);
+    let mut x = cmd.x + v * dt;
+    if lim.direction * (x - lim.x_goal) > 0.0 {
+        // The goal reached: stop there (a command already past it stays).
+        x = if lim.direction * (cmd.x - lim.x_goal) > 0.0 {
+            cmd.x
+        } else {
+            lim.x_goal
+        };
+        v = (x - cmd.x) / dt;
+    }
+    cmd.a = (v - v0) / dt;
+    cmd.v = v;
+    cmd.x = x;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DT: f64 = 0.005;
+
+    fn lim(h: Option<f64>) -> HandLimits {
+        HandLimits {
+            x_goal: 0.10,
+            direction: 1.0,
+            horizon_s: h,
+        }
+    }
+
+    #[test]
+    fn integrates_the_acceleration_when_unlimited() {
+        let mut c = AxisCommand::default();
+        for _ in 0..100 {
+            let x = c.x;
+            step(&mut c, 0.2, x, &lim(None), DT);
+        }
+        // 0.5 s at 0.2 m/s²: v = 0.1 m/s, x ≈ ½ a t² = 0.025 m (semi-implicit Euler: + a t dt / 2).
+        assert!((c.v - 0.1).abs() < 1e-12, "{}", c.v);
+        assert!((c.x - 0.025).abs() < 3e-4, "{}", c.x);
+        assert!(!c.limited);
+    }
+
+    #[test]
+    fn eq70_caps_the_speed_by_the_distance_to_go() {
+        let mut c = AxisCommand {
+            v: 0.5,
+            ..Default::default()
+        };
+        // The hand measured 0.06 m short of the goal: V_limit = 0.06 m/s with t = 1 s.
+        step(&mut c, 1.0, 0.04, &lim(Some(1.0)), DT);
+        assert!(c.limited);
+        assert!((c.v - 0.06).abs() < 1e-12);
+        // A hand held back at the start stays limited however long the plan accelerates.
+        let mut c = AxisCommand::default();
+        for _ in 0..1000 {
+            step(&mut c, 1.0, 0.0, &lim(Some(1.0)), DT);
+            assert!(c.v <= 0.1 + 1e-12);
+        }
+    }
+
+    #[test]
+    fn never_passes_the_goal_and_pulls_mirror_pushes() {
+        let mut c = AxisCommand::default();
+        for _ in 0..2000 {
+            let x = c.x;
+            step(&mut c, 1.0, x, &lim(None), DT);
+            assert!(c.x <= 0.10 + 1e-15);
+        }
+        assert_eq!(c.x, 0.10);
+        let pull = HandLimits {
+            x_goal: -0.03,
+            direction: -1.0,
+            horizon_s: Some(1.0),
+        };
+        let mut c = AxisCommand::default();
+        for _ in 0..2000 {
+            let x = c.x;
+            step(&mut c, -1.0, x, &pull, DT);
+            assert!(c.x >= -0.03 - 1e-15 && c.v <= 0.0);
+        }
+        // With the limit the approach is exponential, time constant t = 1 s: after 10 s the
+        // hand is e^-10 of the way short.
+        assert!((c.x + 0.03).abs() < 0.03 * 1e-4, "{}", c.x);
+    }
+}

@@ -1,0 +1,9 @@
+//! `wbc play`'s controller, in pure Rust (no MuJoCo): what would run on the robot.
+//!
+//! - [`hand`]: hand control by acceleration with the hand-speed limit of Eq. (70).
+//! - [`controller`]: one control cycle — references → hand commands → RMC → joint targets.
+
+pub mod controller;
+pub mod hand;
+
+pub use controller::{ControlError, Controller, ControllerOptions, CycleReport};

@@ -1,0 +1,212 @@
+//! `wbc play`: stream a compiled plan through RMC with analytical IK against MuJoCo HRP-4.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use wbc_compiler::mcap_io;
+use wbc_compiler::stream::ReferenceStream;
+use wbc_player::play::ControllerOptions;
+use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Scene, play};
+
+use super::{Outcome, emit, emit_json};
+
+/// `wbc play` arguments.
+#[derive(clap::Args)]
+pub struct PlayArgs {
+    /// A push or pull plan written by `wbc compile`.
+    pub file: PathBuf,
+    /// Scene: push_box, fridge, force_sensor or floor [default: push_box for a push, fridge
+    /// for a pull].
+    #[arg(long)]
+    pub scene: Option<String>,
+    /// The box's actual mass [kg], or `inf` for a box fixed to the floor [default: the
+    /// task's].
+    #[arg(long, allow_negative_numbers = true)]
+    pub object_mass: Option<String>,
+    /// The box's actual friction coefficient on the floor [default: the task's].
+    #[arg(long, allow_negative_numbers = true)]
+    pub friction: Option<f64>,
+    /// Turn the hand-speed limit of Eq. (70) off.
+    #[arg(long)]
+    pub no_speed_limit: bool,
+    /// Do not lead the hands by the planned force over their servo stiffness (pure position
+    /// control of the hands).
+    #[arg(long)]
+    pub no_force_lead: bool,
+    /// Write every cycle to this MCAP file (atomically, at the end).
+    #[arg(long)]
+    pub log: Option<PathBuf>,
+    /// Print the summary as JSON (and no progress bar).
+    #[arg(long)]
+    pub json: bool,
+    /// Open MuJoCo's interactive viewer (needs a display; not available on headless machines).
+    #[arg(long)]
+    pub viewer: bool,
+}
+
+fn parse_mass(s: &str) -> Result<ObjectMass> {
+    if s.eq_ignore_ascii_case("inf") {
+        return Ok(ObjectMass::Fixed);
+    }
+    match s.parse::<f64>() {
+        Ok(m) if m.is_finite() => Ok(ObjectMass::Kg(m)),
+        _ => bail!("--object-mass = {s} is not a mass: give kilograms in (0, 1000] or inf"),
+    }
+}
+
+pub fn run(args: PlayArgs) -> Result<Outcome> {
+    if args.viewer {
+        bail!(
+            "--viewer needs a display and MuJoCo's viewer, which this build does not include; \
+             play headless and look at the log with `wbc plot` or Foxglove"
+        );
+    }
+    let scene = args.scene.as_deref().map(Scene::from_name).transpose()?;
+    let object_mass = args.object_mass.as_deref().map(parse_mass).transpose()?;
+    if let Some(log) = &args.log
+        && let Some(parent) = log.parent()
+        && !parent.as_os_str().is_empty()
+        && !parent.is_dir()
+    {
+        bail!(
+            "--log {}: the folder {} does not exist",
+            log.display(),
+            parent.display()
+        );
+    }
+    let mut stream = ReferenceStream::open(&args.file)?;
+    let cfg = PlayConfig {
+        scene,
+        object_mass,
+        friction: args.friction,
+        controller: ControllerOptions {
+            speed_limit: !args.no_speed_limit,
+            force_lead: !args.no_force_lead,
+            ..ControllerOptions::default()
+        },
+        log: args.log.is_some(),
+    };
+    let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new((stream.duration() * 1000.0).round() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} playing [{bar:40}] {msg} ({elapsed} wall)",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        b
+    });
+    let played = play(&mut stream, &cfg, &mut |t, total| {
+        if let Some(b) = &bar {
+            b.set_position((t * 1000.0).round() as u64);
+            b.set_message(format!("{t:.2} / {total:.2} s"));
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if let (Some(path), Some(bytes)) = (&args.log, &played.log) {
+        mcap_io::write_atomic(path, bytes)?;
+    }
+    let s = &played.summary;
+    if args.json {
+        emit_json(s)?;
+    } else {
+        emit(&text(s, args.log.as_ref()))?;
+    }
+    Ok(if s.fell {
+        Outcome::CheckFailed
+    } else {
+        Outcome::Success
+    })
+}
+
+fn opt(v: Option<f64>, unit: &str, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:.digits$} {unit}"))
+}
+
+fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
+    let mut o = String::new();
+    w!(o, "task                {} on scene {}", s.task, s.scene);
+    match (s.scene, s.object_mass_kg) {
+        ("push_box" | "force_sensor", Some(m)) => w!(
+            o,
+            "object              {m} kg, friction {}",
+            s.friction.map_or("—".into(), |f| format!("{f}"))
+        ),
+        ("push_box" | "force_sensor", None) => w!(o, "object              fixed to the floor"),
+        _ => {}
+    }
+    w!(
+        o,
+        "speed limit         {}",
+        if s.speed_limit { "on (Eq. 70)" } else { "off" }
+    );
+    match (&s.fall_reason, s.fall_time_s) {
+        (Some(r), Some(t)) => w!(o, "fell                yes, at {t:.3} s: {r}"),
+        _ => w!(o, "fell                no"),
+    }
+    w!(o, "object moved        {:.4} m", s.object_displacement_m);
+    if let Some(a) = s.door_angle_deg {
+        w!(
+            o,
+            "door angle          {a:.1} deg (30 deg at {})",
+            opt(s.door_open_30deg_at_s, "s", 2)
+        );
+    }
+    if let Some(f) = s.sensor_force_peak_n {
+        w!(
+            o,
+            "box sensor force    peak {f:.1} N (breakaway force reached at {})",
+            opt(s.sensor_force_reached_at_s, "s", 2)
+        );
+    }
+    w!(
+        o,
+        "ZMP margin min      {} at {}",
+        opt(s.zmp_margin_min_m, "m", 4),
+        opt(s.zmp_margin_min_at_s, "s", 2)
+    );
+    w!(o, "hand force peak     {:.1} N", s.hand_force_peak_n);
+    w!(
+        o,
+        "hand acc peak       {:.2} m/s² commanded, {:.2} m/s² measured; limited {} cycles",
+        s.hand_cmd_acc_peak_mps2,
+        s.hand_acc_peak_mps2,
+        s.speed_limited_cycles
+    );
+    w!(
+        o,
+        "joint clamps        {} before sending{}; {} in the RMC; {} cycles out of reach",
+        s.joint_limit_clamps,
+        if s.clamped_joints.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", s.clamped_joints.join(", "))
+        },
+        s.rmc_clamped,
+        s.unreachable_cycles
+    );
+    w!(
+        o,
+        "simulated           {:.3} s, {} cycles of {} s, physics {} s",
+        s.duration_s,
+        s.cycles,
+        s.dt_s,
+        s.physics_dt_s
+    );
+    w!(o, "realtime factor     {:.1}×", s.realtime_factor);
+    w!(
+        o,
+        "controller          p50 {:.1} µs, p99 {:.1} µs, max {:.1} µs per cycle",
+        s.controller_us_p50,
+        s.controller_us_p99,
+        s.controller_us_max
+    );
+    if let Some(l) = log {
+        w!(o, "log                 {}", l.display());
+    }
+    o
+}
