@@ -4,8 +4,11 @@
   turns the hook on when the hand reaches the handle (a ball joint between the hand site and
   the handle: the thesis's hook), and emulates the magnetic latch as a closing force at the
   handle that decays with the opening gap (1.5 kgf when closed).
+  The door opens the way the task's arc turns (its hinge range is set to match), and its panel
+  is resized to span from the hinge past the handle.
   The door is a visual panel (no collisions): the hook, the hinge and the latch are what act.
-  The hook hangs on a vertical bar (a slide joint of the handle): it pulls, it cannot lift.
+  The hook hangs on a vertical bar (slide joints of the handle): it pulls along the door's
+  normal; it neither lifts the hand nor holds it sideways.
 -->
 <mujoco model="hrp4_fridge">
   <include file="hrp4.xml"/>
@@ -31,6 +34,8 @@
       <body name="handle" pos="0 -0.45 1.0">
         <!-- the hook slides along the vertical bar: it pulls, it does not hold the hand up -->
         <joint name="handle_slide" type="slide" axis="0 0 1" limited="true" range="-0.07 0.07"/>
+        <!-- and a little along the door (the hook's width): it pulls along the door's normal -->
+        <joint name="handle_side" type="slide" axis="0 1 0" limited="true" range="-0.02 0.02"/>
         <inertial pos="0 0 0" mass="0.05" diaginertia="1e-4 1e-4 1e-4"/>
         <geom name="handle" type="capsule" size="0.012" fromto="0 0 -0.08 0 0 0.08" rgba="0.3 0.3 0.3 1" contype="0" conaffinity="0"/>
         <geom type="capsule" size="0.008" fromto="0 0 0.07 0.05 0 0.07" rgba="0.3 0.3 0.3 1" contype="0" conaffinity="0"/>

@@ -284,7 +284,7 @@ pub fn plan(
 
     let o = &spec.object;
     let (breakaway, sliding) = (o.breakaway_force(), o.sliding_force());
-    let (mut s, mut v, mut moving) = (0.0f64, 0.0f64, false);
+    let (mut s, mut v, mut moving, mut held) = (0.0f64, 0.0f64, false, false);
     let mut samples = Vec::with_capacity(steps);
     let mut warnings = Vec::new();
     let mut worst_margin: Option<(f64, f64)> = None;
@@ -319,7 +319,7 @@ pub fn plan(
         let in_straight = in_contact && t < tl.move_end.max(tl.breakaway);
         let mut a = 0.0;
         if in_contact && t < tl.release_end {
-            if !moving && sign * f_planned >= breakaway * (1.0 - 1e-12) && in_straight {
+            if !moving && !held && sign * f_planned >= breakaway * (1.0 - 1e-12) && in_straight {
                 moving = true;
             }
             if moving {
@@ -422,6 +422,14 @@ pub fn plan(
         } else {
             s += v * dt + 0.5 * a * dt * dt;
             v += a * dt;
+        }
+        if moving && o.friction == 0.0 && sign * s >= spec.phases.distance_m {
+            // The hands hold a frictionless object (a door the latch let go) at the planned
+            // distance: nothing else would stop it. Objects with friction stop by themselves.
+            s = sign * spec.phases.distance_m;
+            v = 0.0;
+            moving = false;
+            held = true;
         }
     }
 

@@ -39,6 +39,17 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// `wbc play` of push_box_10kg against the push_box scene, headless: the realtime factor
+    /// (simulated over wall-clock time) and the controller's compute time per cycle, as
+    /// medians over the runs.
+    Play {
+        /// Runs; the medians are reported.
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Closed-form arm and leg IK, whole-body FK + momentum matrices, and the iterative IK
     /// baseline at 10/50/100 iterations (HRP-4's right limbs; medians per call).
     Ik {
@@ -113,6 +124,68 @@ fn peak_memory_mb() -> Option<f64> {
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb / 1024.0)
+}
+
+/// `wbc bench play`'s result.
+#[derive(Debug, Serialize)]
+struct PlayBench {
+    runs: usize,
+    /// Simulated time per run [s].
+    duration_s: f64,
+    /// Median over the runs of the realtime factor.
+    realtime_factor_median: f64,
+    /// Smallest realtime factor seen.
+    realtime_factor_min: f64,
+    /// Medians over the runs of the per-run controller p50, p99 and max [µs].
+    controller_us_p50: f64,
+    controller_us_p99: f64,
+    controller_us_max: f64,
+    /// Whether any run fell (it should not).
+    fell: bool,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_unstable_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
+fn play_bench(runs: usize) -> Result<PlayBench> {
+    let (spec, desc, opts) = bench::compile_inputs(0.005);
+    let traj = wbc_compiler::plan::plan(&spec, &desc, &opts)?;
+    let bytes = wbc_compiler::mcap_io::to_bytes(&spec, bench::PUSH_BOX_10KG, &desc, &traj)
+        .map_err(|e| anyhow::anyhow!("writing the plan: {e}"))?;
+    let path = std::env::temp_dir().join(format!("wbc-bench-play-{}.mcap", std::process::id()));
+    wbc_compiler::mcap_io::write_atomic(&path, &bytes)?;
+    let mut out = Vec::new();
+    for _ in 0..runs {
+        let r = (|| -> Result<_> {
+            let mut stream = wbc_compiler::stream::ReferenceStream::open(&path)?;
+            let cfg = wbc_player::sim::play::PlayConfig::default();
+            Ok(wbc_player::sim::play::play(&mut stream, &cfg, &mut |_, _| {})?.summary)
+        })();
+        match r {
+            Ok(s) => out.push(s),
+            Err(e) => {
+                let _ = std::fs::remove_file(&path);
+                return Err(e);
+            }
+        }
+    }
+    let _ = std::fs::remove_file(&path);
+    let col = |f: fn(&wbc_player::sim::play::PlaySummary) -> f64| out.iter().map(f).collect();
+    Ok(PlayBench {
+        runs,
+        duration_s: out.first().map_or(0.0, |s| s.duration_s),
+        realtime_factor_median: median(col(|s| s.realtime_factor)),
+        realtime_factor_min: out
+            .iter()
+            .map(|s| s.realtime_factor)
+            .fold(f64::INFINITY, f64::min),
+        controller_us_p50: median(col(|s| s.controller_us_p50)),
+        controller_us_p99: median(col(|s| s.controller_us_p99)),
+        controller_us_max: median(col(|s| s.controller_us_max)),
+        fell: out.iter().any(|s| s.fell),
+    })
 }
 
 fn compile_bench(rounds: usize) -> CompileBench {
@@ -539,6 +612,45 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
                 emit(&o)?;
             }
             Ok(Outcome::Success)
+        }
+        BenchCommand::Play { runs, json } => {
+            if runs == 0 || runs > 1000 {
+                bail!("--runs = {runs} is outside the allowed range [1, 1000]");
+            }
+            let r = play_bench(runs)?;
+            if json {
+                emit_json(&r)?;
+            } else {
+                let mut o = String::new();
+                w!(
+                    o,
+                    "wbc play push_box_10kg (push_box scene, {:.1} s simulated), medians of {} runs",
+                    r.duration_s,
+                    r.runs
+                );
+                w!(
+                    o,
+                    "  realtime factor      {:.1}× (slowest run {:.1}×)",
+                    r.realtime_factor_median,
+                    r.realtime_factor_min
+                );
+                w!(
+                    o,
+                    "  controller per cycle p50 {:.1} µs, p99 {:.1} µs, max {:.1} µs",
+                    r.controller_us_p50,
+                    r.controller_us_p99,
+                    r.controller_us_max
+                );
+                if r.fell {
+                    w!(o, "  a run FELL");
+                }
+                emit(&o)?;
+            }
+            Ok(if r.fell {
+                Outcome::CheckFailed
+            } else {
+                Outcome::Success
+            })
         }
         BenchCommand::Ik {
             targets,

@@ -169,6 +169,11 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
         opt(s.zmp_margin_min_m, "m", 4),
         opt(s.zmp_margin_min_at_s, "s", 2)
     );
+    w!(
+        o,
+        "ZMP at the edge     {:.2} s (within 2 mm: a foot rolling on its toe or heel)",
+        s.zmp_at_edge_s
+    );
     w!(o, "hand force peak     {:.1} N", s.hand_force_peak_n);
     w!(
         o,

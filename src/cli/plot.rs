@@ -28,6 +28,67 @@ pub struct PlotArgs {
     pub floor: bool,
 }
 
+const BLUE: RGBColor = RGBColor(31, 119, 180);
+const ORANGE: RGBColor = RGBColor(255, 127, 14);
+const GREEN: RGBColor = RGBColor(44, 160, 44);
+const RED: RGBColor = RGBColor(214, 39, 40);
+const PURPLE: RGBColor = RGBColor(148, 103, 189);
+
+/// The curves of a `wbc play` log: what was commanded against what the simulation did.
+fn played_curves(c: &mcap_io::McapContents) -> (Vec<Curve>, Vec<Curve>, Vec<Curve>) {
+    let com = vec![
+        (
+            "CoM x (reference)",
+            BLUE,
+            series(c, "/play/com", &["reference", "0"]),
+        ),
+        (
+            "CoM x (simulated)",
+            ORANGE,
+            series(c, "/play/com", &["actual", "0"]),
+        ),
+        (
+            "ZMP x (foot sensors)",
+            GREEN,
+            series(c, "/play/zmp", &["measured", "0"]),
+        ),
+    ];
+    let mut force = vec![
+        (
+            "right hand (wrist sensor)",
+            RED,
+            series(c, "/play/hands", &["force", "0", "0"]),
+        ),
+        (
+            "left hand (wrist sensor)",
+            BLUE,
+            series(c, "/play/hands", &["force", "1", "0"]),
+        ),
+    ];
+    let sensor = series(c, "/play/object", &["sensor_force_n"]);
+    if !sensor.is_empty() {
+        force.push(("box sensor", PURPLE, sensor));
+    }
+    let hands = vec![
+        (
+            "right hand x (command)",
+            RED,
+            series(c, "/play/hands", &["command", "0", "0"]),
+        ),
+        (
+            "right hand x (simulated)",
+            ORANGE,
+            series(c, "/play/hands", &["actual", "0", "0"]),
+        ),
+        (
+            "left hand x (simulated)",
+            BLUE,
+            series(c, "/play/hands", &["actual", "1", "0"]),
+        ),
+    ];
+    (com, force, hands)
+}
+
 /// One curve: label, colour, (t [s], value) points.
 type Curve = (&'static str, RGBColor, Vec<(f64, f64)>);
 
@@ -84,7 +145,7 @@ fn panel(
         .y_desc(unit)
         .draw()
         .map_err(e)?;
-    for (label, colour, data) in curves {
+    for (label, colour, data) in curves.iter().filter(|c| !c.2.is_empty()) {
         let c = *colour;
         chart
             .draw_series(LineSeries::new(data.iter().copied(), c.stroke_width(2)))
@@ -119,43 +180,46 @@ pub fn run(args: PlotArgs) -> Result<Outcome> {
         .and_then(|m| m.get("task_name"))
         .cloned()
         .unwrap_or_else(|| args.file.display().to_string());
-    let blue = RGBColor(31, 119, 180);
-    let orange = RGBColor(255, 127, 14);
-    let green = RGBColor(44, 160, 44);
-    let red = RGBColor(214, 39, 40);
-    let com = vec![
-        ("CoM x (reference)", blue, series(&c, "/com", &["pos", "0"])),
+    let played = !c.messages("/play/com").is_empty();
+    let (com, force, hands) = if played {
+        played_curves(&c)
+    } else {
         (
-            "ZMP x (planned)",
-            orange,
-            series(&c, "/zmp", &["planned", "0"]),
-        ),
-        (
-            "ZMP x (reference)",
-            green,
-            series(&c, "/zmp", &["reference", "0"]),
-        ),
-    ];
-    let force = vec![
-        (
-            "force (reference)",
-            blue,
-            series(&c, "/force", &["reference"]),
-        ),
-        (
-            "force (planned, Eq. 64)",
-            orange,
-            series(&c, "/force", &["planned"]),
-        ),
-    ];
-    let hands = vec![
-        (
-            "right hand x",
-            red,
-            series(&c, "/hand/right", &["pos", "0"]),
-        ),
-        ("left hand x", blue, series(&c, "/hand/left", &["pos", "0"])),
-    ];
+            vec![
+                ("CoM x (reference)", BLUE, series(&c, "/com", &["pos", "0"])),
+                (
+                    "ZMP x (planned)",
+                    ORANGE,
+                    series(&c, "/zmp", &["planned", "0"]),
+                ),
+                (
+                    "ZMP x (reference)",
+                    GREEN,
+                    series(&c, "/zmp", &["reference", "0"]),
+                ),
+            ],
+            vec![
+                (
+                    "force (reference)",
+                    BLUE,
+                    series(&c, "/force", &["reference"]),
+                ),
+                (
+                    "force (planned, Eq. 64)",
+                    ORANGE,
+                    series(&c, "/force", &["planned"]),
+                ),
+            ],
+            vec![
+                (
+                    "right hand x",
+                    RED,
+                    series(&c, "/hand/right", &["pos", "0"]),
+                ),
+                ("left hand x", BLUE, series(&c, "/hand/left", &["pos", "0"])),
+            ],
+        )
+    };
     if com
         .iter()
         .chain(&force)

@@ -36,7 +36,13 @@ impl Default for ControllerOptions {
             speed_limit: true,
             com_gain: 20.0,
             force_lead: true,
-            rmc: analytic::Options::default(),
+            // The free joints (chest, neck) take most of the angular momentum: with the base's
+            // rotation weighted 1, a limb at a joint limit feeds the base's rotation back into
+            // itself and the solve diverges (measured with pull_fridge_door).
+            rmc: analytic::Options {
+                base_rotation_weight: 0.1,
+                ..analytic::Options::default()
+            },
         }
     }
 }

@@ -104,6 +104,9 @@ pub const LATCH_FORCE_N: f64 = 1.5 * 9.80665;
 /// The opening gap over which the latch force falls by e [m].
 pub const LATCH_DECAY_M: f64 = 0.003;
 
+/// Within this distance of the support polygon's edge the ZMP is "at the edge" [m].
+pub const ZMP_EDGE_M: f64 = 0.002;
+
 /// What to play.
 #[derive(Debug, Clone, Default)]
 pub struct PlayConfig {
@@ -145,6 +148,9 @@ pub struct PlaySummary {
     pub zmp_margin_min_m: Option<f64>,
     /// When [s].
     pub zmp_margin_min_at_s: Option<f64>,
+    /// Time the ZMP spent within 2 mm of the support polygon's edge, where a foot starts to
+    /// roll about its toe or heel [s].
+    pub zmp_at_edge_s: f64,
     /// Largest force of the active hands on the object along the task direction, from the
     /// wrist force sensors [N].
     pub hand_force_peak_n: f64,
@@ -451,6 +457,8 @@ pub fn play(
     // The object: placed where the task plans the contact, given its mass and friction.
     let mut object_mass = None;
     let mut friction = None;
+    // +1 when the door opens towards positive hinge angles.
+    let door_opening = spec.arc.as_ref().map_or(1.0, |a| a.angle_rad.signum());
     let object = match scene {
         Scene::PushBox | Scene::ForceSensor => {
             let body = need(&model, MjtObjBase::mjOBJ_BODY, "body", "object")?;
@@ -524,7 +532,18 @@ pub fn play(
             let hinge = need(&model, MjtObjBase::mjOBJ_JOINT, "joint", "door_hinge")?;
             let hook = need(&model, MjtObjBase::mjOBJ_EQUALITY, "equality", "hook")?;
             let y_hand = spec.stance.zmp_m.map_or(0.0, |z| z[1]) - spec.hands.half_width_m;
+            let panel = need(&model, MjtObjBase::mjOBJ_GEOM, "geom", "door")?;
             model.body_pos_mut()[body] = [arc.hinge_m[0], arc.hinge_m[1], 0.0];
+            // The door opens the way the plan turns it; closed is the range's end at 0.
+            model.jnt_range_mut()[hinge] = if door_opening > 0.0 {
+                [0.0, 1.6]
+            } else {
+                [-1.6, 0.0]
+            };
+            // The panel spans from the hinge to a little past the handle, behind it.
+            let dy = y_hand - arc.hinge_m[1];
+            model.geom_pos_mut()[panel][1] = 0.6 * dy;
+            model.geom_size_mut()[panel][1] = 0.6 * dy.abs();
             model.body_pos_mut()[handle] = [
                 spec.hands.contact_x_m - arc.hinge_m[0],
                 y_hand - arc.hinge_m[1],
@@ -559,7 +578,7 @@ pub fn play(
     })?;
     if let Some(o) = &object {
         // Slide joints at zero (the key frame knows nothing of the object).
-        let n = if scene == Scene::Fridge { 2 } else { 3 };
+        let n = 3;
         for i in 0..n {
             data.qpos_mut()[o.qpos_adr + i] = 0.0;
         }
@@ -679,9 +698,9 @@ pub fn play(
                 && let Some(o) = &object
             {
                 // The latch: a closing force at the handle that fades as the door opens.
-                let gap = (-data.qpos()[o.qpos_adr]).max(0.0) * hinge_radius;
+                let gap = (door_opening * data.qpos()[o.qpos_adr]).max(0.0) * hinge_radius;
                 data.qfrc_applied_mut()[o.dof_adr] =
-                    LATCH_FORCE_N * (-gap / LATCH_DECAY_M).exp() * hinge_radius;
+                    -door_opening * LATCH_FORCE_N * (-gap / LATCH_DECAY_M).exp() * hinge_radius;
             }
             data.step();
         }
@@ -725,6 +744,9 @@ pub fn play(
                 Err(_) => f64::NEG_INFINITY,
             };
             margin_out = Some(m);
+            if m < ZMP_EDGE_M {
+                s.at_edge += 1;
+            }
             if s.margin_min.is_none_or(|(w, _)| m < w) {
                 s.margin_min = Some((m, t));
             }
@@ -771,7 +793,7 @@ pub fn play(
             let p = Vector3::from(data.xpos()[o.body]);
             obj_log.pos = arr(&p);
             if scene == Scene::Fridge {
-                let angle = (-data.qpos()[o.qpos_adr]).to_degrees();
+                let angle = (door_opening * data.qpos()[o.qpos_adr]).to_degrees();
                 obj_log.door_angle_deg = Some(angle);
                 obj_log.displacement = (p - o.start).norm();
                 s.door_angle = s.door_angle.max(angle);
@@ -877,6 +899,7 @@ pub fn play(
         object_displacement_m: s.displacement,
         zmp_margin_min_m: s.margin_min.map(|m| m.0),
         zmp_margin_min_at_s: s.margin_min.map(|m| m.1),
+        zmp_at_edge_s: s.at_edge as f64 * dt,
         hand_force_peak_n: s.hand_force_peak,
         sensor_force_peak_n: s.sensor_peak,
         sensor_force_reached_at_s: s.sensor_reached,
@@ -930,6 +953,7 @@ struct Summary {
     unreachable: u64,
     cycles: u64,
     compliance: [f64; 2],
+    at_edge: u64,
 }
 
 /// A hand's compliance along x [m/N]: Σ_j J_xj² / k_p,j over the actuated joints that move

@@ -1,0 +1,402 @@
+//! `wbc play` against the real MuJoCo (headless): the thesis's experiments (§6.2, §6.3) as
+//! tests, and bad input.
+//!
+//! Each experiment compiles a bundled task with the real `wbc compile`, plays it through the
+//! controller against the scene, and checks what the thesis reports. Numbers in the messages
+//! are the measured ones; `docs/results/experiments.md` lists them beside the thesis's.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use wbc_compiler::stream::ReferenceStream;
+use wbc_player::play::ControllerOptions;
+use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Played, Scene, play};
+
+fn wbc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(args)
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("wbc runs")
+}
+
+fn repo(p: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(p)
+        .display()
+        .to_string()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("wbc-play-{}-{name}", std::process::id()))
+}
+
+/// Compiles `tasks/{task}.toml` into a scratch file.
+fn compile(task: &str, extra: &[&str]) -> PathBuf {
+    let out = scratch(&format!("{task}.mcap"));
+    let mut args = vec![
+        "compile".to_string(),
+        repo(&format!("tasks/{task}.toml")),
+        "-o".into(),
+        out.display().to_string(),
+    ];
+    args.extend(extra.iter().map(|s| s.to_string()));
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = wbc(&refs);
+    assert!(
+        o.status.success(),
+        "compile {task}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out
+}
+
+fn run(file: &Path, cfg: PlayConfig) -> Played {
+    let mut stream = ReferenceStream::open(file).expect("stream opens");
+    play(&mut stream, &cfg, &mut |_, _| {}).expect("plays")
+}
+
+fn cfg(mass: Option<ObjectMass>, speed_limit: bool, log: bool) -> PlayConfig {
+    PlayConfig {
+        object_mass: mass,
+        controller: ControllerOptions {
+            speed_limit,
+            ..ControllerOptions::default()
+        },
+        log,
+        ..PlayConfig::default()
+    }
+}
+
+/// (t [s], value) of `path` in `topic` of a log.
+fn series(c: &wbc_compiler::mcap_io::McapContents, topic: &str, path: &[&str]) -> Vec<(f64, f64)> {
+    c.messages(topic)
+        .iter()
+        .filter_map(|(t, v)| {
+            let mut v = v;
+            for p in path {
+                v = match p.parse::<usize>() {
+                    Ok(i) => v.get(i)?,
+                    Err(_) => v.get(*p)?,
+                };
+            }
+            Some((*t as f64 * 1e-9, v.as_f64()?))
+        })
+        .collect()
+}
+
+fn show(s: &PlaySummary) -> String {
+    serde_json::to_string(s).unwrap()
+}
+
+/// Thesis §6.2.1, Figs. 16–18: the 10 kg box pushed as planned.
+#[test]
+fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
+    let file = compile("push_box_10kg", &[]);
+    let p = run(&file, cfg(None, true, true));
+    let s = &p.summary;
+    assert!(!s.fell, "{}", show(s));
+    assert!(
+        s.object_displacement_m > 0.05,
+        "box moved {} m",
+        s.object_displacement_m
+    );
+    let margin = s.zmp_margin_min_m.expect("ZMP measured");
+    assert!(margin > 0.0, "ZMP left the support polygon: {margin} m");
+    assert_eq!(s.joint_limit_clamps, 0);
+    // Finished by 6 s: the box is at rest from then on.
+    let log = wbc_compiler::mcap_io::read_bytes(p.log.as_ref().unwrap(), "log").unwrap();
+    let x = series(&log, "/play/object", &["displacement"]);
+    let at_6 = x.iter().find(|(t, _)| *t >= 6.0).unwrap().1;
+    let last = x.last().unwrap().1;
+    assert!(
+        (last - at_6).abs() < 1e-3,
+        "still moving after 6 s: {at_6} → {last} m"
+    );
+    // Every target sent lies within its joint's range.
+    let model = wbc_player::model::RobotModel::hrp4();
+    for (_, m) in log.messages("/play/joints") {
+        let target = m["target"].as_array().unwrap();
+        for (q, j) in target.iter().zip(&model.joints) {
+            let q = q.as_f64().unwrap();
+            assert!(
+                q >= j.lower - 1e-12 && q <= j.upper + 1e-12,
+                "{} = {q}",
+                j.name
+            );
+        }
+    }
+    let _ = std::fs::remove_file(file);
+}
+
+/// Thesis §6.2.2, Figs. 21–22: the latch gives way, the door opens past 30°.
+#[test]
+fn pull_fridge_door_opens_the_latch_and_the_door() {
+    let file = compile("pull_fridge_door", &[]);
+    let p = run(&file, cfg(None, true, true));
+    let s = &p.summary;
+    assert!(!s.fell, "{}", show(s));
+    let angle = s.door_angle_deg.unwrap();
+    assert!(angle >= 30.0, "door at {angle} deg");
+    assert!(s.door_open_30deg_at_s.unwrap() <= 12.0);
+    // The latch held while the force ramped up (4–7 s) and gave way near its end.
+    let log = wbc_compiler::mcap_io::read_bytes(p.log.as_ref().unwrap(), "log").unwrap();
+    let door = series(&log, "/play/object", &["door_angle_deg"]);
+    let opened = door.iter().find(|(_, a)| *a > 1.0).unwrap().0;
+    assert!(
+        (6.0..=8.0).contains(&opened),
+        "the latch gave way at {opened} s"
+    );
+    let _ = std::fs::remove_file(file);
+}
+
+/// Thesis §6.3.1, Figs. 23–24: the 20 kg plan against 10, 20, 30 kg and a fixed box, with the
+/// speed limit: no fall, and the box the plan expects gives the largest ZMP margin.
+#[test]
+fn push_box_20kg_plan_against_other_boxes() {
+    let file = compile("push_box_20kg", &[]);
+    let masses = [
+        ("10 kg", ObjectMass::Kg(10.0)),
+        ("20 kg", ObjectMass::Kg(20.0)),
+        ("30 kg", ObjectMass::Kg(30.0)),
+        ("fixed", ObjectMass::Fixed),
+    ];
+    let mut margins = Vec::new();
+    for (name, m) in masses {
+        let s = run(&file, cfg(Some(m), true, false)).summary;
+        assert!(!s.fell, "{name}: {}", show(&s));
+        margins.push((name, s.zmp_margin_min_m.unwrap(), s.object_displacement_m));
+    }
+    let best = margins.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    assert_eq!(best.0, "20 kg", "margins: {margins:?}");
+    // The fixed box does not move; the lighter box moves farthest.
+    assert!(margins[3].2.abs() < 1e-3, "{margins:?}");
+    assert!(
+        margins[0].2 > margins[1].2 && margins[1].2 > margins[2].2,
+        "{margins:?}"
+    );
+    let _ = std::fs::remove_file(file);
+}
+
+/// Thesis §6.3.2, Figs. 25–26: the 10 kg plan against a 30 kg box. Without the limit the
+/// hands over-accelerate and the robot falls or nearly falls; with it neither happens.
+#[test]
+fn speed_limit_saves_the_robot_from_a_heavier_box() {
+    let file = compile("push_box_10kg", &[]);
+    let free = run(&file, cfg(Some(ObjectMass::Kg(30.0)), false, false)).summary;
+    let limited = run(&file, cfg(Some(ObjectMass::Kg(30.0)), true, false)).summary;
+    let nearly = free.zmp_margin_min_m.is_some_and(|m| m < 0.002);
+    assert!(free.fell || nearly, "without the limit: {}", show(&free));
+    assert!(
+        free.hand_acc_peak_mps2 > 10.0 * limited.hand_acc_peak_mps2,
+        "hand acceleration {} vs {} m/s²",
+        free.hand_acc_peak_mps2,
+        limited.hand_acc_peak_mps2
+    );
+    assert!(!limited.fell, "with the limit: {}", show(&limited));
+    assert!(limited.hand_acc_peak_mps2 < 2.0, "{}", show(&limited));
+    assert!(limited.speed_limited_cycles > 0);
+    let _ = std::fs::remove_file(file);
+}
+
+/// Thesis §6.3.4, Fig. 29: the force through the measuring box reaches the 30 N that moves it.
+#[test]
+fn force_sensor_box_measures_the_breakaway_force() {
+    let file = compile("push_force_sensor_10kg", &[]);
+    let s = run(
+        &file,
+        PlayConfig {
+            scene: Some(Scene::ForceSensor),
+            ..cfg(None, true, false)
+        },
+    )
+    .summary;
+    assert!(!s.fell, "{}", show(&s));
+    let peak = s.sensor_force_peak_n.unwrap();
+    assert!(peak >= 30.0, "sensor peak {peak} N");
+    assert!(s.sensor_force_reached_at_s.is_some());
+    assert!(s.object_displacement_m > 0.02, "{}", show(&s));
+    let _ = std::fs::remove_file(file);
+}
+
+/// Thesis §6.3.3: 30, 40 and 50 kg with 3, 4 and 5 times the force, no speed limit. The
+/// lean is beyond the legs; the robot does not push the box as planned, and the summary says
+/// why: legs out of reach (joint limits) and the ZMP at the sole's edge (toes lifting).
+#[test]
+fn heavy_boxes_fail_and_say_why() {
+    for kg in [30, 40, 50] {
+        let file = compile(&format!("push_heavy_{kg}kg"), &["--allow-infeasible"]);
+        let s = run(&file, cfg(None, false, false)).summary;
+        assert!(
+            s.fell || s.object_displacement_m < 0.05,
+            "{kg} kg: {}",
+            show(&s)
+        );
+        assert!(
+            s.unreachable_cycles > 0 || s.rmc_clamped > 0,
+            "{kg} kg: no joint limit reported: {}",
+            show(&s)
+        );
+        assert!(
+            s.zmp_at_edge_s > 0.0 || s.zmp_margin_min_m.is_some_and(|m| m < 0.0),
+            "{kg} kg: the ZMP never reached the sole's edge: {}",
+            show(&s)
+        );
+        let _ = std::fs::remove_file(file);
+    }
+}
+
+// ---- bad input: exit 2, a message naming what is wrong, no log written, no panic ----
+
+fn play_fails(args: &[&str], expect: &str) {
+    let log = scratch(&format!("bad-{}.mcap", expect.len()));
+    let _ = std::fs::remove_file(&log);
+    let mut all: Vec<&str> = vec!["play"];
+    all.extend(args);
+    let log_s = log.display().to_string();
+    all.extend(["--log", &log_s]);
+    let o = wbc(&all);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(
+        err.contains(expect),
+        "{args:?}: wanted '{expect}' in: {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!log.exists(), "a log was written despite the error");
+}
+
+#[test]
+fn bad_arguments_are_refused() {
+    let file = compile("push_box_10kg", &[]);
+    let f = file.display().to_string();
+    play_fails(
+        &[&f, "--scene", "kitchen"],
+        "--scene 'kitchen' is not one of",
+    );
+    play_fails(&[&f, "--object-mass", "-5"], "--object-mass = -5 kg");
+    play_fails(&[&f, "--object-mass", "heavy"], "--object-mass = heavy");
+    play_fails(&[&f, "--friction", "3"], "--friction = 3");
+    play_fails(&["/nonexistent/plan.mcap"], "/nonexistent/plan.mcap");
+    let _ = std::fs::remove_file(file);
+}
+
+#[test]
+fn corrupt_truncated_and_foreign_files_are_refused() {
+    let file = compile("push_box_10kg", &[]);
+    let bytes = std::fs::read(&file).unwrap();
+    // Truncated.
+    let cut = scratch("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    play_fails(&[&cut.display().to_string()], "truncated");
+    // Not MCAP at all.
+    let junk = scratch("junk.mcap");
+    std::fs::write(&junk, vec![7u8; 4096]).unwrap();
+    play_fails(&[&junk.display().to_string()], "not a readable MCAP file");
+    // A kick plan (no hands, no object).
+    let kick = compile("kick", &[]);
+    play_fails(&[&kick.display().to_string()], "plays push and pull plans");
+    // Another robot model: the same task against a modified copy of the model.
+    let dir = scratch("foreign");
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = std::fs::read_to_string(repo("models/hrp4.xml")).unwrap();
+    std::fs::write(
+        dir.join("robot.xml"),
+        model.replace("<mujoco model=\"hrp4\"", "<mujoco model=\"hrp4_copy\""),
+    )
+    .unwrap();
+    let task = std::fs::read_to_string(repo("tasks/push_box_10kg.toml"))
+        .unwrap()
+        .replace("model = \"../models/hrp4.xml\"", "model = \"robot.xml\"");
+    assert!(task.contains("robot.xml"), "the task names its model");
+    std::fs::write(dir.join("task.toml"), &task).unwrap();
+    let foreign = dir.join("foreign.mcap");
+    let o = wbc(&[
+        "compile",
+        &dir.join("task.toml").display().to_string(),
+        "-o",
+        &foreign.display().to_string(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    play_fails(
+        &[&foreign.display().to_string()],
+        "compiled for robot model",
+    );
+    // Another dt: 2.5 ms is no multiple of the 1 ms physics step.
+    std::fs::write(
+        dir.join("task25.toml"),
+        task.replace("dt_s = 0.005", "dt_s = 0.0025").replace(
+            "model = \"robot.xml\"",
+            &format!("model = \"{}\"", repo("models/hrp4.xml")),
+        ),
+    )
+    .unwrap();
+    let odd = dir.join("odd.mcap");
+    let o = wbc(&[
+        "compile",
+        &dir.join("task25.toml").display().to_string(),
+        "-o",
+        &odd.display().to_string(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    play_fails(
+        &[&odd.display().to_string()],
+        "multiple of the physics step",
+    );
+    for f in [&cut, &junk, &kick, &file] {
+        let _ = std::fs::remove_file(f);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// A sample missing from the middle of the file stops the play at that sample.
+#[test]
+fn a_missing_sample_is_an_error_not_a_zero() {
+    let file = compile("push_box_10kg", &[]);
+    let c = wbc_compiler::mcap_io::read(&file).unwrap();
+    let topics: Vec<(String, String)> = c
+        .channels
+        .iter()
+        .map(|(t, ch)| (t.clone(), ch.schema.clone()))
+        .collect();
+    let chans: Vec<(&str, &str, &str)> = topics
+        .iter()
+        .map(|(t, s)| (t.as_str(), s.as_str(), "{}"))
+        .collect();
+    let meta = c.metadata[wbc_compiler::mcap_io::METADATA_NAME].clone();
+    let mut w = wbc_compiler::mcap_io::JsonMcap::new(&chans, "wbc.compile", meta).unwrap();
+    // All messages in time order, the /com sample at t = 1 s left out.
+    let mut all: Vec<(u64, usize, &serde_json::Value)> = Vec::new();
+    for (i, (t, _)) in topics.iter().enumerate() {
+        for (ns, v) in c.messages(t) {
+            if !(t == "/com" && *ns == 1_000_000_000) {
+                all.push((*ns, i, v));
+            }
+        }
+    }
+    // Within a time, keep the compiled channel order (/phase first, then the six).
+    let order = [
+        "/phase",
+        "/com",
+        "/zmp",
+        "/force",
+        "/hand/right",
+        "/hand/left",
+        "/object",
+    ];
+    all.sort_by_key(|(ns, i, _)| (*ns, order.iter().position(|o| *o == topics[*i].0)));
+    for (ns, i, v) in all {
+        w.put(i, ns as f64 * 1e-9, v).unwrap();
+    }
+    let holed = scratch("holed.mcap");
+    std::fs::write(&holed, w.finish().unwrap()).unwrap();
+    let mut stream = ReferenceStream::open(&holed).unwrap();
+    let err = play(&mut stream, &PlayConfig::default(), &mut |_, _| {})
+        .err()
+        .expect("the hole is found");
+    let msg = err.to_string();
+    assert!(msg.contains("t = 1.0000 s"), "{msg}");
+    for f in [&holed, &file] {
+        let _ = std::fs::remove_file(f);
+    }
+}
