@@ -1,5 +1,5 @@
-# Quick start: `make demo` compiles the bundled push_box_10kg task and runs HRP-4 standing in
-# MuJoCo; `make test` runs every test.
+# Quick start: `make demo` compiles the bundled push_box_10kg task and plays it against HRP-4
+# and a 10 kg box in MuJoCo (headless); `make test` runs every test.
 # Both fetch MuJoCo 3.17.0 into .mujoco/lib first if it is missing. To use a MuJoCo 3.17.0 of
 # your own instead, set MUJOCO_DYNAMIC_LINK_DIR to its lib/ folder (absolute path).
 
@@ -17,7 +17,8 @@ demo: $(MUJOCO)
 	./target/release/wbc compile tasks/push_box_10kg.toml -o target/push_box_10kg.mcap
 	./target/release/wbc inspect target/push_box_10kg.mcap
 	./target/release/wbc plot target/push_box_10kg.mcap -o target/push_box_10kg.svg
-	./target/release/wbc sim stand --seconds 10
+	./target/release/wbc play target/push_box_10kg.mcap --log target/push_box_10kg.play.mcap
+	./target/release/wbc plot target/push_box_10kg.play.mcap -o target/push_box_10kg.play.svg
 
 test: $(MUJOCO)
 	$(CARGO) test --workspace --release --locked

@@ -113,6 +113,12 @@ fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
         (last - at_6).abs() < 1e-3,
         "still moving after 6 s: {at_6} → {last} m"
     );
+    // The generalized ZMP was logged every cycle, with the hands as contacts while they
+    // pressed on the box, and stayed inside its region.
+    let hands = series(&log, "/play/gzmp", &["hands"]);
+    assert!(hands.iter().any(|(_, n)| *n == 2.0), "the hands never counted");
+    let g = s.gzmp_margin_min_m.expect("GZMP computed with --log");
+    assert!(g > 0.0, "GZMP margin {g} m");
     // Every target sent lies within its joint's range.
     let model = wbc_player::model::RobotModel::hrp4();
     for (_, m) in log.messages("/play/joints") {

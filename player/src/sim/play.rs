@@ -11,7 +11,7 @@ use std::time::Instant;
 use mujoco_rs::prelude::{MjModel, MjtObjBase};
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
-use wbc_compiler::balance::ConvexPolygon;
+use wbc_compiler::balance::{Contact, ConvexPolygon, GzmpInput, RegionOptions, analyze};
 use wbc_compiler::mcap_io::JsonMcap;
 use wbc_compiler::stream::{ReferenceStream, StreamError};
 use wbc_compiler::task::{TaskKind, TaskSpec};
@@ -148,11 +148,15 @@ pub struct PlaySummary {
     pub zmp_margin_min_m: Option<f64>,
     /// When [s].
     pub zmp_margin_min_at_s: Option<f64>,
+    /// Smallest signed margin of the generalized ZMP (Harada et al. 2006) inside its region,
+    /// with the soles and the hands touching the object as contacts [m] (L̇_G taken as 0).
+    /// Computed when the play is logged (`--log`), `null` otherwise.
+    pub gzmp_margin_min_m: Option<f64>,
     /// Time the ZMP spent within 2 mm of the support polygon's edge, where a foot starts to
     /// roll about its toe or heel [s].
     pub zmp_at_edge_s: f64,
-    /// Largest force of the active hands on the object along the task direction, from the
-    /// wrist force sensors [N].
+    /// Largest force of the active hands together on the object along the task direction
+    /// (push: +x, pull: −x), from the wrist force sensors [N].
     pub hand_force_peak_n: f64,
     /// Largest force through the measuring box's sensor (force_sensor scene) [N].
     pub sensor_force_peak_n: Option<f64>,
@@ -252,6 +256,11 @@ const LOG_CHANNELS: &[(&str, &str, &str)] = &[
         r#"{"type":"object","title":"the object","properties":{"pos":{"type":"array","items":{"type":"number"},"description":"[m]"},"displacement":{"type":"number","description":"[m]"},"door_angle_deg":{"type":"number","description":"[deg]"},"sensor_force_n":{"type":"number","description":"force into the box through its sensor [N]"}}}"#,
     ),
     (
+        "/play/gzmp",
+        "wbc.PlayGzmp",
+        r#"{"type":"object","title":"generalized ZMP (Harada et al. 2006) of the simulated motion, feet and touching hands as contacts","properties":{"gzmp":{"type":"array","items":{"type":"number"},"description":"(x, y) on the floor [m]"},"margin":{"type":"number","description":"signed distance inside the GZMP region [m]"},"balanced":{"type":"boolean"},"hands":{"type":"integer","description":"hand contacts counted"}}}"#,
+    ),
+    (
         "/play/timing",
         "wbc.PlayTiming",
         r#"{"type":"object","title":"controller compute time","properties":{"controller_us":{"type":"number","description":"[us]"},"rmc_clamped":{"type":"integer"},"unreachable":{"type":"integer"}}}"#,
@@ -291,6 +300,13 @@ struct LogObject {
     displacement: f64,
     door_angle_deg: Option<f64>,
     sensor_force_n: Option<f64>,
+}
+#[derive(Serialize)]
+struct LogGzmp {
+    gzmp: Option<[f64; 2]>,
+    margin: Option<f64>,
+    balanced: Option<bool>,
+    hands: usize,
 }
 #[derive(Serialize)]
 struct LogTiming {
@@ -643,6 +659,9 @@ pub fn play(
     let mut s = Summary::default();
     let mut hand_x_hist: [std::collections::VecDeque<f64>; 2] = Default::default();
     let mut hooked = false;
+    let mut com_hist: std::collections::VecDeque<Vector3<f64>> = Default::default();
+    let mut gzmp_contacts: Vec<Contact> = Vec::with_capacity(12);
+    let robot_mass = robot_model.mass;
     let mut lead_set = false;
     let duration = stream.duration();
     let wall = Instant::now();
@@ -753,6 +772,7 @@ pub fn play(
         }
         // Hands: wrist sensors, less the weight of what hangs below them.
         let mut force = [[0.0; 3]; 2];
+        let mut pushing = 0.0;
         for (i, w) in wrist.iter().enumerate() {
             if let Some((adr, site, m_hand)) = *w {
                 let sd = data.sensordata();
@@ -760,10 +780,11 @@ pub fn play(
                 let f = r * Vector3::new(sd[adr], sd[adr + 1], sd[adr + 2]) + gravity * m_hand;
                 force[i] = arr(&f);
                 if next.hands[i].active && next.hands[i].contact {
-                    s.hand_force_peak = s.hand_force_peak.max(sign * f.x);
+                    pushing += sign * f.x;
                 }
             }
         }
+        s.hand_force_peak = s.hand_force_peak.max(pushing);
         let mut acc_x = [0.0; 2];
         for i in 0..2 {
             // Measured acceleration: second difference of the encoder hand x over 25 ms.
@@ -781,6 +802,62 @@ pub fn play(
                 s.cmd_acc_peak = s.cmd_acc_peak.max(rep.hand_axis[i].a.abs());
                 s.acc_peak = s.acc_peak.max(acc_x[i].abs());
                 s.limited += u64::from(rep.hand_axis[i].limited);
+            }
+        }
+        // The generalized ZMP of the simulated motion (p̈_G by a second difference over 25 ms).
+        com_hist.push_back(com);
+        let lag = (0.025 / dt).round().max(1.0) as usize;
+        if com_hist.len() > 2 * lag + 1 {
+            com_hist.pop_front();
+        }
+        let mut gzmp_log = LogGzmp {
+            gzmp: None,
+            margin: None,
+            balanced: None,
+            hands: 0,
+        };
+        // Only when logging: the analysis costs about a tenth of the cycle's simulation time.
+        if log.is_some() && com_hist.len() == 2 * lag + 1 && margin_out.is_some() {
+            let tl = lag as f64 * dt;
+            let acc = (com_hist[2 * lag] - 2.0 * com_hist[lag] + com_hist[0]) / (tl * tl);
+            gzmp_contacts.clear();
+            gzmp_contacts.extend(
+                polygon
+                    .vertices()
+                    .iter()
+                    .map(|v| Contact::floor(Vector3::new(v.x, v.y, floor_z))),
+            );
+            for i in 0..2 {
+                // A hand counts while it presses on the object (1 N along the task direction).
+                if next.hands[i].active
+                    && sign * force[i][0] > 1.0
+                    && let Some(h) = hand_sites[i]
+                {
+                    gzmp_contacts.push(Contact {
+                        point: Vector3::from(data.site_xpos()[h]),
+                        normal: Vector3::new(-sign, 0.0, 0.0),
+                    });
+                    gzmp_log.hands += 1;
+                }
+            }
+            let input = GzmpInput {
+                mass: robot_mass,
+                p_g: com,
+                p_g_ddot: acc,
+                l_dot_g: Vector3::zeros(),
+                gravity: gravity.norm(),
+            };
+            let opts = RegionOptions {
+                floor_z,
+                ..RegionOptions::default()
+            };
+            if let Ok(a) = analyze(&gzmp_contacts, &input, &opts) {
+                gzmp_log.gzmp = Some([a.gzmp.x, a.gzmp.y]);
+                gzmp_log.margin = Some(a.margin).filter(|m| m.is_finite());
+                gzmp_log.balanced = Some(a.balanced);
+                if s.gzmp_min.is_none_or(|m| a.margin < m) {
+                    s.gzmp_min = Some(a.margin);
+                }
             }
         }
         let mut obj_log = LogObject {
@@ -861,8 +938,9 @@ pub fn play(
             )
             .map_err(e)?;
             l.put(4, t, &obj_log).map_err(e)?;
+            l.put(5, t, &gzmp_log).map_err(e)?;
             l.put(
-                5,
+                6,
                 t,
                 &LogTiming {
                     controller_us: us,
@@ -900,6 +978,7 @@ pub fn play(
         zmp_margin_min_m: s.margin_min.map(|m| m.0),
         zmp_margin_min_at_s: s.margin_min.map(|m| m.1),
         zmp_at_edge_s: s.at_edge as f64 * dt,
+        gzmp_margin_min_m: s.gzmp_min.filter(|m| m.is_finite()),
         hand_force_peak_n: s.hand_force_peak,
         sensor_force_peak_n: s.sensor_peak,
         sensor_force_reached_at_s: s.sensor_reached,
@@ -954,6 +1033,7 @@ struct Summary {
     cycles: u64,
     compliance: [f64; 2],
     at_edge: u64,
+    gzmp_min: Option<f64>,
 }
 
 /// A hand's compliance along x [m/N]: Σ_j J_xj² / k_p,j over the actuated joints that move
