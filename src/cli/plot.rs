@@ -174,10 +174,9 @@ pub fn run(args: PlotArgs) -> Result<Outcome> {
     if args.floor {
         return floor(&args, &c);
     }
-    let name = c
-        .metadata
-        .get(mcap_io::METADATA_NAME)
-        .and_then(|m| m.get("task_name"))
+    let name = [mcap_io::METADATA_NAME, "wbc.play"]
+        .iter()
+        .find_map(|k| c.metadata.get(*k).and_then(|m| m.get("task_name")))
         .cloned()
         .unwrap_or_else(|| args.file.display().to_string());
     let played = !c.messages("/play/com").is_empty();

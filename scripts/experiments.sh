@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Plays the thesis's experiments (§6.2, §6.3) against MuJoCo and writes their plots to
+# docs/results/experiments/ and their summaries to target/experiments/*.json.
+# docs/results/experiments.md quotes these numbers. Run from the repository root after
+# `make build`.
+set -euo pipefail
+W=./target/release/wbc
+OUT=target/experiments
+FIG=docs/results/experiments
+mkdir -p "$OUT" "$FIG"
+
+PLOTS=" push_box_10kg pull_fridge_door push_box_20kg_vs_20 push_box_20kg_vs_inf push_box_10kg_vs_30_no_limit push_box_10kg_vs_30_limit push_force_sensor_10kg "
+
+run() { # name task play-args...
+  local name=$1 task=$2; shift 2
+  "$W" play "$OUT/$task.mcap" --log "$OUT/$name.log.mcap" --json "$@" > "$OUT/$name.json" || true
+  if [[ $PLOTS == *" $name "* ]]; then
+    "$W" plot "$OUT/$name.log.mcap" -o "$FIG/$name.svg" --width 900 --height 820
+  fi
+  python3 -c "import json,sys; d=json.load(open('$OUT/$name.json')); print('$name', {k: d[k] for k in ('fell','object_displacement_m','zmp_margin_min_m','gzmp_margin_min_m','zmp_at_edge_s','hand_force_peak_n','hand_acc_peak_mps2','speed_limited_cycles','rmc_clamped','unreachable_cycles','door_angle_deg','door_open_30deg_at_s','sensor_force_peak_n','sensor_force_reached_at_s','fall_reason')})"
+}
+
+for t in push_box_10kg push_box_20kg pull_fridge_door push_force_sensor_10kg; do
+  "$W" compile "tasks/$t.toml" -o "$OUT/$t.mcap" > /dev/null
+done
+for k in 30 40 50; do
+  "$W" compile "tasks/push_heavy_${k}kg.toml" -o "$OUT/push_heavy_${k}kg.mcap" --allow-infeasible > /dev/null 2>&1
+done
+
+run push_box_10kg push_box_10kg
+run pull_fridge_door pull_fridge_door
+for m in 10 20 30 inf; do run "push_box_20kg_vs_${m}" push_box_20kg --object-mass "$m"; done
+run push_box_10kg_vs_30_no_limit push_box_10kg --object-mass 30 --no-speed-limit
+run push_box_10kg_vs_30_limit push_box_10kg --object-mass 30
+run push_force_sensor_10kg push_force_sensor_10kg --scene force_sensor
+for k in 30 40 50; do run "push_heavy_${k}kg" "push_heavy_${k}kg" --no-speed-limit; done
