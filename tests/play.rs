@@ -116,7 +116,10 @@ fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
     // The generalized ZMP was logged every cycle, with the hands as contacts while they
     // pressed on the box, and stayed inside its region.
     let hands = series(&log, "/play/gzmp", &["hands"]);
-    assert!(hands.iter().any(|(_, n)| *n == 2.0), "the hands never counted");
+    assert!(
+        hands.iter().any(|(_, n)| *n == 2.0),
+        "the hands never counted"
+    );
     let g = s.gzmp_margin_min_m.expect("GZMP computed with --log");
     assert!(g > 0.0, "GZMP margin {g} m");
     // Every target sent lies within its joint's range.
@@ -404,5 +407,59 @@ fn a_missing_sample_is_an_error_not_a_zero() {
     assert!(msg.contains("t = 1.0000 s"), "{msg}");
     for f in [&holed, &file] {
         let _ = std::fs::remove_file(f);
+    }
+}
+
+/// Two plays of the same plan log the same motion: `wbc diff` passes them (leaving out the
+/// controller's wall-clock times), tells a heavier box apart, and `wbc plot` draws a log.
+#[test]
+fn play_logs_are_reproducible_and_comparable() {
+    let file = compile("push_box_10kg", &[]);
+    let f = file.display().to_string();
+    let logs = ["a", "b", "heavy"].map(|n| scratch(&format!("log-{n}.mcap")));
+    let l: Vec<String> = logs.iter().map(|p| p.display().to_string()).collect();
+    for (log, extra) in l
+        .iter()
+        .zip([&[][..], &[][..], &["--object-mass", "14"][..]])
+    {
+        let mut args = vec!["play", &f, "--log", log, "--json"];
+        args.extend(extra);
+        let o = wbc(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let s: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON summary");
+        assert_eq!(s["fell"], false);
+    }
+    let same = wbc(&["diff", &l[0], &l[1], "--ignore", "/play/timing"]);
+    assert_eq!(
+        same.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&same.stdout)
+    );
+    let other = wbc(&[
+        "diff",
+        &l[0],
+        &l[2],
+        "--ignore",
+        "/play/timing",
+        "--tol",
+        "1e-4",
+    ]);
+    assert_eq!(
+        other.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&other.stdout)
+    );
+    let svg = scratch("log.svg");
+    let o = wbc(&["plot", &l[0], "-o", &svg.display().to_string()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("CoM x (simulated)"),
+        "the log's curves are drawn"
+    );
+    for p in logs.iter().chain([&svg, &file]) {
+        let _ = std::fs::remove_file(p);
     }
 }

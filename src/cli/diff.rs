@@ -17,6 +17,11 @@ pub struct DiffArgs {
     /// Largest absolute difference accepted, in each field's own unit (m, N, s, …).
     #[arg(long, default_value_t = 1e-6)]
     pub tol: f64,
+    /// Leave this channel out of the comparison (repeatable), e.g. `--ignore /play/timing`
+    /// when comparing two `wbc play` logs: the controller's wall-clock time is the one thing
+    /// in them that differs from run to run.
+    #[arg(long, value_name = "TOPIC")]
+    pub ignore: Vec<String>,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -26,8 +31,13 @@ pub fn run(args: DiffArgs) -> Result<Outcome> {
     if !(args.tol.is_finite() && args.tol >= 0.0) {
         bail!("--tol = {} is outside the allowed range [0, ∞)", args.tol);
     }
-    let a = mcap_io::read(&args.a)?;
-    let b = mcap_io::read(&args.b)?;
+    let mut a = mcap_io::read(&args.a)?;
+    let mut b = mcap_io::read(&args.b)?;
+    for topic in &args.ignore {
+        if a.channels.remove(topic).is_none() & b.channels.remove(topic).is_none() {
+            bail!("--ignore {topic}: neither file has that channel");
+        }
+    }
     let report = diff::diff(&a, &b, args.tol);
     if args.json {
         emit_json(&report)?;
