@@ -12,6 +12,7 @@ pub mod load;
 pub mod measure;
 pub mod play;
 pub mod robot;
+pub mod scene;
 pub mod stand;
 
 pub use mujoco_rs::prelude::{MjData, MjModel};

@@ -1,0 +1,357 @@
+//! The scenes of `wbc play` and `wbc render`: which MJCF file, and where its object goes.
+//!
+//! The object is placed from the task: the box's near face where the hands' fronts are at the
+//! planned contact, the door's hinge at the task's hinge point with the handle at the contact.
+//! Its mass and friction (the box) are set on the model before any data is made from it.
+
+use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
+use mujoco_rs::wrappers::mj_model::traits::ModelType;
+use nalgebra::{Matrix3, Vector3};
+use wbc_compiler::task::{TaskKind, TaskSpec};
+
+use super::SimError;
+use super::play::PlayError;
+use crate::assets::{self, Asset};
+use crate::model::{RobotModel, RobotState};
+
+/// The scenes `wbc play` knows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scene {
+    /// A box on the floor (`models/scene_push_box.xml`).
+    PushBox,
+    /// A fridge door with a magnetic latch and a hook on the right hand.
+    Fridge,
+    /// A 10 kg box with a force sensor behind the pushed plate.
+    ForceSensor,
+    /// The bare floor.
+    Floor,
+}
+
+impl Scene {
+    /// Names the CLI takes.
+    pub const NAMES: [&'static str; 4] = ["push_box", "fridge", "force_sensor", "floor"];
+
+    /// From its CLI name.
+    pub fn from_name(name: &str) -> Result<Self, SimError> {
+        Ok(match name {
+            "push_box" => Self::PushBox,
+            "fridge" => Self::Fridge,
+            "force_sensor" => Self::ForceSensor,
+            "floor" => Self::Floor,
+            _ => {
+                return Err(SimError::Unknown {
+                    field: "--scene",
+                    value: name.to_string(),
+                    allowed: Self::NAMES.join(", "),
+                });
+            }
+        })
+    }
+
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::PushBox => "push_box",
+            Self::Fridge => "fridge",
+            Self::ForceSensor => "force_sensor",
+            Self::Floor => "floor",
+        }
+    }
+
+    /// The scene for a task: a pull plays against the fridge, a push against the box.
+    pub fn for_task(spec: &TaskSpec) -> Self {
+        match spec.kind {
+            TaskKind::Pull => Self::Fridge,
+            TaskKind::Push => Self::PushBox,
+        }
+    }
+
+    fn asset(self) -> Asset {
+        match self {
+            Self::PushBox => assets::SCENE_PUSH_BOX,
+            Self::Fridge => assets::SCENE_FRIDGE,
+            Self::ForceSensor => assets::SCENE_FORCE_SENSOR,
+            Self::Floor => assets::SCENE_FLOOR,
+        }
+    }
+}
+
+/// The box's mass at run time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ObjectMass {
+    /// A mass [kg].
+    Kg(f64),
+    /// Fixed to the floor (`inf`).
+    Fixed,
+}
+
+/// Largest box mass accepted [kg] (heavier: use `inf`).
+pub const MAX_OBJECT_MASS_KG: f64 = 1000.0;
+/// The latch's holding force (thesis §6.2.2: 1.5 kgf) [N].
+pub const LATCH_FORCE_N: f64 = 1.5 * 9.80665;
+/// The opening gap over which the latch force falls by e [m].
+pub const LATCH_DECAY_M: f64 = 0.003;
+
+/// The scene's object, resolved.
+pub struct Object {
+    pub body: usize,
+    /// Start of its joints in qpos (slides x, y, z; or the hinge).
+    pub qpos_adr: usize,
+    pub dof_adr: usize,
+    /// The hook (fridge), in the equality list.
+    pub eq: Option<usize>,
+    /// The measuring box's force sensor address in sensordata.
+    pub sensor_adr: Option<usize>,
+    pub start: Vector3<f64>,
+}
+
+pub fn need(
+    model: &MjModel,
+    kind: MjtObjBase,
+    label: &'static str,
+    name: &str,
+) -> Result<usize, SimError> {
+    model
+        .name_to_id(kind, name)
+        .ok_or_else(|| SimError::Missing {
+            kind: label,
+            name: name.to_string(),
+            why: "the scene's object",
+        })
+}
+
+/// How far ahead of the hand site the hand's geoms reach along `forward` (world) when the
+/// hand has orientation `rot` [m]: where the box face must be for the site to be the contact.
+fn hand_reach(
+    model: &MjModel,
+    wrist_body: usize,
+    site: usize,
+    rot: &Matrix3<f64>,
+    forward: &Vector3<f64>,
+) -> f64 {
+    let mut data = model.make_data();
+    data.forward();
+    let site_pos = Vector3::from(data.site_xpos()[site]);
+    let site_rot = Matrix3::from_row_slice(&data.site_xmat()[site]);
+    // The forward direction in the site frame at the planned orientation.
+    let f_site = site_rot * (rot.transpose() * forward);
+    let parent = model.body_parentid();
+    let in_hand = |mut b: usize| loop {
+        if b == wrist_body {
+            return true;
+        }
+        if b == 0 {
+            return false;
+        }
+        b = parent[b] as usize;
+    };
+    let (types, sizes, bodies) = (model.geom_type(), model.geom_size(), model.geom_bodyid());
+    let mut reach: f64 = 0.0;
+    for g in 0..model.ffi().ngeom as usize {
+        if !in_hand(bodies[g] as usize) {
+            continue;
+        }
+        let c = Vector3::from(data.geom_xpos()[g]) - site_pos;
+        let r = Matrix3::from_row_slice(&data.geom_xmat()[g]);
+        let [sx, sy, sz] = sizes[g];
+        // The support of the geom along f_site (boxes and capsules; others by their bound).
+        let axis_local = r.transpose() * f_site;
+        let support = match types[g] {
+            mujoco_rs::wrappers::mj_model::MjtGeomBase::mjGEOM_BOX => {
+                sx * axis_local.x.abs() + sy * axis_local.y.abs() + sz * axis_local.z.abs()
+            }
+            mujoco_rs::wrappers::mj_model::MjtGeomBase::mjGEOM_CAPSULE => {
+                sx + sy * axis_local.z.abs()
+            }
+            _ => sx.max(sy).max(sz),
+        };
+        reach = reach.max(c.dot(&f_site) + support);
+    }
+    reach
+}
+
+/// A scene ready to simulate: its model with the object placed and configured.
+pub struct SceneSetup {
+    /// The scene.
+    pub scene: Scene,
+    /// The model.
+    pub model: MjModel,
+    /// The object, when the scene has one.
+    pub object: Option<Object>,
+    /// The box's mass [kg] (`None`: fixed, or no box).
+    pub object_mass: Option<f64>,
+    /// Box–floor friction coefficient (`None`: no box).
+    pub friction: Option<f64>,
+    /// Distance from the door's hinge to the handle [m] (0 without a door).
+    pub hinge_radius: f64,
+    /// +1 when the door opens towards positive hinge angles, −1 otherwise.
+    pub door_opening: f64,
+}
+
+/// Loads `scene` and places its object for the task `spec`, with the box's mass and friction
+/// (`None`: the task's).
+pub fn prepare(
+    spec: &TaskSpec,
+    scene: Scene,
+    object_mass_arg: Option<ObjectMass>,
+    friction_arg: Option<f64>,
+) -> Result<SceneSetup, PlayError> {
+    let mut model = super::load::load_bundled(scene.asset())?;
+    let robot_model = RobotModel::hrp4();
+    // The object: placed where the task plans the contact, given its mass and friction.
+    let mut object_mass = None;
+    let mut friction = None;
+    // +1 when the door opens towards positive hinge angles.
+    let door_opening = spec.arc.as_ref().map_or(1.0, |a| a.angle_rad.signum());
+    let object = match scene {
+        Scene::PushBox | Scene::ForceSensor => {
+            let body = need(&model, MjtObjBase::mjOBJ_BODY, "body", "object")?;
+            let geom = need(&model, MjtObjBase::mjOBJ_GEOM, "geom", "object")?;
+            let jx = need(&model, MjtObjBase::mjOBJ_JOINT, "joint", "object_x")?;
+            let jy = need(&model, MjtObjBase::mjOBJ_JOINT, "joint", "object_y")?;
+            // Where the hands' fronts are at the contact.
+            let contact_rot = plan_contact_rot(spec, &robot_model);
+            let forward = Vector3::new(spec.kind.sign(), 0.0, 0.0);
+            let wrist = need(&model, MjtObjBase::mjOBJ_BODY, "body", "r_wrist")?;
+            let site = need(&model, MjtObjBase::mjOBJ_SITE, "site", "r_hand")?;
+            let reach = hand_reach(&model, wrist, site, &contact_rot, &forward);
+            let half = model.geom_size()[geom];
+            let plate = model
+                .name_to_id(MjtObjBase::mjOBJ_GEOM, "object_plate")
+                .map(|g| {
+                    let p = model.geom_size()[g][0];
+                    let b = model.body_pos()[model.geom_bodyid()[g] as usize];
+                    -b[0] - half[0] + p // the plate's front beyond the box face
+                })
+                .unwrap_or(0.0);
+            let face_x = spec.hands.contact_x_m + reach;
+            let centre = Vector3::new(face_x + half[0] + plate, 0.0, half[2]);
+            let m = match object_mass_arg.unwrap_or(ObjectMass::Kg(spec.object.mass_kg)) {
+                ObjectMass::Kg(m) => {
+                    object_mass = Some(m);
+                    m
+                }
+                ObjectMass::Fixed => spec.object.mass_kg,
+            };
+            let mu = friction_arg.unwrap_or(spec.object.friction);
+            friction = Some(mu);
+            // The model's arrays, before any data is made from it.
+            let m0 = model.body_mass()[body];
+            model.body_mass_mut()[body] = m;
+            let scale = m / m0;
+            for v in model.body_inertia_mut()[body].iter_mut() {
+                *v *= scale;
+            }
+            model.body_pos_mut()[body] = [centre.x, centre.y, centre.z];
+            model.geom_friction_mut()[geom][0] = mu;
+            if let Some(g) = model.name_to_id(MjtObjBase::mjOBJ_GEOM, "object_plate") {
+                model.geom_friction_mut()[g][0] = mu;
+            }
+            if matches!(object_mass_arg, Some(ObjectMass::Fixed)) {
+                // Fixed to the floor: the slide joints' ranges closed.
+                model.jnt_range_mut()[jx] = [0.0, 0.0];
+                model.jnt_range_mut()[jy] = [0.0, 0.0];
+            }
+            let sensor_adr = model
+                .name_to_id(MjtObjBase::mjOBJ_SENSOR, "object_force")
+                .map(|s| model.sensor_adr()[s] as usize);
+            Some(Object {
+                body,
+                qpos_adr: model.jnt_qposadr()[jx] as usize,
+                dof_adr: model.jnt_dofadr()[jx] as usize,
+                eq: None,
+                sensor_adr,
+                start: centre,
+            })
+        }
+        Scene::Fridge => {
+            let arc = spec.arc.as_ref().ok_or_else(|| {
+                PlayError::Incompatible("the fridge scene plays pull plans with an [arc]".into())
+            })?;
+            let body = need(&model, MjtObjBase::mjOBJ_BODY, "body", "door")?;
+            let handle = need(&model, MjtObjBase::mjOBJ_BODY, "body", "handle")?;
+            let hinge = need(&model, MjtObjBase::mjOBJ_JOINT, "joint", "door_hinge")?;
+            let hook = need(&model, MjtObjBase::mjOBJ_EQUALITY, "equality", "hook")?;
+            let y_hand = spec.stance.zmp_m.map_or(0.0, |z| z[1]) - spec.hands.half_width_m;
+            let panel = need(&model, MjtObjBase::mjOBJ_GEOM, "geom", "door")?;
+            model.body_pos_mut()[body] = [arc.hinge_m[0], arc.hinge_m[1], 0.0];
+            // The door opens the way the plan turns it; closed is the range's end at 0.
+            model.jnt_range_mut()[hinge] = if door_opening > 0.0 {
+                [0.0, 1.6]
+            } else {
+                [-1.6, 0.0]
+            };
+            // The panel spans from the hinge to a little past the handle, behind it.
+            let dy = y_hand - arc.hinge_m[1];
+            model.geom_pos_mut()[panel][1] = 0.6 * dy;
+            model.geom_size_mut()[panel][1] = 0.6 * dy.abs();
+            model.body_pos_mut()[handle] = [
+                spec.hands.contact_x_m - arc.hinge_m[0],
+                y_hand - arc.hinge_m[1],
+                spec.hands.height_m,
+            ];
+            Some(Object {
+                body: handle,
+                qpos_adr: model.jnt_qposadr()[hinge] as usize,
+                dof_adr: model.jnt_dofadr()[hinge] as usize,
+                eq: Some(hook),
+                sensor_adr: None,
+                start: Vector3::new(spec.hands.contact_x_m, y_hand, spec.hands.height_m),
+            })
+        }
+        Scene::Floor => None,
+    };
+    let hinge_radius = spec.arc.as_ref().map_or(0.0, |a| {
+        let y_hand = spec.stance.zmp_m.map_or(0.0, |z| z[1]) - spec.hands.half_width_m;
+        ((spec.hands.contact_x_m - a.hinge_m[0]).powi(2) + (y_hand - a.hinge_m[1]).powi(2)).sqrt()
+    });
+
+    Ok(SceneSetup {
+        scene,
+        model,
+        object,
+        object_mass,
+        friction,
+        hinge_radius,
+        door_opening,
+    })
+}
+
+/// Resets `data` to the task's key frame with the object at its placed pose.
+pub fn reset<M: ModelType>(
+    model: &MjModel,
+    data: &mut MjData<M>,
+    spec: &TaskSpec,
+    object: Option<&Object>,
+) -> Result<(), PlayError> {
+    let key_id = need(model, MjtObjBase::mjOBJ_KEY, "key frame", &spec.initial_key)?;
+    data.reset_keyframe(key_id).map_err(|e| SimError::Load {
+        path: format!("key frame '{}'", spec.initial_key),
+        message: e.to_string(),
+    })?;
+    if let Some(o) = object {
+        // Slide joints at zero (the key frame knows nothing of the object).
+        for i in 0..3 {
+            data.qpos_mut()[o.qpos_adr + i] = 0.0;
+        }
+    }
+    data.forward();
+    Ok(())
+}
+
+/// The hands' planned orientation at the contact (as `wbc compile` plans it): the key frame's
+/// right hand turned by `hands.pitch_rad` about y.
+fn plan_contact_rot(spec: &TaskSpec, model: &RobotModel) -> Matrix3<f64> {
+    let mut kin = crate::kinematics::KinematicsData::new(model);
+    let r0 = model
+        .keyframe(&spec.initial_key)
+        .and_then(|k| RobotState::from_qpos(model, &k.qpos))
+        .map(|s| {
+            crate::kinematics::forward_kinematics(model, &s, &mut kin);
+            let site = model.site_id("r_hand").unwrap_or(0);
+            crate::kinematics::site_pose(model, &kin, site).1
+        })
+        .unwrap_or_else(Matrix3::identity);
+    let pitch = nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), spec.hands.pitch_rad);
+    pitch.matrix() * r0
+}
