@@ -10,7 +10,7 @@ else
 MUJOCO := $(MUJOCO_DYNAMIC_LINK_DIR)/libmujoco.so
 endif
 
-.PHONY: demo test lint build mujoco clean
+.PHONY: demo test lint build mujoco clean pictures
 
 demo: $(MUJOCO)
 	$(CARGO) build --release --locked
@@ -27,6 +27,13 @@ lint: $(MUJOCO)
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets --locked -- -D warnings
 	$(CARGO) check -p wbc-player --no-default-features --locked
+
+# The storyboards in README.md (offscreen rendering: needs EGL, see README).
+pictures: build
+	./target/release/wbc compile tasks/push_box_10kg.toml -o target/push_box_10kg.mcap
+	./target/release/wbc play target/push_box_10kg.mcap --storyboard docs/storyboard_push_box_10kg.png --size 320x240
+	./target/release/wbc compile tasks/pull_fridge_door.toml -o target/pull_fridge_door.mcap
+	./target/release/wbc play target/pull_fridge_door.mcap --storyboard docs/storyboard_pull_fridge_door.png --size 320x240
 
 build: $(MUJOCO)
 	$(CARGO) build --release --locked

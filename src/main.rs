@@ -38,6 +38,9 @@ enum Command {
     /// Play a compiled plan through RMC with analytical IK against MuJoCo HRP-4 (headless);
     /// exit 1 when the robot falls.
     Play(cli::play::PlayArgs),
+    /// Render a logged `wbc play` run again from its logged states (frames, .gif, .mp4,
+    /// storyboard), headless.
+    Render(cli::render::RenderArgs),
     /// Plot CoM, ZMP, hand force and hands over time as SVG.
     Plot(cli::plot::PlotArgs),
     /// Inspect robot models.
@@ -60,6 +63,7 @@ fn main() -> ExitCode {
         Command::Diff(c) => cli::diff::run(c),
         Command::Play(c) => cli::play::run(c),
         Command::Plot(c) => cli::plot::run(c),
+        Command::Render(c) => cli::render::run(c),
         Command::Check(c) => cli::check::run(c),
         Command::Model(c) => cli::model::run(c),
         Command::Sim(c) => cli::sim::run(c),

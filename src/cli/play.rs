@@ -40,6 +40,12 @@ pub struct PlayArgs {
     /// Print the summary as JSON (and no progress bar).
     #[arg(long)]
     pub json: bool,
+    /// Record the run: a folder of PNG frames, a .gif, or a .mp4 (needs ffmpeg). Rendering
+    /// is offscreen (EGL); a play without --record or --storyboard renders nothing.
+    #[arg(long, value_name = "OUT")]
+    pub record: Option<PathBuf>,
+    #[command(flatten)]
+    pub pictures: super::render::RecordArgs,
     /// Open MuJoCo's interactive viewer (needs a display; not available on headless machines).
     #[arg(long)]
     pub viewer: bool,
@@ -86,6 +92,11 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             ..ControllerOptions::default()
         },
         log: args.log.is_some(),
+        record: if args.record.is_some() || args.pictures.storyboard.is_some() {
+            Some(args.pictures.options(args.record.clone())?)
+        } else {
+            None
+        },
     };
     let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new((stream.duration() * 1000.0).round() as u64);
@@ -112,9 +123,33 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
     }
     let s = &played.summary;
     if args.json {
-        emit_json(s)?;
+        #[derive(serde::Serialize)]
+        struct Out<'a> {
+            #[serde(flatten)]
+            summary: &'a PlaySummary,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            record: Option<&'a wbc_player::sim::record::RecordReport>,
+        }
+        emit_json(&Out {
+            summary: s,
+            record: played.record.as_ref(),
+        })?;
     } else {
-        emit(&text(s, args.log.as_ref()))?;
+        let mut o = text(s, args.log.as_ref());
+        if let Some(r) = &played.record {
+            if let Some(v) = &r.video {
+                w!(o, "video               {v} ({} frames)", r.frames);
+            }
+            if let Some(b) = &r.storyboard {
+                w!(o, "storyboard          {b}");
+            }
+            w!(
+                o,
+                "rendering           {:.2} s wall-clock (not in the realtime factor)",
+                r.wall_s
+            );
+        }
+        emit(&o)?;
     }
     Ok(if s.fell {
         Outcome::CheckFailed

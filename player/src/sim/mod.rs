@@ -11,6 +11,8 @@ pub mod info;
 pub mod load;
 pub mod measure;
 pub mod play;
+pub mod record;
+pub mod render;
 pub mod robot;
 pub mod scene;
 pub mod stand;

@@ -44,6 +44,8 @@ pub struct PlayConfig {
     pub controller: ControllerOptions,
     /// Keep a log of every cycle.
     pub log: bool,
+    /// Render the run (video frames, storyboard); `None`: no rendering at all.
+    pub record: Option<super::record::RecordOptions>,
 }
 
 /// What happened. Lengths in metres, forces in newtons, times in seconds.
@@ -129,6 +131,8 @@ pub struct PlaySummary {
 pub struct Played {
     /// The summary.
     pub summary: PlaySummary,
+    /// What the recording produced, when recording.
+    pub record: Option<super::record::RecordReport>,
     /// The log.
     pub log: Option<Vec<u8>>,
 }
@@ -139,6 +143,9 @@ pub enum PlayError {
     /// The scene or an argument.
     #[error(transparent)]
     Sim(#[from] SimError),
+    /// Rendering or writing the recording.
+    #[error(transparent)]
+    Render(#[from] super::render::RenderError),
     /// The reference file.
     #[error(transparent)]
     Stream(#[from] StreamError),
@@ -183,6 +190,11 @@ const LOG_CHANNELS: &[(&str, &str, &str)] = &[
         "/play/gzmp",
         "wbc.PlayGzmp",
         r#"{"type":"object","title":"generalized ZMP (Harada et al. 2006) of the simulated motion, feet and touching hands as contacts","properties":{"gzmp":{"type":"array","items":{"type":"number"},"description":"(x, y) on the floor [m]"},"margin":{"type":"number","description":"signed distance inside the GZMP region [m]"},"balanced":{"type":"boolean"},"hands":{"type":"integer","description":"hand contacts counted"}}}"#,
+    ),
+    (
+        "/play/state",
+        "wbc.PlayState",
+        r#"{"type":"object","title":"the simulation's generalized positions (MuJoCo qpos: robot base, joints, the object's joints), for wbc render","properties":{"qpos":{"type":"array","items":{"type":"number"}}}}"#,
     ),
     (
         "/play/timing",
@@ -231,6 +243,10 @@ struct LogGzmp {
     margin: Option<f64>,
     balanced: Option<bool>,
     hands: usize,
+}
+#[derive(Serialize)]
+struct LogState<'a> {
+    qpos: &'a [f64],
 }
 #[derive(Serialize)]
 struct LogTiming {
@@ -290,15 +306,17 @@ pub fn play(
     }
     let scene = cfg.scene.unwrap_or_else(|| Scene::for_task(&spec));
     // The scene, its object placed where the task plans the contact.
+    let setup = super::scene::prepare(&spec, scene, cfg.object_mass, cfg.friction)?;
+    let from_left = setup.camera_from_left(&spec);
     let SceneSetup {
-        model,
+        mut model,
         object,
         object_mass,
         friction,
         hinge_radius,
         door_opening,
         ..
-    } = super::scene::prepare(&spec, scene, cfg.object_mass, cfg.friction)?;
+    } = setup;
     let physics_dt = model.ffi().opt.timestep;
     let dt = stream.dt();
     let substeps = (dt / physics_dt).round();
@@ -324,6 +342,9 @@ pub fn play(
         .ok_or_else(|| PlayError::Incompatible(format!("no key frame '{}'", spec.initial_key)))?;
     let start = RobotState::from_qpos(&robot_model, &key.qpos)
         .ok_or_else(|| PlayError::Incompatible("key frame size".into()))?;
+    if let Some(r) = &cfg.record {
+        super::render::prepare_model(&mut model, &r.picture)?;
+    }
     let mut data = model.make_data();
     super::scene::reset(&model, &mut data, &spec, object.as_ref())?;
     data.forward();
@@ -391,6 +412,23 @@ pub fn play(
     let robot_mass = robot_model.mass;
     let mut lead_set = false;
     let duration = stream.duration();
+    // The recorder first: a missing EGL device or a bad output fails before anything runs.
+    let mut recorder = match &cfg.record {
+        Some(r) => {
+            let phases: Vec<(String, f64, f64)> = stream
+                .phases()
+                .iter()
+                .map(|p| (p.name.clone(), p.start, p.end))
+                .collect();
+            let times = super::render::default_times(&phases, stream.duration());
+            let mut r = r.clone();
+            r.picture.from_left = from_left;
+            let mut rec = super::record::Recorder::new(&model, &r, times)?;
+            rec.capture(0.0, &mut data)?;
+            Some(rec)
+        }
+        None => None,
+    };
     let wall = Instant::now();
     let Some(mut now) = stream.next_sample()? else {
         return Err(PlayError::Incompatible(
@@ -451,6 +489,9 @@ pub fn play(
             data.step();
         }
         let t = next.t;
+        if let Some(r) = recorder.as_mut() {
+            r.capture(t, &mut data)?;
+        }
 
         // Measures.
         let waist = Vector3::from(data.xpos()[sim_robot.waist_body]);
@@ -666,8 +707,9 @@ pub fn play(
             .map_err(e)?;
             l.put(4, t, &obj_log).map_err(e)?;
             l.put(5, t, &gzmp_log).map_err(e)?;
+            l.put(6, t, &LogState { qpos: data.qpos() }).map_err(e)?;
             l.put(
-                6,
+                7,
                 t,
                 &LogTiming {
                     controller_us: us,
@@ -681,7 +723,11 @@ pub fn play(
         progress(t, duration);
         now = next;
     }
-    let elapsed = wall.elapsed().as_secs_f64();
+    let record = match recorder {
+        Some(r) => Some(r.finish()?),
+        None => None,
+    };
+    let elapsed = wall.elapsed().as_secs_f64() - record.as_ref().map_or(0.0, |r| r.wall_s);
     times_us.sort_unstable_by(f64::total_cmp);
     let pct = |p: f64| -> f64 {
         if times_us.is_empty() {
@@ -738,7 +784,11 @@ pub fn play(
         Some(l) => Some(l.finish().map_err(PlayError::Log)?),
         None => None,
     };
-    Ok(Played { summary, log })
+    Ok(Played {
+        summary,
+        log,
+        record,
+    })
 }
 
 #[derive(Default)]

@@ -188,6 +188,14 @@ pub struct SceneSetup {
     pub door_opening: f64,
 }
 
+impl SceneSetup {
+    /// Whether pictures should look from the robot's left: a door hinged on its right swings
+    /// open towards a camera on the right.
+    pub fn camera_from_left(&self, spec: &TaskSpec) -> bool {
+        self.scene == Scene::Fridge && spec.arc.as_ref().is_some_and(|a| a.hinge_m[1] < 0.0)
+    }
+}
+
 /// Loads `scene` and places its object for the task `spec`, with the box's mass and friction
 /// (`None`: the task's).
 pub fn prepare(

@@ -1,0 +1,383 @@
+//! Where recorded frames go, chosen by the output's name: a folder of PNG frames, an animated
+//! GIF (`.gif`), or an MP4 video (`.mp4`, through `ffmpeg` when it is installed). Outputs are
+//! written under a temporary name and renamed when complete: a failed recording leaves nothing.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+
+use super::render::{Image, RenderError, png_bytes};
+
+/// Recording settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordOptions {
+    /// Frames (folder, .gif, .mp4); `None`: no video.
+    pub output: Option<PathBuf>,
+    /// A storyboard PNG; `None`: none.
+    pub storyboard: Option<PathBuf>,
+    /// The storyboard's times [s]; `None`: spread over the phases
+    /// ([`super::render::default_times`]).
+    pub storyboard_times: Option<Vec<f64>>,
+    /// Frames per second of the video.
+    pub fps: f64,
+    /// Picture size and camera.
+    pub picture: super::render::PictureOptions,
+}
+
+impl Default for RecordOptions {
+    fn default() -> Self {
+        Self {
+            output: None,
+            storyboard: None,
+            storyboard_times: None,
+            fps: 30.0,
+            picture: super::render::PictureOptions::default(),
+        }
+    }
+}
+
+impl RecordOptions {
+    /// Checks the options' ranges.
+    pub fn check(&self) -> Result<(), RenderError> {
+        if !(self.fps > 0.0 && self.fps <= 120.0) {
+            return Err(RenderError::OutOfRange {
+                field: "--fps",
+                value: format!("{}", self.fps),
+                allowed: "(0, 120] frames/s",
+            });
+        }
+        if let Some(t) = &self.storyboard_times
+            && (t.is_empty() || t.len() > 12 || t.iter().any(|x| !(x.is_finite() && *x >= 0.0)))
+        {
+            return Err(RenderError::OutOfRange {
+                field: "--storyboard-times",
+                value: format!("{t:?}"),
+                allowed: "1 to 12 times ≥ 0 s",
+            });
+        }
+        Ok(())
+    }
+}
+
+fn write_err(path: &Path, e: impl std::fmt::Display) -> RenderError {
+    RenderError::Write {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// A temporary name beside `path`.
+fn temp_beside(path: &Path) -> PathBuf {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
+    dir.join(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+enum Kind {
+    Frames { dir: PathBuf, n: usize },
+    Gif(Box<gif::Encoder<std::fs::File>>),
+    Mp4(Child),
+}
+
+/// A video being written.
+pub struct VideoSink {
+    path: PathBuf,
+    tmp: PathBuf,
+    kind: Option<Kind>,
+    delay_cs: u16,
+    frames: usize,
+}
+
+/// Whether `ffmpeg` can be run.
+fn have_ffmpeg() -> bool {
+    Command::new("ffmpeg")
+        .arg("-version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+impl VideoSink {
+    /// Opens `path` for `width` × `height` frames at `fps`: `.gif`, `.mp4`, or else a folder
+    /// of PNG frames (which must not exist yet or be empty).
+    pub fn open(path: &Path, width: u32, height: u32, fps: f64) -> Result<Self, RenderError> {
+        let tmp = temp_beside(path);
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+            && !parent.is_dir()
+        {
+            return Err(write_err(path, "its folder does not exist"));
+        }
+        let kind = match ext.as_deref() {
+            Some("gif") => {
+                let f = std::fs::File::create(&tmp).map_err(|e| write_err(path, e))?;
+                let w = u16::try_from(width).map_err(|e| write_err(path, e))?;
+                let h = u16::try_from(height).map_err(|e| write_err(path, e))?;
+                let mut enc = gif::Encoder::new(f, w, h, &[]).map_err(|e| write_err(path, e))?;
+                enc.set_repeat(gif::Repeat::Infinite)
+                    .map_err(|e| write_err(path, e))?;
+                Kind::Gif(Box::new(enc))
+            }
+            Some("mp4") => {
+                if !have_ffmpeg() {
+                    return Err(write_err(
+                        path,
+                        "writing .mp4 needs ffmpeg, which is not installed (apt-get install \
+                         ffmpeg), or record to .gif or a folder of PNG frames instead",
+                    ));
+                }
+                let child = Command::new("ffmpeg")
+                    .args([
+                        "-loglevel",
+                        "error",
+                        "-y",
+                        "-f",
+                        "rawvideo",
+                        "-pix_fmt",
+                        "rgb24",
+                    ])
+                    .args(["-s", &format!("{width}x{height}"), "-r", &format!("{fps}")])
+                    .args(["-i", "-", "-pix_fmt", "yuv420p", "-f", "mp4"])
+                    .arg(&tmp)
+                    .stdin(Stdio::piped())
+                    .stdout(Stdio::null())
+                    .spawn()
+                    .map_err(|e| write_err(path, format!("starting ffmpeg: {e}")))?;
+                Kind::Mp4(child)
+            }
+            _ => {
+                if path.exists() && std::fs::read_dir(path).map_or(true, |mut d| d.next().is_some())
+                {
+                    return Err(write_err(
+                        path,
+                        "exists and is not an empty folder (frames go to a new folder; name a \
+                         .gif or .mp4 file for a video)",
+                    ));
+                }
+                std::fs::create_dir_all(&tmp).map_err(|e| write_err(path, e))?;
+                Kind::Frames {
+                    dir: tmp.clone(),
+                    n: 0,
+                }
+            }
+        };
+        Ok(Self {
+            path: path.to_path_buf(),
+            tmp,
+            kind: Some(kind),
+            delay_cs: (100.0 / fps).round().clamp(1.0, 65535.0) as u16,
+            frames: 0,
+        })
+    }
+
+    /// Appends one frame (RGB, rows top to bottom).
+    pub fn push(&mut self, img: &Image) -> Result<(), RenderError> {
+        let path = self.path.clone();
+        match self.kind.as_mut() {
+            Some(Kind::Frames { dir, n }) => {
+                let f = dir.join(format!("frame_{n:05}.png"));
+                std::fs::write(&f, png_bytes(img, false)?).map_err(|e| write_err(&path, e))?;
+                *n += 1;
+            }
+            Some(Kind::Gif(enc)) => {
+                let mut frame =
+                    gif::Frame::from_rgb_speed(img.width as u16, img.height as u16, &img.rgb, 20);
+                frame.delay = self.delay_cs;
+                enc.write_frame(&frame).map_err(|e| write_err(&path, e))?;
+            }
+            Some(Kind::Mp4(child)) => {
+                let stdin = child
+                    .stdin
+                    .as_mut()
+                    .ok_or_else(|| write_err(&path, "ffmpeg's input closed"))?;
+                stdin
+                    .write_all(&img.rgb)
+                    .map_err(|e| write_err(&path, format!("ffmpeg: {e}")))?;
+            }
+            None => return Err(write_err(&path, "already finished")),
+        }
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Frames written so far.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    /// Completes the output and moves it to its name.
+    pub fn finish(mut self) -> Result<PathBuf, RenderError> {
+        let path = self.path.clone();
+        match self.kind.take() {
+            Some(Kind::Gif(enc)) => {
+                let f = enc.into_inner().map_err(|e| write_err(&path, e))?;
+                f.sync_all().map_err(|e| write_err(&path, e))?;
+            }
+            Some(Kind::Mp4(mut child)) => {
+                drop(child.stdin.take());
+                let s = child.wait().map_err(|e| write_err(&path, e))?;
+                if !s.success() {
+                    return Err(write_err(&path, format!("ffmpeg failed ({s})")));
+                }
+            }
+            _ => {}
+        }
+        if path.is_dir() {
+            // An empty folder given as the output: the frames replace it.
+            std::fs::remove_dir(&path).map_err(|e| write_err(&path, e))?;
+        }
+        std::fs::rename(&self.tmp, &path).map_err(|e| write_err(&path, e))?;
+        Ok(path)
+    }
+}
+
+impl Drop for VideoSink {
+    fn drop(&mut self) {
+        if let Some(kind) = self.kind.take() {
+            // Not finished: leave nothing behind.
+            if let Kind::Mp4(mut child) = kind {
+                drop(child.stdin.take());
+                let _ = child.kill();
+                let _ = child.wait();
+            }
+            let _ = std::fs::remove_dir_all(&self.tmp);
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Writes `img` as a PNG at `path`, atomically.
+pub fn write_png(path: &Path, img: &Image) -> Result<(), RenderError> {
+    let bytes = png_bytes(img, true)?;
+    wbc_compiler::mcap_io::write_atomic(path, &bytes).map_err(|e| write_err(path, e))
+}
+
+/// What a recording produced.
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct RecordReport {
+    /// Video frames written.
+    pub frames: usize,
+    /// The video (folder, .gif or .mp4).
+    pub video: Option<String>,
+    /// The storyboard PNG.
+    pub storyboard: Option<String>,
+    /// The storyboard's times [s].
+    pub storyboard_times_s: Vec<f64>,
+    /// Wall-clock time spent rendering and encoding [s].
+    pub wall_s: f64,
+}
+
+/// Renders a run as it goes: video frames at the chosen rate and the storyboard's frames.
+pub struct Recorder {
+    renderer: super::render::FrameRenderer,
+    video: Option<VideoSink>,
+    period: f64,
+    next_frame: f64,
+    board_path: Option<PathBuf>,
+    board_times: Vec<f64>,
+    board: Vec<(f64, Image)>,
+    wall: std::time::Duration,
+}
+
+impl Recorder {
+    /// A recorder for `model` (prepared with [`super::render::prepare_model`]); `times` are the
+    /// default storyboard times. Fails at once, before anything runs, when there is no usable
+    /// EGL device or an output cannot be opened.
+    pub fn new(
+        model: &mujoco_rs::prelude::MjModel,
+        opts: &RecordOptions,
+        default_times: Vec<f64>,
+    ) -> Result<Self, RenderError> {
+        opts.check()?;
+        let renderer = super::render::FrameRenderer::new(model, &opts.picture)?;
+        let (w, h) = renderer.size();
+        let video = match &opts.output {
+            Some(p) => Some(VideoSink::open(p, w, h, opts.fps)?),
+            None => None,
+        };
+        let mut board_times = opts.storyboard_times.clone().unwrap_or(default_times);
+        board_times.sort_by(f64::total_cmp);
+        Ok(Self {
+            renderer,
+            video,
+            period: 1.0 / opts.fps,
+            next_frame: 0.0,
+            board_path: opts.storyboard.clone(),
+            board_times,
+            board: Vec::new(),
+            wall: std::time::Duration::ZERO,
+        })
+    }
+
+    /// Offers the state at time `t` [s]: renders it when a video frame or a storyboard frame
+    /// is due.
+    pub fn capture<M: mujoco_rs::wrappers::mj_model::traits::ModelType>(
+        &mut self,
+        t: f64,
+        data: &mut mujoco_rs::prelude::MjData<M>,
+    ) -> Result<(), RenderError> {
+        let eps = 1e-9;
+        let frame_due = self.video.is_some() && t + eps >= self.next_frame;
+        let k = self.board.len();
+        let board_due = self.board_path.is_some()
+            && k < self.board_times.len()
+            && t + eps >= self.board_times[k];
+        if !(frame_due || board_due) {
+            return Ok(());
+        }
+        let start = std::time::Instant::now();
+        let (width, height) = self.renderer.size();
+        let img = Image {
+            width,
+            height,
+            rgb: self.renderer.frame(data)?.to_vec(),
+        };
+        if frame_due && let Some(v) = self.video.as_mut() {
+            v.push(&img)?;
+            while self.next_frame <= t + eps {
+                self.next_frame += self.period;
+            }
+        }
+        if board_due {
+            // Every storyboard time this state stands for (times closer than a cycle).
+            while self.board.len() < self.board_times.len()
+                && t + eps >= self.board_times[self.board.len()]
+            {
+                self.board
+                    .push((self.board_times[self.board.len()], img.clone()));
+            }
+        }
+        self.wall += start.elapsed();
+        Ok(())
+    }
+
+    /// Writes the storyboard and completes the video.
+    pub fn finish(self) -> Result<RecordReport, RenderError> {
+        let start = std::time::Instant::now();
+        let mut report = RecordReport {
+            storyboard_times_s: self.board.iter().map(|b| b.0).collect(),
+            ..RecordReport::default()
+        };
+        if let Some(p) = &self.board_path {
+            if self.board.is_empty() {
+                return Err(write_err(p, "no storyboard time lies within the run"));
+            }
+            write_png(p, &super::render::storyboard(&self.board))?;
+            report.storyboard = Some(p.display().to_string());
+        }
+        if let Some(v) = self.video {
+            report.frames = v.frames();
+            report.video = Some(v.finish()?.display().to_string());
+        }
+        report.wall_s = (self.wall + start.elapsed()).as_secs_f64();
+        Ok(report)
+    }
+}

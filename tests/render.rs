@@ -1,0 +1,212 @@
+//! Pictures of HRP-4, rendered offscreen through EGL (Mesa's llvmpipe on a CPU-only machine).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use mujoco_rs::prelude::MjtObjBase;
+use wbc_player::sim::{load, render};
+
+fn wbc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(args)
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("wbc runs")
+}
+
+fn repo(p: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(p)
+        .display()
+        .to_string()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("wbc-render-{}-{name}", std::process::id()))
+}
+
+fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+/// HRP-4 standing, from the side: the robot's silhouette (what changes when the robot is
+/// taken out of the scene) covers a plausible share of the picture, and the floor is there.
+#[test]
+fn a_frame_of_hrp4_standing_shows_the_robot_and_the_floor() {
+    let mut model = load::load_bundled(wbc_player::assets::SCENE_FLOOR).unwrap();
+    let opts = render::PictureOptions::default();
+    render::prepare_model(&mut model, &opts).unwrap();
+    let mut data = model.make_data();
+    let key = model
+        .name_to_id(MjtObjBase::mjOBJ_KEY, "half_sitting")
+        .unwrap();
+    data.reset_keyframe(key).unwrap();
+    data.forward();
+    let mut r = render::FrameRenderer::new(&model, &opts).unwrap();
+    let with = r.frame(&mut data).unwrap().to_vec();
+    data.qpos_mut()[0] = 500.0; // the robot far away, out of the picture
+    data.forward();
+    let without = r.frame(&mut data).unwrap().to_vec();
+    let n = (opts.width * opts.height) as usize;
+    assert_eq!(with.len(), 3 * n);
+    let changed = with
+        .chunks(3)
+        .zip(without.chunks(3))
+        .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > 24))
+        .count();
+    let share = changed as f64 / n as f64;
+    assert!(
+        (0.02..0.40).contains(&share),
+        "robot and shadow cover {share:.3} of the frame"
+    );
+    // The floor: the bottom rows of the empty scene are a checkerboard, unlike the sky above.
+    let row = |y: u32| &without[(y * opts.width * 3) as usize..((y + 1) * opts.width * 3) as usize];
+    let spread = |px: &[u8]| {
+        let lum: Vec<f64> = px
+            .chunks(3)
+            .map(|p| p.iter().map(|&c| c as f64).sum::<f64>())
+            .collect();
+        let mean = lum.iter().sum::<f64>() / lum.len() as f64;
+        (lum.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lum.len() as f64).sqrt()
+    };
+    let floor = row(opts.height - 40);
+    let sky = row(10);
+    assert!(spread(floor) > 5.0, "no checkerboard in the bottom rows");
+    let mean = |px: &[u8]| px.iter().map(|&c| c as f64).sum::<f64>() / px.len() as f64;
+    assert!(
+        (mean(floor) - mean(sky)).abs() > 10.0,
+        "floor and sky look alike"
+    );
+}
+
+/// `wbc play --storyboard` of push_box_10kg: four panels (0, 2, 4, 6 s, as thesis Fig. 16);
+/// `wbc render` makes the same storyboard and a folder of frames from the play's log.
+#[test]
+fn storyboard_of_push_box_10kg_has_four_panels() {
+    let plan = scratch("push.mcap");
+    let o = wbc(&[
+        "compile",
+        &repo("tasks/push_box_10kg.toml"),
+        "-o",
+        &plan.display().to_string(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (board, log) = (scratch("board.png"), scratch("log.mcap"));
+    let o = wbc(&[
+        "play",
+        &plan.display().to_string(),
+        "--storyboard",
+        &board.display().to_string(),
+        "--size",
+        "160x120",
+        "--log",
+        &log.display().to_string(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        s["record"]["storyboard_times_s"],
+        serde_json::json!([0.0, 2.0, 4.0, 6.0])
+    );
+    let (w, h, _) = read_png(&board);
+    assert_eq!((w, h), (4 * 160 + 3 * 6, 120 + 30));
+
+    let (board2, frames) = (scratch("board2.png"), scratch("frames"));
+    let o = wbc(&[
+        "render",
+        &log.display().to_string(),
+        "-o",
+        &frames.display().to_string(),
+        "--fps",
+        "5",
+        "--size",
+        "160x120",
+        "--storyboard",
+        &board2.display().to_string(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (w2, h2, _) = read_png(&board2);
+    assert_eq!((w2, h2), (w, h));
+    let n = std::fs::read_dir(&frames).unwrap().count();
+    assert_eq!(n, 36, "7 s at 5 frames/s, from t = 0");
+    for p in [&plan, &board, &log, &board2] {
+        let _ = std::fs::remove_file(p);
+    }
+    let _ = std::fs::remove_dir_all(frames);
+}
+
+/// Recording fails with one clear line, before anything runs, and leaves no file: when EGL
+/// has no device, and when the output is unusable. Playing without recording still works.
+#[test]
+fn recording_without_egl_or_a_good_output_is_refused() {
+    let plan = scratch("plan.mcap");
+    let o = wbc(&[
+        "compile",
+        &repo("tasks/push_box_10kg.toml"),
+        "-o",
+        &plan.display().to_string(),
+    ]);
+    assert!(o.status.success());
+    let p = plan.display().to_string();
+    let gif = scratch("no-egl.gif");
+    let o = Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(["play", &p, "--record", &gif.display().to_string()])
+        .env(
+            "__EGL_VENDOR_LIBRARY_FILENAMES",
+            "/nonexistent/egl_vendor.json",
+        )
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("needs a usable EGL device"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(!gif.exists());
+    let o = Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(["play", &p, "--json"])
+        .env(
+            "__EGL_VENDOR_LIBRARY_FILENAMES",
+            "/nonexistent/egl_vendor.json",
+        )
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "play without --record needs no EGL");
+    // An output folder that is not empty.
+    let dir = scratch("full");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("keep.txt"), "mine").unwrap();
+    let o = wbc(&["play", &p, "--record", &dir.display().to_string()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("is not an empty folder"), "{err}");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "the folder was touched"
+    );
+    // Sizes and rates out of range.
+    for (args, want) in [
+        (&["--size", "0x480"][..], "width = 0 px"),
+        (&["--size", "big"][..], "--size = big"),
+        (&["--fps", "-3"][..], "--fps = -3"),
+        (&["--view", "top"][..], "--view 'top'"),
+    ] {
+        let mut all = vec!["play", &p, "--record"];
+        let g = gif.display().to_string();
+        all.push(&g);
+        all.extend(args);
+        let o = wbc(&all);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: wanted '{want}' in {err}");
+        assert!(!gif.exists());
+    }
+    let _ = std::fs::remove_dir_all(dir);
+    let _ = std::fs::remove_file(plan);
+}
