@@ -5,30 +5,18 @@
 //! controller against the scene, and checks what the thesis reports. Numbers in the messages
 //! are the measured ones; `docs/results/experiments.md` lists them beside the thesis's.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+use common::{repo, wbc};
 
 use wbc_compiler::stream::ReferenceStream;
 use wbc_player::play::ControllerOptions;
 use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Played, Scene, play};
 
-fn wbc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbc"))
-        .args(args)
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("wbc runs")
-}
-
-fn repo(p: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(p)
-        .display()
-        .to_string()
-}
-
 fn scratch(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("wbc-play-{}-{name}", std::process::id()))
+    common::scratch("play", name)
 }
 
 /// Compiles `tasks/{task}.toml` into a scratch file.
@@ -70,19 +58,7 @@ fn cfg(mass: Option<ObjectMass>, speed_limit: bool, log: bool) -> PlayConfig {
 
 /// (t [s], value) of `path` in `topic` of a log.
 fn series(c: &wbc_compiler::mcap_io::McapContents, topic: &str, path: &[&str]) -> Vec<(f64, f64)> {
-    c.messages(topic)
-        .iter()
-        .filter_map(|(t, v)| {
-            let mut v = v;
-            for p in path {
-                v = match p.parse::<usize>() {
-                    Ok(i) => v.get(i)?,
-                    Err(_) => v.get(*p)?,
-                };
-            }
-            Some((*t as f64 * 1e-9, v.as_f64()?))
-        })
-        .collect()
+    c.series(topic, path)
 }
 
 fn show(s: &PlaySummary) -> String {

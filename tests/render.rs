@@ -1,28 +1,17 @@
 //! Pictures of HRP-4, rendered offscreen through EGL (Mesa's llvmpipe on a CPU-only machine).
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
+
+use common::{repo, wbc};
 
 use mujoco_rs::prelude::MjtObjBase;
 use wbc_player::sim::{load, render};
 
-fn wbc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbc"))
-        .args(args)
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("wbc runs")
-}
-
-fn repo(p: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(p)
-        .display()
-        .to_string()
-}
-
 fn scratch(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("wbc-render-{}-{name}", std::process::id()))
+    common::scratch("render", name)
 }
 
 fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {

@@ -299,6 +299,24 @@ impl McapContents {
     pub fn messages(&self, topic: &str) -> &[(u64, serde_json::Value)] {
         self.channels.get(topic).map_or(&[], |c| &c.messages)
     }
+
+    /// One number of every message of `topic`, found by `path` (object keys, or array indices
+    /// as digits), with its log time: (t [s], value). Messages without it are skipped.
+    pub fn series(&self, topic: &str, path: &[&str]) -> Vec<(f64, f64)> {
+        self.messages(topic)
+            .iter()
+            .filter_map(|(t, v)| {
+                let mut v = v;
+                for p in path {
+                    v = match p.parse::<usize>() {
+                        Ok(i) => v.get(i)?,
+                        Err(_) => v.get(*p)?,
+                    };
+                }
+                Some((*t as f64 * 1e-9, v.as_f64()?))
+            })
+            .collect()
+    }
 }
 
 /// Reads a whole MCAP file with JSON channels. A truncated or corrupt file is an error.

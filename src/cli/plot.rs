@@ -93,19 +93,7 @@ fn played_curves(c: &mcap_io::McapContents) -> (Vec<Curve>, Vec<Curve>, Vec<Curv
 type Curve = (&'static str, RGBColor, Vec<(f64, f64)>);
 
 fn series(c: &mcap_io::McapContents, topic: &str, path: &[&str]) -> Vec<(f64, f64)> {
-    c.messages(topic)
-        .iter()
-        .filter_map(|(t, v)| {
-            let mut v = v;
-            for p in path {
-                v = match p.parse::<usize>() {
-                    Ok(i) => v.get(i)?,
-                    Err(_) => v.get(*p)?,
-                };
-            }
-            Some((*t as f64 * 1e-9, v.as_f64()?))
-        })
-        .collect()
+    c.series(topic, path)
 }
 
 fn panel(

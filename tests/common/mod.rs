@@ -1,0 +1,28 @@
+//! Helpers shared by the integration tests that run the `wbc` binary.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Runs `wbc` with `args` from the temporary folder (the binary must not depend on the
+/// working directory).
+pub fn wbc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(args)
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("wbc runs")
+}
+
+/// A path in the repository.
+pub fn repo(p: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(p)
+        .display()
+        .to_string()
+}
+
+/// A scratch path for one test binary, unique to this process.
+pub fn scratch(prefix: &str, name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("wbc-{prefix}-{}-{name}", std::process::id()))
+}
