@@ -427,6 +427,13 @@ fn play_logs_are_reproducible_and_comparable() {
         "{}",
         String::from_utf8_lossy(&other.stdout)
     );
+    let o = wbc(&["inspect", &l[0]]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && text.contains("played (wbc play's summary"),
+        "{text}"
+    );
+    assert!(text.contains("fell                       false"), "{text}");
     let svg = scratch("log.svg");
     let o = wbc(&["plot", &l[0], "-o", &svg.display().to_string()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

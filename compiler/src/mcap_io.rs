@@ -151,6 +151,20 @@ impl JsonMcap {
             .map_err(|x| x.to_string())
     }
 
+    /// Adds a further metadata record `name` (e.g. a summary known only at the end).
+    pub fn put_metadata(
+        &mut self,
+        name: &str,
+        metadata: BTreeMap<String, String>,
+    ) -> Result<(), String> {
+        self.w
+            .write_metadata(&mcap::records::Metadata {
+                name: name.to_string(),
+                metadata,
+            })
+            .map_err(|x| x.to_string())
+    }
+
     /// Ends the file and returns its bytes.
     pub fn finish(mut self) -> Result<Vec<u8>, String> {
         self.w.finish().map_err(|x| x.to_string())?;

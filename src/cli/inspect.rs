@@ -95,9 +95,9 @@ pub fn run(args: InspectArgs) -> Result<Outcome> {
                 messages: ch.messages.len(),
             })
             .collect(),
-        metadata: c
-            .metadata
-            .get(mcap_io::METADATA_NAME)
+        metadata: [mcap_io::METADATA_NAME, "wbc.play"]
+            .iter()
+            .find_map(|k| c.metadata.get(*k))
             .map(|m| {
                 m.iter()
                     .filter(|(k, _)| k.as_str() != "task_source" && k.as_str() != "gains")
@@ -149,6 +149,12 @@ pub fn run(args: InspectArgs) -> Result<Outcome> {
         w!(o, "{}: {:.3} s", report.file, report.duration_s);
         for (k, v) in &report.metadata {
             w!(o, "  {k:<20} {v}");
+        }
+        if let Some(p) = c.metadata.get(wbc_player::sim::play::SUMMARY_METADATA) {
+            w!(o, "played (wbc play's summary; units in the field names):");
+            for (k, v) in p {
+                w!(o, "  {k:<26} {v}");
+            }
         }
         w!(o, "channels:");
         for ch in &report.channels {

@@ -28,6 +28,9 @@ use crate::assets;
 use crate::model::{RobotModel, RobotState};
 use crate::play::{ControlError, Controller, ControllerOptions};
 
+/// Name of the log's last metadata record: the play's summary, field by field (JSON values).
+pub const SUMMARY_METADATA: &str = "wbc.play.summary";
+
 /// Within this distance of the support polygon's edge the ZMP is "at the edge" [m].
 pub const ZMP_EDGE_M: f64 = 0.002;
 
@@ -781,7 +784,18 @@ pub fn play(
         controller_us_max: times_us.last().copied().unwrap_or(0.0),
     };
     let log = match log {
-        Some(l) => Some(l.finish().map_err(PlayError::Log)?),
+        Some(mut l) => {
+            // The summary, as a last metadata record (`wbc inspect` shows it).
+            let mut m = std::collections::BTreeMap::new();
+            if let Ok(serde_json::Value::Object(fields)) = serde_json::to_value(&summary) {
+                for (k, v) in fields {
+                    m.insert(k, v.to_string());
+                }
+            }
+            l.put_metadata(SUMMARY_METADATA, m)
+                .map_err(PlayError::Log)?;
+            Some(l.finish().map_err(PlayError::Log)?)
+        }
         None => None,
     };
     Ok(Played {
