@@ -260,6 +260,18 @@ pub fn hand_goal_x(spec: &TaskSpec, traj: &Trajectory) -> Option<f64> {
         .max_by(|a, b| (sign * a).total_cmp(&(sign * b)))
 }
 
+/// The temporary name under which `path` is written before its rename: `.NAME.PID.tmp` in
+/// the same folder (so the rename stays on one file system). `None` when `path` has no file
+/// name.
+pub fn temp_path_beside(path: &Path) -> Option<std::path::PathBuf> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path.file_name()?.to_string_lossy();
+    Some(dir.join(format!(".{name}.{}.tmp", std::process::id())))
+}
+
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
 /// On any failure the temporary file is removed and `path` is untouched.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), McapIoError> {
@@ -268,15 +280,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), McapIoError> {
         path: shown.clone(),
         message: m,
     };
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| io("not a file name".into()))?
-        .to_string_lossy();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let tmp = temp_path_beside(path).ok_or_else(|| io("not a file name".into()))?;
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;

@@ -410,6 +410,8 @@ pub fn play(
     let mut s = Summary::default();
     let mut hand_x_hist: [std::collections::VecDeque<f64>; 2] = Default::default();
     let mut hooked = false;
+    // Second differences (measured hand and CoM accelerations) span 2 × 25 ms.
+    let lag = (0.025 / dt).round().max(1.0) as usize;
     let mut com_hist: std::collections::VecDeque<Vector3<f64>> = Default::default();
     let mut gzmp_contacts: Vec<Contact> = Vec::with_capacity(12);
     let robot_mass = robot_model.mass;
@@ -561,7 +563,6 @@ pub fn play(
             // Measured acceleration: second difference of the encoder hand x over 25 ms.
             let h = &mut hand_x_hist[i];
             h.push_back(rep.hand_measured[i].x);
-            let lag = (0.025 / dt).round().max(1.0) as usize;
             if h.len() > 2 * lag + 1 {
                 h.pop_front();
             }
@@ -577,7 +578,6 @@ pub fn play(
         }
         // The generalized ZMP of the simulated motion (p̈_G by a second difference over 25 ms).
         com_hist.push_back(com);
-        let lag = (0.025 / dt).round().max(1.0) as usize;
         if com_hist.len() > 2 * lag + 1 {
             com_hist.pop_front();
         }

@@ -66,18 +66,6 @@ fn write_err(path: &Path, e: impl std::fmt::Display) -> RenderError {
     }
 }
 
-/// A temporary name beside `path`.
-fn temp_beside(path: &Path) -> PathBuf {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    dir.join(format!(".{name}.{}.tmp", std::process::id()))
-}
-
 enum Kind {
     Frames { dir: PathBuf, n: usize },
     Gif(Box<gif::Encoder<std::fs::File>>),
@@ -107,7 +95,8 @@ impl VideoSink {
     /// Opens `path` for `width` × `height` frames at `fps`: `.gif`, `.mp4`, or else a folder
     /// of PNG frames (which must not exist yet or be empty).
     pub fn open(path: &Path, width: u32, height: u32, fps: f64) -> Result<Self, RenderError> {
-        let tmp = temp_beside(path);
+        let tmp = wbc_compiler::mcap_io::temp_path_beside(path)
+            .ok_or_else(|| write_err(path, "not a file or folder name"))?;
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
