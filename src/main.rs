@@ -41,6 +41,9 @@ enum Command {
     /// Render a logged `wbc play` run again from its logged states (frames, .gif, .mp4,
     /// storyboard), headless.
     Render(cli::render::RenderArgs),
+    /// Learn an unknown box's force, mass and friction with a slow force-feedback push
+    /// (MuJoCo), and write a task file for the fast motion; exit 1 when nothing was learned.
+    Probe(cli::probe::ProbeArgs),
     /// Plot CoM, ZMP, hand force and hands over time as SVG.
     Plot(cli::plot::PlotArgs),
     /// Inspect robot models.
@@ -63,6 +66,7 @@ fn main() -> ExitCode {
         Command::Diff(c) => cli::diff::run(c),
         Command::Play(c) => cli::play::run(c),
         Command::Plot(c) => cli::plot::run(c),
+        Command::Probe(c) => cli::probe::run(c),
         Command::Render(c) => cli::render::run(c),
         Command::Check(c) => cli::check::run(c),
         Command::Model(c) => cli::model::run(c),

@@ -90,8 +90,11 @@ fn default_dt() -> f64 {
 fn default_key() -> String {
     "half_sitting".to_string()
 }
+/// The model a task names when it names none: the repository's HRP-4, relative to the task.
+pub const DEFAULT_MODEL: &str = "../models/hrp4.xml";
+
 fn default_model() -> PathBuf {
-    PathBuf::from("../models/hrp4.xml")
+    PathBuf::from(DEFAULT_MODEL)
 }
 
 /// Centre of mass.

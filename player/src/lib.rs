@@ -11,6 +11,7 @@ pub mod ik;
 pub mod kinematics;
 pub mod model;
 pub mod play;
+pub mod probe;
 pub mod rmc;
 #[cfg(feature = "mujoco")]
 pub mod sim;

@@ -93,13 +93,28 @@ pub struct Compiled {
 pub fn compile_task(path: &Path, allow_infeasible: bool, solver: plan::Solver) -> Result<Compiled> {
     let (spec, source) = TaskSpec::from_file(path)?;
     let model_path = path.parent().unwrap_or(Path::new(".")).join(&spec.model);
-    let text = std::fs::read_to_string(&model_path).with_context(|| {
-        format!(
-            "model = {:?}: cannot read {}",
-            spec.model,
-            model_path.display()
-        )
-    })?;
+    // A task that names no model (the default path) compiles anywhere: when no models/ folder
+    // is beside it, the bundled HRP-4 (the same file) is used.
+    let mut bundled_note = None;
+    let text = match std::fs::read_to_string(&model_path) {
+        Ok(t) => t,
+        Err(_) if spec.model == Path::new(wbc_compiler::task::DEFAULT_MODEL) => {
+            bundled_note = Some(format!(
+                "model: {} not found beside the task; used the bundled HRP-4 model",
+                model_path.display()
+            ));
+            wbc_player::assets::HRP4.text.to_string()
+        }
+        Err(e) => {
+            return Err(e).with_context(|| {
+                format!(
+                    "model = {:?}: cannot read {}",
+                    spec.model,
+                    model_path.display()
+                )
+            });
+        }
+    };
     let robot = mjcf::from_str(&text).with_context(|| format!("model {}", model_path.display()))?;
     let desc = model::describe(&robot, &text, &spec.initial_key)
         .with_context(|| format!("model {}", model_path.display()))?;
@@ -132,6 +147,8 @@ pub fn compile_task(path: &Path, allow_infeasible: bool, solver: plan::Solver) -
         }
         other => other.with_context(|| path.display().to_string())?,
     };
+    let mut traj = traj;
+    traj.warnings.extend(bundled_note);
     Ok(Compiled {
         spec,
         source,

@@ -19,6 +19,7 @@ pub mod inspect;
 pub mod model;
 pub mod play;
 pub mod plot;
+pub mod probe;
 pub mod render;
 pub mod sim;
 

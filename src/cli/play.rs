@@ -51,7 +51,7 @@ pub struct PlayArgs {
     pub viewer: bool,
 }
 
-fn parse_mass(s: &str) -> Result<ObjectMass> {
+pub fn parse_mass(s: &str) -> Result<ObjectMass> {
     if s.eq_ignore_ascii_case("inf") {
         return Ok(ObjectMass::Fixed);
     }

@@ -5,7 +5,7 @@
 //! position-controlled humanoid does) and reads only the joint encoders: the measured hand
 //! positions of Eq. (70) come from the forward kinematics of the encoder angles.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use wbc_compiler::task::{ActiveHands, TaskKind, TaskSpec};
 use wbc_compiler::trajectory::{HandRef, Sample};
 
@@ -20,6 +20,9 @@ use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic};
 pub struct ControllerOptions {
     /// Apply the hand-speed limit of Eq. (70).
     pub speed_limit: bool,
+    /// Control the working hands by acceleration (thesis §5.1); off: they follow the
+    /// references' positions (the probe, which computes its own hand positions).
+    pub hand_acceleration_control: bool,
     /// CoM feedback gain K_p of Eqs. (67)–(68) [1/s].
     pub com_gain: f64,
     /// Exert the planned hand force by leading the hand command into the object by
@@ -34,6 +37,7 @@ impl Default for ControllerOptions {
     fn default() -> Self {
         Self {
             speed_limit: true,
+            hand_acceleration_control: true,
             com_gain: 20.0,
             force_lead: true,
             // The free joints (chest, neck) take most of the angular momentum: with the base's
@@ -56,12 +60,32 @@ pub struct CycleReport {
     pub hand_cmd: [Vector3<f64>; 2],
     /// Hand positions from the encoders' forward kinematics [m].
     pub hand_measured: [Vector3<f64>; 2],
+    /// Hand positions by leg odometry [m]: the encoders' kinematics placed so that the soles
+    /// are where they were put (flat on the floor), averaged over the two feet. Unlike
+    /// `hand_measured`, this does not take the controller's base as the robot's: it sees the
+    /// legs' servo deflections too.
+    pub hand_from_feet: [Vector3<f64>; 2],
+    /// The CoM by the same leg odometry [m].
+    pub com_from_feet: Vector3<f64>,
     /// Push-axis command: velocity [m/s], acceleration [m/s²], limited by Eq. (70).
     pub hand_axis: [AxisCommand; 2],
     /// The controller's CoM (of its reference configuration) [m].
     pub com: Vector3<f64>,
     /// The CoM of the encoder configuration on the controller's base [m].
     pub com_measured: Vector3<f64>,
+}
+
+/// The encoders' kinematics ([`Controller::measure`]) [m].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measured {
+    /// Hands (right, left) on the controller's base.
+    pub hands: [Vector3<f64>; 2],
+    /// CoM on the controller's base.
+    pub com: Vector3<f64>,
+    /// Hands by leg odometry.
+    pub hands_from_feet: [Vector3<f64>; 2],
+    /// CoM by leg odometry.
+    pub com_from_feet: Vector3<f64>,
 }
 
 /// Why a cycle failed.
@@ -91,6 +115,8 @@ pub struct Controller {
     measured: RobotState,
     kin: KinematicsData,
     feet: [Pose; 2],
+    sole_sites: [usize; 2],
+    base_rot_estimate: Option<Matrix3<f64>>,
     hand_sites: [usize; 2],
     active: [bool; 2],
     limits: [HandLimits; 2],
@@ -135,7 +161,8 @@ impl Controller {
             let (pos, rot) = site_pose(&model, &kin, s);
             Pose { pos, rot }
         };
-        let feet = [pose(site("r_sole")?), pose(site("l_sole")?)];
+        let sole_sites = [site("r_sole")?, site("l_sole")?];
+        let feet = sole_sites.map(pose);
         let hand_sites = [site("r_hand")?, site("l_hand")?];
         let active = match spec.hands.active {
             ActiveHands::Both => [true, true],
@@ -163,6 +190,8 @@ impl Controller {
             opts,
             kin,
             feet,
+            sole_sites,
+            base_rot_estimate: None,
             hand_sites,
             active,
             limits: [limit; 2],
@@ -178,6 +207,46 @@ impl Controller {
     /// (robot facts) at the contact posture. The force lead is F_planned / (n_hands K_hand).
     pub fn set_hand_compliance(&mut self, compliance: [f64; 2]) {
         self.compliance = compliance.map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
+    }
+
+    /// The base's attitude as the robot estimates it (IMU), for the leg odometry of the next
+    /// [`Controller::step`]'s `hand_from_feet`; `None`: the soles are taken as flat.
+    pub fn set_base_rotation_estimate(&mut self, r: Option<Matrix3<f64>>) {
+        self.base_rot_estimate = r.filter(|m| m.iter().all(|x| x.is_finite()));
+    }
+
+    /// What the encoders `encoders` [rad] say, without a control step: the hands and the CoM
+    /// on the controller's base, and by leg odometry (see [`CycleReport::hand_from_feet`]).
+    pub fn measure(&mut self, encoders: &[f64]) -> Measured {
+        // Encoder angles on the controller's base (a robot's kinematic estimate, the feet flat
+        // where they were put).
+        self.measured.base_pos = self.state.base_pos;
+        self.measured.base_rot = self.state.base_rot;
+        self.measured.q.copy_from_slice(encoders);
+        forward_kinematics(&self.model, &self.measured, &mut self.kin);
+        let mut m = Measured {
+            com: self.kin.com(),
+            ..Measured::default()
+        };
+        for i in 0..2 {
+            m.hands[i] = site_pose(&self.model, &self.kin, self.hand_sites[i]).0;
+        }
+        for (f, foot) in self.feet.iter().enumerate() {
+            let (p, r) = site_pose(&self.model, &self.kin, self.sole_sites[f]);
+            // The rigid motion that puts this sole back where it was put; with an attitude
+            // estimate, only its translation (the soles give a little on the floor, and a
+            // milliradian at the sole is a millimetre at the hands).
+            let rc = match self.base_rot_estimate {
+                Some(r_est) => r_est * self.measured.base_rot.transpose(),
+                None => foot.rot * r.transpose(),
+            };
+            let pc = foot.pos - rc * p;
+            for i in 0..2 {
+                m.hands_from_feet[i] += 0.5 * (rc * m.hands[i] + pc);
+            }
+            m.com_from_feet += 0.5 * (rc * m.com + pc);
+        }
+        m
     }
 
     /// The robot model.
@@ -201,16 +270,11 @@ impl Controller {
         dt: f64,
     ) -> Result<CycleReport, ControlError> {
         let mut report = CycleReport::default();
-        // Measured hands: encoder angles on the controller's base (a robot's kinematic
-        // estimate, the feet flat where they were put).
-        self.measured.base_pos = self.state.base_pos;
-        self.measured.base_rot = self.state.base_rot;
-        self.measured.q.copy_from_slice(encoders);
-        forward_kinematics(&self.model, &self.measured, &mut self.kin);
-        report.com_measured = self.kin.com();
-        for i in 0..2 {
-            report.hand_measured[i] = site_pose(&self.model, &self.kin, self.hand_sites[i]).0;
-        }
+        let m = self.measure(encoders);
+        report.hand_measured = m.hands;
+        report.com_measured = m.com;
+        report.hand_from_feet = m.hands_from_feet;
+        report.com_from_feet = m.com_from_feet;
         forward_kinematics(&self.model, &self.state, &mut self.kin);
         let com = self.kin.com();
         report.com = com;
@@ -224,7 +288,7 @@ impl Controller {
                 // On the door's arc: the compiled circle, shifted by where the straight pull
                 // ended up.
                 target.pos.x += self.axis[i].x - self.limits[i].x_goal;
-            } else if working && now.hands[i].contact {
+            } else if working && now.hands[i].contact && self.opts.hand_acceleration_control {
                 let a = &mut self.axis[i];
                 hand::step(
                     a,

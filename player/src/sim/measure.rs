@@ -155,3 +155,78 @@ pub fn support_polygon<M: ModelType>(
     }
     out.set_hull(&corners[..n])
 }
+
+/// The wrist force/torque sensors of the right and the left hand.
+#[derive(Debug, Clone, Copy)]
+pub struct WristSensors {
+    /// Per hand: (sensor data address, sensor site, mass of the hand below the sensor [kg]).
+    sensors: [Option<(usize, usize, f64)>; 2],
+    gravity: Vector3<f64>,
+}
+
+impl WristSensors {
+    /// The sensors `r_wrist_force` and `l_wrist_force` on the bodies `r_wrist`, `l_wrist`;
+    /// a hand without them reads no force.
+    pub fn resolve(model: &mujoco_rs::prelude::MjModel) -> Self {
+        use mujoco_rs::prelude::MjtObjBase;
+        let sensors = [("r_wrist_force", "r_wrist"), ("l_wrist_force", "l_wrist")].map(|(s, b)| {
+            let sensor = model.name_to_id(MjtObjBase::mjOBJ_SENSOR, s)?;
+            let site = model.sensor_objid()[sensor] as usize;
+            let body = model.name_to_id(MjtObjBase::mjOBJ_BODY, b)?;
+            Some((
+                model.sensor_adr()[sensor] as usize,
+                site,
+                model.body_subtreemass()[body],
+            ))
+        });
+        Self {
+            sensors,
+            gravity: Vector3::from(model.ffi().opt.gravity),
+        }
+    }
+
+    /// The mass below hand `i`'s sensor [kg] (0 without a sensor).
+    pub fn hand_mass_kg(&self, i: usize) -> f64 {
+        self.sensors[i].map_or(0.0, |s| s.2)
+    }
+
+    /// What each hand exerts on what it touches, in world coordinates [N]: the sensor's force
+    /// (the forearm's on the hand) plus the weight of the hand below it. The hand's own inertia,
+    /// m a, is not taken off.
+    pub fn forces<M: ModelType>(&self, data: &MjData<M>) -> [Vector3<f64>; 2] {
+        self.sensors.map(|s| {
+            s.map_or(Vector3::zeros(), |(adr, site, m_hand)| {
+                let sd = data.sensordata();
+                let r = mat3(&data.site_xmat()[site]);
+                r * Vector3::new(sd[adr], sd[adr + 1], sd[adr + 2]) + self.gravity * m_hand
+            })
+        })
+    }
+}
+
+/// The generalized ZMP (Harada et al. 2006) and its region, with the support polygon's
+/// vertices on the floor and `hands` (point, inward normal of the surface they press on) as the
+/// contacts. `contacts` is scratch space (no allocation once it has grown). `None` when the
+/// analysis fails (no support, a degenerate hull).
+pub fn gzmp_with_hands(
+    contacts: &mut Vec<wbc_compiler::balance::Contact>,
+    polygon: &ConvexPolygon,
+    floor_z: f64,
+    hands: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)>,
+    input: &wbc_compiler::balance::GzmpInput,
+) -> Option<wbc_compiler::balance::GzmpAnalysis> {
+    use wbc_compiler::balance::{Contact, RegionOptions, analyze};
+    contacts.clear();
+    contacts.extend(
+        polygon
+            .vertices()
+            .iter()
+            .map(|v| Contact::floor(Vector3::new(v.x, v.y, floor_z))),
+    );
+    contacts.extend(hands.map(|(point, normal)| Contact { point, normal }));
+    let opts = RegionOptions {
+        floor_z,
+        ..RegionOptions::default()
+    };
+    analyze(contacts, input, &opts).ok()
+}

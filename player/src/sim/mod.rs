@@ -7,10 +7,12 @@
 //! - [`play`]: a compiled plan played through the controller against a scene (`wbc play`).
 //! - [`stand`]: HRP-4 holding a key-frame posture (`wbc sim stand`).
 
+pub mod imu;
 pub mod info;
 pub mod load;
 pub mod measure;
 pub mod play;
+pub mod probe;
 pub mod record;
 pub mod render;
 pub mod robot;

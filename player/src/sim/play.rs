@@ -9,16 +9,17 @@
 use std::time::Instant;
 
 use mujoco_rs::prelude::{MjModel, MjtObjBase};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use serde::Serialize;
-use wbc_compiler::balance::{Contact, ConvexPolygon, GzmpInput, RegionOptions, analyze};
+use wbc_compiler::balance::{Contact, ConvexPolygon, GzmpInput};
 use wbc_compiler::mcap_io::JsonMcap;
 use wbc_compiler::stream::{ReferenceStream, StreamError};
 use wbc_compiler::task::TaskSpec;
 
 use super::SimError;
 use super::measure::{
-    floor_contacts, floor_height, support_force, support_polygon, zmp_from_sensors,
+    WristSensors, floor_contacts, floor_height, gzmp_with_hands, support_force, support_polygon,
+    zmp_from_sensors,
 };
 use super::robot::SimRobot;
 use super::scene::{LATCH_DECAY_M, LATCH_FORCE_N, MAX_OBJECT_MASS_KG, SceneSetup, need};
@@ -361,16 +362,7 @@ pub fn play(
         cfg.controller,
     )?;
     let hand_sites = ["r_hand", "l_hand"].map(|n| model.name_to_id(MjtObjBase::mjOBJ_SITE, n));
-    let wrist = [("r_wrist_force", "r_wrist"), ("l_wrist_force", "l_wrist")].map(|(s, b)| {
-        let sensor = model.name_to_id(MjtObjBase::mjOBJ_SENSOR, s)?;
-        let site = model.sensor_objid()[sensor] as usize;
-        let body = model.name_to_id(MjtObjBase::mjOBJ_BODY, b)?;
-        Some((
-            model.sensor_adr()[sensor] as usize,
-            site,
-            model.body_subtreemass()[body],
-        ))
-    });
+    let wrist = WristSensors::resolve(&model);
     let gravity = Vector3::from(model.ffi().opt.gravity);
 
     let mut log = if cfg.log {
@@ -546,15 +538,10 @@ pub fn play(
         // Hands: wrist sensors, less the weight of what hangs below them.
         let mut force = [[0.0; 3]; 2];
         let mut pushing = 0.0;
-        for (i, w) in wrist.iter().enumerate() {
-            if let Some((adr, site, m_hand)) = *w {
-                let sd = data.sensordata();
-                let r = Matrix3::from_row_slice(&data.site_xmat()[site]);
-                let f = r * Vector3::new(sd[adr], sd[adr + 1], sd[adr + 2]) + gravity * m_hand;
-                force[i] = arr(&f);
-                if next.hands[i].active && next.hands[i].contact {
-                    pushing += sign * f.x;
-                }
+        for (i, f) in wrist.forces(&data).iter().enumerate() {
+            force[i] = arr(f);
+            if next.hands[i].active && next.hands[i].contact {
+                pushing += sign * f.x;
             }
         }
         s.hand_force_peak = s.hand_force_peak.max(pushing);
@@ -591,26 +578,22 @@ pub fn play(
         if log.is_some() && com_hist.len() == 2 * lag + 1 && margin_out.is_some() {
             let tl = lag as f64 * dt;
             let acc = (com_hist[2 * lag] - 2.0 * com_hist[lag] + com_hist[0]) / (tl * tl);
-            gzmp_contacts.clear();
-            gzmp_contacts.extend(
-                polygon
-                    .vertices()
-                    .iter()
-                    .map(|v| Contact::floor(Vector3::new(v.x, v.y, floor_z))),
-            );
+            // A hand counts while it presses on the object (1 N along the task direction).
+            let mut hands = [(Vector3::zeros(), Vector3::zeros()); 2];
+            let mut n_hands = 0;
             for i in 0..2 {
-                // A hand counts while it presses on the object (1 N along the task direction).
                 if next.hands[i].active
                     && sign * force[i][0] > 1.0
                     && let Some(h) = hand_sites[i]
                 {
-                    gzmp_contacts.push(Contact {
-                        point: Vector3::from(data.site_xpos()[h]),
-                        normal: Vector3::new(-sign, 0.0, 0.0),
-                    });
-                    gzmp_log.hands += 1;
+                    hands[n_hands] = (
+                        Vector3::from(data.site_xpos()[h]),
+                        Vector3::new(-sign, 0.0, 0.0),
+                    );
+                    n_hands += 1;
                 }
             }
+            gzmp_log.hands = n_hands;
             let input = GzmpInput {
                 mass: robot_mass,
                 p_g: com,
@@ -618,11 +601,13 @@ pub fn play(
                 l_dot_g: Vector3::zeros(),
                 gravity: gravity.norm(),
             };
-            let opts = RegionOptions {
+            if let Some(a) = gzmp_with_hands(
+                &mut gzmp_contacts,
+                &polygon,
                 floor_z,
-                ..RegionOptions::default()
-            };
-            if let Ok(a) = analyze(&gzmp_contacts, &input, &opts) {
+                hands[..n_hands].iter().copied(),
+                &input,
+            ) {
                 gzmp_log.gzmp = Some([a.gzmp.x, a.gzmp.y]);
                 gzmp_log.margin = Some(a.margin).filter(|m| m.is_finite());
                 gzmp_log.balanced = Some(a.balanced);

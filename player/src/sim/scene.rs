@@ -66,7 +66,7 @@ impl Scene {
         }
     }
 
-    fn asset(self) -> Asset {
+    pub(crate) fn asset(self) -> Asset {
         match self {
             Self::PushBox => assets::SCENE_PUSH_BOX,
             Self::Fridge => assets::SCENE_FRIDGE,
@@ -148,7 +148,10 @@ fn hand_reach(
     let (types, sizes, bodies) = (model.geom_type(), model.geom_size(), model.geom_bodyid());
     let mut reach: f64 = 0.0;
     for g in 0..model.ffi().ngeom as usize {
-        if !in_hand(bodies[g] as usize) {
+        // Only what touches: geoms that collide with the world.
+        if !in_hand(bodies[g] as usize)
+            || (model.geom_contype()[g] == 0 && model.geom_conaffinity()[g] == 0)
+        {
             continue;
         }
         let c = Vector3::from(data.geom_xpos()[g]) - site_pos;
@@ -204,7 +207,18 @@ pub fn prepare(
     object_mass_arg: Option<ObjectMass>,
     friction_arg: Option<f64>,
 ) -> Result<SceneSetup, PlayError> {
-    let mut model = super::load::load_bundled(scene.asset())?;
+    let model = super::load::load_bundled(scene.asset())?;
+    prepare_loaded(model, spec, scene, object_mass_arg, friction_arg)
+}
+
+/// [`prepare`] on a model already loaded from `scene` (and perhaps adjusted, as the probe's is).
+pub fn prepare_loaded(
+    mut model: MjModel,
+    spec: &TaskSpec,
+    scene: Scene,
+    object_mass_arg: Option<ObjectMass>,
+    friction_arg: Option<f64>,
+) -> Result<SceneSetup, PlayError> {
     let robot_model = RobotModel::hrp4();
     // The object: placed where the task plans the contact, given its mass and friction.
     let mut object_mass = None;
@@ -254,6 +268,12 @@ pub fn prepare(
             model.geom_friction_mut()[geom][0] = mu;
             if let Some(g) = model.name_to_id(MjtObjBase::mjOBJ_GEOM, "object_plate") {
                 model.geom_friction_mut()[g][0] = mu;
+            }
+            // MuJoCo keeps the inertia of "simple" dofs (the box's three slides) as a constant
+            // computed when the model was compiled (dof_M0): without recomputing the
+            // constants, the box would weigh its new mass but move with its old inertia.
+            if scale != 1.0 {
+                set_const(&mut model);
             }
             if matches!(object_mass_arg, Some(ObjectMass::Fixed)) {
                 // Fixed to the floor: the slide joints' ranges closed.
@@ -362,4 +382,20 @@ fn plan_contact_rot(spec: &TaskSpec, model: &RobotModel) -> Matrix3<f64> {
         .unwrap_or_else(Matrix3::identity);
     let pitch = nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), spec.hands.pitch_rad);
     pitch.matrix() * r0
+}
+
+/// Recomputes the model's constants that depend on its masses (`mj_setConst`): after a body's
+/// mass or inertia changes, MuJoCo would otherwise keep the old inertia for simple dofs.
+pub fn set_const(model: &mut MjModel) {
+    use mujoco_rs::mujoco_c::{mj_deleteData, mj_makeData, mj_setConst};
+    // SAFETY: the pointers come from a live model; the scratch data is made from it, used
+    // once and freed here; no Rust reference to the model's arrays is alive meanwhile.
+    unsafe {
+        let m = model.ffi_mut() as *mut _;
+        let d = mj_makeData(m);
+        if !d.is_null() {
+            mj_setConst(m, d);
+            mj_deleteData(d);
+        }
+    }
 }
