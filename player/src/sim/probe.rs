@@ -125,7 +125,7 @@ pub struct ProbeReport {
 ///   are damped (kv 0.2 → 1.0 N m s/rad): underdamped, they shook the wrist sensors;
 /// - the wrist blocks are frictionless pads (condim 1, priority over the box): with friction,
 ///   the hands' small vertical motions on the box face load and unload it on the floor, which
-///   changes its friction in step with the push and biased M by up to −30 %;
+///   changes its friction in step with the push and biased M by tens of per cent (−73 % for a 20 kg box);
 /// - the no-slip solver (10 iterations): without it MuJoCo's soft friction lets a box creep
 ///   under less than μ N at the probe's slow speeds.
 pub fn probing_model(model: &mut MjModel) {
