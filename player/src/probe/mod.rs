@@ -2,8 +2,9 @@
 //! the fast pre-planned motion can follow (thesis §6.4.1, future work).
 //!
 //! Pure Rust: the probe sees only what the robot measures (the wrist force/torque sensors, the
-//! joint encoders through forward kinematics, the ZMP from the foot sensors) and produces, each
-//! cycle, the hands' and the CoM's references for the controller.
+//! hands' positions by leg odometry from the joint encoders and the IMU, the ZMP from the foot
+//! sensors, the GZMP margin) and produces, each cycle, the hands' and the CoM's references for
+//! the controller.
 //!
 //! - [`estimate`]: F = μ M g + M ẍ (Eq. 63) fitted over the sliding samples.
 //! - [`Prober`]: the phases, in order —
@@ -14,7 +15,9 @@
 //!      force is reached: it cannot be moved);
 //!   4. slide: the hands push the sliding object at a steady speed, then with accelerations
 //!      that swing smoothly between +a₀ and −a₀ (the distinct regimes that separate M from μ M g);
-//!   5. stop, and return.
+//!   5. stop;
+//!   6. unload: the load phase backwards, the lean following the falling force;
+//!   7. return: the hands back to where they first touched, then the CoM over the feet.
 
 pub mod estimate;
 

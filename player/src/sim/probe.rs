@@ -85,6 +85,9 @@ pub struct ProbeReport {
     pub safe_force_n: f64,
     /// Amplitude of the sliding regimes' acceleration [m/s²].
     pub acceleration_amplitude_mps2: Option<f64>,
+    /// Why the slide ended before its last period, if it did (the hands' travel, their reach,
+    /// the balance guard, the force limit).
+    pub slide_ended_early: Option<&'static str>,
     /// Sliding samples and chunks in the fit.
     pub fit_samples: usize,
     /// Chunks in the fit (the jackknife's).
@@ -125,7 +128,8 @@ pub struct ProbeReport {
 ///   are damped (kv 0.2 → 1.0 N m s/rad): underdamped, they shook the wrist sensors;
 /// - the wrist blocks are frictionless pads (condim 1, priority over the box): with friction,
 ///   the hands' small vertical motions on the box face load and unload it on the floor, which
-///   changes its friction in step with the push and biased M by tens of per cent (−73 % for a 20 kg box);
+///   changes its friction in step with the push and biased M by tens of per cent (−73 % for
+///   a 20 kg box);
 /// - the no-slip solver (10 iterations): without it MuJoCo's soft friction lets a box creep
 ///   under less than μ N at the probe's slow speeds.
 pub fn probing_model(model: &mut MjModel) {
@@ -426,6 +430,7 @@ pub fn probe(
         max_force_n: max_force,
         safe_force_n: cfg.max_force_n,
         acceleration_amplitude_mps2: (prober.acceleration() > 0.0).then_some(prober.acceleration()),
+        slide_ended_early: prober.stop_reason(),
         fit_samples: 0,
         fit_chunks: 0,
         fell: fall.is_some(),
