@@ -131,7 +131,7 @@ pub fn compile_task(path: &Path, allow_infeasible: bool, solver: plan::Solver) -
         solver,
         com_x_range_m: Some(range),
     };
-    let traj = match plan::plan(&spec, &desc, &opts) {
+    let mut traj = match plan::plan(&spec, &desc, &opts) {
         Err(e @ plan::PlanError::InfeasibleLean { .. }) if allow_infeasible => {
             let mut t = plan::plan(
                 &spec,
@@ -147,7 +147,6 @@ pub fn compile_task(path: &Path, allow_infeasible: bool, solver: plan::Solver) -
         }
         other => other.with_context(|| path.display().to_string())?,
     };
-    let mut traj = traj;
     traj.warnings.extend(bundled_note);
     Ok(Compiled {
         spec,

@@ -60,13 +60,6 @@ pub struct CycleReport {
     pub hand_cmd: [Vector3<f64>; 2],
     /// Hand positions from the encoders' forward kinematics [m].
     pub hand_measured: [Vector3<f64>; 2],
-    /// Hand positions by leg odometry [m]: the encoders' kinematics placed so that the soles
-    /// are where they were put (flat on the floor), averaged over the two feet. Unlike
-    /// `hand_measured`, this does not take the controller's base as the robot's: it sees the
-    /// legs' servo deflections too.
-    pub hand_from_feet: [Vector3<f64>; 2],
-    /// The CoM by the same leg odometry [m].
-    pub com_from_feet: Vector3<f64>,
     /// Push-axis command: velocity [m/s], acceleration [m/s²], limited by Eq. (70).
     pub hand_axis: [AxisCommand; 2],
     /// The controller's CoM (of its reference configuration) [m].
@@ -82,9 +75,11 @@ pub struct Measured {
     pub hands: [Vector3<f64>; 2],
     /// CoM on the controller's base.
     pub com: Vector3<f64>,
-    /// Hands by leg odometry.
+    /// Hands by leg odometry: the encoders' kinematics placed so that the soles are where they
+    /// were put, averaged over the two feet. Unlike `hands`, this does not take the
+    /// controller's base as the robot's: it sees the legs' servo deflections too.
     pub hands_from_feet: [Vector3<f64>; 2],
-    /// CoM by leg odometry.
+    /// CoM by the same leg odometry.
     pub com_from_feet: Vector3<f64>,
 }
 
@@ -209,14 +204,14 @@ impl Controller {
         self.compliance = compliance.map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
     }
 
-    /// The base's attitude as the robot estimates it (IMU), for the leg odometry of the next
-    /// [`Controller::step`]'s `hand_from_feet`; `None`: the soles are taken as flat.
+    /// The base's attitude as the robot estimates it (IMU), for the leg odometry of
+    /// [`Controller::measure`]; `None`: the soles are taken as flat.
     pub fn set_base_rotation_estimate(&mut self, r: Option<Matrix3<f64>>) {
         self.base_rot_estimate = r.filter(|m| m.iter().all(|x| x.is_finite()));
     }
 
     /// What the encoders `encoders` [rad] say, without a control step: the hands and the CoM
-    /// on the controller's base, and by leg odometry (see [`CycleReport::hand_from_feet`]).
+    /// on the controller's base, and by leg odometry (see [`Measured::hands_from_feet`]).
     pub fn measure(&mut self, encoders: &[f64]) -> Measured {
         // Encoder angles on the controller's base (a robot's kinematic estimate, the feet flat
         // where they were put).
@@ -273,8 +268,6 @@ impl Controller {
         let m = self.measure(encoders);
         report.hand_measured = m.hands;
         report.com_measured = m.com;
-        report.hand_from_feet = m.hands_from_feet;
-        report.com_from_feet = m.com_from_feet;
         forward_kinematics(&self.model, &self.state, &mut self.kin);
         let com = self.kin.com();
         report.com = com;

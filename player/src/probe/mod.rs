@@ -644,12 +644,21 @@ mod tests {
             self.force = f_sum / n as f64;
         }
 
-        /// The hands: on the box's face while they press, else where commanded.
-        fn hand_x(&self, cmd: f64) -> f64 {
-            if self.force > 0.0 {
-                self.gap + self.x_box
-            } else {
-                cmd
+        /// What the probe measures at `t` with the hands commanded to `cmd`: the hands on the
+        /// box's face while they press, else where commanded; the ZMP margin `zmp` [m].
+        fn measure(&self, t: f64, cmd: f64, zmp: f64) -> Measurement {
+            Measurement {
+                t,
+                hand_x: if self.force > 0.0 {
+                    self.gap + self.x_box
+                } else {
+                    cmd
+                },
+                force_x: self.force,
+                zmp_margin: Some(zmp),
+                gzmp_margin: None,
+                joints_at_limit: 0,
+                out_of_reach: 0,
             }
         }
     }
@@ -662,16 +671,7 @@ mod tests {
         while p.phase() != ProbePhase::Done && t < 120.0 {
             plant.step(cmd, v_cmd, dt);
             t += dt;
-            let m = Measurement {
-                t,
-                hand_x: plant.hand_x(cmd),
-                force_x: plant.force,
-                zmp_margin: Some(0.1),
-                gzmp_margin: None,
-                joints_at_limit: 0,
-                out_of_reach: 0,
-            };
-            let c = p.step(&m, dt);
+            let c = p.step(&plant.measure(t, cmd, 0.1), dt);
             v_cmd = (c.hand_dx - cmd) / dt;
             cmd = c.hand_dx;
             assert!(c.com_dx.is_finite() && c.hand_dx.is_finite());
@@ -752,16 +752,7 @@ mod tests {
         let (dt, mut cmd, mut v_cmd) = (0.005, 0.0, 0.0);
         for k in 0..4000 {
             b.step(cmd, v_cmd, dt);
-            let m = Measurement {
-                t: k as f64 * dt,
-                hand_x: b.hand_x(cmd),
-                force_x: b.force,
-                zmp_margin: Some(0.01),
-                gzmp_margin: None,
-                joints_at_limit: 0,
-                out_of_reach: 0,
-            };
-            let c = p.step(&m, dt);
+            let c = p.step(&b.measure(k as f64 * dt, cmd, 0.01), dt);
             v_cmd = (c.hand_dx - cmd) / dt;
             cmd = c.hand_dx;
         }
