@@ -7,7 +7,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "stand.png".into());
-    let mut model = load::load_bundled(wbc_player::assets::SCENE_FLOOR)?;
+    let mut model = load::load_bundled(wbc_model::assets::SCENE_FLOOR)?;
     let opts = render::PictureOptions::default();
     render::prepare_model(&mut model, &opts)?;
     let mut data = model.make_data();

@@ -1,10 +1,8 @@
 //! HRP-4 standing in MuJoCo, from the library rather than the CLI:
 //! `cargo run --release --example stand -- 5` simulates 5 s.
 
-use wbc_player::{
-    assets,
-    sim::{load, stand},
-};
+use wbc_model::assets;
+use wbc_player::sim::{load, stand};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seconds: f64 = std::env::args()

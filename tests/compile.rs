@@ -4,11 +4,12 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use wbc_compiler::plan::{self, PlanOptions};
+use wbc_compiler::compile::MotionPlan;
+use wbc_compiler::plan::Solver;
 use wbc_compiler::robot::RobotDescription;
 use wbc_compiler::task::{G, TaskSpec};
 use wbc_compiler::trajectory::Trajectory;
-use wbc_player::model::{self, mjcf};
+use wbc_compiler::{CompileOptions, TaskSource, compile};
 
 fn repo(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
@@ -25,25 +26,16 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// Compiles a task in-process with `opts`, as `wbc compile` does.
+fn compiled_with(task: &str, opts: &CompileOptions) -> (MotionPlan, RobotDescription) {
+    let c = compile(&TaskSource::read(&repo(task)).unwrap(), opts).unwrap();
+    (c.motion().expect("a push or pull").clone(), c.robot)
+}
+
 /// Plans a task in-process, as `wbc compile` does.
 fn planned(task: &str) -> (TaskSpec, RobotDescription, Trajectory) {
-    let path = repo(task);
-    let (spec, _) = TaskSpec::from_file(&path).unwrap();
-    let text = std::fs::read_to_string(path.parent().unwrap().join(&spec.model)).unwrap();
-    let robot = mjcf::from_str(&text).unwrap();
-    let desc = model::describe(&robot, &text, &spec.initial_key).unwrap();
-    let feet = plan::stance_feet(&spec, &desc);
-    let range = model::lean_available(&robot, &spec.initial_key, feet, spec.com.height_m).unwrap();
-    let traj = plan::plan(
-        &spec,
-        &desc,
-        &PlanOptions {
-            com_x_range_m: Some(range),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    (spec, desc, traj)
+    let (m, desc) = compiled_with(task, &CompileOptions::default());
+    (m.spec, desc, m.traj)
 }
 
 /// A scratch folder for one test.
@@ -495,36 +487,15 @@ fn lq_warns_where_qp_keeps_the_zmp_inside_and_qp_refuses_the_impossible() {
 
 #[test]
 fn qp_keeps_the_zmp_inside_the_margin_and_stays_close_to_lq() {
-    let path = repo("tasks/push_box_10kg.toml");
-    let (spec, _) = TaskSpec::from_file(&path).unwrap();
-    let text = std::fs::read_to_string(repo("models/hrp4.xml")).unwrap();
-    let robot = mjcf::from_str(&text).unwrap();
-    let desc = model::describe(&robot, &text, &spec.initial_key).unwrap();
-    let range = model::lean_available(
-        &robot,
-        &spec.initial_key,
-        plan::stance_feet(&spec, &desc),
-        spec.com.height_m,
-    )
-    .unwrap();
-    let lq = plan::plan(
-        &spec,
-        &desc,
-        &PlanOptions {
-            com_x_range_m: Some(range),
-            ..Default::default()
+    let (m, _) = compiled_with(
+        "tasks/push_box_10kg.toml",
+        &CompileOptions {
+            solver: Solver::Qp,
+            allow_infeasible: false,
         },
-    )
-    .unwrap();
-    let qp = plan::plan(
-        &spec,
-        &desc,
-        &PlanOptions {
-            com_x_range_m: Some(range),
-            solver: plan::Solver::Qp,
-        },
-    )
-    .unwrap();
+    );
+    let (spec, range, qp) = (m.spec, m.com_x_range, m.traj);
+    let lq = m.lq.expect("the QP plan comes with its LQ plan");
     assert_eq!(qp.gains.solver, "qp");
     for s in &qp.samples {
         assert!(
@@ -734,14 +705,12 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
 fn the_planned_hand_poses_are_reachable_by_the_arms() {
     // Every contact pose of the bundled push and pull plans has an in-limit arm solution
     // (with the torso where the initial posture has it, and moved with the planned CoM lean).
-    use wbc_player::ik::{Pose, Side, arm};
-    use wbc_player::kinematics::{KinematicsData, forward_kinematics};
-    let model = wbc_player::model::RobotModel::hrp4();
-    let start = wbc_player::model::RobotState::from_qpos(
-        &model,
-        &model.keyframe("half_sitting").unwrap().qpos,
-    )
-    .unwrap();
+    use wbc_model::ik::{Pose, Side, arm};
+    use wbc_model::kinematics::{KinematicsData, forward_kinematics};
+    let model = wbc_model::RobotModel::hrp4();
+    let start =
+        wbc_model::RobotState::from_qpos(&model, &model.keyframe("half_sitting").unwrap().qpos)
+            .unwrap();
     let mut kin = KinematicsData::new(&model);
     forward_kinematics(&model, &start, &mut kin);
     for task in [

@@ -7,9 +7,9 @@ use wbc_compiler::balance::{
     Contact, ConvexPolygon, GzmpInput, RegionOptions, STANDARD_GRAVITY, Side, Wrench, analyze,
     zmp_on_plane,
 };
-use wbc_player::bench::Rng;
-use wbc_player::kinematics::{KinematicsData, forward_kinematics};
-use wbc_player::model::{RobotModel, RobotState};
+use wbc_model::kinematics::{KinematicsData, forward_kinematics};
+use wbc_model::workloads::Rng;
+use wbc_model::{RobotModel, RobotState};
 
 /// HRP-4 in half-sitting: the bottom corners of both sole boxes [m], its mass [kg] and CoM [m].
 fn half_sitting() -> (Vec<Vector3<f64>>, f64, Vector3<f64>) {

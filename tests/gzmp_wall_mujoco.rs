@@ -17,9 +17,9 @@ use std::path::Path;
 use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
 use nalgebra::{Matrix3, Vector3};
 use wbc_compiler::balance::{Contact, GzmpInput, RegionOptions, analyze};
-use wbc_player::ik::{IkError, Pose, Side, arm, leg};
-use wbc_player::kinematics::{KinematicsData, forward_kinematics, site_pose};
-use wbc_player::model::{RobotModel, RobotState};
+use wbc_model::ik::{IkError, Pose, Side, arm, leg};
+use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use wbc_model::{RobotModel, RobotState};
 use wbc_player::sim::{load, robot::SimRobot};
 
 /// The wall's face towards the robot is the plane x = WALL_X [m] (models/scene_wall.xml).

@@ -2,8 +2,8 @@
 //! the iterative baseline.
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use wbc_player::ik::{IkError, Pose, Side, arm, leg, numeric};
-use wbc_player::model::RobotModel;
+use wbc_model::RobotModel;
+use wbc_model::ik::{IkError, Pose, Side, arm, leg, numeric};
 
 fn hrp4() -> RobotModel {
     RobotModel::hrp4()

@@ -2,14 +2,14 @@
 //! forward kinematics of random in-limit configurations: 100 000 per limb, every one solved,
 //! within 1e-9 m and 1e-9 rad, no joint limit violated.
 
-use wbc_player::ik::{Pose, Side, arm, leg};
-use wbc_player::kinematics::{KinematicsData, forward_kinematics, site_pose};
-use wbc_player::model::{RobotModel, RobotState};
+use wbc_model::ik::{Pose, Side, arm, leg};
+use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use wbc_model::{RobotModel, RobotState};
 
 const TARGETS: usize = 100_000;
 const TOL: f64 = 1e-9;
 
-use wbc_player::bench::Rng;
+use wbc_model::workloads::Rng;
 
 #[test]
 fn legs_round_trip() {

@@ -4,18 +4,18 @@
 
 use mujoco_rs::prelude::MjtObjBase;
 use nalgebra::{Matrix3, UnitQuaternion};
-use wbc_player::assets;
-use wbc_player::kinematics::{
+use wbc_model::RobotModel;
+use wbc_model::assets;
+use wbc_model::kinematics::{
     KinematicsData, Matrix6xN, Momentum, forward_kinematics, link_jacobian, momentum_matrices,
     site_pose, skew,
 };
-use wbc_player::model::RobotModel;
 use wbc_player::sim::load;
 
 const TOL: f64 = 1e-9;
 const CONFIGS: usize = 1000;
 
-use wbc_player::bench;
+use wbc_model::workloads;
 
 fn max_abs_diff(a: impl IntoIterator<Item = f64>, b: impl IntoIterator<Item = f64>) -> f64 {
     a.into_iter()
@@ -63,7 +63,7 @@ fn kinematics_and_momentum_match_mujoco() {
     let mut jac_com = vec![0.0; 3 * nv];
 
     let mut worst = [0.0f64; 6];
-    for s in bench::states(&ours, CONFIGS, 0x5eed_2026) {
+    for s in workloads::states(&ours, CONFIGS, 0x5eed_2026) {
         let quat = UnitQuaternion::from_matrix(&s.base_rot);
         {
             let qpos = data.qpos_mut();

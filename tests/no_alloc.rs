@@ -4,10 +4,10 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use wbc_player::bench;
-use wbc_player::ik::{arm, leg, numeric};
-use wbc_player::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
-use wbc_player::model::RobotModel;
+use wbc_model::RobotModel;
+use wbc_model::ik::{arm, leg, numeric};
+use wbc_model::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
+use wbc_model::workloads;
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
@@ -43,10 +43,10 @@ fn allocations_in(f: impl FnOnce()) -> usize {
 #[test]
 fn hot_paths_do_not_allocate() {
     let model = RobotModel::hrp4();
-    let (ga, gl) = bench::hrp4_limbs(&model);
-    let arms = bench::arm_problems(&ga, 500, 0.05, 7);
-    let legs = bench::leg_problems(&gl, 500, 0.05, 8);
-    let states = bench::states(&model, 100, 9);
+    let (ga, gl) = workloads::hrp4_limbs(&model);
+    let arms = workloads::arm_problems(&ga, 500, 0.05, 7);
+    let legs = workloads::leg_problems(&gl, 500, 0.05, 8);
+    let states = workloads::states(&model, 100, 9);
     let mut data = KinematicsData::new(&model);
     let mut mom = Momentum::new(&model);
     let zero = [0.0; 7];
@@ -94,7 +94,7 @@ fn hot_paths_do_not_allocate() {
 fn an_rmc_cycle_does_not_allocate() {
     use wbc_player::rmc::analytic::{self, MomentumSolve, Options};
     for arms_ik in [true, false] {
-        let (model, rmc, start, targets) = bench::rmc_inputs(arms_ik);
+        let (model, rmc, start, targets) = wbc_player::bench::rmc_inputs(arms_ik);
         let mut work = analytic::Workspace::new(&model, &rmc);
         let mut state = start.clone();
         let n = allocations_in(|| {

@@ -99,7 +99,7 @@ fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
     let g = s.gzmp_margin_min_m.expect("GZMP computed with --log");
     assert!(g > 0.0, "GZMP margin {g} m");
     // Every target sent lies within its joint's range.
-    let model = wbc_player::model::RobotModel::hrp4();
+    let model = wbc_model::RobotModel::hrp4();
     for (_, m) in log.messages("/play/joints") {
         let target = m["target"].as_array().unwrap();
         for (q, j) in target.iter().zip(&model.joints) {

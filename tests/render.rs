@@ -27,7 +27,7 @@ fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
 /// taken out of the scene) covers a plausible share of the picture, and the floor is there.
 #[test]
 fn a_frame_of_hrp4_standing_shows_the_robot_and_the_floor() {
-    let mut model = load::load_bundled(wbc_player::assets::SCENE_FLOOR).unwrap();
+    let mut model = load::load_bundled(wbc_model::assets::SCENE_FLOOR).unwrap();
     let opts = render::PictureOptions::default();
     render::prepare_model(&mut model, &opts).unwrap();
     let mut data = model.make_data();

@@ -3,9 +3,9 @@
 //! the angular momentum stays at zero.
 
 use nalgebra::Vector3;
-use wbc_player::ik::Pose;
-use wbc_player::kinematics::{KinematicsData, forward_kinematics, site_pose};
-use wbc_player::model::{RobotModel, RobotState};
+use wbc_model::ik::Pose;
+use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use wbc_model::{RobotModel, RobotState};
 use wbc_player::rmc::{MomentumTarget, RmcModel, Targets, analytic};
 
 const DT: f64 = 0.005;
@@ -178,10 +178,10 @@ fn with_the_arms_free_the_angular_momentum_stays_zero() {
 fn link_pose_matches_forward_kinematics() {
     let model = RobotModel::hrp4();
     let mut kin = KinematicsData::new(&model);
-    for s in wbc_player::bench::states(&model, 50, 77) {
+    for s in wbc_model::workloads::states(&model, 50, 77) {
         forward_kinematics(&model, &s, &mut kin);
         for l in 0..model.links.len() {
-            let (p, r) = wbc_player::kinematics::link_pose(&model, &s, l);
+            let (p, r) = wbc_model::kinematics::link_pose(&model, &s, l);
             assert!(
                 (p - kin.link_pos[l]).norm() < 1e-12 && (r - kin.link_rot[l]).norm() < 1e-12,
                 "link {l}"

@@ -4,7 +4,7 @@
 use std::process::Command;
 
 use nalgebra::Vector3;
-use wbc_player::assets;
+use wbc_model::assets;
 use wbc_player::sim::{load, measure, robot::SimRobot};
 
 #[test]

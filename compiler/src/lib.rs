@@ -1,5 +1,7 @@
 //! The planning half of wbc, in pure Rust with no MuJoCo dependency.
 //!
+//! - [`compile()`]: a task → a compiled plan, the entry point (`wbc compile`, benches, probe).
+//! - [`bundled`]: the bundled task files, compiled into the binary.
 //! - [`task`]: task specs (TOML) — what the user knows about the object and the motion.
 //! - [`preview`]: preview control of the cart-table model (thesis Eqs. 59–62).
 //! - [`qp`]: the same plan as a constrained QP over the whole horizon (clarabel).
@@ -9,10 +11,12 @@
 //! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
 //! - [`mcap_io`]: the MCAP file: writing (deterministic, atomic), reading, comparing.
 //! - [`stream`]: a compiled plan read one sample at a time (`wbc play`).
-//! - [`robot`]: what the planner needs to know about the robot.
+//! - [`robot`]: what the planner needs to know about the robot, from its model.
 //! - [`balance`]: support polygons and the ZMP.
 
 pub mod balance;
+pub mod bundled;
+pub mod compile;
 pub mod diff;
 pub mod kick;
 pub mod mcap_io;
@@ -23,3 +27,5 @@ pub mod robot;
 pub mod stream;
 pub mod task;
 pub mod trajectory;
+
+pub use compile::{CompileError, CompileOptions, Compiled, TaskSource, compile};

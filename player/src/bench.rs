@@ -7,127 +7,10 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use crate::ik::{Pose, Side, arm, leg, numeric};
-use crate::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
-use crate::model::{RobotModel, RobotState};
-
-/// splitmix64: small, seeded, reproducible.
-#[derive(Debug, Clone)]
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// Uniform in [0, 1).
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
-
-/// One IK problem: a target made by FK of random in-limit angles, and a start near them (a
-/// control cycle's previous angles: each joint off by up to `perturbation` rad).
-#[derive(Debug, Clone, Copy)]
-pub struct Problem<const N: usize> {
-    /// Target pose of the limb's tip, in the limb's base frame.
-    pub target: Pose,
-    /// The angles that made it [rad].
-    pub q_true: [f64; N],
-    /// The start (current) angles [rad].
-    pub start: [f64; N],
-}
-
-fn problems<const N: usize>(
-    lower: &[f64; N],
-    upper: &[f64; N],
-    fk: impl Fn(&[f64; N]) -> Pose,
-    n: usize,
-    perturbation: f64,
-    seed: u64,
-) -> Vec<Problem<N>> {
-    let mut rng = Rng(seed);
-    (0..n)
-        .map(|_| {
-            let mut q = [0.0; N];
-            let mut start = [0.0; N];
-            for i in 0..N {
-                q[i] = rng.range(lower[i], upper[i]);
-                start[i] =
-                    (q[i] + rng.range(-perturbation, perturbation)).clamp(lower[i], upper[i]);
-            }
-            Problem {
-                target: fk(&q),
-                q_true: q,
-                start,
-            }
-        })
-        .collect()
-}
-
-/// Seeded arm problems for `g`.
-pub fn arm_problems(
-    g: &arm::ArmGeometry,
-    n: usize,
-    perturbation: f64,
-    seed: u64,
-) -> Vec<Problem<7>> {
-    problems(
-        &g.lower,
-        &g.upper,
-        |q| arm::forward(g, q),
-        n,
-        perturbation,
-        seed,
-    )
-}
-
-/// Seeded leg problems for `g`.
-pub fn leg_problems(
-    g: &leg::LegGeometry,
-    n: usize,
-    perturbation: f64,
-    seed: u64,
-) -> Vec<Problem<6>> {
-    problems(
-        &g.lower,
-        &g.upper,
-        |q| leg::forward(g, q),
-        n,
-        perturbation,
-        seed,
-    )
-}
-
-/// Seeded whole-body states: random base pose, random in-limit joints.
-pub fn states(model: &RobotModel, n: usize, seed: u64) -> Vec<RobotState> {
-    let mut rng = Rng(seed);
-    (0..n)
-        .map(|_| {
-            let mut s = RobotState::zero(model);
-            s.base_pos = nalgebra::Vector3::new(
-                rng.range(-1.0, 1.0),
-                rng.range(-1.0, 1.0),
-                rng.range(0.5, 1.0),
-            );
-            let axis = nalgebra::Vector3::new(
-                rng.range(-1.0, 1.0),
-                rng.range(-1.0, 1.0),
-                rng.range(-1.0, 1.0),
-            );
-            s.base_rot = *nalgebra::Rotation3::new(axis).matrix();
-            for (q, j) in s.q.iter_mut().zip(&model.joints) {
-                *q = rng.range(j.lower, j.upper);
-            }
-            s
-        })
-        .collect()
-}
+use wbc_model::ik::{Pose, arm, leg, numeric};
+use wbc_model::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
+use wbc_model::workloads::Problem;
+use wbc_model::{RobotModel, RobotState};
 
 /// Per-call times of a workload [ns].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -261,42 +144,6 @@ pub fn fk_momentum(model: &RobotModel, states: &[RobotState], rounds: usize) -> 
     })
 }
 
-/// The right arm and leg geometry of HRP-4.
-pub fn hrp4_limbs(model: &RobotModel) -> (arm::ArmGeometry, leg::LegGeometry) {
-    (
-        arm::ArmGeometry::from_model(model, Side::Right).expect("HRP-4 right arm"),
-        leg::LegGeometry::from_model(model, Side::Right).expect("HRP-4 right leg"),
-    )
-}
-
-/// The bundled push_box_10kg task, for the compile benches.
-pub const PUSH_BOX_10KG: &str = include_str!("../../tasks/push_box_10kg.toml");
-
-/// push_box_10kg at control period `dt` [s], planned for the bundled HRP-4: the spec, the
-/// robot description and the options `wbc compile` would use.
-pub fn compile_inputs(
-    dt: f64,
-) -> (
-    wbc_compiler::task::TaskSpec,
-    wbc_compiler::robot::RobotDescription,
-    wbc_compiler::plan::PlanOptions,
-) {
-    let mut spec = wbc_compiler::task::TaskSpec::from_toml(PUSH_BOX_10KG, "push_box_10kg.toml")
-        .expect("bundled task");
-    spec.dt_s = dt;
-    let model = RobotModel::hrp4();
-    let desc = crate::model::describe(&model, crate::assets::HRP4.text, &spec.initial_key)
-        .expect("HRP-4 describes");
-    let feet = wbc_compiler::plan::stance_feet(&spec, &desc);
-    let range = crate::model::lean_available(&model, &spec.initial_key, feet, spec.com.height_m)
-        .expect("HRP-4 stands");
-    let opts = wbc_compiler::plan::PlanOptions {
-        com_x_range_m: Some(range),
-        ..Default::default()
-    };
-    (spec, desc, opts)
-}
-
 /// One RMC workload: HRP-4 in half-sitting, the CoM moving at 0.05 m/s forward and 0.03 m/s
 /// sideways with the feet (and, when `arms_ik`, the hands) held: (model, RMC split, start, targets).
 pub fn rmc_inputs(
@@ -315,7 +162,7 @@ pub fn rmc_inputs(
     forward_kinematics(&model, &start, &mut kin);
     let pose = |n: &str| {
         let (pos, rot) =
-            crate::kinematics::site_pose(&model, &kin, model.site_id(n).expect("site"));
+            wbc_model::kinematics::site_pose(&model, &kin, model.site_id(n).expect("site"));
         Pose { pos, rot }
     };
     let v = nalgebra::Vector3::new(0.05, -0.03, 0.0);
@@ -345,7 +192,7 @@ pub fn step_momentum(
         twist.fixed_rows::<3>(0).into_owned(),
         twist.fixed_rows::<3>(3).into_owned(),
     );
-    let mut p = mom.mass * v - mom.mass * crate::kinematics::skew(&mom.r_b_to_c) * w;
+    let mut p = mom.mass * v - mom.mass * wbc_model::kinematics::skew(&mom.r_b_to_c) * w;
     let mut l = mom.inertia * w;
     for j in 0..model.nq() {
         let qd = (after.q[j] - before.q[j]) / dt;
@@ -354,9 +201,6 @@ pub fn step_momentum(
     }
     (p, l)
 }
-
-/// The bundled kick task, for the RMC experiment.
-pub const KICK: &str = include_str!("../../tasks/kick.toml");
 
 /// Which RMC runs the kick.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -386,12 +230,17 @@ pub struct KickResult {
 /// arms, chest and neck free; P_ref = m (ξ_com^ref + K (c_ref − c)) in x, y and
 /// P_z = m K (z_B,ref − z_B) (Eqs. 67–68 with a feedforward term), K = 20 1/s, L_ref = 0.
 pub fn kick_experiment(method: RmcMethod) -> KickResult {
-    use wbc_compiler::kick::{KickSpec, plan};
-    let spec = KickSpec::from_toml(KICK, "kick.toml").expect("bundled kick task");
+    let task = wbc_compiler::TaskSource::from_text(
+        wbc_compiler::bundled::KICK,
+        "kick.toml",
+        std::path::Path::new("."),
+    );
+    let compiled = wbc_compiler::compile(&task, &wbc_compiler::CompileOptions::default())
+        .expect("the bundled kick task compiles");
+    let wbc_compiler::compile::Plan::Kick { spec, traj } = compiled.plan else {
+        unreachable!("kick.toml is a kick task")
+    };
     let model = RobotModel::hrp4();
-    let desc = crate::model::describe(&model, crate::assets::HRP4.text, &spec.initial_key)
-        .expect("HRP-4 describes");
-    let traj = plan(&spec, &desc);
     let rmc = crate::rmc::RmcModel::new(&model, false).expect("HRP-4 limbs");
     let key = model.keyframe(&spec.initial_key).expect("key frame");
     let mut state = RobotState::from_qpos(&model, &key.qpos).expect("qpos");
@@ -401,7 +250,7 @@ pub fn kick_experiment(method: RmcMethod) -> KickResult {
     forward_kinematics(&model, &state, &mut kin);
     let hands = ["r_hand", "l_hand"].map(|n| {
         let (pos, rot) =
-            crate::kinematics::site_pose(&model, &kin, model.site_id(n).expect("hand"));
+            wbc_model::kinematics::site_pose(&model, &kin, model.site_id(n).expect("hand"));
         Pose { pos, rot }
     });
     let z_base_ref = state.base_pos.z;
@@ -458,7 +307,7 @@ pub fn kick_experiment(method: RmcMethod) -> KickResult {
         failures += usize::from(!ok);
         forward_kinematics(&model, &state, &mut kin);
         let interval = ((next.t - 1e-9).max(0.0) as usize).min(3);
-        let (foot, _) = crate::kinematics::site_pose(&model, &kin, sole_site);
+        let (foot, _) = wbc_model::kinematics::site_pose(&model, &kin, sole_site);
         for i in 0..3 {
             foot_err[interval][i] =
                 foot_err[interval][i].max((foot[i] - next.feet[swing].pos[i]).abs());

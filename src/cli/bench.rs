@@ -6,9 +6,9 @@ use std::hint::black_box;
 use anyhow::{Result, bail};
 use clap::Subcommand;
 use serde::Serialize;
+use wbc_model::RobotModel;
+use wbc_model::ik::{arm, leg, numeric::NumericIk};
 use wbc_player::bench::{self, NumericPoint, Timing};
-use wbc_player::ik::{arm, leg, numeric::NumericIk};
-use wbc_player::model::RobotModel;
 
 use super::{Outcome, emit, emit_json};
 
@@ -150,10 +150,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn play_bench(runs: usize) -> Result<PlayBench> {
-    let (spec, desc, opts) = bench::compile_inputs(0.005);
-    let traj = wbc_compiler::plan::plan(&spec, &desc, &opts)?;
-    let bytes = wbc_compiler::mcap_io::to_bytes(&spec, bench::PUSH_BOX_10KG, &desc, &traj)
-        .map_err(|e| anyhow::anyhow!("writing the plan: {e}"))?;
+    let bytes = wbc_compiler::bundled::push_box_10kg(0.005).to_bytes()?;
     let path = std::env::temp_dir().join(format!("wbc-bench-play-{}.mcap", std::process::id()));
     wbc_compiler::mcap_io::write_atomic(&path, &bytes)?;
     let mut out = Vec::new();
@@ -190,7 +187,7 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
 
 fn compile_bench(rounds: usize) -> CompileBench {
     let time = |dt: f64, solver: wbc_compiler::plan::Solver| {
-        let (spec, desc, mut opts) = bench::compile_inputs(dt);
+        let (spec, desc, mut opts) = wbc_compiler::bundled::push_box_10kg_plan_inputs(dt);
         opts.solver = solver;
         let samples = wbc_compiler::plan::plan(&spec, &desc, &opts).map_or(0, |t| t.samples.len());
         let t = bench::time_calls(&[()], rounds, |_| {
@@ -676,10 +673,10 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
 
 fn ik(targets: usize, rounds: usize) -> IkBench {
     let model = RobotModel::hrp4();
-    let (ga, gl) = bench::hrp4_limbs(&model);
-    let arms = bench::arm_problems(&ga, targets, 0.05, 1);
-    let legs = bench::leg_problems(&gl, targets, 0.05, 2);
-    let states = bench::states(&model, targets, 3);
+    let (ga, gl) = wbc_model::workloads::hrp4_limbs(&model);
+    let arms = wbc_model::workloads::arm_problems(&ga, targets, 0.05, 1);
+    let legs = wbc_model::workloads::leg_problems(&gl, targets, 0.05, 2);
+    let states = wbc_model::workloads::states(&model, targets, 3);
 
     let arm_t = bench::time_calls(&arms, rounds, |p| {
         black_box(arm::solve(

@@ -59,8 +59,8 @@ pub fn run(args: ProbeArgs) -> Result<Outcome> {
     let (template, source) = match &args.template {
         Some(p) => TaskSpec::from_file(p)?,
         None => (
-            TaskSpec::from_toml(wbc_player::bench::PUSH_BOX_10KG, "push_box_10kg.toml")?,
-            wbc_player::bench::PUSH_BOX_10KG.to_string(),
+            TaskSpec::from_toml(wbc_compiler::bundled::PUSH_BOX_10KG, "push_box_10kg.toml")?,
+            wbc_compiler::bundled::PUSH_BOX_10KG.to_string(),
         ),
     };
     if template.kind != wbc_compiler::task::TaskKind::Push {

@@ -10,10 +10,10 @@ use wbc_compiler::task::{ActiveHands, TaskKind, TaskSpec};
 use wbc_compiler::trajectory::{HandRef, Sample};
 
 use super::hand::{self, AxisCommand, HandLimits};
-use crate::ik::{IkError, Pose};
-use crate::kinematics::{KinematicsData, forward_kinematics, site_pose};
-use crate::model::{RobotModel, RobotState};
 use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic};
+use wbc_model::ik::{IkError, Pose};
+use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use wbc_model::{RobotModel, RobotState};
 
 /// Settings of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -9,11 +9,11 @@
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 use super::{RmcModel, StepReport, Targets, achieved_momentum, dls_6, rotation_exp, twist_between};
-use crate::ik::{IkError, Pose, arm, leg};
-use crate::kinematics::{
+use wbc_model::ik::{IkError, Pose, arm, leg};
+use wbc_model::kinematics::{
     KinematicsData, Matrix6xN, Momentum, forward_kinematics, momentum_matrices,
 };
-use crate::model::{RobotModel, RobotState};
+use wbc_model::{RobotModel, RobotState};
 
 /// Preallocated buffers for one robot.
 #[derive(Debug, Clone)]
@@ -118,7 +118,7 @@ fn solve_limbs(
     if rmc.arms_ik {
         for (g, target) in rmc.arms.iter().zip(&targets.hands) {
             // The torso follows the base and the (already updated) chest joints.
-            let (pos, rot) = crate::kinematics::link_pose(model, state, g.base_link);
+            let (pos, rot) = wbc_model::kinematics::link_pose(model, state, g.base_link);
             let torso = Pose { pos, rot };
             let current = g.joints.map(|j| state.q[j]);
             // Continuity: no joint may need more than its velocity limit over the cycle.
@@ -166,9 +166,9 @@ fn limb_substitution(
     let n_limbs = if rmc.arms_ik { 4 } else { 2 };
     for (li, &(joints, target)) in limbs.iter().enumerate().take(n_limbs) {
         let site = rmc.tip_sites[li];
-        let (pos, rot) = crate::kinematics::site_pose(model, &work.kin, site);
+        let (pos, rot) = wbc_model::kinematics::site_pose(model, &work.kin, site);
         let link = model.sites[site].link;
-        crate::kinematics::point_jacobian(model, &work.kin, link, &pos, &mut work.jac);
+        wbc_model::kinematics::point_jacobian(model, &work.kin, link, &pos, &mut work.jac);
         let xi_ref = twist_between(&Pose { pos, rot }, target, dt);
         // J_limb (6 × n_l, n_l = 6 or 7) and its pseudo-inverse via (J Jᵀ)⁻¹.
         let mut jjt = Matrix6::zeros();

@@ -8,12 +8,12 @@
 use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
 
 use super::{RmcModel, StepReport, Targets, achieved_momentum, dls_6, rotation_exp, twist_between};
-use crate::ik::{IkError, Pose};
-use crate::kinematics::{
+use wbc_model::ik::{IkError, Pose};
+use wbc_model::kinematics::{
     KinematicsData, Matrix6xN, Momentum, forward_kinematics, momentum_matrices, point_jacobian,
     site_pose,
 };
-use crate::model::{RobotModel, RobotState};
+use wbc_model::{RobotModel, RobotState};
 
 /// Algorithm 1's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]

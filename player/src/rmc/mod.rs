@@ -15,10 +15,10 @@ pub mod jacobian;
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-use crate::kinematics::{Momentum, skew};
+use wbc_model::kinematics::{Momentum, skew};
 
-use crate::ik::{GeometryError, Pose, Side, arm::ArmGeometry, leg::LegGeometry};
-use crate::model::RobotModel;
+use wbc_model::RobotModel;
+use wbc_model::ik::{GeometryError, Pose, Side, arm::ArmGeometry, leg::LegGeometry};
 
 /// Which joints the IK drives and which the momentum solve moves.
 #[derive(Debug, Clone, PartialEq)]
@@ -148,7 +148,7 @@ pub struct StepReport {
 }
 
 /// A of Eq. (13) into `a` (6 × (6 + n_free)): [[m E, −m [r_B→C]×, M_free], [0, Ĩ, H_free]].
-pub fn momentum_a(mom: &Momentum, free: &[usize], a: &mut crate::kinematics::Matrix6xN) {
+pub fn momentum_a(mom: &Momentum, free: &[usize], a: &mut wbc_model::kinematics::Matrix6xN) {
     let m = mom.mass;
     a.fill(0.0);
     for i in 0..3 {
@@ -230,7 +230,7 @@ pub fn achieved_momentum(
 /// The 6-vector twist that takes `from` to `to` in `dt` [m/s, rad/s] (world).
 pub fn twist_between(from: &Pose, to: &Pose, dt: f64) -> Vector6<f64> {
     let dp = (to.pos - from.pos) / dt;
-    let w = crate::kinematics::rotation_log(&(to.rot * from.rot.transpose())) / dt;
+    let w = wbc_model::kinematics::rotation_log(&(to.rot * from.rot.transpose())) / dt;
     Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z)
 }
 
@@ -238,13 +238,13 @@ pub fn twist_between(from: &Pose, to: &Pose, dt: f64) -> Vector6<f64> {
 /// in `clamped`), and a non-finite result refused — the previous configuration (`q0`, `p0`,
 /// `r0`) is restored, so NaN is never streamed to a robot.
 pub(crate) fn finish_cycle(
-    model: &crate::model::RobotModel,
-    state: &mut crate::model::RobotState,
+    model: &wbc_model::RobotModel,
+    state: &mut wbc_model::RobotState,
     q0: &[f64],
     (p0, r0): (Vector3<f64>, Matrix3<f64>),
     dt: f64,
     clamped: &mut usize,
-) -> Result<(), crate::ik::IkError> {
+) -> Result<(), wbc_model::ik::IkError> {
     for (j, jt) in model.joints.iter().enumerate() {
         let max = jt.velocity_limit * dt;
         let d = state.q[j] - q0[j];
@@ -263,7 +263,7 @@ pub(crate) fn finish_cycle(
         state.base_pos = p0;
         state.base_rot = r0;
         state.q.copy_from_slice(q0);
-        return Err(crate::ik::IkError::NonFinite);
+        return Err(wbc_model::ik::IkError::NonFinite);
     }
     Ok(())
 }
@@ -280,7 +280,7 @@ pub(crate) fn column_weight(c: usize, base_rotation_weight: f64) -> f64 {
 
 /// A W Aᵀ with W the column weights of [`column_weight`].
 pub(crate) fn weighted_gram(
-    a: &crate::kinematics::Matrix6xN,
+    a: &wbc_model::kinematics::Matrix6xN,
     base_rotation_weight: f64,
 ) -> Matrix6<f64> {
     let mut aat = Matrix6::zeros();

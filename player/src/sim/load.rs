@@ -7,7 +7,7 @@ use mujoco_rs::prelude::{MjModel, MjModelError};
 use mujoco_rs::wrappers::MjVfs;
 
 use super::SimError;
-use crate::assets::{self, Asset};
+use wbc_model::assets::{self, Asset};
 
 /// MuJoCo's whole message for a model it refuses. mujoco-rs keeps only the first 99 bytes of
 /// it, which cuts MuJoCo's line numbers off, so on failure we ask MuJoCo once more with room.
@@ -72,7 +72,7 @@ pub fn load_file(path: &Path) -> Result<MjModel, SimError> {
     })
 }
 
-/// Loads a bundled scene (see [`crate::assets`]) from memory, with the other bundled files
+/// Loads a bundled scene (see [`wbc_model::assets`]) from memory, with the other bundled files
 /// available to its `<include>`s.
 pub fn load_bundled(scene: Asset) -> Result<MjModel, SimError> {
     let err = |message: String| SimError::Load {

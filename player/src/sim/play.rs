@@ -25,9 +25,9 @@ use super::robot::SimRobot;
 use super::scene::{LATCH_DECAY_M, LATCH_FORCE_N, MAX_OBJECT_MASS_KG, SceneSetup, need};
 pub use super::scene::{ObjectMass, Scene};
 use super::stand::FALLEN_WAIST_HEIGHT_M;
-use crate::assets;
-use crate::model::{RobotModel, RobotState};
 use crate::play::{ControlError, Controller, ControllerOptions};
+use wbc_model::assets;
+use wbc_model::{RobotModel, RobotState};
 
 /// Name of the log's last metadata record: the play's summary, field by field (JSON values).
 pub const SUMMARY_METADATA: &str = "wbc.play.summary";

@@ -17,7 +17,7 @@ use mujoco_rs::prelude::{MjModel, MjtObjBase};
 use nalgebra::Vector3;
 use serde::Serialize;
 use wbc_compiler::balance::{Contact, ConvexPolygon, GzmpInput};
-use wbc_compiler::plan::{PlanOptions, plan};
+use wbc_compiler::compile::{CompileError, CompileOptions, MotionPlan, Robot, compile_spec};
 use wbc_compiler::task::TaskSpec;
 use wbc_compiler::trajectory::Sample;
 
@@ -30,10 +30,10 @@ use super::play::PlayError;
 use super::robot::SimRobot;
 use super::scene::{ObjectMass, Scene, need};
 use super::stand::FALLEN_WAIST_HEIGHT_M;
-use crate::model::{RobotModel, RobotState};
 use crate::play::{Controller, ControllerOptions};
 use crate::probe::estimate::Estimate;
 use crate::probe::{Measurement, ProbeConfig, ProbeOutcome, ProbePhase, Prober};
+use wbc_model::{RobotModel, RobotState};
 
 /// How far beyond the template's contact point the object's face is placed [m]: the hands find
 /// it by feel (the guarded move), not by the plan.
@@ -176,22 +176,27 @@ pub fn probe(
         .into());
     }
     let robot_model = RobotModel::hrp4();
-    let desc = crate::model::describe(&robot_model, crate::assets::HRP4.text, &spec.initial_key)
-        .map_err(|e| PlayError::Incompatible(e.to_string()))?;
-    let feet = wbc_compiler::plan::stance_feet(spec, &desc);
-    let lean =
-        crate::model::lean_available(&robot_model, &spec.initial_key, feet, spec.com.height_m)
-            .map_err(|e| PlayError::Incompatible(e.to_string()))?;
-    let opts = PlanOptions {
-        com_x_range_m: Some(lean),
-        ..Default::default()
-    };
+    let robot = Robot::hrp4();
     // The approach: the template's, for a negligible force, so that the CoM does not lean in
     // anticipation of a force the probe has yet to measure (a preview controller would).
     let mut approach = spec.clone();
     approach.object.force_n = Some(0.01);
-    let plan_a = plan(&approach, &desc, &opts)
-        .map_err(|e| PlayError::Incompatible(format!("the template task: {e}")))?;
+    let approach = compile_spec(
+        &approach,
+        &setup.template_source,
+        "the template task",
+        &robot,
+        &CompileOptions::default(),
+    )
+    .map_err(|e| PlayError::Incompatible(e.to_string()))?;
+    let Some(MotionPlan {
+        traj: plan_a,
+        com_x_range: lean,
+        ..
+    }) = approach.motion().cloned()
+    else {
+        unreachable!("a push task compiles to a motion")
+    };
     let dt = spec.dt_s;
     let n_approach = (spec.phases.approach_s / dt).round() as usize;
     let contact = plan_a.samples.get(n_approach).copied().ok_or_else(|| {
@@ -480,8 +485,15 @@ pub fn probe(
             );
             let (text, learned) = learned_task(setup, &e, breakaway_force_n, &prober, &report)?;
             // The fast motion, planned as `wbc compile` would.
-            match plan(&learned, &desc, &opts) {
-                Ok(p) => {
+            let fast = compile_spec(
+                &learned,
+                &text,
+                "the learned task",
+                &robot,
+                &CompileOptions::default(),
+            );
+            match fast.as_ref().map(|c| c.motion().map(|m| &m.traj)) {
+                Ok(Some(p)) => {
                     let ph = &learned.phases;
                     let fast = p.samples.last().map_or(0.0, |s| s.t);
                     let fast_push = learned.object.t_max_s + ph.move_s + ph.release_s;
@@ -489,6 +501,10 @@ pub fn probe(
                     report.fast_push_s = Some(fast_push);
                     report.speedup = (fast > 0.0).then(|| report.duration_s / fast);
                     report.push_speedup = (fast_push > 0.0).then(|| push_s / fast_push);
+                }
+                Ok(None) => {}
+                Err(CompileError::Plan { source, .. }) => {
+                    report.fast_motion_error = Some(source.to_string())
                 }
                 Err(err) => report.fast_motion_error = Some(err.to_string()),
             }

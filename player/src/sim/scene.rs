@@ -11,8 +11,8 @@ use wbc_compiler::task::{TaskKind, TaskSpec};
 
 use super::SimError;
 use super::play::PlayError;
-use crate::assets::{self, Asset};
-use crate::model::{RobotModel, RobotState};
+use wbc_model::assets::{self, Asset};
+use wbc_model::{RobotModel, RobotState};
 
 /// The scenes `wbc play` knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -370,14 +370,14 @@ pub fn reset<M: ModelType>(
 /// The hands' planned orientation at the contact (as `wbc compile` plans it): the key frame's
 /// right hand turned by `hands.pitch_rad` about y.
 fn plan_contact_rot(spec: &TaskSpec, model: &RobotModel) -> Matrix3<f64> {
-    let mut kin = crate::kinematics::KinematicsData::new(model);
+    let mut kin = wbc_model::kinematics::KinematicsData::new(model);
     let r0 = model
         .keyframe(&spec.initial_key)
         .and_then(|k| RobotState::from_qpos(model, &k.qpos))
         .map(|s| {
-            crate::kinematics::forward_kinematics(model, &s, &mut kin);
+            wbc_model::kinematics::forward_kinematics(model, &s, &mut kin);
             let site = model.site_id("r_hand").unwrap_or(0);
-            crate::kinematics::site_pose(model, &kin, site).1
+            wbc_model::kinematics::site_pose(model, &kin, site).1
         })
         .unwrap_or_else(Matrix3::identity);
     let pitch = nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), spec.hands.pitch_rad);

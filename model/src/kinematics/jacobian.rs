@@ -1,7 +1,7 @@
 use nalgebra::Vector3;
 
 use super::{KinematicsData, Matrix6xN, skew};
-use crate::model::RobotModel;
+use crate::RobotModel;
 
 /// Jacobian of a point fixed to link `link`, at world position `point` [m]: rows are the
 /// point's linear velocity then the link's angular velocity (world), columns ξ_B then the

@@ -16,7 +16,7 @@ pub use fk::{forward_kinematics, link_pose, site_pose};
 pub use jacobian::{link_jacobian, point_jacobian};
 pub use momentum::{Momentum, momentum_matrices};
 
-use crate::model::RobotModel;
+use crate::RobotModel;
 
 /// A 3 × (6 + n) matrix.
 pub type Matrix3xN = OMatrix<f64, U3, Dyn>;

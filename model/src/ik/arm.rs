@@ -28,8 +28,8 @@ use super::{
     GeometryError, IkError, Pose, Side, chain, geometry_error, rot_x, rot_y, rot_z, site_in_link,
     wrap,
 };
+use crate::RobotModel;
 use crate::kinematics::skew;
-use crate::model::RobotModel;
 
 /// Joint names after the `R_`/`L_` prefix, shoulder to wrist.
 pub const JOINTS: [&str; 7] = [

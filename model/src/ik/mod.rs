@@ -14,7 +14,7 @@ pub mod numeric;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::model::RobotModel;
+use crate::RobotModel;
 
 /// A rigid transform: position [m] and orientation.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,6 +1,6 @@
 use nalgebra::{Matrix3, Vector3};
 
-use super::RobotModel;
+use crate::RobotModel;
 
 /// The configuration of the robot in one control cycle: floating-base pose and joint angles.
 #[derive(Debug, Clone, PartialEq)]

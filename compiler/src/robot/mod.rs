@@ -1,8 +1,11 @@
-//! What the planner needs to know about the robot. Built by the caller from the robot model
-//! (the `wbc` binary reads the MJCF with the player's model and kinematics), so the planner
-//! itself stays free of any model format.
+//! What the planner needs to know about the robot: a [`RobotDescription`] made from the
+//! robot model ([`describe`]) and the CoM lean its legs allow ([`lean_available`]).
+
+mod describe;
 
 use nalgebra::{Vector2, Vector3};
+
+pub use describe::{DescribeError, describe, lean_available};
 
 /// A sole's contact outline: a rectangle in the sole frame (axes aligned with the world when
 /// the foot is flat and not yawed).

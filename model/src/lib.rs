@@ -1,19 +1,27 @@
-//! The robot as the controller sees it: an immutable [`RobotModel`] (kinematic tree, joint
-//! limits, inertias) and the per-cycle [`RobotState`] (base pose, joint angles). Pure Rust, read
-//! from the same MJCF file MuJoCo simulates ([`mjcf`]).
+//! wbc's robot model, shared by the planner and the runtime: an immutable [`RobotModel`]
+//! (kinematic tree, joint limits, inertias) and the per-cycle [`RobotState`] (base pose, joint
+//! angles), read from the same MJCF file MuJoCo simulates ([`mjcf`]), with the algorithms over
+//! them as free functions, as in Pinocchio. Pure Rust, no MuJoCo.
+//!
+//! - [`mjcf`]: our MJCF-subset reader.
+//! - [`kinematics`]: forward kinematics, Jacobians, the momentum matrices of RMC.
+//! - [`ik`]: closed-form arm (7-DoF, arm angle) and leg (6-DoF) IK, and the iterative baseline.
+//! - [`assets`]: the bundled HRP-4 model and scenes, compiled into the binary.
+//! - [`workloads`]: seeded IK problems and whole-body states, shared by benches and tests.
 //!
 //! Conventions: lengths in metres, angles in radians, masses in kilograms, inertias in kg m²;
 //! world frame z up. Links are ordered parent before child, link 0 is the floating base.
 
+pub mod assets;
+pub mod ik;
+pub mod kinematics;
 pub mod mjcf;
 mod state;
+pub mod workloads;
 
 use nalgebra::{Matrix3, Vector3};
 
 pub use mjcf::MjcfError;
-
-mod describe;
-pub use describe::{DescribeError, describe, lean_available};
 pub use state::RobotState;
 
 /// A rigid body of the tree.

@@ -1,11 +1,11 @@
-//! Criterion benches of planning: `cargo bench -p wbc-player --bench compile`.
+//! Criterion benches of planning: `cargo bench -p wbc-compiler --bench compile`.
 //! (`wbc bench compile` measures the same and reports peak memory.)
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use wbc_compiler::bundled;
 use wbc_compiler::plan::{self, Solver};
-use wbc_player::bench;
 
 fn planning(c: &mut Criterion) {
     for (dt, solver, label) in [
@@ -21,7 +21,7 @@ fn planning(c: &mut Criterion) {
         ),
         (0.005, Solver::Qp, "plan push_box_10kg, QP, dt = 5 ms"),
     ] {
-        let (spec, desc, mut opts) = bench::compile_inputs(dt);
+        let (spec, desc, mut opts) = bundled::push_box_10kg_plan_inputs(dt);
         opts.solver = solver;
         let mut group = c.benchmark_group("compile");
         if solver == Solver::Qp || dt < 0.005 {

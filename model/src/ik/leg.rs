@@ -17,7 +17,7 @@ use super::{
     GeometryError, IkError, Pose, Side, chain, geometry_error, rot_x, rot_y, rot_z, site_in_link,
     wrap,
 };
-use crate::model::RobotModel;
+use crate::RobotModel;
 
 /// Joint names after the `R_`/`L_` prefix, hip to ankle.
 pub const JOINTS: [&str; 6] = ["HIP_Y", "HIP_R", "HIP_P", "KNEE_P", "ANKLE_P", "ANKLE_R"];

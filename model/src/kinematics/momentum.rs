@@ -1,7 +1,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{KinematicsData, Matrix3xN, skew};
-use crate::model::RobotModel;
+use crate::RobotModel;
 
 /// The momentum matrices of thesis Eq. (1):
 /// P = m v_B − m [r_B→C]× ω_B + M_θ θ̇ and L = Ĩ ω_B + H_θ θ̇, with L about the whole-body CoM.

@@ -1,20 +1,20 @@
-//! Criterion benches of the kinematics hot paths: `cargo bench -p wbc-player --bench ik`.
+//! Criterion benches of the kinematics hot paths: `cargo bench -p wbc-model --bench ik`.
 //! (`wbc bench ik` measures the same workloads and adds the iterative baseline's accuracy.)
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use wbc_player::bench;
-use wbc_player::ik::{arm, leg, numeric};
-use wbc_player::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
-use wbc_player::model::RobotModel;
+use wbc_model::RobotModel;
+use wbc_model::ik::{arm, leg, numeric};
+use wbc_model::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
+use wbc_model::workloads;
 
 fn kinematics(c: &mut Criterion) {
     let model = RobotModel::hrp4();
-    let (ga, gl) = bench::hrp4_limbs(&model);
-    let arms = bench::arm_problems(&ga, 256, 0.05, 1);
-    let legs = bench::leg_problems(&gl, 256, 0.05, 2);
-    let states = bench::states(&model, 256, 3);
+    let (ga, gl) = workloads::hrp4_limbs(&model);
+    let arms = workloads::arm_problems(&ga, 256, 0.05, 1);
+    let legs = workloads::leg_problems(&gl, 256, 0.05, 2);
+    let states = workloads::states(&model, 256, 3);
 
     let mut i = 0;
     c.bench_function("arm IK, closed form", |b| {

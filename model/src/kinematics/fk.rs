@@ -1,7 +1,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{KinematicsData, skew};
-use crate::model::{RobotModel, RobotState};
+use crate::{RobotModel, RobotState};
 
 /// Rotation by `angle` about the unit `axis` (Rodrigues).
 fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {

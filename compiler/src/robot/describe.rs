@@ -1,12 +1,12 @@
-//! The robot as the planner sees it ([`wbc_compiler::robot::RobotDescription`]), and how far
-//! its CoM can lean with the feet planted, both from the model and its kinematics.
+//! The robot as the planner sees it ([`RobotDescription`]), and how far its CoM can lean with
+//! the feet planted, both from the model and its kinematics.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
-use wbc_compiler::robot::{HandPose, RobotDescription, SoleOutline};
+use wbc_model::ik::{Pose, Side, leg};
+use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use wbc_model::{RobotModel, RobotState};
 
-use super::{RobotModel, RobotState};
-use crate::ik::{Pose, Side, leg};
-use crate::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use super::{HandPose, RobotDescription, SoleOutline};
 
 /// Why the model cannot be described for planning.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -27,7 +27,7 @@ pub enum DescribeError {
     },
     /// The leg geometry does not fit the closed-form IK.
     #[error("leg geometry: {0}")]
-    Leg(#[from] crate::ik::GeometryError),
+    Leg(#[from] wbc_model::ik::GeometryError),
 }
 
 fn missing(kind: &'static str, name: &str) -> DescribeError {
@@ -92,7 +92,7 @@ pub fn describe(
     }
     Ok(RobotDescription {
         model_name: model.name.clone(),
-        model_sha256: wbc_compiler::mcap_io::sha256_hex(model_text.as_bytes()),
+        model_sha256: crate::mcap_io::sha256_hex(model_text.as_bytes()),
         mass_kg: model.mass,
         soles,
         initial_feet: feet,

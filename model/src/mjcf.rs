@@ -10,7 +10,7 @@ use std::path::Path;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use roxmltree::{Document, Node};
 
-use super::{Joint, Link, RobotModel, Site};
+use crate::{Joint, Link, RobotModel, Site};
 
 /// Why an MJCF file could not be read as a robot model.
 #[derive(Debug, thiserror::Error)]
@@ -274,7 +274,7 @@ impl<'a> Reader<'a> {
                             )?);
                             let pos = self.vec3(child, "pos")?.unwrap_or_else(Vector3::zeros);
                             let rot = self.rotation(child)?;
-                            self.model.boxes.push(super::BoxGeom {
+                            self.model.boxes.push(crate::BoxGeom {
                                 name: name.to_string(),
                                 link: id,
                                 pos,
@@ -496,7 +496,7 @@ pub fn from_str(text: &str) -> Result<RobotModel, MjcfError> {
             .ok()
             .filter(|q| q.len() == 7 + reader.model.joints.len() && q.iter().all(|x| x.is_finite()))
             .ok_or_else(|| reader.err_attr(key, "qpos", text, "7 + one finite number per joint"))?;
-        reader.model.keyframes.push(super::Keyframe {
+        reader.model.keyframes.push(crate::Keyframe {
             name: key.attribute("name").unwrap_or("").to_string(),
             qpos,
         });

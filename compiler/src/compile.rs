@@ -1,0 +1,364 @@
+//! A task → a compiled plan: the one function that `wbc compile`, `wbc bench`, `wbc probe`
+//! and the tests call. It reads the task once, finds its robot model (the task's `model`
+//! path, or the bundled HRP-4 when the default path is not beside the task), describes the
+//! robot for the planner, measures the lean the legs allow, and plans.
+
+use std::path::{Path, PathBuf};
+
+use wbc_model::{RobotModel, assets, mjcf};
+
+use crate::kick::{self, KickSpec, KickTrajectory};
+use crate::mcap_io;
+use crate::plan::{self, PlanError, PlanOptions, Solver};
+use crate::robot::{self, DescribeError, RobotDescription};
+use crate::task::{self, TaskError, TaskSpec};
+use crate::trajectory::Trajectory;
+
+/// How to compile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CompileOptions {
+    /// LQ preview control or the constrained QP.
+    pub solver: Solver,
+    /// A lean beyond what the legs reach is a warning in the plan instead of an error.
+    pub allow_infeasible: bool,
+}
+
+/// A task file's text and where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskSource {
+    /// The TOML text.
+    pub text: String,
+    /// Where it came from, for messages (a path, or a description).
+    pub origin: String,
+    /// The folder that the task's `model` path is relative to.
+    pub dir: PathBuf,
+}
+
+impl TaskSource {
+    /// Reads a task file.
+    pub fn read(path: &Path) -> Result<Self, CompileError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            CompileError::Task(TaskError::Read {
+                path: origin.clone(),
+                message: e.to_string(),
+            })
+        })?;
+        Ok(Self {
+            text,
+            origin,
+            dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        })
+    }
+
+    /// A task given as text (e.g. a probe's template); `model` paths resolve against `dir`.
+    pub fn from_text(text: impl Into<String>, origin: impl Into<String>, dir: &Path) -> Self {
+        Self {
+            text: text.into(),
+            origin: origin.into(),
+            dir: dir.to_path_buf(),
+        }
+    }
+}
+
+/// The robot model a task is planned for: the model, its file's text (hashed into the plan)
+/// and where it was read from.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    /// The model.
+    pub model: RobotModel,
+    /// The MJCF text.
+    pub text: String,
+    /// Where it came from, for messages.
+    pub origin: String,
+}
+
+impl Robot {
+    /// The bundled HRP-4.
+    pub fn hrp4() -> Self {
+        Self {
+            model: RobotModel::hrp4(),
+            text: assets::HRP4.text.to_string(),
+            origin: format!("bundled {}", assets::HRP4.name),
+        }
+    }
+
+    /// The model a task names, relative to `dir`. When the task names the default path and no
+    /// file is there, the bundled HRP-4 (the same file); the second value says so.
+    pub fn for_task(model: &Path, dir: &Path) -> Result<(Self, Option<String>), CompileError> {
+        let path = dir.join(model);
+        let text = match std::fs::read_to_string(&path) {
+            Ok(t) => t,
+            Err(_) if model == Path::new(task::DEFAULT_MODEL) => {
+                let note = format!(
+                    "model: {} not found beside the task; used the bundled HRP-4 model",
+                    path.display()
+                );
+                return Ok((Self::hrp4(), Some(note)));
+            }
+            Err(e) => {
+                return Err(CompileError::ModelRead {
+                    model: model.to_path_buf(),
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                });
+            }
+        };
+        let origin = path.display().to_string();
+        let model = mjcf::from_str(&text).map_err(|e| CompileError::Model {
+            path: origin.clone(),
+            message: e.to_string(),
+        })?;
+        Ok((
+            Self {
+                model,
+                text,
+                origin,
+            },
+            None,
+        ))
+    }
+
+    /// The robot as the planner sees it, at key frame `key`.
+    pub fn describe(&self, key: &str) -> Result<RobotDescription, CompileError> {
+        robot::describe(&self.model, &self.text, key).map_err(|e| self.describe_error(e))
+    }
+
+    fn describe_error(&self, e: DescribeError) -> CompileError {
+        CompileError::Model {
+            path: self.origin.clone(),
+            message: e.to_string(),
+        }
+    }
+}
+
+/// Why a task did not compile. Each names the file at fault.
+#[derive(Debug, thiserror::Error)]
+pub enum CompileError {
+    /// The task file: unreadable, malformed or out of range.
+    #[error(transparent)]
+    Task(#[from] TaskError),
+    /// The model file named by the task cannot be read.
+    #[error("model = {model:?}: cannot read {path}: {message}")]
+    ModelRead {
+        /// The task's `model` value.
+        model: PathBuf,
+        /// The path looked at.
+        path: String,
+        /// What the OS said.
+        message: String,
+    },
+    /// The model cannot be read or described for planning.
+    #[error("model {path}: {message}")]
+    Model {
+        /// The model file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The legs cannot hold the stance at the task's CoM height.
+    #[error("{task}: stance and com.height_m = {z_com_m} m: {source}")]
+    Stance {
+        /// The task.
+        task: String,
+        /// The CoM height asked for [m].
+        z_com_m: f64,
+        /// The cause.
+        source: DescribeError,
+    },
+    /// The planner found no plan.
+    #[error("{task}: {source}")]
+    Plan {
+        /// The task.
+        task: String,
+        /// The cause.
+        source: PlanError,
+    },
+    /// Writing the plan's bytes.
+    #[error("writing the plan: {0}")]
+    Encode(String),
+}
+
+/// A compiled push or pull plan and what it was made from.
+#[derive(Debug, Clone)]
+pub struct MotionPlan {
+    /// The spec.
+    pub spec: TaskSpec,
+    /// The plan.
+    pub traj: Trajectory,
+    /// The CoM x range the legs reach (min, max) [m].
+    pub com_x_range: (f64, f64),
+    /// With the QP solver: the LQ plan of the same task, to compare with.
+    pub lq: Option<Trajectory>,
+}
+
+/// What a task compiled to.
+#[derive(Debug, Clone)]
+pub enum Plan {
+    /// A push or pull.
+    Motion(Box<MotionPlan>),
+    /// The RMC experiment's kick.
+    Kick {
+        /// The spec.
+        spec: Box<KickSpec>,
+        /// The references.
+        traj: KickTrajectory,
+    },
+}
+
+/// A compiled task: the plan, the robot it is for, the task's source.
+#[derive(Debug, Clone)]
+pub struct Compiled {
+    /// The task's TOML text, recorded in the file.
+    pub source: String,
+    /// The robot as the planner saw it.
+    pub robot: RobotDescription,
+    /// The plan.
+    pub plan: Plan,
+    /// Notes for the user (the bundled model used, the LQ plan's ZMP near the edge, …).
+    pub warnings: Vec<String>,
+}
+
+impl Compiled {
+    /// The push or pull plan, if this is one.
+    pub fn motion(&self) -> Option<&MotionPlan> {
+        match &self.plan {
+            Plan::Motion(m) => Some(m),
+            Plan::Kick { .. } => None,
+        }
+    }
+
+    /// The task's name.
+    pub fn name(&self) -> &str {
+        match &self.plan {
+            Plan::Motion(m) => &m.spec.name,
+            Plan::Kick { spec, .. } => &spec.name,
+        }
+    }
+
+    /// Control period [s], samples, duration [s].
+    pub fn timing(&self) -> (f64, usize, f64) {
+        match &self.plan {
+            Plan::Motion(m) => (
+                m.traj.dt,
+                m.traj.samples.len(),
+                m.traj.samples.last().map_or(0.0, |s| s.t),
+            ),
+            Plan::Kick { traj, .. } => (
+                traj.dt,
+                traj.samples.len(),
+                traj.samples.last().map_or(0.0, |s| s.t),
+            ),
+        }
+    }
+
+    /// The MCAP file's bytes (deterministic).
+    pub fn to_bytes(&self) -> Result<Vec<u8>, CompileError> {
+        match &self.plan {
+            Plan::Motion(m) => mcap_io::to_bytes(&m.spec, &self.source, &self.robot, &m.traj),
+            Plan::Kick { spec, traj } => kick::to_bytes(spec, &self.source, &self.robot, traj),
+        }
+        .map_err(CompileError::Encode)
+    }
+}
+
+/// Compiles a task: a push or pull (`kind = "push"`/`"pull"`) or a kick.
+pub fn compile(task: &TaskSource, opts: &CompileOptions) -> Result<Compiled, CompileError> {
+    if task::kind_of(&task.text, &task.origin)? == "kick" {
+        let spec = KickSpec::from_toml(&task.text, &task.origin)?;
+        let (robot, note) = Robot::for_task(&spec.model, &task.dir)?;
+        let desc = robot.describe(&spec.initial_key)?;
+        let traj = kick::plan(&spec, &desc);
+        return Ok(Compiled {
+            source: task.text.clone(),
+            robot: desc,
+            plan: Plan::Kick {
+                spec: Box::new(spec),
+                traj,
+            },
+            warnings: note.into_iter().collect(),
+        });
+    }
+    let spec = TaskSpec::from_toml(&task.text, &task.origin)?;
+    let (robot, note) = Robot::for_task(&spec.model, &task.dir)?;
+    let mut c = compile_spec(&spec, &task.text, &task.origin, &robot, opts)?;
+    if let (Some(note), Plan::Motion(m)) = (note, &mut c.plan) {
+        // Recorded in the file's warnings too: the plan says which model it was made for.
+        m.traj.warnings.push(note.clone());
+        c.warnings.push(note);
+    }
+    Ok(c)
+}
+
+/// Compiles a parsed push or pull spec for `robot`; `source` is recorded in the file and
+/// `origin` names the task in messages.
+pub fn compile_spec(
+    spec: &TaskSpec,
+    source: &str,
+    origin: &str,
+    robot: &Robot,
+    opts: &CompileOptions,
+) -> Result<Compiled, CompileError> {
+    let desc = robot.describe(&spec.initial_key)?;
+    let feet = plan::stance_feet(spec, &desc);
+    let range = robot::lean_available(&robot.model, &spec.initial_key, feet, spec.com.height_m)
+        .map_err(|source| CompileError::Stance {
+            task: origin.to_string(),
+            z_com_m: spec.com.height_m,
+            source,
+        })?;
+    let plan_err = |source| CompileError::Plan {
+        task: origin.to_string(),
+        source,
+    };
+    let traj =
+        plan_within(spec, &desc, opts.solver, range, opts.allow_infeasible).map_err(plan_err)?;
+    // The QP plan is compared with the thesis's LQ plan of the same task.
+    let lq = match opts.solver {
+        Solver::Lq => None,
+        Solver::Qp => Some(plan_within(spec, &desc, Solver::Lq, range, true).map_err(plan_err)?),
+    };
+    let warnings = traj.warnings.clone();
+    Ok(Compiled {
+        source: source.to_string(),
+        robot: desc,
+        plan: Plan::Motion(Box::new(MotionPlan {
+            spec: spec.clone(),
+            traj,
+            com_x_range: range,
+            lq,
+        })),
+        warnings,
+    })
+}
+
+/// Plans with the CoM kept within `range`; with `allow_infeasible`, a lean beyond it plans
+/// anyway with the error as a warning in the trajectory.
+fn plan_within(
+    spec: &TaskSpec,
+    desc: &RobotDescription,
+    solver: Solver,
+    range: (f64, f64),
+    allow_infeasible: bool,
+) -> Result<Trajectory, PlanError> {
+    let opts = PlanOptions {
+        solver,
+        com_x_range_m: Some(range),
+    };
+    match plan::plan(spec, desc, &opts) {
+        Err(e @ PlanError::InfeasibleLean { .. }) if allow_infeasible => {
+            let mut t = plan::plan(
+                spec,
+                desc,
+                &PlanOptions {
+                    solver,
+                    com_x_range_m: None,
+                },
+            )?;
+            t.warnings
+                .push(format!("compiled with --allow-infeasible: {e}"));
+            Ok(t)
+        }
+        other => other,
+    }
+}
