@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use common::{repo, wbc};
 
 use wbc_compiler::stream::ReferenceStream;
-use wbc_player::play::ControllerOptions;
+use wbc_player::control::ControllerOptions;
 use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Played, Scene, play};
 
 fn scratch(name: &str) -> PathBuf {

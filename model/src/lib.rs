@@ -24,6 +24,10 @@ use nalgebra::{Matrix3, Vector3};
 pub use mjcf::MjcfError;
 pub use state::RobotState;
 
+/// Standard gravity g [m/s²]: the one value the planner, the balance analysis and the
+/// controller use.
+pub const G: f64 = 9.80665;
+
 /// A rigid body of the tree.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Link {

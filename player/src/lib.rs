@@ -1,7 +1,9 @@
 //! The runtime half of wbc.
 //!
 //! - [`rmc`]: Resolved Momentum Control (the thesis's analytic method, the original Jacobian one).
-//! - [`play`]: the controller (pure Rust): references → hand commands → RMC → joint targets.
+//! - [`control`]: the controller: references → hand commands → RMC → joint targets.
+//! - [`plant`]: the seam to the robot or its simulation ([`plant::Plant`]).
+//! - [`runtime`]: the one play loop over a plant, for `wbc play` and `wbc probe`.
 //! - [`probe`]: the probe's phases and the mass/friction fit.
 //! - [`bench`]: workloads for `wbc bench`.
 //! - [`sim`] (feature `mujoco`, on by default): the MuJoCo adapter. It is the only module that
@@ -9,8 +11,10 @@
 //!   real robot.
 
 pub mod bench;
-pub mod play;
+pub mod control;
+pub mod plant;
 pub mod probe;
 pub mod rmc;
+pub mod runtime;
 #[cfg(feature = "mujoco")]
 pub mod sim;

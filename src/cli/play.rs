@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use wbc_compiler::mcap_io;
 use wbc_compiler::stream::ReferenceStream;
-use wbc_player::play::ControllerOptions;
+use wbc_player::control::ControllerOptions;
 use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Scene, play};
 
 use super::{Outcome, emit, emit_json};
@@ -165,7 +165,7 @@ fn opt(v: Option<f64>, unit: &str, digits: usize) -> String {
 fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
     let mut o = String::new();
     w!(o, "task                {} on scene {}", s.task, s.scene);
-    match (s.scene, s.object_mass_kg) {
+    match (s.scene.as_str(), s.object_mass_kg) {
         ("push_box" | "force_sensor", Some(m)) => w!(
             o,
             "object              {m} kg, friction {}",

@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use wbc_compiler::mcap_io;
 use wbc_compiler::task::TaskSpec;
-use wbc_player::sim::probe::{ProbeReport, ProbeSetup, probe};
+use wbc_player::probe::ProbeReport;
+use wbc_player::sim::probe::{ProbeSetup, probe};
 use wbc_player::sim::scene::Scene;
 
 use super::{Outcome, emit, emit_json};

@@ -114,7 +114,8 @@ pub fn run(args: RenderArgs) -> Result<Outcome> {
     prepare_model(&mut setup.model, &opts.picture)?;
     let model = &setup.model;
     let mut data = model.make_data();
-    scene::reset(model, &mut data, &spec, setup.object.as_ref())?;
+    let key = scene::key_id(model, &spec.initial_key)?;
+    scene::reset(&mut data, key, &spec.initial_key, setup.object.as_ref())?;
     let phases: Vec<(String, f64, f64)> = serde_json::from_str::<
         Vec<wbc_compiler::trajectory::Phase>,
     >(meta.get("phases").map_or("[]", String::as_str))

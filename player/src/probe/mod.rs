@@ -20,6 +20,12 @@
 //!   7. return: the hands back to where they first touched, then the CoM over the feet.
 
 pub mod estimate;
+pub mod references;
+pub mod report;
+pub mod run;
+
+pub use report::ProbeReport;
+pub use run::{ProbeError, ProbeTask, probe};
 
 use estimate::{Estimate, G, LowPass, SlideSample};
 

@@ -1,4 +1,5 @@
-//! What the simulation measures on HRP-4: contact with the floor, the support polygon, the ZMP.
+//! What the simulation measures on HRP-4: contact with the floor, the support polygon, the
+//! sensors (foot and wrist force/torque), the ZMP.
 
 use mujoco_rs::prelude::MjData;
 use mujoco_rs::wrappers::mj_model::traits::ModelType;
@@ -7,8 +8,7 @@ use wbc_compiler::balance::{BalanceError, ConvexPolygon, Wrench, zmp_on_plane};
 
 use super::robot::{Foot, SimRobot};
 
-/// Below this total vertical ground force the feet are taken as unloaded [N].
-pub const MIN_SUPPORT_FORCE_N: f64 = 1.0;
+pub use crate::runtime::balance::MIN_SUPPORT_FORCE_N;
 
 fn mat3(m: &[f64; 9]) -> Matrix3<f64> {
     // MuJoCo stores 3×3 matrices row-major.
@@ -202,31 +202,4 @@ impl WristSensors {
             })
         })
     }
-}
-
-/// The generalized ZMP (Harada et al. 2006) and its region, with the support polygon's
-/// vertices on the floor and `hands` (point, inward normal of the surface they press on) as the
-/// contacts. `contacts` is scratch space (no allocation once it has grown). `None` when the
-/// analysis fails (no support, a degenerate hull).
-pub fn gzmp_with_hands(
-    contacts: &mut Vec<wbc_compiler::balance::Contact>,
-    polygon: &ConvexPolygon,
-    floor_z: f64,
-    hands: impl Iterator<Item = (Vector3<f64>, Vector3<f64>)>,
-    input: &wbc_compiler::balance::GzmpInput,
-) -> Option<wbc_compiler::balance::GzmpAnalysis> {
-    use wbc_compiler::balance::{Contact, RegionOptions, analyze};
-    contacts.clear();
-    contacts.extend(
-        polygon
-            .vertices()
-            .iter()
-            .map(|v| Contact::floor(Vector3::new(v.x, v.y, floor_z))),
-    );
-    contacts.extend(hands.map(|(point, normal)| Contact { point, normal }));
-    let opts = RegionOptions {
-        floor_z,
-        ..RegionOptions::default()
-    };
-    analyze(contacts, input, &opts).ok()
 }

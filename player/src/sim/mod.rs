@@ -4,13 +4,21 @@
 //! - [`info`]: what a model contains (`wbc model info`).
 //! - [`robot`]: the named parts of HRP-4 that the simulation reads (feet, sensors, waist).
 //! - [`measure`]: what the simulation measures from those parts (ZMP, support polygon, falls).
-//! - [`play`]: a compiled plan played through the controller against a scene (`wbc play`).
+//! - [`plant`]: HRP-4 in a scene as the play loop's [`crate::plant::Plant`].
+//! - [`objects`]: the scenes' objects and their behaviour (box, door latch and hook).
+//! - [`scene`]: which scene, and where its object goes.
+//! - [`play`]: `wbc play` against a scene: the scene set up, then the play loop.
+//! - [`probe`]: `wbc probe` against a scene (the probe's model changes, then the loop).
+//! - [`imu`]: the base attitude from the gyro.
+//! - [`render`], [`record`]: pictures of runs.
 //! - [`stand`]: HRP-4 holding a key-frame posture (`wbc sim stand`).
 
 pub mod imu;
 pub mod info;
 pub mod load;
 pub mod measure;
+pub mod objects;
+pub mod plant;
 pub mod play;
 pub mod probe;
 pub mod record;
@@ -20,6 +28,7 @@ pub mod scene;
 pub mod stand;
 
 pub use mujoco_rs::prelude::{MjData, MjModel};
+pub use plant::MujocoPlant;
 
 /// Errors of the simulation adapter. Each names the file, element or argument at fault.
 #[derive(Debug, thiserror::Error)]
@@ -69,6 +78,16 @@ pub enum SimError {
         value: String,
         /// The names allowed.
         allowed: String,
+    },
+    /// A control period the physics cannot step by.
+    #[error(
+        "dt_s = {period} s: the control period must be a multiple of the physics step {physics_dt} s, at most 0.05 s"
+    )]
+    Period {
+        /// The plan's control period [s].
+        period: f64,
+        /// The model's physics step [s].
+        physics_dt: f64,
     },
     /// The simulation produced a non-finite state (it diverged).
     #[error("the simulation diverged at t = {time_s:.4} s (non-finite state)")]

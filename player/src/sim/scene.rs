@@ -10,6 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use wbc_compiler::task::{TaskKind, TaskSpec};
 
 use super::SimError;
+use super::objects::{Door, SceneObject, SlidingBox};
 use super::play::PlayError;
 use wbc_model::assets::{self, Asset};
 use wbc_model::{RobotModel, RobotState};
@@ -87,37 +88,31 @@ pub enum ObjectMass {
 
 /// Largest box mass accepted [kg] (heavier: use `inf`).
 pub const MAX_OBJECT_MASS_KG: f64 = 1000.0;
-/// The latch's holding force (thesis §6.2.2: 1.5 kgf) [N].
-pub const LATCH_FORCE_N: f64 = 1.5 * 9.80665;
-/// The opening gap over which the latch force falls by e [m].
-pub const LATCH_DECAY_M: f64 = 0.003;
-
-/// The scene's object, resolved.
-pub struct Object {
-    pub body: usize,
-    /// Start of its joints in qpos (slides x, y, z; or the hinge).
-    pub qpos_adr: usize,
-    pub dof_adr: usize,
-    /// The hook (fridge), in the equality list.
-    pub eq: Option<usize>,
-    /// The measuring box's force sensor address in sensordata.
-    pub sensor_adr: Option<usize>,
-    pub start: Vector3<f64>,
-}
-
+/// Resolves a named element of the scene, or says which one is missing and what for.
 pub fn need(
     model: &MjModel,
     kind: MjtObjBase,
     label: &'static str,
     name: &str,
+    why: &'static str,
 ) -> Result<usize, SimError> {
     model
         .name_to_id(kind, name)
         .ok_or_else(|| SimError::Missing {
             kind: label,
             name: name.to_string(),
-            why: "the scene's object",
+            why,
         })
+}
+
+/// [`need`] for the scene's object.
+fn need_object(
+    model: &MjModel,
+    kind: MjtObjBase,
+    label: &'static str,
+    name: &str,
+) -> Result<usize, SimError> {
+    need(model, kind, label, name, "the scene's object")
 }
 
 /// How far ahead of the hand site the hand's geoms reach along `forward` (world) when the
@@ -180,15 +175,11 @@ pub struct SceneSetup {
     /// The model.
     pub model: MjModel,
     /// The object, when the scene has one.
-    pub object: Option<Object>,
+    pub object: Option<SceneObject>,
     /// The box's mass [kg] (`None`: fixed, or no box).
     pub object_mass: Option<f64>,
     /// Box–floor friction coefficient (`None`: no box).
     pub friction: Option<f64>,
-    /// Distance from the door's hinge to the handle [m] (0 without a door).
-    pub hinge_radius: f64,
-    /// +1 when the door opens towards positive hinge angles, −1 otherwise.
-    pub door_opening: f64,
 }
 
 impl SceneSetup {
@@ -227,15 +218,15 @@ pub fn prepare_loaded(
     let door_opening = spec.arc.as_ref().map_or(1.0, |a| a.angle_rad.signum());
     let object = match scene {
         Scene::PushBox | Scene::ForceSensor => {
-            let body = need(&model, MjtObjBase::mjOBJ_BODY, "body", "object")?;
-            let geom = need(&model, MjtObjBase::mjOBJ_GEOM, "geom", "object")?;
-            let jx = need(&model, MjtObjBase::mjOBJ_JOINT, "joint", "object_x")?;
-            let jy = need(&model, MjtObjBase::mjOBJ_JOINT, "joint", "object_y")?;
+            let body = need_object(&model, MjtObjBase::mjOBJ_BODY, "body", "object")?;
+            let geom = need_object(&model, MjtObjBase::mjOBJ_GEOM, "geom", "object")?;
+            let jx = need_object(&model, MjtObjBase::mjOBJ_JOINT, "joint", "object_x")?;
+            let jy = need_object(&model, MjtObjBase::mjOBJ_JOINT, "joint", "object_y")?;
             // Where the hands' fronts are at the contact.
             let contact_rot = plan_contact_rot(spec, &robot_model);
             let forward = Vector3::new(spec.kind.sign(), 0.0, 0.0);
-            let wrist = need(&model, MjtObjBase::mjOBJ_BODY, "body", "r_wrist")?;
-            let site = need(&model, MjtObjBase::mjOBJ_SITE, "site", "r_hand")?;
+            let wrist = need_object(&model, MjtObjBase::mjOBJ_BODY, "body", "r_wrist")?;
+            let site = need_object(&model, MjtObjBase::mjOBJ_SITE, "site", "r_hand")?;
             let reach = hand_reach(&model, wrist, site, &contact_rot, &forward);
             let half = model.geom_size()[geom];
             let plate = model
@@ -283,25 +274,23 @@ pub fn prepare_loaded(
             let sensor_adr = model
                 .name_to_id(MjtObjBase::mjOBJ_SENSOR, "object_force")
                 .map(|s| model.sensor_adr()[s] as usize);
-            Some(Object {
+            Some(SceneObject::Box(SlidingBox {
                 body,
                 qpos_adr: model.jnt_qposadr()[jx] as usize,
-                dof_adr: model.jnt_dofadr()[jx] as usize,
-                eq: None,
-                sensor_adr,
                 start: centre,
-            })
+                sensor_adr,
+            }))
         }
         Scene::Fridge => {
             let arc = spec.arc.as_ref().ok_or_else(|| {
                 PlayError::Incompatible("the fridge scene plays pull plans with an [arc]".into())
             })?;
-            let body = need(&model, MjtObjBase::mjOBJ_BODY, "body", "door")?;
-            let handle = need(&model, MjtObjBase::mjOBJ_BODY, "body", "handle")?;
-            let hinge = need(&model, MjtObjBase::mjOBJ_JOINT, "joint", "door_hinge")?;
-            let hook = need(&model, MjtObjBase::mjOBJ_EQUALITY, "equality", "hook")?;
+            let body = need_object(&model, MjtObjBase::mjOBJ_BODY, "body", "door")?;
+            let handle = need_object(&model, MjtObjBase::mjOBJ_BODY, "body", "handle")?;
+            let hinge = need_object(&model, MjtObjBase::mjOBJ_JOINT, "joint", "door_hinge")?;
+            let hook = need_object(&model, MjtObjBase::mjOBJ_EQUALITY, "equality", "hook")?;
             let y_hand = spec.stance.zmp_m.map_or(0.0, |z| z[1]) - spec.hands.half_width_m;
-            let panel = need(&model, MjtObjBase::mjOBJ_GEOM, "geom", "door")?;
+            let panel = need_object(&model, MjtObjBase::mjOBJ_GEOM, "geom", "door")?;
             model.body_pos_mut()[body] = [arc.hinge_m[0], arc.hinge_m[1], 0.0];
             // The door opens the way the plan turns it; closed is the range's end at 0.
             model.jnt_range_mut()[hinge] = if door_opening > 0.0 {
@@ -318,50 +307,55 @@ pub fn prepare_loaded(
                 y_hand - arc.hinge_m[1],
                 spec.hands.height_m,
             ];
-            Some(Object {
-                body: handle,
+            let hinge_radius = ((spec.hands.contact_x_m - arc.hinge_m[0]).powi(2)
+                + (y_hand - arc.hinge_m[1]).powi(2))
+            .sqrt();
+            Some(SceneObject::Door(Door {
+                handle,
+                start: Vector3::new(spec.hands.contact_x_m, y_hand, spec.hands.height_m),
                 qpos_adr: model.jnt_qposadr()[hinge] as usize,
                 dof_adr: model.jnt_dofadr()[hinge] as usize,
-                eq: Some(hook),
-                sensor_adr: None,
-                start: Vector3::new(spec.hands.contact_x_m, y_hand, spec.hands.height_m),
-            })
+                hook,
+                hinge_radius,
+                opening: door_opening,
+                hooked: false,
+            }))
         }
         Scene::Floor => None,
     };
-    let hinge_radius = spec.arc.as_ref().map_or(0.0, |a| {
-        let y_hand = spec.stance.zmp_m.map_or(0.0, |z| z[1]) - spec.hands.half_width_m;
-        ((spec.hands.contact_x_m - a.hinge_m[0]).powi(2) + (y_hand - a.hinge_m[1]).powi(2)).sqrt()
-    });
-
     Ok(SceneSetup {
         scene,
         model,
         object,
         object_mass,
         friction,
-        hinge_radius,
-        door_opening,
     })
 }
 
-/// Resets `data` to the task's key frame with the object at its placed pose.
+/// The key frame named `key`.
+pub fn key_id(model: &MjModel, key: &str) -> Result<usize, SimError> {
+    need(
+        model,
+        MjtObjBase::mjOBJ_KEY,
+        "key frame",
+        key,
+        "the start posture",
+    )
+}
+
+/// Resets `data` to key frame `key_id` (named `key`) with the object at its placed pose.
 pub fn reset<M: ModelType>(
-    model: &MjModel,
     data: &mut MjData<M>,
-    spec: &TaskSpec,
-    object: Option<&Object>,
-) -> Result<(), PlayError> {
-    let key_id = need(model, MjtObjBase::mjOBJ_KEY, "key frame", &spec.initial_key)?;
+    key_id: usize,
+    key: &str,
+    object: Option<&SceneObject>,
+) -> Result<(), SimError> {
     data.reset_keyframe(key_id).map_err(|e| SimError::Load {
-        path: format!("key frame '{}'", spec.initial_key),
+        path: format!("key frame '{key}'"),
         message: e.to_string(),
     })?;
     if let Some(o) = object {
-        // Slide joints at zero (the key frame knows nothing of the object).
-        for i in 0..3 {
-            data.qpos_mut()[o.qpos_adr + i] = 0.0;
-        }
+        o.reset(data);
     }
     data.forward();
     Ok(())

@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use mujoco_rs::prelude::MjModel;
+use mujoco_rs::prelude::{MjModel, MjtObjBase};
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 use wbc_compiler::balance::ConvexPolygon;
@@ -12,9 +12,8 @@ use super::measure::{
     floor_contacts, floor_height, support_force, support_polygon, zmp_from_sensors,
 };
 use super::robot::SimRobot;
+use crate::runtime::fall::fallen;
 
-/// Below this waist height above the floor the robot has fallen [m].
-pub const FALLEN_WAIST_HEIGHT_M: f64 = 0.5;
 /// Longest simulation `stand` accepts [s].
 pub const MAX_SECONDS: f64 = 3600.0;
 
@@ -97,7 +96,7 @@ pub fn stand(model: &MjModel, cfg: &StandConfig) -> Result<StandReport, SimError
     }
     let robot = SimRobot::resolve(model)?;
     let key = model
-        .name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_KEY, &cfg.key)
+        .name_to_id(MjtObjBase::mjOBJ_KEY, &cfg.key)
         .ok_or_else(|| SimError::Missing {
             kind: "key frame",
             name: cfg.key.clone(),
@@ -144,21 +143,11 @@ pub fn stand(model: &MjModel, cfg: &StandConfig) -> Result<StandReport, SimError
         com_drift = com_drift.max((com - com0).norm());
 
         let contacts = floor_contacts(&data, &robot);
-        if let Some(body) = contacts.other_body {
-            let name = model
-                .id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_BODY, body)
-                .unwrap_or("?");
-            fall = Some((format!("body '{name}' touched the floor"), data.time()));
-        } else if waist.z - floor_z < FALLEN_WAIST_HEIGHT_M {
-            fall = Some((
-                format!(
-                    "waist {:.3} m above the floor, below {FALLEN_WAIST_HEIGHT_M} m",
-                    waist.z - floor_z
-                ),
-                data.time(),
-            ));
-        }
-        if fall.is_some() {
+        let other = contacts
+            .other_body
+            .map(|b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).unwrap_or("?"));
+        if let Some(reason) = fallen(other, waist.z - floor_z) {
+            fall = Some((reason, data.time()));
             break;
         }
 

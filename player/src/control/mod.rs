@@ -1,4 +1,4 @@
-//! `wbc play`'s controller, in pure Rust (no MuJoCo): what would run on the robot.
+//! The controller, in pure Rust (no MuJoCo): what would run on the robot.
 //!
 //! - [`hand`]: hand control by acceleration with the hand-speed limit of Eq. (70).
 //! - [`controller`]: one control cycle — references → hand commands → RMC → joint targets.

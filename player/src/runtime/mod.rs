@@ -1,0 +1,197 @@
+//! The play loop: one loop over a [`Plant`] for everything that drives the robot — a compiled
+//! plan streamed from its file (`wbc play`, [`play`]) or the probe's state machine
+//! (`wbc probe`, [`crate::probe::run`]). Pure Rust: what would run on the robot.
+//!
+//! Each control period: the encoders are read; the [`References`] give the next sample (the
+//! probe's from what the robot measures); the [`Controller`] computes the joint targets; they
+//! are clamped to the joint ranges ([`clamp`]) and sent; the plant steps; the fall test
+//! ([`fall`]) and the [`Observer`] (statistics, the log) see the result.
+//!
+//! - [`balance`]: the ZMP from the foot sensors, the GZMP with the hands as contacts.
+//! - [`fall`]: when the robot has fallen.
+//! - [`clamp`]: joint targets within range.
+//! - [`play`]: `wbc play`'s references, statistics and log.
+
+pub mod balance;
+pub mod clamp;
+pub mod fall;
+pub mod play;
+
+use std::time::Instant;
+
+use wbc_compiler::stream::StreamError;
+use wbc_compiler::trajectory::Sample;
+
+use crate::control::{ControlError, Controller, CycleReport};
+use crate::plant::{Command, Plant, PlantError};
+use fall::{Fall, fallen_in};
+
+/// Why a run stopped before its end.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The reference file.
+    #[error(transparent)]
+    Stream(#[from] StreamError),
+    /// The controller.
+    #[error(transparent)]
+    Control(#[from] ControlError),
+    /// The plant.
+    #[error(transparent)]
+    Plant(#[from] PlantError),
+    /// Writing the log.
+    #[error("log: {0}")]
+    Log(String),
+    /// References with no sample at all.
+    #[error("the reference has no samples")]
+    Empty,
+}
+
+/// Where the references come from.
+pub trait References {
+    /// The sample at t = 0 (the state the robot starts in); `None`: no samples at all.
+    fn first(&mut self) -> Result<Option<Sample>, RunError>;
+    /// The sample for the next period, from what the robot measures now (`plant`'s sensors,
+    /// the `controller`'s odometry); `None`: the run is over.
+    fn next(
+        &mut self,
+        plant: &dyn Plant,
+        controller: &mut Controller,
+    ) -> Result<Option<Sample>, RunError>;
+    /// After the plant has stepped: the period's outcome, for references that learn from it.
+    fn after_cycle(&mut self, _plant: &dyn Plant, _cycle: &Cycle) {}
+}
+
+/// One control period, as the observers see it once the plant has stepped.
+#[derive(Debug, Clone, Copy)]
+pub struct Cycle<'a> {
+    /// The references at the period's start.
+    pub now: &'a Sample,
+    /// The references at its end (the time the plant is at now).
+    pub next: &'a Sample,
+    /// What the controller commanded and measured.
+    pub report: &'a CycleReport,
+    /// The encoders at the period's start [rad].
+    pub encoders: &'a [f64],
+    /// The joint targets sent [rad].
+    pub targets: &'a [f64],
+    /// The controller's compute time [µs].
+    pub controller_us: f64,
+}
+
+/// Sees every period once the plant has stepped (statistics, logs, progress).
+pub trait Observer {
+    /// One period; `fall` is the first fall, if the robot has fallen by now.
+    fn cycle(
+        &mut self,
+        plant: &dyn Plant,
+        cycle: &Cycle,
+        fall: Option<&Fall>,
+    ) -> Result<(), RunError>;
+}
+
+/// How to run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunOptions {
+    /// End the run at the first fall (the probe) instead of playing on (`wbc play`, which
+    /// reports what happened to the end).
+    pub stop_on_fall: bool,
+    /// The hands grasp what they touch while the references say they are in contact (a pull:
+    /// the hook on the handle).
+    pub grasp_on_contact: bool,
+}
+
+/// What the loop itself counted.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunStats {
+    /// Control periods run.
+    pub cycles: u64,
+    /// The first fall.
+    pub fall: Option<Fall>,
+    /// Joint targets clamped to a joint's range before sending.
+    pub joint_limit_clamps: u64,
+    /// Per joint (model order): whether it was clamped before sending.
+    pub clamped_joints: Vec<bool>,
+    /// Joint clamps inside the RMC, summed over the periods.
+    pub rmc_clamped: u64,
+    /// Periods with a limb target out of reach.
+    pub unreachable_cycles: u64,
+    /// The controller's compute time of each period [µs].
+    pub controller_us: Vec<f64>,
+    /// The hands' compliance along x used for the force lead (right, left) [m/N].
+    pub hand_compliance: [f64; 2],
+}
+
+/// Runs `controller` on `plant` with `references` until they end (or the robot falls, with
+/// `opts.stop_on_fall`).
+pub fn run(
+    plant: &mut dyn Plant,
+    controller: &mut Controller,
+    references: &mut dyn References,
+    observer: &mut dyn Observer,
+    opts: &RunOptions,
+) -> Result<RunStats, RunError> {
+    let nq = controller.model().nq();
+    let dt = plant.period();
+    let mut stats = RunStats {
+        clamped_joints: vec![false; nq],
+        ..RunStats::default()
+    };
+    let (mut encoders, mut targets) = (vec![0.0; nq], vec![0.0; nq]);
+    let Some(mut now) = references.first()? else {
+        return Err(RunError::Empty);
+    };
+    let mut lead_set = false;
+    loop {
+        plant.encoders(&mut encoders);
+        let Some(next) = references.next(plant, controller)? else {
+            break;
+        };
+        let t0 = Instant::now();
+        let report = controller.step(&now, &next, &encoders, dt)?;
+        let controller_us = t0.elapsed().as_secs_f64() * 1e6;
+        stats.controller_us.push(controller_us);
+        stats.joint_limit_clamps += clamp::clamp_targets(
+            &controller.model().joints,
+            &controller.state().q,
+            &encoders,
+            &mut targets,
+            &mut stats.clamped_joints,
+        );
+        stats.rmc_clamped += report.rmc.clamped as u64;
+        stats.unreachable_cycles += u64::from(report.rmc.unreachable > 0);
+        let grasp = next.hands.map(|h| opts.grasp_on_contact && h.contact);
+        plant.send(&Command { q: &targets, grasp });
+        // At the first contact: the hands' servo compliance, for the force lead.
+        if !lead_set && next.hands.iter().any(|h| h.contact) {
+            lead_set = true;
+            stats.hand_compliance = plant.hand_compliance_x();
+            controller.set_hand_compliance(stats.hand_compliance);
+        }
+        plant.step()?;
+        stats.cycles += 1;
+        if stats.fall.is_none()
+            && let Some(truth) = plant.truth()
+            && let Some(reason) = fallen_in(&truth, plant.floor_height())
+        {
+            stats.fall = Some(Fall {
+                reason,
+                time_s: next.t,
+            });
+        }
+        let cycle = Cycle {
+            now: &now,
+            next: &next,
+            report: &report,
+            encoders: &encoders,
+            targets: &targets,
+            controller_us,
+        };
+        references.after_cycle(plant, &cycle);
+        observer.cycle(plant, &cycle, stats.fall.as_ref())?;
+        if opts.stop_on_fall && stats.fall.is_some() {
+            break;
+        }
+        now = next;
+    }
+    Ok(stats)
+}

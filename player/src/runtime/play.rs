@@ -1,0 +1,596 @@
+//! `wbc play` on any [`Plant`]: a compiled plan streamed from its file through the loop, with
+//! the statistics of the summary and, when asked for, a log of every cycle.
+
+use nalgebra::Vector3;
+use wbc_compiler::balance::ConvexPolygon;
+use wbc_compiler::mcap_io::JsonMcap;
+use wbc_compiler::stream::ReferenceStream;
+use wbc_compiler::task::TaskSpec;
+use wbc_compiler::trajectory::Sample;
+
+use super::balance::{GzmpTracker, SecondDifference, zmp_reading};
+use super::fall::Fall;
+use super::{Cycle, Observer, References, RunError};
+use crate::control::Controller;
+use crate::plant::Plant;
+
+pub use log::LOG_CHANNELS;
+
+/// Within this distance of the support polygon's edge the ZMP is "at the edge" [m].
+pub const ZMP_EDGE_M: f64 = 0.002;
+
+/// A compiled plan, read one sample at a time.
+pub struct StreamReferences<'a>(pub &'a mut ReferenceStream);
+
+impl References for StreamReferences<'_> {
+    fn first(&mut self) -> Result<Option<Sample>, RunError> {
+        Ok(self.0.next_sample()?)
+    }
+
+    fn next(&mut self, _: &dyn Plant, _: &mut Controller) -> Result<Option<Sample>, RunError> {
+        Ok(self.0.next_sample()?)
+    }
+}
+
+/// What the play observed, for its summary. Lengths in metres, forces in newtons, times in
+/// seconds.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlayStats {
+    /// Smallest ZMP margin inside the support polygon, and when.
+    pub zmp_margin_min: Option<(f64, f64)>,
+    /// Periods with the ZMP within [`ZMP_EDGE_M`] of the polygon's edge.
+    pub zmp_at_edge_cycles: u64,
+    /// Smallest GZMP region margin (logged plays only).
+    pub gzmp_margin_min: Option<f64>,
+    /// The object's displacement at the end.
+    pub displacement: f64,
+    /// Largest force of the working hands along the task direction.
+    pub hand_force_peak: f64,
+    /// Largest force through the measuring box's sensor.
+    pub sensor_peak: Option<f64>,
+    /// First time the sensor force reached the breakaway force.
+    pub sensor_reached: Option<f64>,
+    /// Largest door angle [deg], when there is a door.
+    pub door_angle: Option<f64>,
+    /// When the door passed 30°.
+    pub door_30: Option<f64>,
+    /// Largest commanded hand acceleration along x [m/s²] on the object.
+    pub cmd_acc_peak: f64,
+    /// Largest measured hand acceleration along x [m/s²] on the object.
+    pub acc_peak: f64,
+    /// Periods in which Eq. (70) limited a hand.
+    pub speed_limited: u64,
+}
+
+/// The statistics of a play and its log, cycle by cycle.
+pub struct PlayObserver<'a> {
+    /// What it saw.
+    pub stats: PlayStats,
+    log: Option<JsonMcap>,
+    sign: f64,
+    breakaway: f64,
+    min_support_n: f64,
+    mass: f64,
+    g: f64,
+    polygon: ConvexPolygon,
+    hand_acc: [SecondDifference<f64>; 2],
+    gzmp: GzmpTracker,
+    duration: f64,
+    progress: &'a mut dyn FnMut(f64, f64),
+}
+
+impl<'a> PlayObserver<'a> {
+    /// For the plan of `spec` with control period `dt` [s] and duration `duration` [s], a
+    /// robot of `mass` [kg] under gravity `g` [m/s²]; the ZMP is read while the feet carry
+    /// at least `min_support_n` [N]. `log`: the log to write each cycle to. `progress` gets
+    /// (time, duration) [s] after every cycle.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        spec: &TaskSpec,
+        dt: f64,
+        duration: f64,
+        mass: f64,
+        g: f64,
+        min_support_n: f64,
+        log: Option<JsonMcap>,
+        progress: &'a mut dyn FnMut(f64, f64),
+    ) -> Self {
+        Self {
+            stats: PlayStats::default(),
+            log,
+            sign: spec.kind.sign(),
+            breakaway: spec.object.breakaway_force(),
+            min_support_n,
+            mass,
+            g,
+            polygon: ConvexPolygon::default(),
+            hand_acc: [
+                SecondDifference::spanning(0.025, dt),
+                SecondDifference::spanning(0.025, dt),
+            ],
+            gzmp: GzmpTracker::new(dt),
+            duration,
+            progress,
+        }
+    }
+
+    /// The log, when logging.
+    pub fn take_log(&mut self) -> Option<JsonMcap> {
+        self.log.take()
+    }
+
+    fn object(&mut self, o: &crate::plant::ObjectTruth, t: f64) {
+        let s = &mut self.stats;
+        s.displacement = o.displacement;
+        if let Some(angle) = o.door_angle_deg {
+            s.door_angle = Some(s.door_angle.unwrap_or(0.0).max(angle));
+            if angle >= 30.0 && s.door_30.is_none() {
+                s.door_30 = Some(t);
+            }
+        }
+        if let Some(f) = o.sensor_force_n {
+            s.sensor_peak = Some(s.sensor_peak.unwrap_or(0.0).max(f));
+            if f >= self.breakaway && s.sensor_reached.is_none() {
+                s.sensor_reached = Some(t);
+            }
+        }
+    }
+}
+
+impl Observer for PlayObserver<'_> {
+    fn cycle(&mut self, plant: &dyn Plant, c: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
+        let t = c.next.t;
+        let truth = plant.truth();
+        let zmp = zmp_reading(plant, &mut self.polygon, self.min_support_n);
+        if let Some(m) = zmp.margin {
+            if m < ZMP_EDGE_M {
+                self.stats.zmp_at_edge_cycles += 1;
+            }
+            if self.stats.zmp_margin_min.is_none_or(|(w, _)| m < w) {
+                self.stats.zmp_margin_min = Some((m, t));
+            }
+        }
+        // Hands: what the wrist sensors read, on the object along the task direction.
+        let force = plant.wrist_forces();
+        let working = |i: usize| c.next.hands[i].active && c.next.hands[i].contact;
+        let pushing: f64 = (0..2)
+            .filter(|&i| working(i))
+            .map(|i| self.sign * force[i].x)
+            .sum();
+        self.stats.hand_force_peak = self.stats.hand_force_peak.max(pushing);
+        let mut acc_x = [0.0; 2];
+        for (i, a) in acc_x.iter_mut().enumerate() {
+            // Measured acceleration: second difference of the encoder hand x over 25 ms.
+            *a = self.hand_acc[i]
+                .push(c.report.hand_measured[i].x)
+                .unwrap_or(0.0);
+            if working(i) && c.now.hands[i].contact {
+                let s = &mut self.stats;
+                s.cmd_acc_peak = s.cmd_acc_peak.max(c.report.hand_axis[i].a.abs());
+                s.acc_peak = s.acc_peak.max(a.abs());
+                s.speed_limited += u64::from(c.report.hand_axis[i].limited);
+            }
+        }
+        let Some(truth) = truth else {
+            (self.progress)(t, self.duration);
+            return Ok(());
+        };
+        // The generalized ZMP of the simulated motion, with the hands that press on the object
+        // (1 N along the task direction) as contacts. Only when logging: the analysis costs
+        // about a tenth of the cycle's simulation time.
+        self.gzmp.push(truth.com);
+        let mut gzmp = None;
+        let mut n_hands = 0;
+        if self.log.is_some() && self.gzmp.ready() && zmp.margin.is_some() {
+            let pressing: Vec<usize> = (0..2)
+                .filter(|&i| c.next.hands[i].active && self.sign * force[i].x > 1.0)
+                .collect();
+            n_hands = pressing.len();
+            let normal = Vector3::new(-self.sign, 0.0, 0.0);
+            let hands = pressing.iter().map(|&i| (truth.hands[i], normal));
+            gzmp = self.gzmp.analyze(
+                &self.polygon,
+                plant.floor_height(),
+                hands,
+                self.mass,
+                truth.com,
+                self.g,
+            );
+            if let Some(a) = &gzmp
+                && self.stats.gzmp_margin_min.is_none_or(|m| a.margin < m)
+            {
+                self.stats.gzmp_margin_min = Some(a.margin);
+            }
+        }
+        let object = truth.object.unwrap_or_default();
+        if let Some(o) = &truth.object {
+            self.object(o, t);
+        }
+        if let Some(l) = self.log.as_mut() {
+            log::cycle(
+                l,
+                &log::CycleLog {
+                    cycle: c,
+                    truth: &truth,
+                    zmp: &zmp,
+                    force: &force,
+                    acc_x,
+                    gzmp: gzmp.as_ref(),
+                    gzmp_hands: n_hands,
+                    object: &object,
+                },
+            )?;
+        }
+        (self.progress)(t, self.duration);
+        Ok(())
+    }
+}
+
+/// What the summary says beyond the loop's own numbers: the task and the plant's set-up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlayContext {
+    /// The task played.
+    pub task: String,
+    /// The scene.
+    pub scene: String,
+    /// The box's mass [kg] (`None`: fixed, or no box).
+    pub object_mass_kg: Option<f64>,
+    /// Box–floor friction coefficient.
+    pub friction: Option<f64>,
+    /// Whether Eq. (70) limited the hands.
+    pub speed_limit: bool,
+    /// Control period [s].
+    pub dt_s: f64,
+    /// Physics time step [s].
+    pub physics_dt_s: f64,
+}
+
+/// What happened. Lengths in metres, forces in newtons, times in seconds.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PlaySummary {
+    /// The task played.
+    pub task: String,
+    /// The scene.
+    pub scene: String,
+    /// The box's mass [kg] (`null`: fixed to the floor; absent in scenes with no box).
+    pub object_mass_kg: Option<f64>,
+    /// Box–floor friction coefficient.
+    pub friction: Option<f64>,
+    /// Whether the hand-speed limit of Eq. (70) was on.
+    pub speed_limit: bool,
+    /// A body other than the feet touched the floor, or the waist came below 0.5 m.
+    pub fell: bool,
+    /// Why, when it fell.
+    pub fall_reason: Option<String>,
+    /// When [s].
+    pub fall_time_s: Option<f64>,
+    /// How far the object moved [m]: the box along x, or the door's handle.
+    pub object_displacement_m: f64,
+    /// Smallest distance of the measured ZMP (foot force sensors) inside the support polygon
+    /// of the feet on the floor [m]; negative: it left it.
+    pub zmp_margin_min_m: Option<f64>,
+    /// When [s].
+    pub zmp_margin_min_at_s: Option<f64>,
+    /// Smallest signed margin of the generalized ZMP (Harada et al. 2006) inside its region,
+    /// with the soles and the hands touching the object as contacts [m] (L̇_G taken as 0).
+    /// Computed when the play is logged (`--log`), `null` otherwise.
+    pub gzmp_margin_min_m: Option<f64>,
+    /// Time the ZMP spent within 2 mm of the support polygon's edge, where a foot starts to
+    /// roll about its toe or heel [s].
+    pub zmp_at_edge_s: f64,
+    /// Largest force of the active hands together on the object along the task direction
+    /// (push: +x, pull: −x), from the wrist force sensors [N].
+    pub hand_force_peak_n: f64,
+    /// Largest force through the measuring box's sensor (force_sensor scene) [N].
+    pub sensor_force_peak_n: Option<f64>,
+    /// First time the sensor force reached the task's breakaway force [s].
+    pub sensor_force_reached_at_s: Option<f64>,
+    /// The door's largest opening angle (fridge) [deg].
+    pub door_angle_deg: Option<f64>,
+    /// When the door passed 30° [s].
+    pub door_open_30deg_at_s: Option<f64>,
+    /// Largest commanded hand acceleration along x [m/s²] while on the object.
+    pub hand_cmd_acc_peak_mps2: f64,
+    /// Largest measured hand acceleration along x (encoder kinematics, 25 ms average) [m/s²].
+    pub hand_acc_peak_mps2: f64,
+    /// The hands' compliance along x used for the force lead (right, left) [mm/N].
+    pub hand_compliance_mm_per_n: [f64; 2],
+    /// Cycles in which Eq. (70) limited a hand.
+    pub speed_limited_cycles: u64,
+    /// Joint targets clamped to a joint's range before sending (the controller's own clamps
+    /// at position and velocity limits are in `rmc_clamped`).
+    pub joint_limit_clamps: u64,
+    /// The joints that were clamped before sending.
+    pub clamped_joints: Vec<String>,
+    /// Joint clamps inside the RMC (position or velocity limit), summed over cycles.
+    pub rmc_clamped: u64,
+    /// Cycles with a limb target out of reach.
+    pub unreachable_cycles: u64,
+    /// Simulated time [s].
+    pub duration_s: f64,
+    /// Control cycles run.
+    pub cycles: u64,
+    /// Control period [s].
+    pub dt_s: f64,
+    /// Physics time step [s].
+    pub physics_dt_s: f64,
+    /// Simulated over wall-clock time.
+    pub realtime_factor: f64,
+    /// Controller compute time per cycle: median, 99th percentile, largest [µs].
+    pub controller_us_p50: f64,
+    /// 99th percentile [µs].
+    pub controller_us_p99: f64,
+    /// Largest [µs].
+    pub controller_us_max: f64,
+}
+
+impl PlaySummary {
+    /// The summary of a run of `run` periods that observed `stats`, on `joints` (model
+    /// order), taking `wall_s` [s] of wall-clock time.
+    pub fn new(
+        ctx: &PlayContext,
+        run: &super::RunStats,
+        stats: &PlayStats,
+        joints: &[wbc_model::Joint],
+        wall_s: f64,
+    ) -> Self {
+        let mut times = run.controller_us.clone();
+        times.sort_unstable_by(f64::total_cmp);
+        let pct = |p: f64| -> f64 {
+            if times.is_empty() {
+                0.0
+            } else {
+                times[((times.len() as f64 * p) as usize).min(times.len() - 1)]
+            }
+        };
+        let sim_time = run.cycles as f64 * ctx.dt_s;
+        Self {
+            task: ctx.task.clone(),
+            scene: ctx.scene.clone(),
+            object_mass_kg: ctx.object_mass_kg,
+            friction: ctx.friction,
+            speed_limit: ctx.speed_limit,
+            fell: run.fall.is_some(),
+            fall_reason: run.fall.as_ref().map(|f| f.reason.clone()),
+            fall_time_s: run.fall.as_ref().map(|f| f.time_s),
+            object_displacement_m: stats.displacement,
+            zmp_margin_min_m: stats.zmp_margin_min.map(|m| m.0),
+            zmp_margin_min_at_s: stats.zmp_margin_min.map(|m| m.1),
+            gzmp_margin_min_m: stats.gzmp_margin_min.filter(|m| m.is_finite()),
+            zmp_at_edge_s: stats.zmp_at_edge_cycles as f64 * ctx.dt_s,
+            hand_force_peak_n: stats.hand_force_peak,
+            sensor_force_peak_n: stats.sensor_peak,
+            sensor_force_reached_at_s: stats.sensor_reached,
+            door_angle_deg: stats.door_angle,
+            door_open_30deg_at_s: stats.door_30,
+            hand_cmd_acc_peak_mps2: stats.cmd_acc_peak,
+            hand_acc_peak_mps2: stats.acc_peak,
+            hand_compliance_mm_per_n: run.hand_compliance.map(|c| c * 1e3),
+            speed_limited_cycles: stats.speed_limited,
+            joint_limit_clamps: run.joint_limit_clamps,
+            clamped_joints: joints
+                .iter()
+                .zip(&run.clamped_joints)
+                .filter(|(_, c)| **c)
+                .map(|(j, _)| j.name.clone())
+                .collect(),
+            rmc_clamped: run.rmc_clamped,
+            unreachable_cycles: run.unreachable_cycles,
+            duration_s: sim_time,
+            cycles: run.cycles,
+            dt_s: ctx.dt_s,
+            physics_dt_s: ctx.physics_dt_s,
+            realtime_factor: sim_time / wall_s.max(1e-9),
+            controller_us_p50: pct(0.5),
+            controller_us_p99: pct(0.99),
+            controller_us_max: times.last().copied().unwrap_or(0.0),
+        }
+    }
+}
+
+/// The play log's channels (until the typed file format replaces them).
+mod log {
+    use serde::Serialize;
+    use wbc_compiler::balance::GzmpAnalysis;
+    use wbc_compiler::mcap_io::JsonMcap;
+
+    use super::super::balance::ZmpReading;
+    use super::super::{Cycle, RunError};
+    use crate::plant::{ObjectTruth, Truth};
+    use nalgebra::Vector3;
+
+    /// Topic, schema name, JSON schema of each channel, in the order [`cycle`] writes them.
+    pub const LOG_CHANNELS: &[(&str, &str, &str)] = &[
+        (
+            "/play/joints",
+            "wbc.PlayJoints",
+            r#"{"type":"object","title":"joint targets sent and angles measured, in model order [rad]","properties":{"target":{"type":"array","items":{"type":"number"}},"measured":{"type":"array","items":{"type":"number"}}}}"#,
+        ),
+        (
+            "/play/com",
+            "wbc.PlayCom",
+            r#"{"type":"object","title":"CoM [m]","properties":{"reference":{"type":"array","items":{"type":"number"}},"controller":{"type":"array","items":{"type":"number"},"description":"of the commanded configuration"},"actual":{"type":"array","items":{"type":"number"},"description":"in the simulation"}}}"#,
+        ),
+        (
+            "/play/zmp",
+            "wbc.PlayZmp",
+            r#"{"type":"object","title":"ZMP from the foot force sensors","properties":{"measured":{"type":"array","items":{"type":"number"},"description":"(x, y) [m]"},"margin":{"type":"number","description":"signed distance inside the support polygon [m]"},"support_n":{"type":"number","description":"vertical force on the feet [N]"}}}"#,
+        ),
+        (
+            "/play/hands",
+            "wbc.PlayHands",
+            r#"{"type":"object","title":"hands (right, left)","properties":{"command":{"type":"array","description":"commanded positions [m]"},"actual":{"type":"array","description":"positions in the simulation [m]"},"force":{"type":"array","description":"force on the object from the wrist sensors [N]"},"cmd_vel_x":{"type":"array","description":"[m/s]"},"cmd_acc_x":{"type":"array","description":"[m/s^2]"},"acc_x":{"type":"array","description":"measured (encoders) [m/s^2]"},"limited":{"type":"array","description":"Eq. (70) active"}}}"#,
+        ),
+        (
+            "/play/object",
+            "wbc.PlayObject",
+            r#"{"type":"object","title":"the object","properties":{"pos":{"type":"array","items":{"type":"number"},"description":"[m]"},"displacement":{"type":"number","description":"[m]"},"door_angle_deg":{"type":"number","description":"[deg]"},"sensor_force_n":{"type":"number","description":"force into the box through its sensor [N]"}}}"#,
+        ),
+        (
+            "/play/gzmp",
+            "wbc.PlayGzmp",
+            r#"{"type":"object","title":"generalized ZMP (Harada et al. 2006) of the simulated motion, feet and touching hands as contacts","properties":{"gzmp":{"type":"array","items":{"type":"number"},"description":"(x, y) on the floor [m]"},"margin":{"type":"number","description":"signed distance inside the GZMP region [m]"},"balanced":{"type":"boolean"},"hands":{"type":"integer","description":"hand contacts counted"}}}"#,
+        ),
+        (
+            "/play/state",
+            "wbc.PlayState",
+            r#"{"type":"object","title":"the simulation's generalized positions (MuJoCo qpos: robot base, joints, the object's joints), for wbc render","properties":{"qpos":{"type":"array","items":{"type":"number"}}}}"#,
+        ),
+        (
+            "/play/timing",
+            "wbc.PlayTiming",
+            r#"{"type":"object","title":"controller compute time","properties":{"controller_us":{"type":"number","description":"[us]"},"rmc_clamped":{"type":"integer"},"unreachable":{"type":"integer"}}}"#,
+        ),
+    ];
+
+    #[derive(Serialize)]
+    struct LogJoints<'a> {
+        target: &'a [f64],
+        measured: &'a [f64],
+    }
+    #[derive(Serialize)]
+    struct LogCom {
+        reference: [f64; 3],
+        controller: [f64; 3],
+        actual: [f64; 3],
+    }
+    #[derive(Serialize)]
+    struct LogZmp {
+        measured: Option<[f64; 2]>,
+        margin: Option<f64>,
+        support_n: f64,
+    }
+    #[derive(Serialize)]
+    struct LogHands {
+        command: [[f64; 3]; 2],
+        actual: [[f64; 3]; 2],
+        force: [[f64; 3]; 2],
+        cmd_vel_x: [f64; 2],
+        cmd_acc_x: [f64; 2],
+        acc_x: [f64; 2],
+        limited: [bool; 2],
+    }
+    #[derive(Serialize)]
+    struct LogObject {
+        pos: [f64; 3],
+        displacement: f64,
+        door_angle_deg: Option<f64>,
+        sensor_force_n: Option<f64>,
+    }
+    #[derive(Serialize)]
+    struct LogGzmp {
+        gzmp: Option<[f64; 2]>,
+        margin: Option<f64>,
+        balanced: Option<bool>,
+        hands: usize,
+    }
+    #[derive(Serialize)]
+    struct LogState<'a> {
+        qpos: &'a [f64],
+    }
+    #[derive(Serialize)]
+    struct LogTiming {
+        controller_us: f64,
+        rmc_clamped: usize,
+        unreachable: usize,
+    }
+
+    fn arr(v: &Vector3<f64>) -> [f64; 3] {
+        [v.x, v.y, v.z]
+    }
+
+    /// What one cycle logs.
+    pub struct CycleLog<'a> {
+        pub cycle: &'a Cycle<'a>,
+        pub truth: &'a Truth<'a>,
+        pub zmp: &'a ZmpReading,
+        pub force: &'a [Vector3<f64>; 2],
+        pub acc_x: [f64; 2],
+        pub gzmp: Option<&'a GzmpAnalysis>,
+        pub gzmp_hands: usize,
+        pub object: &'a ObjectTruth,
+    }
+
+    /// Writes one cycle on every channel.
+    pub fn cycle(l: &mut JsonMcap, c: &CycleLog) -> Result<(), RunError> {
+        let e = RunError::Log;
+        let (cy, rep) = (c.cycle, c.cycle.report);
+        let t = cy.next.t;
+        l.put(
+            0,
+            t,
+            &LogJoints {
+                target: cy.targets,
+                measured: cy.encoders,
+            },
+        )
+        .map_err(e)?;
+        l.put(
+            1,
+            t,
+            &LogCom {
+                reference: cy.next.com.pos,
+                controller: arr(&rep.com),
+                actual: arr(&c.truth.com),
+            },
+        )
+        .map_err(e)?;
+        l.put(
+            2,
+            t,
+            &LogZmp {
+                measured: c.zmp.zmp.map(|z| [z.x, z.y]),
+                margin: c.zmp.margin.filter(|m| m.is_finite()),
+                support_n: c.zmp.support_n,
+            },
+        )
+        .map_err(e)?;
+        l.put(
+            3,
+            t,
+            &LogHands {
+                command: rep.hand_cmd.map(|p| arr(&p)),
+                actual: c.truth.hands.map(|p| arr(&p)),
+                force: c.force.map(|f| arr(&f)),
+                cmd_vel_x: rep.hand_axis.map(|a| a.v),
+                cmd_acc_x: rep.hand_axis.map(|a| a.a),
+                acc_x: c.acc_x,
+                limited: rep.hand_axis.map(|a| a.limited),
+            },
+        )
+        .map_err(e)?;
+        l.put(
+            4,
+            t,
+            &LogObject {
+                pos: arr(&c.object.pos),
+                displacement: c.object.displacement,
+                door_angle_deg: c.object.door_angle_deg,
+                sensor_force_n: c.object.sensor_force_n,
+            },
+        )
+        .map_err(e)?;
+        l.put(
+            5,
+            t,
+            &LogGzmp {
+                gzmp: c.gzmp.map(|a| [a.gzmp.x, a.gzmp.y]),
+                margin: c.gzmp.map(|a| a.margin).filter(|m| m.is_finite()),
+                balanced: c.gzmp.map(|a| a.balanced),
+                hands: c.gzmp_hands,
+            },
+        )
+        .map_err(e)?;
+        l.put(6, t, &LogState { qpos: c.truth.qpos }).map_err(e)?;
+        l.put(
+            7,
+            t,
+            &LogTiming {
+                controller_us: cy.controller_us,
+                rmc_clamped: rep.rmc.clamped,
+                unreachable: rep.rmc.unreachable,
+            },
+        )
+        .map_err(e)
+    }
+}

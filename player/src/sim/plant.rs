@@ -1,0 +1,264 @@
+//! HRP-4 in MuJoCo as a [`Plant`]: the robot's sensors read from the simulation, the joint
+//! targets sent to its position servos, the physics stepped at its own rate within each
+//! control period, and the scene's object doing what it does ([`super::objects`]).
+
+use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
+use nalgebra::{Matrix3, Vector3};
+use wbc_compiler::balance::{BalanceError, ConvexPolygon, Wrench};
+use wbc_model::RobotModel;
+
+use super::SimError;
+use super::imu::Attitude;
+use super::measure::{WristSensors, floor_contacts, floor_height, foot_wrench, support_polygon};
+use super::objects::SceneObject;
+use super::record::{RecordOptions, RecordReport, Recorder};
+use super::render::RenderError;
+use super::robot::SimRobot;
+use super::scene::{SceneSetup, key_id, need, reset};
+use crate::plant::{Command, Plant, PlantError, Truth};
+
+/// The controller's joints in the simulation: their qpos addresses and servos, in model order.
+#[derive(Debug, Clone)]
+struct JointMap {
+    qpos_adr: Vec<usize>,
+    actuator: Vec<Option<usize>>,
+}
+
+impl JointMap {
+    fn resolve(model: &MjModel, robot: &RobotModel) -> Result<Self, SimError> {
+        let mut map = Self {
+            qpos_adr: Vec::with_capacity(robot.nq()),
+            actuator: Vec::with_capacity(robot.nq()),
+        };
+        for j in &robot.joints {
+            let id = need(
+                model,
+                MjtObjBase::mjOBJ_JOINT,
+                "joint",
+                &j.name,
+                "a joint of the controller's robot model",
+            )?;
+            map.qpos_adr.push(model.jnt_qposadr()[id] as usize);
+            map.actuator
+                .push(model.name_to_id(MjtObjBase::mjOBJ_ACTUATOR, &j.name));
+        }
+        Ok(map)
+    }
+}
+
+/// A scene with HRP-4, simulated.
+pub struct MujocoPlant {
+    data: MjData<Box<MjModel>>,
+    robot: SimRobot,
+    joints: JointMap,
+    wrist: WristSensors,
+    hand_sites: [Option<usize>; 2],
+    attitude: Attitude,
+    object: Option<SceneObject>,
+    period: f64,
+    substeps: usize,
+    physics_dt: f64,
+    cycles: u64,
+    floor_z: f64,
+    wrist_mean: [Vector3<f64>; 2],
+    recorder: Option<Recorder>,
+}
+
+impl MujocoPlant {
+    /// The scene of `setup`, reset to key frame `key`, stepped by control periods of `period`
+    /// [s] (a multiple of the physics step, at most 0.05 s).
+    pub fn new(
+        setup: SceneSetup,
+        robot: &RobotModel,
+        key: &str,
+        period: f64,
+    ) -> Result<Self, SimError> {
+        let model = setup.model;
+        let physics_dt = model.ffi().opt.timestep;
+        let substeps = (period / physics_dt).round();
+        if !(substeps >= 1.0 && (substeps * physics_dt - period).abs() < 1e-9 && period <= 0.05) {
+            return Err(SimError::Period { period, physics_dt });
+        }
+        let sim_robot = SimRobot::resolve(&model)?;
+        let joints = JointMap::resolve(&model, robot)?;
+        let wrist = WristSensors::resolve(&model);
+        let hand_sites = ["r_hand", "l_hand"].map(|n| model.name_to_id(MjtObjBase::mjOBJ_SITE, n));
+        let key_id = key_id(&model, key)?;
+        let mut data = MjData::new(Box::new(model));
+        reset(&mut data, key_id, key, setup.object.as_ref())?;
+        data.forward();
+        let attitude = Attitude::new(data.model(), &data, sim_robot.waist_body)?;
+        let floor_z = floor_height(&data, &sim_robot);
+        Ok(Self {
+            data,
+            robot: sim_robot,
+            joints,
+            wrist,
+            hand_sites,
+            attitude,
+            object: setup.object,
+            period,
+            substeps: substeps as usize,
+            physics_dt,
+            cycles: 0,
+            floor_z,
+            wrist_mean: [Vector3::zeros(); 2],
+            recorder: None,
+        })
+    }
+
+    /// The physics step [s].
+    pub fn physics_dt(&self) -> f64 {
+        self.physics_dt
+    }
+
+    /// The model.
+    pub fn model(&self) -> &MjModel {
+        self.data.model()
+    }
+
+    /// Renders the run from now on (the model must have been prepared with
+    /// [`super::render::prepare_model`]); `times` are the default storyboard times. Fails at
+    /// once, before anything runs, without a usable EGL device or when an output cannot be
+    /// opened.
+    pub fn record(&mut self, opts: &RecordOptions, times: Vec<f64>) -> Result<(), RenderError> {
+        let mut rec = Recorder::new(self.data.model(), opts, times)?;
+        rec.capture(self.time(), &mut self.data)?;
+        self.recorder = Some(rec);
+        Ok(())
+    }
+
+    /// Ends the recording, if any: writes its outputs.
+    pub fn finish_recording(&mut self) -> Result<Option<RecordReport>, RenderError> {
+        self.recorder.take().map(Recorder::finish).transpose()
+    }
+}
+
+/// A hand's compliance along x [m/N]: Σ_j J_xj² / k_p,j over the actuated joints that move
+/// it, k_p the position servo's gain — what the servos yield per newton at the hand.
+fn compliance_x(data: &MjData<Box<MjModel>>, site: usize) -> f64 {
+    let model = data.model();
+    let (jacp, _) = data.jac_site(true, false, site);
+    let nv = model.ffi().nv as usize;
+    let mut c = 0.0;
+    for (a, trn) in model.actuator_trnid().iter().enumerate() {
+        let dof = model.jnt_dofadr()[trn[0] as usize] as usize;
+        let kp = model.actuator_gainprm()[a][0];
+        let j = jacp[dof]; // row x of the 3 × nv Jacobian
+        if kp > 0.0 && dof < nv {
+            c += j * j / kp;
+        }
+    }
+    c
+}
+
+impl Plant for MujocoPlant {
+    fn time(&self) -> f64 {
+        self.cycles as f64 * self.period
+    }
+
+    fn period(&self) -> f64 {
+        self.period
+    }
+
+    fn encoders(&self, q: &mut [f64]) {
+        let qpos = self.data.qpos();
+        for (e, &a) in q.iter_mut().zip(&self.joints.qpos_adr) {
+            *e = qpos[a];
+        }
+    }
+
+    fn wrist_forces(&self) -> [Vector3<f64>; 2] {
+        self.wrist.forces(&self.data)
+    }
+
+    fn wrist_forces_mean(&self) -> [Vector3<f64>; 2] {
+        self.wrist_mean
+    }
+
+    fn hand_masses(&self) -> [f64; 2] {
+        [self.wrist.hand_mass_kg(0), self.wrist.hand_mass_kg(1)]
+    }
+
+    fn foot_wrenches(&self) -> [Wrench; 2] {
+        self.robot.feet.map(|f| foot_wrench(&self.data, &f))
+    }
+
+    fn support_polygon(&self, out: &mut ConvexPolygon) -> Result<[bool; 2], BalanceError> {
+        let feet = floor_contacts(&self.data, &self.robot).feet;
+        support_polygon(&self.data, &self.robot, feet, out).map(|()| feet)
+    }
+
+    fn floor_height(&self) -> f64 {
+        self.floor_z
+    }
+
+    fn base_attitude(&self) -> Matrix3<f64> {
+        self.attitude.base_rot()
+    }
+
+    fn hand_compliance_x(&self) -> [f64; 2] {
+        self.hand_sites
+            .map(|site| site.map_or(0.0, |s| compliance_x(&self.data, s)))
+    }
+
+    fn send(&mut self, cmd: &Command) {
+        let ctrl = self.data.ctrl_mut();
+        for (q, a) in cmd.q.iter().zip(&self.joints.actuator) {
+            if let Some(a) = a {
+                ctrl[*a] = *q;
+            }
+        }
+        if let Some(o) = self.object.as_mut() {
+            o.on_command(&mut self.data, cmd);
+        }
+    }
+
+    fn step(&mut self) -> Result<(), PlantError> {
+        // The wrist sensors at the physics rate, averaged over the period (a 1 kHz F/T sensor
+        // read by a 200 Hz controller); the gyro integrated at the physics rate.
+        self.wrist_mean = [Vector3::zeros(); 2];
+        let n = self.substeps as f64;
+        for _ in 0..self.substeps {
+            if let Some(o) = &self.object {
+                o.before_step(&mut self.data);
+            }
+            self.data.step();
+            self.attitude.update(&self.data, self.physics_dt);
+            let f = self.wrist.forces(&self.data);
+            for (m, f) in self.wrist_mean.iter_mut().zip(f) {
+                *m += f / n;
+            }
+        }
+        self.cycles += 1;
+        let waist = self.data.xpos()[self.robot.waist_body];
+        let com = self.data.subtree_com()[self.robot.waist_body];
+        if !waist.iter().chain(com.iter()).all(|x| x.is_finite()) {
+            return Err(PlantError::Diverged {
+                time_s: self.data.time(),
+            });
+        }
+        let t = self.time();
+        if let Some(r) = self.recorder.as_mut() {
+            r.capture(t, &mut self.data)
+                .map_err(|e| PlantError::Recording(e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    fn truth(&self) -> Option<Truth<'_>> {
+        let model = self.data.model();
+        let other = floor_contacts(&self.data, &self.robot).other_body;
+        Some(Truth {
+            waist: Vector3::from(self.data.xpos()[self.robot.waist_body]),
+            com: Vector3::from(self.data.subtree_com()[self.robot.waist_body]),
+            hands: self
+                .hand_sites
+                .map(|h| h.map_or(Vector3::zeros(), |h| self.data.site_xpos()[h].into())),
+            other_body_on_floor: other
+                .map(|b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).unwrap_or("?")),
+            object: self.object.as_ref().map(|o| o.observe(&self.data)),
+            qpos: self.data.qpos(),
+        })
+    }
+}
