@@ -253,6 +253,20 @@ pub struct Prober {
     started: bool,
 }
 
+/// One cycle's filtered measurements, shared by the phases.
+struct Cycle {
+    /// The hands' force, low-passed [N].
+    f: f64,
+    /// The hands' measured speed [m/s].
+    v_meas: f64,
+    /// Time in the phase [s].
+    in_phase: f64,
+    /// Whether the ZMP and the GZMP are clear of their regions' edges.
+    zmp_ok: bool,
+    /// The cycle [s].
+    dt: f64,
+}
+
 impl Prober {
     /// A probe that starts with the hands at their planned contact points.
     pub fn new(cfg: ProbeConfig) -> Self {
@@ -363,172 +377,206 @@ impl Prober {
             _ => 0.0,
         };
         self.last_x = Some((m.t, m.hand_x));
-        let in_phase = m.t - self.phase_start;
-        let zmp_ok = m.zmp_margin.is_none_or(|z| z > self.cfg.zmp_guard_m)
-            && m.gzmp_margin.is_none_or(|z| z > self.cfg.zmp_guard_m);
+        let c = Cycle {
+            f,
+            v_meas,
+            in_phase: m.t - self.phase_start,
+            zmp_ok: m.zmp_margin.is_none_or(|z| z > self.cfg.zmp_guard_m)
+                && m.gzmp_margin.is_none_or(|z| z > self.cfg.zmp_guard_m),
+            dt,
+        };
         self.f_peak = self.f_peak.max(f);
         match self.phase {
-            ProbePhase::Settle => {
-                self.x_start = m.hand_x;
-                if in_phase >= 0.3 {
-                    self.f_peak = 0.0;
-                    self.enter(ProbePhase::Touch, m.t);
-                }
-            }
-            ProbePhase::Touch => {
-                self.touching = if f > self.cfg.contact_force_n {
-                    self.touching + dt
-                } else {
-                    0.0
-                };
-                if self.touching >= 0.05 {
-                    self.contact_x = m.hand_x;
-                    // The ramp starts low whatever the impact's spike.
-                    self.f_target = f.min(self.cfg.contact_force_n);
-                    self.hand_v = self.ramp(0.0, dt);
-                    self.enter(ProbePhase::Load, m.t);
-                } else {
-                    self.hand_v = self.ramp(self.cfg.approach_speed_mps, dt);
-                    self.hand_dx += self.hand_v * dt;
-                    if self.hand_dx > 0.08 {
-                        self.outcome = Some(ProbeOutcome::NothingThere);
-                        self.enter(ProbePhase::Return, m.t);
-                    }
-                }
-            }
-            ProbePhase::Load => {
-                // Raise the target force at a limited rate, not past the safe force, and not
-                // while the ZMP is near the support polygon's edge.
-                if zmp_ok {
-                    self.f_target = (self.f_target + self.cfg.force_rate_n_per_s * dt)
-                        .min(self.cfg.max_force_n);
-                }
-                self.hand_v = self.ramp(self.cfg.admittance_m_per_ns * (self.f_target - f), dt);
-                self.hand_dx += self.hand_v * dt;
-                // The object moves: the hands, pressing on it, advance past the contact's give
-                // (from the farthest back they were while loading).
-                self.contact_x = self.contact_x.min(m.hand_x);
-                if m.hand_x - self.contact_x > self.cfg.moving_m && f > self.cfg.contact_force_n {
-                    self.breakaway = Some((self.f_peak, m.t));
-                    self.accel = self.cfg.acceleration(self.f_peak);
-                    // The arms' compliance: how far the command leads the hands per newton.
-                    let lead = self.hand_dx - (m.hand_x - self.x_start);
-                    self.compliance = (lead / f.max(self.cfg.contact_force_n)).clamp(2e-5, 1e-3);
-                    self.limits_at_slide = m.joints_at_limit;
-                    self.hand_v = self.hand_v.max(0.0);
-                    self.enter(ProbePhase::Slide, m.t);
-                } else if self.f_target >= self.cfg.max_force_n && in_phase > 1.0 {
-                    // Held at the safe force for a second without moving.
-                    let held =
-                        self.f_target >= self.cfg.max_force_n && f > 0.9 * self.cfg.max_force_n;
-                    if held || in_phase > self.cfg.max_force_n / self.cfg.force_rate_n_per_s + 3.0 {
-                        self.outcome = Some(ProbeOutcome::CannotMove {
-                            max_force_n: self.f_peak,
-                        });
-                        self.start_unload(f, m.t);
-                    }
-                }
-            }
-            ProbePhase::Slide => {
-                let travel = m.hand_x - self.contact_x;
-                let acc = if !zmp_ok {
-                    self.stop_reason = Some("the ZMP came near the support polygon's edge");
-                    None
-                } else if f > 1.25 * self.cfg.max_force_n {
-                    self.stop_reason = Some("the force passed the safe limit");
-                    None
-                } else if travel > self.cfg.max_travel_m {
-                    self.stop_reason = Some("the hands reached the end of their travel");
-                    None
-                } else if m.out_of_reach > 0 {
-                    self.stop_reason = Some("the arms reached the end of their reach");
-                    None
-                } else {
-                    self.slide_acceleration(m.t)
-                };
-                // Samples once at the steady speed, while the hands press on the object and it
-                // moves.
-                let sampling = m.t - self.phase_start >= 0.2;
-                let pressing = m.force_x > self.cfg.contact_force_n;
-                let last = self.samples.last().copied();
-                let moving = last.is_none_or(|p| m.hand_x > p.x);
-                let continues = last.is_some_and(|p| (m.t - p.t - dt).abs() < 0.25 * dt)
-                    && !self.chunk_starts.is_empty();
-                if sampling && pressing && moving {
-                    let chunk_len = m.t - self.chunk_start_t().unwrap_or(m.t);
-                    if !continues || chunk_len >= self.cfg.chunk_s {
-                        self.chunk_starts.push(self.samples.len());
-                    }
-                    self.samples.push(SlideSample {
-                        t: m.t,
-                        x: m.hand_x,
-                        f: m.force_x,
-                    });
-                }
-                match acc {
-                    Some(a) => {
-                        self.hand_v += a * dt;
-                        self.hand_dx += self.hand_v * dt;
-                        // Active damping of the object on the arms' spring: the command backs
-                        // off by k_d times the speed the hands have beyond the profile's.
-                        self.damping_dx = -self.cfg.damping_s * (v_meas - self.hand_v);
-                    }
-                    None => {
-                        self.damping_dx = 0.0;
-                        self.enter(ProbePhase::Stop, m.t)
-                    }
-                }
-            }
-            ProbePhase::Stop => {
-                self.hand_v = (self.hand_v - self.cfg.hand_acceleration_mps2 * dt).max(0.0);
-                self.hand_dx += self.hand_v * dt;
-                if self.hand_v == 0.0 {
-                    self.outcome = Some(self.conclude());
-                    self.start_unload(f, m.t);
-                }
-            }
-            ProbePhase::Unload => {
-                // The load phase backwards: the target force falls at half the loading rate;
-                // the hands give way at the speed that lowers it so (through the arms'
-                // compliance measured at the breakaway) plus the admittance on the error, so
-                // that the lean can follow; letting go at once would leave the robot leaning
-                // onto its toes.
-                let rate = 0.5 * self.cfg.force_rate_n_per_s;
-                self.f_target = (self.f_target - rate * dt).max(0.0);
-                let v =
-                    -rate * self.compliance + self.cfg.admittance_m_per_ns * (self.f_target - f);
-                self.hand_v = self.ramp(v, dt);
-                self.hand_dx += self.hand_v * dt;
-                // Done when the force is gone.
-                self.touching = if f < self.cfg.contact_force_n && self.f_target == 0.0 {
-                    self.touching + dt
-                } else {
-                    0.0
-                };
-                let limit = self.unload_from / rate + 3.0;
-                // As the body leans back the hands, held on the object, may come out of reach:
-                // then let go with the lean that is left (the CoM is well inside the feet).
-                let out_of_reach =
-                    m.out_of_reach > 0 || m.joints_at_limit > self.limits_at_slide + 2;
-                if self.touching >= 0.1 || in_phase > limit || out_of_reach {
-                    self.enter(ProbePhase::Return, m.t);
-                }
-            }
-            ProbePhase::Return => {
-                // Let go: the hands back off 2 cm at 0.1 m/s, still leaning (the CoM is well
-                // inside the feet); then they go back to where they first touched while the
-                // CoM returns over the feet.
-                let speed = if in_phase < 0.2 { 0.1 } else { 0.05 };
-                // Slowing down in time to stop where they first touched.
-                let v_stop = (2.0 * self.cfg.hand_acceleration_mps2 * self.hand_dx.max(0.0)).sqrt();
-                self.hand_v = self.ramp(-v_stop.min(speed), dt);
-                self.hand_dx += self.hand_v * dt;
-                if self.hand_dx <= 0.0 && self.com_dx.abs() < 1e-4 && self.com_v.abs() < 1e-3 {
-                    self.enter(ProbePhase::Done, m.t);
-                }
-            }
+            ProbePhase::Settle => self.settle(m, &c),
+            ProbePhase::Touch => self.touch(m, &c),
+            ProbePhase::Load => self.load(m, &c),
+            ProbePhase::Slide => self.slide(m, &c),
+            ProbePhase::Stop => self.stop(m, &c),
+            ProbePhase::Unload => self.unload(m, &c),
+            ProbePhase::Return => self.go_back(m, &c),
             ProbePhase::Done => {}
         }
+        self.lean(m, f, dt);
+        ProbeCommand {
+            hand_dx: self.hand_dx + self.damping_dx,
+            com_dx: self.com_dx,
+            com_vx: self.com_v,
+            phase: self.phase,
+        }
+    }
+
+    /// The hands rest at the contact points.
+    fn settle(&mut self, m: &Measurement, c: &Cycle) {
+        self.x_start = m.hand_x;
+        if c.in_phase >= 0.3 {
+            self.f_peak = 0.0;
+            self.enter(ProbePhase::Touch, m.t);
+        }
+    }
+
+    /// A guarded move until the hands feel the object.
+    fn touch(&mut self, m: &Measurement, c: &Cycle) {
+        self.touching = if c.f > self.cfg.contact_force_n {
+            self.touching + c.dt
+        } else {
+            0.0
+        };
+        if self.touching >= 0.05 {
+            self.contact_x = m.hand_x;
+            // The ramp starts low whatever the impact's spike.
+            self.f_target = c.f.min(self.cfg.contact_force_n);
+            self.hand_v = self.ramp(0.0, c.dt);
+            self.enter(ProbePhase::Load, m.t);
+        } else {
+            self.hand_v = self.ramp(self.cfg.approach_speed_mps, c.dt);
+            self.hand_dx += self.hand_v * c.dt;
+            if self.hand_dx > 0.08 {
+                self.outcome = Some(ProbeOutcome::NothingThere);
+                self.enter(ProbePhase::Return, m.t);
+            }
+        }
+    }
+
+    /// The force rises until the object slides (or the safe force holds it).
+    fn load(&mut self, m: &Measurement, c: &Cycle) {
+        // Raise the target force at a limited rate, not past the safe force, and not
+        // while the ZMP is near the support polygon's edge.
+        if c.zmp_ok {
+            self.f_target =
+                (self.f_target + self.cfg.force_rate_n_per_s * c.dt).min(self.cfg.max_force_n);
+        }
+        self.hand_v = self.ramp(self.cfg.admittance_m_per_ns * (self.f_target - c.f), c.dt);
+        self.hand_dx += self.hand_v * c.dt;
+        // The object moves: the hands, pressing on it, advance past the contact's give
+        // (from the farthest back they were while loading).
+        self.contact_x = self.contact_x.min(m.hand_x);
+        if m.hand_x - self.contact_x > self.cfg.moving_m && c.f > self.cfg.contact_force_n {
+            self.breakaway = Some((self.f_peak, m.t));
+            self.accel = self.cfg.acceleration(self.f_peak);
+            // The arms' compliance: how far the command leads the hands per newton.
+            let lead = self.hand_dx - (m.hand_x - self.x_start);
+            self.compliance = (lead / c.f.max(self.cfg.contact_force_n)).clamp(2e-5, 1e-3);
+            self.limits_at_slide = m.joints_at_limit;
+            self.hand_v = self.hand_v.max(0.0);
+            self.enter(ProbePhase::Slide, m.t);
+        } else if self.f_target >= self.cfg.max_force_n && c.in_phase > 1.0 {
+            // Held at the safe force for a second without moving.
+            let held = self.f_target >= self.cfg.max_force_n && c.f > 0.9 * self.cfg.max_force_n;
+            if held || c.in_phase > self.cfg.max_force_n / self.cfg.force_rate_n_per_s + 3.0 {
+                self.outcome = Some(ProbeOutcome::CannotMove {
+                    max_force_n: self.f_peak,
+                });
+                self.start_unload(c.f, m.t);
+            }
+        }
+    }
+
+    /// The hands push the sliding object; the fit's samples are taken.
+    fn slide(&mut self, m: &Measurement, c: &Cycle) {
+        let travel = m.hand_x - self.contact_x;
+        let acc = if !c.zmp_ok {
+            self.stop_reason = Some("the ZMP came near the support polygon's edge");
+            None
+        } else if c.f > 1.25 * self.cfg.max_force_n {
+            self.stop_reason = Some("the force passed the safe limit");
+            None
+        } else if travel > self.cfg.max_travel_m {
+            self.stop_reason = Some("the hands reached the end of their travel");
+            None
+        } else if m.out_of_reach > 0 {
+            self.stop_reason = Some("the arms reached the end of their reach");
+            None
+        } else {
+            self.slide_acceleration(m.t)
+        };
+        // Samples once at the steady speed, while the hands press on the object and it
+        // moves.
+        let sampling = m.t - self.phase_start >= 0.2;
+        let pressing = m.force_x > self.cfg.contact_force_n;
+        let last = self.samples.last().copied();
+        let moving = last.is_none_or(|p| m.hand_x > p.x);
+        let continues = last.is_some_and(|p| (m.t - p.t - c.dt).abs() < 0.25 * c.dt)
+            && !self.chunk_starts.is_empty();
+        if sampling && pressing && moving {
+            let chunk_len = m.t - self.chunk_start_t().unwrap_or(m.t);
+            if !continues || chunk_len >= self.cfg.chunk_s {
+                self.chunk_starts.push(self.samples.len());
+            }
+            self.samples.push(SlideSample {
+                t: m.t,
+                x: m.hand_x,
+                f: m.force_x,
+            });
+        }
+        match acc {
+            Some(a) => {
+                self.hand_v += a * c.dt;
+                self.hand_dx += self.hand_v * c.dt;
+                // Active damping of the object on the arms' spring: the command backs
+                // off by k_d times the speed the hands have beyond the profile's.
+                self.damping_dx = -self.cfg.damping_s * (c.v_meas - self.hand_v);
+            }
+            None => {
+                self.damping_dx = 0.0;
+                self.enter(ProbePhase::Stop, m.t)
+            }
+        }
+    }
+
+    /// The hands slow down; the fit concludes.
+    fn stop(&mut self, m: &Measurement, c: &Cycle) {
+        self.hand_v = (self.hand_v - self.cfg.hand_acceleration_mps2 * c.dt).max(0.0);
+        self.hand_dx += self.hand_v * c.dt;
+        if self.hand_v == 0.0 {
+            self.outcome = Some(self.conclude());
+            self.start_unload(c.f, m.t);
+        }
+    }
+
+    /// The force falls at half the loading rate, the lean following it.
+    fn unload(&mut self, m: &Measurement, c: &Cycle) {
+        // The load phase backwards: the target force falls at half the loading rate;
+        // the hands give way at the speed that lowers it so (through the arms'
+        // compliance measured at the breakaway) plus the admittance on the error, so
+        // that the lean can follow; letting go at once would leave the robot leaning
+        // onto its toes.
+        let rate = 0.5 * self.cfg.force_rate_n_per_s;
+        self.f_target = (self.f_target - rate * c.dt).max(0.0);
+        let v = -rate * self.compliance + self.cfg.admittance_m_per_ns * (self.f_target - c.f);
+        self.hand_v = self.ramp(v, c.dt);
+        self.hand_dx += self.hand_v * c.dt;
+        // Done when the force is gone.
+        self.touching = if c.f < self.cfg.contact_force_n && self.f_target == 0.0 {
+            self.touching + c.dt
+        } else {
+            0.0
+        };
+        let limit = self.unload_from / rate + 3.0;
+        // As the body leans back the hands, held on the object, may come out of reach:
+        // then let go with the lean that is left (the CoM is well inside the feet).
+        let out_of_reach = m.out_of_reach > 0 || m.joints_at_limit > self.limits_at_slide + 2;
+        if self.touching >= 0.1 || c.in_phase > limit || out_of_reach {
+            self.enter(ProbePhase::Return, m.t);
+        }
+    }
+
+    /// The hands back off, the CoM returns over the feet.
+    fn go_back(&mut self, m: &Measurement, c: &Cycle) {
+        // Let go: the hands back off 2 cm at 0.1 m/s, still leaning (the CoM is well
+        // inside the feet); then they go back to where they first touched while the
+        // CoM returns over the feet.
+        let speed = if c.in_phase < 0.2 { 0.1 } else { 0.05 };
+        // Slowing down in time to stop where they first touched.
+        let v_stop = (2.0 * self.cfg.hand_acceleration_mps2 * self.hand_dx.max(0.0)).sqrt();
+        self.hand_v = self.ramp(-v_stop.min(speed), c.dt);
+        self.hand_dx += self.hand_v * c.dt;
+        if self.hand_dx <= 0.0 && self.com_dx.abs() < 1e-4 && self.com_v.abs() < 1e-3 {
+            self.enter(ProbePhase::Done, m.t);
+        }
+    }
+
+    /// Quasi-static balance of the measured force `f` [N], for a cycle of `dt` [s].
+    fn lean(&mut self, m: &Measurement, f: f64, dt: f64) {
         // Quasi-static balance of the measured force: the CoM leans z_hand F / (m g) ahead of
         // the ZMP reference (Eq. 64 inverted). It follows a rising force slowly (filtered,
         // 0.05 m/s) and a falling one fast (0.15 m/s): a force that vanishes would otherwise
@@ -556,12 +604,6 @@ impl Prober {
         let dv = 0.2 * dt;
         self.com_v += (v_des - self.com_v).clamp(-dv, dv);
         self.com_dx = prev + self.com_v * dt;
-        ProbeCommand {
-            hand_dx: self.hand_dx + self.damping_dx,
-            com_dx: self.com_dx,
-            com_vx: self.com_v,
-            phase: self.phase,
-        }
     }
 
     fn chunk_start_t(&self) -> Option<f64> {
