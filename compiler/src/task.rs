@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 /// Standard gravity [m/s²].
-pub const G: f64 = 9.80665;
+pub use wbc_model::G;
 
 /// Push (the hands press the object away, +x) or pull (towards the robot, −x).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -17,8 +17,9 @@ use nalgebra::{Vector2, Vector3};
 
 use super::BalanceError;
 
-/// Standard gravity [m/s²].
-pub const STANDARD_GRAVITY: f64 = 9.81;
+/// Standard gravity [m/s²]: the planner's, [`wbc_model::G`], so that `wbc check` judges a
+/// plan under the gravity it was planned for.
+pub const STANDARD_GRAVITY: f64 = wbc_model::G;
 
 /// A frictionless point contact between the robot and its environment.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -16,7 +16,7 @@
 //! estimates, so they reflect how the chunks disagree, not an assumed noise model.
 
 /// Standard gravity [m/s²].
-pub const G: f64 = 9.80665;
+pub use wbc_model::G;
 
 /// One control cycle's measurement while sliding.
 #[derive(Debug, Clone, Copy, PartialEq)]

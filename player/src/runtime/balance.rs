@@ -14,6 +14,10 @@ use crate::plant::Plant;
 /// Below this total vertical ground force the feet are taken as unloaded [N].
 pub const MIN_SUPPORT_FORCE_N: f64 = 1.0;
 
+/// The ZMP is read while the feet carry at least this share of the robot's weight (less: the
+/// robot is in the air, or lying on something).
+pub const MIN_SUPPORT_SHARE: f64 = 0.1;
+
 /// The second difference of a signal over 2 × lag samples: its acceleration, once it has
 /// seen 2 lag + 1 samples.
 #[derive(Debug, Clone)]

@@ -4,7 +4,6 @@
 
 use std::time::Instant;
 
-use nalgebra::Vector3;
 use wbc_compiler::mcap_io::JsonMcap;
 use wbc_compiler::stream::{ReferenceStream, StreamError};
 use wbc_compiler::task::{TaskKind, TaskSpec};
@@ -16,6 +15,7 @@ use super::plant::MujocoPlant;
 use super::scene::MAX_OBJECT_MASS_KG;
 pub use super::scene::{ObjectMass, Scene};
 use crate::control::{ControlError, Controller, ControllerOptions};
+use crate::runtime::balance::MIN_SUPPORT_SHARE;
 use crate::runtime::play::{LOG_CHANNELS, PlayContext, PlayObserver, StreamReferences};
 pub use crate::runtime::play::{PlaySummary, ZMP_EDGE_M};
 use crate::runtime::{self, RunError, RunOptions};
@@ -100,9 +100,6 @@ pub fn play(
     if let Some(r) = &cfg.record {
         super::render::prepare_model(&mut setup.model, &r.picture)?;
     }
-    // The MuJoCo world's gravity and mass, as the summary has always used them.
-    let gravity = Vector3::from(setup.model.ffi().opt.gravity).norm();
-    let world_weight = setup.model.body_subtreemass()[0] * gravity;
     let robot_model = RobotModel::hrp4();
     let mut plant = MujocoPlant::new(setup, &robot_model, &spec.initial_key, stream.dt())?;
     let key = robot_model
@@ -167,8 +164,8 @@ pub fn play(
         stream.dt(),
         stream.duration(),
         robot_model.mass,
-        gravity,
-        0.1 * world_weight,
+        wbc_model::G,
+        MIN_SUPPORT_SHARE * robot_model.mass * wbc_model::G,
         log,
         progress,
     );

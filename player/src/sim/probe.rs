@@ -9,9 +9,8 @@
 //! [`probing_model`]), and the box stands a little beyond the planned contact.
 
 use mujoco_rs::prelude::{MjModel, MjtObjBase};
-use nalgebra::Vector3;
 use wbc_compiler::task::TaskSpec;
-use wbc_model::RobotModel;
+use wbc_model::{G, RobotModel};
 
 use super::SimError;
 use super::objects::SceneObject;
@@ -19,6 +18,7 @@ use super::plant::MujocoPlant;
 use super::play::PlayError;
 use super::scene::{ObjectMass, Scene};
 use crate::probe::{ProbeReport, ProbeTask};
+use crate::runtime::balance::MIN_SUPPORT_SHARE;
 
 /// How far beyond the template's contact point the object's face is placed [m]: the hands find
 /// it by feel (the guarded move), not by the plan.
@@ -102,14 +102,8 @@ pub fn probe(
         b.start.x += FACE_BEYOND_CONTACT_M;
         sc.model.body_pos_mut()[b.body][0] += FACE_BEYOND_CONTACT_M;
     }
-    // The MuJoCo world's gravity and the robot's weight, as the probe has always used them.
-    let gravity = Vector3::from(sc.model.ffi().opt.gravity).norm();
-    let waist = sc
-        .model
-        .name_to_id(MjtObjBase::mjOBJ_BODY, "waist")
-        .unwrap_or(0);
-    let weight = sc.model.body_subtreemass()[waist] * gravity;
-    let mut plant = MujocoPlant::new(sc, &RobotModel::hrp4(), &spec.initial_key, spec.dt_s)?;
+    let robot = RobotModel::hrp4();
+    let mut plant = MujocoPlant::new(sc, &robot, &spec.initial_key, spec.dt_s)?;
     let task = ProbeTask {
         template: spec.clone(),
         template_source: setup.template_source.clone(),
@@ -118,7 +112,7 @@ pub fn probe(
     Ok(crate::probe::probe(
         &mut plant,
         &task,
-        (gravity, 0.1 * weight),
+        (G, MIN_SUPPORT_SHARE * robot.mass * G),
         progress,
     )?)
 }
