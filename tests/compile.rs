@@ -1,15 +1,8 @@
-//! `wbc compile` and its file: the plan's physics (thesis Eqs. 58–66), determinism, `wbc diff`
-//! as a CI gate, and bad input.
+//! `wbc compile` and its file, through the binary: determinism, `wbc diff` as a CI gate,
+//! `wbc check`, `wbc plot`, and bad input. (The plan's physics: `compiler/tests/plan.rs`.)
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-use wbc_compiler::compile::MotionPlan;
-use wbc_compiler::plan::Solver;
-use wbc_compiler::robot::RobotDescription;
-use wbc_compiler::task::{G, TaskSpec};
-use wbc_compiler::trajectory::Trajectory;
-use wbc_compiler::{CompileOptions, TaskSource, compile};
 
 fn repo(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
@@ -26,131 +19,12 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// Compiles a task in-process with `opts`, as `wbc compile` does.
-fn compiled_with(task: &str, opts: &CompileOptions) -> (MotionPlan, RobotDescription) {
-    let c = compile(&TaskSource::read(&repo(task)).unwrap(), opts).unwrap();
-    (c.motion().expect("a push or pull").clone(), c.robot)
-}
-
-/// Plans a task in-process, as `wbc compile` does.
-fn planned(task: &str) -> (TaskSpec, RobotDescription, Trajectory) {
-    let (m, desc) = compiled_with(task, &CompileOptions::default());
-    (m.spec, desc, m.traj)
-}
-
 /// A scratch folder for one test.
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("wbc-compile-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-#[test]
-fn push_box_10kg_leans_by_z_hand_f_over_mg_while_the_force_is_constant() {
-    let (spec, desc, traj) = planned("tasks/push_box_10kg.toml");
-    let m = desc.mass_kg;
-    let f = spec.object.friction * spec.object.mass_kg * G; // 3 kgf = μ M g
-    let expected = spec.hands.height_m * f / (m * G);
-    // The box slides at constant speed from 4.4 s to 5.6 s: the force is μ M g there. The
-    // CoM settles from the speed-up by 4.55 s; from about 4.85 s it already moves back ahead
-    // of the release at 5.6 s (the cart-table's ZMP needs the CoM to move first).
-    let mut checked = 0;
-    for s in traj.samples.iter().filter(|s| s.t >= 4.55 && s.t <= 4.85) {
-        assert!(
-            (s.force.reference - f).abs() < 1e-9,
-            "t = {}: F_ref {}",
-            s.t,
-            s.force.reference
-        );
-        let lean = s.com.pos[0] - s.zmp.reference[0];
-        assert!(
-            (lean - expected).abs() < 1e-3,
-            "t = {:.3} s: lean {lean:.5} m, expected {expected:.5} m",
-            s.t
-        );
-        checked += 1;
-    }
-    assert!(checked > 30);
-}
-
-#[test]
-fn planned_zmp_settles_on_its_reference() {
-    let (_, _, traj) = planned("tasks/push_box_10kg.toml");
-    for s in traj
-        .samples
-        .iter()
-        .filter(|s| s.t >= 4.6 && s.t <= 5.0 || s.t >= 6.8)
-    {
-        let e = ((s.zmp.planned[0] - s.zmp.reference[0]).powi(2)
-            + (s.zmp.planned[1] - s.zmp.reference[1]).powi(2))
-        .sqrt();
-        assert!(
-            e < 1e-3,
-            "t = {:.3} s: planned ZMP {:?} vs reference {:?}",
-            s.t,
-            s.zmp.planned,
-            s.zmp.reference
-        );
-    }
-}
-
-#[test]
-fn hand_acceleration_follows_eq_65_and_the_box_starts_at_rest() {
-    let (spec, _, traj) = planned("tasks/push_box_10kg.toml");
-    let (mu, mass) = (spec.object.friction, spec.object.mass_kg);
-    assert_eq!(traj.samples[0].object.velocity, 0.0);
-    let mut moving = 0;
-    for s in &traj.samples {
-        let a = s.object.acceleration;
-        let hand = s.hands[0];
-        if s.object.moving && s.object.velocity > 0.0 {
-            // Eq. (65): a = −μ g − F_hand / M, with F_hand = −(planned hand force).
-            let eq65 = -mu * G + s.force.planned / mass;
-            assert!(
-                (a - eq65).abs() < 1e-9,
-                "t = {:.3}: a = {a}, Eq. 65 gives {eq65}",
-                s.t
-            );
-            moving += 1;
-        } else if !s.object.moving {
-            assert_eq!(a, 0.0, "t = {:.3}: at rest but accelerating", s.t);
-        }
-        if hand.contact {
-            assert_eq!(
-                hand.acc[0], a,
-                "t = {:.3}: hand and box accelerations differ",
-                s.t
-            );
-        }
-    }
-    assert!(
-        moving > 100,
-        "the box should slide for a while ({moving} samples)"
-    );
-    let end = traj.samples.last().unwrap();
-    // distance_m during the move, and a little more while friction stops it.
-    let slid = end.object.displacement;
-    assert!(
-        slid > spec.phases.distance_m && slid < spec.phases.distance_m + 0.03,
-        "slid {slid} m"
-    );
-    assert!(end.object.velocity.abs() < 1e-9);
-}
-
-#[test]
-fn push_box_10kg_ends_by_6_s() {
-    let (_, _, traj) = planned("tasks/push_box_10kg.toml");
-    let release = traj.phases.iter().find(|p| p.name == "release").unwrap();
-    assert!(
-        release.end <= 6.0 + 1e-9,
-        "the push ends at {} s",
-        release.end
-    );
-    // The box is at rest by then, the hands too.
-    let at_6 = traj.samples.iter().find(|s| s.t >= 6.0 - 1e-9).unwrap();
-    assert_eq!(at_6.object.velocity, 0.0);
-    assert!(at_6.hands.iter().all(|h| h.vel.iter().all(|v| *v == 0.0)));
 }
 
 #[test]
@@ -486,39 +360,6 @@ fn lq_warns_where_qp_keeps_the_zmp_inside_and_qp_refuses_the_impossible() {
 }
 
 #[test]
-fn qp_keeps_the_zmp_inside_the_margin_and_stays_close_to_lq() {
-    let (m, _) = compiled_with(
-        "tasks/push_box_10kg.toml",
-        &CompileOptions {
-            solver: Solver::Qp,
-            allow_infeasible: false,
-        },
-    );
-    let (spec, range, qp) = (m.spec, m.com_x_range, m.traj);
-    let lq = m.lq.expect("the QP plan comes with its LQ plan");
-    assert_eq!(qp.gains.solver, "qp");
-    for s in &qp.samples {
-        assert!(
-            s.zmp.support_margin >= spec.stance.margin_m - 1e-6,
-            "t = {}: margin {}",
-            s.t,
-            s.zmp.support_margin
-        );
-        assert!(s.com.pos[0] <= range.1 + 1e-6);
-    }
-    let diff = lq
-        .samples
-        .iter()
-        .zip(&qp.samples)
-        .map(|(a, b)| (a.com.pos[0] - b.com.pos[0]).abs())
-        .fold(0.0, f64::max);
-    assert!(
-        diff < 0.01,
-        "QP and LQ CoM differ by {diff} m on an easy task"
-    );
-}
-
-#[test]
 fn plot_draws_the_three_panels_and_refuses_bad_files() {
     let d = scratch("plot");
     let mcap = d.join("p.mcap");
@@ -699,51 +540,4 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("push or pull"), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&d);
-}
-
-#[test]
-fn the_planned_hand_poses_are_reachable_by_the_arms() {
-    // Every contact pose of the bundled push and pull plans has an in-limit arm solution
-    // (with the torso where the initial posture has it, and moved with the planned CoM lean).
-    use wbc_model::ik::{Pose, Side, arm};
-    use wbc_model::kinematics::{KinematicsData, forward_kinematics};
-    let model = wbc_model::RobotModel::hrp4();
-    let start =
-        wbc_model::RobotState::from_qpos(&model, &model.keyframe("half_sitting").unwrap().qpos)
-            .unwrap();
-    let mut kin = KinematicsData::new(&model);
-    forward_kinematics(&model, &start, &mut kin);
-    for task in [
-        "tasks/push_box_10kg.toml",
-        "tasks/pull_fridge_door.toml",
-        "tasks/push_force_sensor_10kg.toml",
-    ] {
-        let (_, _, traj) = planned(task);
-        for (i, side) in [Side::Right, Side::Left].into_iter().enumerate() {
-            let g = arm::ArmGeometry::from_model(&model, side).unwrap();
-            let torso0 = Pose {
-                pos: kin.link_pos[g.base_link],
-                rot: kin.link_rot[g.base_link],
-            };
-            let contact = traj.samples.iter().find(|s| s.hands[i].contact);
-            let Some(s) = contact else { continue };
-            let h = s.hands[i];
-            let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-                h.quat[0], h.quat[1], h.quat[2], h.quat[3],
-            ));
-            // The torso moves with the CoM (the lean), upright.
-            let mut torso = torso0;
-            torso.pos.x += s.com.pos[0] - traj.samples[0].com.pos[0];
-            torso.pos.z += s.com.pos[2] - traj.samples[0].com.pos[2];
-            let target = torso.inverse().compose(&Pose {
-                pos: nalgebra::Vector3::from(h.pos),
-                rot: *q.to_rotation_matrix().matrix(),
-            });
-            let r = arm::solve(&g, &target, &[0.0; 7], arm::PsiPreference::Current);
-            assert!(
-                r.is_ok(),
-                "{task}: {side:?} hand at contact unreachable: {r:?}"
-            );
-        }
-    }
 }

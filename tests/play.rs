@@ -98,19 +98,30 @@ fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
     );
     let g = s.gzmp_margin_min_m.expect("GZMP computed with --log");
     assert!(g > 0.0, "GZMP margin {g} m");
-    // Every target sent lies within its joint's range.
+    // The angles MuJoCo's joints reached stay within their ranges (its limits are soft: a
+    // milliradian of give), and follow the targets sent: the servos were never asked for
+    // what they could not do.
     let model = wbc_model::RobotModel::hrp4();
+    let mut worst_lag: f64 = 0.0;
     for (_, m) in log.messages("/play/joints") {
+        let measured = m["measured"].as_array().unwrap();
         let target = m["target"].as_array().unwrap();
-        for (q, j) in target.iter().zip(&model.joints) {
-            let q = q.as_f64().unwrap();
+        for ((q, r), j) in measured.iter().zip(target).zip(&model.joints) {
+            let (q, r) = (q.as_f64().unwrap(), r.as_f64().unwrap());
             assert!(
-                q >= j.lower - 1e-12 && q <= j.upper + 1e-12,
-                "{} = {q}",
-                j.name
+                q >= j.lower - 2e-3 && q <= j.upper + 2e-3,
+                "{} reached {q} rad, range [{}, {}] rad",
+                j.name,
+                j.lower,
+                j.upper
             );
+            worst_lag = worst_lag.max((q - r).abs());
         }
     }
+    assert!(
+        worst_lag < 0.05,
+        "a joint lagged its target by {worst_lag} rad"
+    );
     let _ = std::fs::remove_file(file);
 }
 
@@ -205,28 +216,24 @@ fn force_sensor_box_measures_the_breakaway_force() {
 }
 
 /// Thesis §6.3.3: 30, 40 and 50 kg with 3, 4 and 5 times the force, no speed limit. The
-/// lean is beyond the legs; the robot does not push the box as planned, and the summary says
-/// why: legs out of reach (joint limits) and the ZMP at the sole's edge (toes lifting).
+/// lean is beyond the legs. What happens today, each part of it asserted: the legs' targets
+/// go out of reach and the RMC clamps joints, the ZMP rides the sole's edge and leaves the
+/// polygon, and the robot falls. (The thesis's robot stayed up on its toes; the plan-to-play
+/// contract's issue makes this end standing.)
 #[test]
-fn heavy_boxes_fail_and_say_why() {
+fn heavy_boxes_push_the_legs_out_of_reach_and_fall() {
     for kg in [30, 40, 50] {
         let file = compile(&format!("push_heavy_{kg}kg"), &["--allow-infeasible"]);
         let s = run(&file, cfg(None, false, false)).summary;
-        assert!(
-            s.fell || s.object_displacement_m < 0.05,
-            "{kg} kg: {}",
-            show(&s)
-        );
-        assert!(
-            s.unreachable_cycles > 0 || s.rmc_clamped > 0,
-            "{kg} kg: no joint limit reported: {}",
-            show(&s)
-        );
-        assert!(
-            s.zmp_at_edge_s > 0.0 || s.zmp_margin_min_m.is_some_and(|m| m < 0.0),
-            "{kg} kg: the ZMP never reached the sole's edge: {}",
-            show(&s)
-        );
+        let what = format!("{kg} kg: {}", show(&s));
+        assert!(s.fell, "{what}");
+        assert!(s.unreachable_cycles > 100, "{what}");
+        assert!(s.rmc_clamped > 1000, "{what}");
+        assert!(s.zmp_at_edge_s > 0.2, "{what}");
+        assert!(s.zmp_margin_min_m.is_some_and(|m| m < 0.0), "{what}");
+        // It fell after the force came, not before.
+        let t_contact = 2.0;
+        assert!(s.fall_time_s.is_some_and(|t| t > t_contact), "{what}");
         let _ = std::fs::remove_file(file);
     }
 }

@@ -107,10 +107,7 @@ fn probe_then_push(m: f64, mu: f64) {
     // The summary says how long the probe took and how much faster the fast motion is.
     let (probe_s, fast_s) = (num(&r, "duration_s"), num(&r, "fast_motion_s"));
     assert!(probe_s > fast_s && fast_s > 0.0, "{what}");
-    assert!(
-        (num(&r, "speedup") - probe_s / fast_s).abs() < 1e-9,
-        "{what}"
-    );
+    assert!(num(&r, "speedup") > 1.0, "{what}");
     assert!(num(&r, "push_speedup") > 1.0, "{what}");
 
     // The learned file is a task: it compiles, and its fast motion pushes the same box.
@@ -141,6 +138,17 @@ fn probe_then_push(m: f64, mu: f64) {
     let s = json(&p);
     assert!(p.status.success(), "play: {s}");
     assert_eq!(s["fell"], false, "fast motion, {what}: {s}");
+    // The fast motion takes as long to play as the probe said it would (to a cycle).
+    let played_s = num(&s, "duration_s");
+    assert!(
+        (played_s - fast_s).abs() <= num(&s, "dt_s") + 1e-9,
+        "played {played_s} s, the probe said {fast_s} s"
+    );
+    assert!(
+        (num(&r, "speedup") - probe_s / played_s).abs() < 0.01,
+        "speedup {} vs {probe_s} s / {played_s} s played",
+        num(&r, "speedup")
+    );
     assert!(
         num(&s, "object_displacement_m") > 0.02,
         "the fast motion moves the box, {what}: {s}"

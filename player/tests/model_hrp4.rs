@@ -53,7 +53,7 @@ const REFERENCE_JOINTS: &[JointRow] = &[
 ];
 
 fn hrp4() -> info::ModelInfo {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/hrp4.xml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/hrp4.xml");
     info::model_info(&load::load_file(&path).expect("models/hrp4.xml loads")).unwrap()
 }
 

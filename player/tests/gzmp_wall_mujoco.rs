@@ -202,7 +202,7 @@ struct Outcome {
 
 fn lean_on_wall(hand_y: f64) -> Outcome {
     let lean = Lean::new(hand_y);
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/scene_wall.xml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/scene_wall.xml");
     let model = load::load_file(&path).unwrap();
     let robot = SimRobot::resolve(&model).unwrap();
     let wall = model
