@@ -6,11 +6,12 @@
 use nalgebra::Vector3;
 use wbc_compiler::balance::ConvexPolygon;
 use wbc_compiler::trajectory::Sample;
+use wbc_model::G;
 
 use super::{Measurement, ProbePhase, Prober};
 use crate::control::Controller;
 use crate::plant::Plant;
-use crate::runtime::balance::{GzmpTracker, zmp_reading};
+use crate::runtime::balance::{GzmpTracker, MIN_SUPPORT_SHARE, zmp_reading};
 use crate::runtime::{Cycle, References, RunError};
 
 /// Longest probe [s] (simulated).
@@ -51,24 +52,18 @@ pub struct ProbeReferences<'a> {
     last_limits: (usize, usize),
     min_support_n: f64,
     mass: f64,
-    g: f64,
     progress: &'a mut dyn FnMut(f64, &str),
 }
 
 impl<'a> ProbeReferences<'a> {
     /// `approach`: the template's plan up to and including the contact sample (planned for a
     /// negligible force, sampled every `dt` [s]); `active`: the working hands; the robot of
-    /// `mass` [kg] with `nq` joints under gravity `g` [m/s²]; the ZMP read while the feet carry
-    /// `min_support_n` [N]. `progress` gets (time [s], phase) after every cycle.
-    #[allow(clippy::too_many_arguments)]
+    /// `mass` [kg] with `nq` joints. `progress` gets (time [s], phase) after every cycle.
     pub fn new(
         prober: Prober,
-        approach: &'a [Sample],
-        dt: f64,
+        (approach, dt): (&'a [Sample], f64),
         active: Vec<usize>,
-        nq: usize,
-        (mass, g): (f64, f64),
-        min_support_n: f64,
+        (mass, nq): (f64, usize),
         progress: &'a mut dyn FnMut(f64, &str),
     ) -> Self {
         let contact = *approach.last().expect("an approach of at least one sample");
@@ -84,9 +79,8 @@ impl<'a> ProbeReferences<'a> {
             polygon: ConvexPolygon::default(),
             gzmp: GzmpTracker::new(dt),
             last_limits: (0, 0),
-            min_support_n,
+            min_support_n: MIN_SUPPORT_SHARE * mass * G,
             mass,
-            g,
             progress,
         }
     }
@@ -117,14 +111,10 @@ impl<'a> ProbeReferences<'a> {
                     .iter()
                     .map(|&i| (odo.hands_from_feet[i], Vector3::new(-1.0, 0.0, 0.0)));
                 let (mass, com) = (self.mass, odo.com_from_feet);
-                if let Some(a) = self.gzmp.analyze(
-                    &self.polygon,
-                    plant.floor_height(),
-                    hands,
-                    mass,
-                    com,
-                    self.g,
-                ) && a.margin.is_finite()
+                if let Some(a) =
+                    self.gzmp
+                        .analyze(&self.polygon, plant.floor_height(), hands, mass, com, G)
+                    && a.margin.is_finite()
                 {
                     gzmp_margin = Some(a.margin);
                     let s = &mut self.stats;

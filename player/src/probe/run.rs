@@ -76,13 +76,11 @@ fn approach(task: &ProbeTask, robot: &Robot) -> Result<(Vec<Sample>, (f64, f64))
     Ok((m.traj.samples[..=n_approach].to_vec(), m.com_x_range))
 }
 
-/// Runs the probe on `plant` (reset to the template's key frame, the object in place) with
-/// gravity `g` [m/s²], reading the ZMP while the feet carry `min_support_n` [N]. `progress`
-/// gets (simulated time, phase name) after every cycle.
+/// Runs the probe on `plant` (reset to the template's key frame, the object in place).
+/// `progress` gets (simulated time, phase name) after every cycle.
 pub fn probe(
     plant: &mut dyn Plant,
     task: &ProbeTask,
-    (g, min_support_n): (f64, f64),
     progress: &mut dyn FnMut(f64, &str),
 ) -> Result<ProbeReport, ProbeError> {
     let spec = &task.template;
@@ -115,12 +113,9 @@ pub fn probe(
     cfg.hand_mass_kg = active.iter().map(|&i| plant.hand_masses()[i]).sum();
     let mut refs = ProbeReferences::new(
         Prober::new(cfg),
-        &samples,
-        spec.dt_s,
+        (&samples, spec.dt_s),
         active,
-        robot.model.nq(),
-        (mass, g),
-        min_support_n,
+        (mass, robot.model.nq()),
         progress,
     );
     let wall = Instant::now();

@@ -8,7 +8,9 @@ use wbc_compiler::stream::ReferenceStream;
 use wbc_compiler::task::TaskSpec;
 use wbc_compiler::trajectory::Sample;
 
-use super::balance::{GzmpTracker, SecondDifference, zmp_reading};
+use wbc_model::G;
+
+use super::balance::{GzmpTracker, MIN_SUPPORT_SHARE, SecondDifference, zmp_reading};
 use super::fall::Fall;
 use super::{Cycle, Observer, References, RunError};
 use crate::control::Controller;
@@ -71,7 +73,6 @@ pub struct PlayObserver<'a> {
     breakaway: f64,
     min_support_n: f64,
     mass: f64,
-    g: f64,
     polygon: ConvexPolygon,
     hand_acc: [SecondDifference<f64>; 2],
     gzmp: GzmpTracker,
@@ -80,18 +81,13 @@ pub struct PlayObserver<'a> {
 }
 
 impl<'a> PlayObserver<'a> {
-    /// For the plan of `spec` with control period `dt` [s] and duration `duration` [s], a
-    /// robot of `mass` [kg] under gravity `g` [m/s²]; the ZMP is read while the feet carry
-    /// at least `min_support_n` [N]. `log`: the log to write each cycle to. `progress` gets
+    /// For the plan of `spec` with control period `dt` [s] and duration `duration` [s],
+    /// played by a robot of `mass` [kg]. `log`: the log to write each cycle to. `progress` gets
     /// (time, duration) [s] after every cycle.
-    #[allow(clippy::too_many_arguments)]
     pub fn new(
         spec: &TaskSpec,
-        dt: f64,
-        duration: f64,
+        (dt, duration): (f64, f64),
         mass: f64,
-        g: f64,
-        min_support_n: f64,
         log: Option<JsonMcap>,
         progress: &'a mut dyn FnMut(f64, f64),
     ) -> Self {
@@ -100,9 +96,8 @@ impl<'a> PlayObserver<'a> {
             log,
             sign: spec.kind.sign(),
             breakaway: spec.object.breakaway_force(),
-            min_support_n,
+            min_support_n: MIN_SUPPORT_SHARE * mass * G,
             mass,
-            g,
             polygon: ConvexPolygon::default(),
             hand_acc: [
                 SecondDifference::spanning(0.025, dt),
@@ -194,7 +189,7 @@ impl Observer for PlayObserver<'_> {
                 hands,
                 self.mass,
                 truth.com,
-                self.g,
+                G,
             );
             if let Some(a) = &gzmp
                 && self.stats.gzmp_margin_min.is_none_or(|m| a.margin < m)

@@ -96,3 +96,20 @@ pub enum SimError {
         time_s: f64,
     },
 }
+
+/// Resolves a named element of a model, or says which one is missing and what it is for.
+pub fn need(
+    model: &MjModel,
+    kind: mujoco_rs::prelude::MjtObjBase,
+    label: &'static str,
+    name: &str,
+    why: &'static str,
+) -> Result<usize, SimError> {
+    model
+        .name_to_id(kind, name)
+        .ok_or_else(|| SimError::Missing {
+            kind: label,
+            name: name.to_string(),
+            why,
+        })
+}

@@ -10,11 +10,12 @@ use wbc_model::RobotModel;
 use super::SimError;
 use super::imu::Attitude;
 use super::measure::{WristSensors, floor_contacts, floor_height, foot_wrench, support_polygon};
+use super::need;
 use super::objects::SceneObject;
 use super::record::{RecordOptions, RecordReport, Recorder};
 use super::render::RenderError;
 use super::robot::SimRobot;
-use super::scene::{SceneSetup, key_id, need, reset};
+use super::scene::{SceneSetup, key_id, reset};
 use crate::plant::{Command, Plant, PlantError, Truth};
 
 /// The controller's joints in the simulation: their qpos addresses and servos, in model order.

@@ -15,7 +15,6 @@ use super::plant::MujocoPlant;
 use super::scene::MAX_OBJECT_MASS_KG;
 pub use super::scene::{ObjectMass, Scene};
 use crate::control::{ControlError, Controller, ControllerOptions};
-use crate::runtime::balance::MIN_SUPPORT_SHARE;
 use crate::runtime::play::{LOG_CHANNELS, PlayContext, PlayObserver, StreamReferences};
 pub use crate::runtime::play::{PlaySummary, ZMP_EDGE_M};
 use crate::runtime::{self, RunError, RunOptions};
@@ -161,11 +160,8 @@ pub fn play(
     }
     let mut observer = PlayObserver::new(
         &spec,
-        stream.dt(),
-        stream.duration(),
+        (stream.dt(), stream.duration()),
         robot_model.mass,
-        wbc_model::G,
-        MIN_SUPPORT_SHARE * robot_model.mass * wbc_model::G,
         log,
         progress,
     );

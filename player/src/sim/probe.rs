@@ -10,7 +10,7 @@
 
 use mujoco_rs::prelude::{MjModel, MjtObjBase};
 use wbc_compiler::task::TaskSpec;
-use wbc_model::{G, RobotModel};
+use wbc_model::RobotModel;
 
 use super::SimError;
 use super::objects::SceneObject;
@@ -18,7 +18,6 @@ use super::plant::MujocoPlant;
 use super::play::PlayError;
 use super::scene::{ObjectMass, Scene};
 use crate::probe::{ProbeReport, ProbeTask};
-use crate::runtime::balance::MIN_SUPPORT_SHARE;
 
 /// How far beyond the template's contact point the object's face is placed [m]: the hands find
 /// it by feel (the guarded move), not by the plan.
@@ -109,10 +108,5 @@ pub fn probe(
         template_source: setup.template_source.clone(),
         scene: setup.scene.name().to_string(),
     };
-    Ok(crate::probe::probe(
-        &mut plant,
-        &task,
-        (G, MIN_SUPPORT_SHARE * robot.mass * G),
-        progress,
-    )?)
+    Ok(crate::probe::probe(&mut plant, &task, progress)?)
 }

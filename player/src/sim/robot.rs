@@ -2,7 +2,7 @@
 
 use mujoco_rs::prelude::{MjModel, MjtObjBase};
 
-use super::SimError;
+use super::{SimError, need};
 
 /// One foot: its sole plate body, sites, force/torque sensor and contact box.
 #[derive(Debug, Clone, Copy)]
@@ -42,29 +42,13 @@ pub struct SimRobot {
     pub is_robot_body: Vec<bool>,
 }
 
-fn id(
-    model: &MjModel,
-    kind: MjtObjBase,
-    label: &'static str,
-    name: &str,
-    why: &'static str,
-) -> Result<usize, SimError> {
-    model
-        .name_to_id(kind, name)
-        .ok_or_else(|| SimError::Missing {
-            kind: label,
-            name: name.to_string(),
-            why,
-        })
-}
-
 impl SimRobot {
     /// Resolves the parts by name: body `waist`; for `r` and `l`, body and site `{s}_sole`, site
     /// `{s}_foot_ft`, sensors `{s}_foot_force` and `{s}_foot_torque`, geom `{s}_foot`; geom `floor`.
     pub fn resolve(model: &MjModel) -> Result<Self, SimError> {
         use MjtObjBase as O;
-        let waist_body = id(model, O::mjOBJ_BODY, "body", "waist", "the floating base")?;
-        let floor_geom = id(
+        let waist_body = need(model, O::mjOBJ_BODY, "body", "waist", "the floating base")?;
+        let floor_geom = need(
             model,
             O::mjOBJ_GEOM,
             "geom",
@@ -74,21 +58,21 @@ impl SimRobot {
         let sensor_adr = model.sensor_adr();
         let parent = model.body_parentid();
         let foot = |s: &str| -> Result<Foot, SimError> {
-            let sole_body = id(
+            let sole_body = need(
                 model,
                 O::mjOBJ_BODY,
                 "body",
                 &format!("{s}_sole"),
                 "a sole plate",
             )?;
-            let force = id(
+            let force = need(
                 model,
                 O::mjOBJ_SENSOR,
                 "sensor",
                 &format!("{s}_foot_force"),
                 "the foot force sensor",
             )?;
-            let torque = id(
+            let torque = need(
                 model,
                 O::mjOBJ_SENSOR,
                 "sensor",
@@ -98,14 +82,14 @@ impl SimRobot {
             Ok(Foot {
                 sole_body,
                 ankle_body: parent[sole_body] as usize,
-                sole_site: id(
+                sole_site: need(
                     model,
                     O::mjOBJ_SITE,
                     "site",
                     &format!("{s}_sole"),
                     "the sole frame",
                 )?,
-                ft_site: id(
+                ft_site: need(
                     model,
                     O::mjOBJ_SITE,
                     "site",
@@ -114,7 +98,7 @@ impl SimRobot {
                 )?,
                 force_adr: sensor_adr[force] as usize,
                 torque_adr: sensor_adr[torque] as usize,
-                geom: id(
+                geom: need(
                     model,
                     O::mjOBJ_GEOM,
                     "geom",

@@ -9,9 +9,9 @@ use mujoco_rs::wrappers::mj_model::traits::ModelType;
 use nalgebra::{Matrix3, Vector3};
 use wbc_compiler::task::{TaskKind, TaskSpec};
 
-use super::SimError;
 use super::objects::{Door, SceneObject, SlidingBox};
 use super::play::PlayError;
+use super::{SimError, need};
 use wbc_model::assets::{self, Asset};
 use wbc_model::{RobotModel, RobotState};
 
@@ -88,23 +88,6 @@ pub enum ObjectMass {
 
 /// Largest box mass accepted [kg] (heavier: use `inf`).
 pub const MAX_OBJECT_MASS_KG: f64 = 1000.0;
-/// Resolves a named element of the scene, or says which one is missing and what for.
-pub fn need(
-    model: &MjModel,
-    kind: MjtObjBase,
-    label: &'static str,
-    name: &str,
-    why: &'static str,
-) -> Result<usize, SimError> {
-    model
-        .name_to_id(kind, name)
-        .ok_or_else(|| SimError::Missing {
-            kind: label,
-            name: name.to_string(),
-            why,
-        })
-}
-
 /// [`need`] for the scene's object.
 fn need_object(
     model: &MjModel,
