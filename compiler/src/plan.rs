@@ -193,6 +193,276 @@ pub fn stance_feet(spec: &TaskSpec, robot: &RobotDescription) -> [Vector2<f64>; 
     ]
 }
 
+/// The support polygon and the ZMP reference of the stance [m].
+fn stance(
+    spec: &TaskSpec,
+    robot: &RobotDescription,
+) -> Result<(ConvexPolygon, Vector2<f64>), PlanError> {
+    let feet = stance_feet(spec, robot);
+    let mut corners = [Vector2::zeros(); 8];
+    for (i, (f, sole)) in feet.iter().zip(&robot.soles).enumerate() {
+        corners[4 * i..4 * i + 4].copy_from_slice(&sole.corners(f));
+    }
+    let polygon = ConvexPolygon::hull_of(&corners)?;
+    let centre = (feet[0] + robot.soles[0].centre + feet[1] + robot.soles[1].centre) / 2.0;
+    Ok((polygon, spec.stance.zmp_m.map_or(centre, Vector2::from)))
+}
+
+/// What the CoM plan is made from.
+struct ComProblem<'a> {
+    spec: &'a TaskSpec,
+    model: &'a CartTable,
+    gains: &'a PreviewGains,
+    polygon: &'a ConvexPolygon,
+    zmp_ref: Vector2<f64>,
+    com0: Vector3<f64>,
+    force_ref: &'a [f64],
+    y_ref: &'a [f64],
+    steps: usize,
+    mass: f64,
+}
+
+/// The CoM's x state (x, ẋ, ẍ) at every sample: preview control (Eqs. 59–62) or the QP.
+fn com_x(p: &ComProblem, opts: &PlanOptions) -> Result<Vec<Vector3<f64>>, PlanError> {
+    let spec = p.spec;
+    let (dt, z_c, z_h) = (spec.dt_s, spec.com.height_m, spec.hands.height_m);
+    let (zmp_ref, com0, approach) = (p.zmp_ref, p.com0, spec.phases.approach_s);
+    let mut xs = Vec::new();
+    let x0 = Vector3::new(com0.x, 0.0, 0.0);
+    match opts.solver {
+        Solver::Lq => preview::run(p.model, p.gains, x0, p.y_ref, p.steps, &mut xs),
+        Solver::Qp => {
+            // Bounds on y_k = c x_k: the planned ZMP (y_k − z_hand F_ref / (m g)) inside the
+            // polygon's x extent at the ZMP's lateral position, minus the margin.
+            let margin = spec.stance.margin_m;
+            let mut bounds = Vec::with_capacity(p.steps);
+            for (k, f_ref) in p.force_ref.iter().enumerate().take(p.steps) {
+                let t = k as f64 * dt;
+                let (b, _, ddb) = min_jerk(t, approach);
+                let zmp_y =
+                    com0.y + (zmp_ref.y - com0.y) * b - z_c / G * (zmp_ref.y - com0.y) * ddb;
+                let (lo, hi) = p.polygon.x_extent_at(zmp_y).ok_or(crate::qp::QpError::Infeasible {
+                    status: format!("the lateral ZMP {zmp_y:.3} m is outside the support polygon at t = {t:.3} s"),
+                })?;
+                let shift = z_h * f_ref / (p.mass * G);
+                bounds.push((lo + margin + shift, hi - margin + shift));
+            }
+            xs = crate::qp::solve(&crate::qp::QpProblem {
+                model: p.model,
+                x0,
+                y_ref: &p.y_ref[..p.steps],
+                q: spec.preview.q,
+                r: spec.preview.r,
+                y_bounds: &bounds,
+                com_bounds: opts.com_x_range_m,
+            })?;
+        }
+    }
+    Ok(xs)
+}
+
+/// The hands' plan: where they touch the object, and how they are turned.
+struct HandPlan {
+    active: [bool; 2],
+    contact_points: [Vector3<f64>; 2],
+    initial: [crate::robot::HandPose; 2],
+    start: [UnitQuaternion<f64>; 2],
+    contact: [UnitQuaternion<f64>; 2],
+}
+
+/// The object's planned state along x: displacement [m], speed [m/s], whether it slides,
+/// whether the hands hold it at the planned distance.
+#[derive(Debug, Clone, Copy, Default)]
+struct ObjectState {
+    s: f64,
+    v: f64,
+    moving: bool,
+    held: bool,
+}
+
+impl HandPlan {
+    fn new(spec: &TaskSpec, robot: &RobotDescription, zmp_ref: Vector2<f64>) -> Self {
+        let active = match spec.hands.active {
+            ActiveHands::Both => [true, true],
+            ActiveHands::Right => [true, false],
+            ActiveHands::Left => [false, true],
+        };
+        let contact_points = [-1.0, 1.0].map(|side: f64| {
+            Vector3::new(
+                spec.hands.contact_x_m,
+                zmp_ref.y + side * spec.hands.half_width_m,
+                spec.hands.height_m,
+            )
+        });
+        // Hand orientations: from the initial posture, turned about the world y axis by
+        // `hands.pitch_rad` at the contact (the default −π/2 points the fingers forward).
+        let start = robot.initial_hands.map(|h| {
+            UnitQuaternion::from_quaternion(Quaternion::new(
+                h.quat[0], h.quat[1], h.quat[2], h.quat[3],
+            ))
+        });
+        let pitch = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), spec.hands.pitch_rad);
+        Self {
+            active,
+            contact_points,
+            initial: robot.initial_hands,
+            start,
+            contact: start.map(|q| pitch * q),
+        }
+    }
+
+    /// The hands at time `t` [s]: blended (`blend` = s, ds/dt, d²s/dt² of the approach) to
+    /// the contact points, then moving with the object (acceleration `a` [m/s²]) or on the
+    /// door's arc. Also the hinge angle [rad].
+    fn at(
+        &self,
+        spec: &TaskSpec,
+        tl: &Timeline,
+        t: f64,
+        blend: (f64, f64, f64),
+        obj: &ObjectState,
+        a: f64,
+    ) -> ([HandRef; 2], f64) {
+        let (b, db, ddb) = blend;
+        let in_contact = t >= tl.contact;
+        let mut hands = [HandRef {
+            pos: [0.0; 3],
+            quat: [1.0, 0.0, 0.0, 0.0],
+            vel: [0.0; 3],
+            acc: [0.0; 3],
+            active: false,
+            contact: false,
+        }; 2];
+        let mut hinge_angle = 0.0;
+        for (i, h) in hands.iter_mut().enumerate() {
+            let init = self.initial[i];
+            h.quat = init.quat;
+            h.active = self.active[i];
+            if !self.active[i] {
+                h.pos = arr3(&init.pos);
+                continue;
+            }
+            let p_c = self.contact_points[i];
+            if !in_contact {
+                let d = p_c - init.pos;
+                h.pos = arr3(&(init.pos + d * b));
+                h.vel = arr3(&(d * db));
+                h.acc = arr3(&(d * ddb));
+                h.quat = quat_arr(&self.start[i].slerp(&self.contact[i], b));
+                continue;
+            }
+            h.quat = quat_arr(&self.contact[i]);
+            h.contact = true;
+            let straight = p_c + Vector3::new(obj.s, 0.0, 0.0);
+            match spec.arc.as_ref().filter(|_| t >= tl.move_end) {
+                Some(arc) => {
+                    let (phi_s, dphi, ddphi) = min_jerk(t - tl.move_end, arc.duration_s);
+                    let phi = arc.angle_rad * phi_s;
+                    let (w, alpha) = (arc.angle_rad * dphi, arc.angle_rad * ddphi);
+                    let hinge = Vector3::new(arc.hinge_m[0], arc.hinge_m[1], straight.z);
+                    let r0 = straight - hinge;
+                    let (sn, cs) = phi.sin_cos();
+                    let r = Vector3::new(cs * r0.x - sn * r0.y, sn * r0.x + cs * r0.y, 0.0);
+                    let tangent = Vector3::new(-r.y, r.x, 0.0);
+                    h.pos = arr3(&(hinge + r));
+                    h.vel = arr3(&(tangent * w));
+                    h.acc = arr3(&(tangent * alpha - r * (w * w)));
+                    // The hand turns with the door.
+                    h.quat = quat_arr(
+                        &(UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi)
+                            * self.contact[i]),
+                    );
+                    hinge_angle = phi;
+                }
+                None => {
+                    h.pos = arr3(&straight);
+                    h.vel = [obj.v, 0.0, 0.0];
+                    h.acc = [a, 0.0, 0.0];
+                }
+            }
+        }
+        (hands, hinge_angle)
+    }
+}
+
+impl ObjectState {
+    /// The object's acceleration at `t` [s] under the planned hand force `f_planned` [N]
+    /// (Eqs. 63–65), Coulomb friction with static = dynamic μ: at rest until the planned force
+    /// reaches F_max, then a = (F − μ M g sgn v) / M until it stops again.
+    fn acceleration(&mut self, spec: &TaskSpec, tl: &Timeline, t: f64, f_planned: f64) -> f64 {
+        let o = &spec.object;
+        let sign = spec.kind.sign();
+        let in_contact = t >= tl.contact;
+        let in_straight = in_contact && t < tl.move_end.max(tl.breakaway);
+        let mut a = 0.0;
+        if in_contact && t < tl.release_end {
+            if !self.moving
+                && !self.held
+                && sign * f_planned >= o.breakaway_force() * (1.0 - 1e-12)
+                && in_straight
+            {
+                self.moving = true;
+            }
+            if self.moving {
+                a = (f_planned - sign * o.sliding_force()) / o.mass_kg; // Eq. (65)
+            }
+        }
+        a
+    }
+
+    /// One period of `dt` [s] at acceleration `a` [m/s²].
+    fn advance(&mut self, spec: &TaskSpec, a: f64, dt: f64) {
+        let sign = spec.kind.sign();
+        if self.moving && sign * (self.v + a * dt) <= 0.0 && sign * a < 0.0 {
+            // Friction stops it within this period: it comes to rest where v reaches 0.
+            self.s += -self.v * self.v / (2.0 * a);
+            self.v = 0.0;
+            self.moving = false;
+        } else {
+            self.s += self.v * dt + 0.5 * a * dt * dt;
+            self.v += a * dt;
+        }
+        if self.moving && spec.object.friction == 0.0 && sign * self.s >= spec.phases.distance_m {
+            // The hands hold a frictionless object (a door the latch let go) at the planned
+            // distance: nothing else would stop it. Objects with friction stop by themselves.
+            self.s = sign * spec.phases.distance_m;
+            self.v = 0.0;
+            self.moving = false;
+            self.held = true;
+        }
+    }
+}
+
+/// Balancing the force must not need more lean than the legs allow.
+fn check_lean(
+    spec: &TaskSpec,
+    opts: &PlanOptions,
+    zmp_ref: Vector2<f64>,
+    lean_max: f64,
+    force_ref: &[f64],
+) -> Result<(), PlanError> {
+    let sign = spec.kind.sign();
+    let Some((x_min, x_max)) = opts.com_x_range_m else {
+        return Ok(());
+    };
+    let available = if sign > 0.0 {
+        x_max - zmp_ref.x
+    } else {
+        zmp_ref.x - x_min
+    };
+    if lean_max > available {
+        let f_max = force_ref.iter().fold(0.0f64, |a, f| a.max(f.abs()));
+        return Err(PlanError::InfeasibleLean {
+            force_n: f_max,
+            z_hand_m: spec.hands.height_m,
+            needed_m: lean_max,
+            available_m: available,
+            direction: if sign > 0.0 { "ahead" } else { "behind" },
+        });
+    }
+    Ok(())
+}
+
 /// Plans the task. Deterministic: the same inputs give bit-identical samples.
 pub fn plan(
     spec: &TaskSpec,
@@ -205,16 +475,7 @@ pub fn plan(
     let sign = spec.kind.sign();
     let tl = Timeline::new(spec);
     let steps = (tl.end / dt).round() as usize + 1;
-
-    // Stance and support polygon.
-    let feet = stance_feet(spec, robot);
-    let mut corners = [Vector2::zeros(); 8];
-    for (i, (f, sole)) in feet.iter().zip(&robot.soles).enumerate() {
-        corners[4 * i..4 * i + 4].copy_from_slice(&sole.corners(f));
-    }
-    let polygon = ConvexPolygon::hull_of(&corners)?;
-    let centre = (feet[0] + robot.soles[0].centre + feet[1] + robot.soles[1].centre) / 2.0;
-    let zmp_ref = spec.stance.zmp_m.map_or(centre, Vector2::from);
+    let (polygon, zmp_ref) = stance(spec, robot)?;
 
     // Preview control in x (Eqs. 59–62): y_ref = ZMP_ref + z_hand F_ref / (m g).
     let model = CartTable::new(dt, z_c, G);
@@ -227,64 +488,25 @@ pub fn plan(
         .iter()
         .map(|f| zmp_ref.x + z_h * f / (m * G))
         .collect();
-    let mut xs = Vec::new();
-    let x0 = Vector3::new(robot.initial_com.x, 0.0, 0.0);
     let (com0, approach) = (robot.initial_com, spec.phases.approach_s);
-    match opts.solver {
-        Solver::Lq => preview::run(&model, &gains, x0, &y_ref, steps, &mut xs),
-        Solver::Qp => {
-            // Bounds on y_k = c x_k: the planned ZMP (y_k − z_hand F_ref / (m g)) inside the
-            // polygon's x extent at the ZMP's lateral position, minus the margin.
-            let margin = spec.stance.margin_m;
-            let mut bounds = Vec::with_capacity(steps);
-            for (k, f_ref) in force_ref.iter().enumerate().take(steps) {
-                let t = k as f64 * dt;
-                let (b, _, ddb) = min_jerk(t, approach);
-                let zmp_y =
-                    com0.y + (zmp_ref.y - com0.y) * b - z_c / G * (zmp_ref.y - com0.y) * ddb;
-                let (lo, hi) = polygon.x_extent_at(zmp_y).ok_or(crate::qp::QpError::Infeasible {
-                    status: format!("the lateral ZMP {zmp_y:.3} m is outside the support polygon at t = {t:.3} s"),
-                })?;
-                let shift = z_h * f_ref / (m * G);
-                bounds.push((lo + margin + shift, hi - margin + shift));
-            }
-            xs = crate::qp::solve(&crate::qp::QpProblem {
-                model: &model,
-                x0,
-                y_ref: &y_ref[..steps],
-                q: spec.preview.q,
-                r: spec.preview.r,
-                y_bounds: &bounds,
-                com_bounds: opts.com_x_range_m,
-            })?;
-        }
-    }
+    let xs = com_x(
+        &ComProblem {
+            spec,
+            model: &model,
+            gains: &gains,
+            polygon: &polygon,
+            zmp_ref,
+            com0,
+            force_ref: &force_ref,
+            y_ref: &y_ref,
+            steps,
+            mass: m,
+        },
+        opts,
+    )?;
+    let hand_plan = HandPlan::new(spec, robot, zmp_ref);
 
-    // Hands' contact points.
-    let active = match spec.hands.active {
-        ActiveHands::Both => [true, true],
-        ActiveHands::Right => [true, false],
-        ActiveHands::Left => [false, true],
-    };
-    let contact_points = [-1.0, 1.0].map(|side: f64| {
-        Vector3::new(
-            spec.hands.contact_x_m,
-            zmp_ref.y + side * spec.hands.half_width_m,
-            z_h,
-        )
-    });
-
-    // Hand orientations: from the initial posture, turned about the world y axis by
-    // `hands.pitch_rad` at the contact (the default −π/2 points the fingers forward).
-    let hand_start = robot.initial_hands.map(|h| {
-        UnitQuaternion::from_quaternion(Quaternion::new(h.quat[0], h.quat[1], h.quat[2], h.quat[3]))
-    });
-    let pitch = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), spec.hands.pitch_rad);
-    let hand_contact = hand_start.map(|q| pitch * q);
-
-    let o = &spec.object;
-    let (breakaway, sliding) = (o.breakaway_force(), o.sliding_force());
-    let (mut s, mut v, mut moving, mut held) = (0.0f64, 0.0f64, false, false);
+    let mut obj = ObjectState::default();
     let mut samples = Vec::with_capacity(steps);
     let mut warnings = Vec::new();
     let mut worst_margin: Option<(f64, f64)> = None;
@@ -314,84 +536,8 @@ pub fn plan(
         }
         lean_max = lean_max.max(sign * (x.x - zmp_ref.x));
 
-        // The object (Eqs. 63–65), Coulomb friction with static = dynamic μ: at rest until the
-        // planned force reaches F_max, then a = (F − μ M g sgn v) / M until it stops again.
-        let in_straight = in_contact && t < tl.move_end.max(tl.breakaway);
-        let mut a = 0.0;
-        if in_contact && t < tl.release_end {
-            if !moving && !held && sign * f_planned >= breakaway * (1.0 - 1e-12) && in_straight {
-                moving = true;
-            }
-            if moving {
-                a = (f_planned - sign * sliding) / o.mass_kg; // Eq. (65)
-            }
-        }
-        let object = ObjectRef {
-            displacement: s,
-            velocity: v,
-            acceleration: a,
-            moving,
-            hinge_angle: 0.0,
-        };
-
-        // Hands.
-        let mut hands = [HandRef {
-            pos: [0.0; 3],
-            quat: [1.0, 0.0, 0.0, 0.0],
-            vel: [0.0; 3],
-            acc: [0.0; 3],
-            active: false,
-            contact: false,
-        }; 2];
-        let mut hinge_angle = 0.0;
-        for i in 0..2 {
-            let init = robot.initial_hands[i];
-            let h = &mut hands[i];
-            h.quat = init.quat;
-            h.active = active[i];
-            if !active[i] {
-                h.pos = arr3(&init.pos);
-                continue;
-            }
-            let p_c = contact_points[i];
-            if !in_contact {
-                let d = p_c - init.pos;
-                h.pos = arr3(&(init.pos + d * b));
-                h.vel = arr3(&(d * db));
-                h.acc = arr3(&(d * ddb));
-                h.quat = quat_arr(&hand_start[i].slerp(&hand_contact[i], b));
-                continue;
-            }
-            h.quat = quat_arr(&hand_contact[i]);
-            h.contact = true;
-            let straight = p_c + Vector3::new(s, 0.0, 0.0);
-            match spec.arc.as_ref().filter(|_| t >= tl.move_end) {
-                Some(arc) => {
-                    let (phi_s, dphi, ddphi) = min_jerk(t - tl.move_end, arc.duration_s);
-                    let phi = arc.angle_rad * phi_s;
-                    let (w, alpha) = (arc.angle_rad * dphi, arc.angle_rad * ddphi);
-                    let hinge = Vector3::new(arc.hinge_m[0], arc.hinge_m[1], straight.z);
-                    let r0 = straight - hinge;
-                    let (sn, cs) = phi.sin_cos();
-                    let r = Vector3::new(cs * r0.x - sn * r0.y, sn * r0.x + cs * r0.y, 0.0);
-                    let tangent = Vector3::new(-r.y, r.x, 0.0);
-                    h.pos = arr3(&(hinge + r));
-                    h.vel = arr3(&(tangent * w));
-                    h.acc = arr3(&(tangent * alpha - r * (w * w)));
-                    // The hand turns with the door.
-                    h.quat = quat_arr(
-                        &(UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi)
-                            * hand_contact[i]),
-                    );
-                    hinge_angle = phi;
-                }
-                None => {
-                    h.pos = arr3(&straight);
-                    h.vel = [v, 0.0, 0.0];
-                    h.acc = [a, 0.0, 0.0];
-                }
-            }
-        }
+        let a = obj.acceleration(spec, &tl, t, f_planned);
+        let (hands, hinge_angle) = hand_plan.at(spec, &tl, t, (b, db, ddb), &obj, a);
         samples.push(Sample {
             t,
             com: ComRef {
@@ -410,27 +556,14 @@ pub fn plan(
             },
             hands,
             object: ObjectRef {
+                displacement: obj.s,
+                velocity: obj.v,
+                acceleration: a,
+                moving: obj.moving,
                 hinge_angle,
-                ..object
             },
         });
-        if moving && sign * (v + a * dt) <= 0.0 && sign * a < 0.0 {
-            // Friction stops it within this period: it comes to rest where v reaches 0.
-            s += -v * v / (2.0 * a);
-            v = 0.0;
-            moving = false;
-        } else {
-            s += v * dt + 0.5 * a * dt * dt;
-            v += a * dt;
-        }
-        if moving && o.friction == 0.0 && sign * s >= spec.phases.distance_m {
-            // The hands hold a frictionless object (a door the latch let go) at the planned
-            // distance: nothing else would stop it. Objects with friction stop by themselves.
-            s = sign * spec.phases.distance_m;
-            v = 0.0;
-            moving = false;
-            held = true;
-        }
+        obj.advance(spec, a, dt);
     }
 
     if let Some((t, w)) = worst_margin {
@@ -441,23 +574,7 @@ pub fn plan(
             if w < 0.0 { "; it leaves the polygon" } else { "" }
         ));
     }
-    if let Some((x_min, x_max)) = opts.com_x_range_m {
-        let available = if sign > 0.0 {
-            x_max - zmp_ref.x
-        } else {
-            zmp_ref.x - x_min
-        };
-        if lean_max > available {
-            let f_max = force_ref.iter().fold(0.0f64, |a, f| a.max(f.abs()));
-            return Err(PlanError::InfeasibleLean {
-                force_n: f_max,
-                z_hand_m: z_h,
-                needed_m: lean_max,
-                available_m: available,
-                direction: if sign > 0.0 { "ahead" } else { "behind" },
-            });
-        }
-    }
+    check_lean(spec, opts, zmp_ref, lean_max, &force_ref)?;
     Ok(Trajectory {
         dt,
         samples,

@@ -193,118 +193,24 @@ pub fn prepare_loaded(
     object_mass_arg: Option<ObjectMass>,
     friction_arg: Option<f64>,
 ) -> Result<SceneSetup, PlayError> {
-    let robot_model = RobotModel::hrp4();
     // The object: placed where the task plans the contact, given its mass and friction.
-    let mut object_mass = None;
-    let mut friction = None;
-    // +1 when the door opens towards positive hinge angles.
-    let door_opening = spec.arc.as_ref().map_or(1.0, |a| a.angle_rad.signum());
-    let object = match scene {
+    let (object, object_mass, friction) = match scene {
         Scene::PushBox | Scene::ForceSensor => {
-            let body = need_object(&model, MjtObjBase::mjOBJ_BODY, "body", "object")?;
-            let geom = need_object(&model, MjtObjBase::mjOBJ_GEOM, "geom", "object")?;
-            let jx = need_object(&model, MjtObjBase::mjOBJ_JOINT, "joint", "object_x")?;
-            let jy = need_object(&model, MjtObjBase::mjOBJ_JOINT, "joint", "object_y")?;
-            // Where the hands' fronts are at the contact.
-            let contact_rot = plan_contact_rot(spec, &robot_model);
-            let forward = Vector3::new(spec.kind.sign(), 0.0, 0.0);
-            let wrist = need_object(&model, MjtObjBase::mjOBJ_BODY, "body", "r_wrist")?;
-            let site = need_object(&model, MjtObjBase::mjOBJ_SITE, "site", "r_hand")?;
-            let reach = hand_reach(&model, wrist, site, &contact_rot, &forward);
-            let half = model.geom_size()[geom];
-            let plate = model
-                .name_to_id(MjtObjBase::mjOBJ_GEOM, "object_plate")
-                .map(|g| {
-                    let p = model.geom_size()[g][0];
-                    let b = model.body_pos()[model.geom_bodyid()[g] as usize];
-                    -b[0] - half[0] + p // the plate's front beyond the box face
-                })
-                .unwrap_or(0.0);
-            let face_x = spec.hands.contact_x_m + reach;
-            let centre = Vector3::new(face_x + half[0] + plate, 0.0, half[2]);
-            let m = match object_mass_arg.unwrap_or(ObjectMass::Kg(spec.object.mass_kg)) {
-                ObjectMass::Kg(m) => {
-                    object_mass = Some(m);
-                    m
-                }
-                ObjectMass::Fixed => spec.object.mass_kg,
-            };
+            let mass = object_mass_arg.unwrap_or(ObjectMass::Kg(spec.object.mass_kg));
             let mu = friction_arg.unwrap_or(spec.object.friction);
-            friction = Some(mu);
-            // The model's arrays, before any data is made from it.
-            let m0 = model.body_mass()[body];
-            model.body_mass_mut()[body] = m;
-            let scale = m / m0;
-            for v in model.body_inertia_mut()[body].iter_mut() {
-                *v *= scale;
-            }
-            model.body_pos_mut()[body] = [centre.x, centre.y, centre.z];
-            model.geom_friction_mut()[geom][0] = mu;
-            if let Some(g) = model.name_to_id(MjtObjBase::mjOBJ_GEOM, "object_plate") {
-                model.geom_friction_mut()[g][0] = mu;
-            }
-            // MuJoCo keeps the inertia of "simple" dofs (the box's three slides) as a constant
-            // computed when the model was compiled (dof_M0): without recomputing the
-            // constants, the box would weigh its new mass but move with its old inertia.
-            if scale != 1.0 {
-                set_const(&mut model);
-            }
-            if matches!(object_mass_arg, Some(ObjectMass::Fixed)) {
-                // Fixed to the floor: the slide joints' ranges closed.
-                model.jnt_range_mut()[jx] = [0.0, 0.0];
-                model.jnt_range_mut()[jy] = [0.0, 0.0];
-            }
-            let sensor_adr = model
-                .name_to_id(MjtObjBase::mjOBJ_SENSOR, "object_force")
-                .map(|s| model.sensor_adr()[s] as usize);
-            Some(SceneObject::Box(SlidingBox {
-                body,
-                qpos_adr: model.jnt_qposadr()[jx] as usize,
-                start: centre,
-                sensor_adr,
-            }))
-        }
-        Scene::Fridge => {
-            let arc = spec.arc.as_ref().ok_or_else(|| {
-                PlayError::Incompatible("the fridge scene plays pull plans with an [arc]".into())
-            })?;
-            let body = need_object(&model, MjtObjBase::mjOBJ_BODY, "body", "door")?;
-            let handle = need_object(&model, MjtObjBase::mjOBJ_BODY, "body", "handle")?;
-            let hinge = need_object(&model, MjtObjBase::mjOBJ_JOINT, "joint", "door_hinge")?;
-            let hook = need_object(&model, MjtObjBase::mjOBJ_EQUALITY, "equality", "hook")?;
-            let y_hand = spec.stance.zmp_m.map_or(0.0, |z| z[1]) - spec.hands.half_width_m;
-            let panel = need_object(&model, MjtObjBase::mjOBJ_GEOM, "geom", "door")?;
-            model.body_pos_mut()[body] = [arc.hinge_m[0], arc.hinge_m[1], 0.0];
-            // The door opens the way the plan turns it; closed is the range's end at 0.
-            model.jnt_range_mut()[hinge] = if door_opening > 0.0 {
-                [0.0, 1.6]
-            } else {
-                [-1.6, 0.0]
+            let b = place_box(&mut model, spec, mass, mu)?;
+            let kg = match mass {
+                ObjectMass::Kg(m) => Some(m),
+                ObjectMass::Fixed => None,
             };
-            // The panel spans from the hinge to a little past the handle, behind it.
-            let dy = y_hand - arc.hinge_m[1];
-            model.geom_pos_mut()[panel][1] = 0.6 * dy;
-            model.geom_size_mut()[panel][1] = 0.6 * dy.abs();
-            model.body_pos_mut()[handle] = [
-                spec.hands.contact_x_m - arc.hinge_m[0],
-                y_hand - arc.hinge_m[1],
-                spec.hands.height_m,
-            ];
-            let hinge_radius = ((spec.hands.contact_x_m - arc.hinge_m[0]).powi(2)
-                + (y_hand - arc.hinge_m[1]).powi(2))
-            .sqrt();
-            Some(SceneObject::Door(Door {
-                handle,
-                start: Vector3::new(spec.hands.contact_x_m, y_hand, spec.hands.height_m),
-                qpos_adr: model.jnt_qposadr()[hinge] as usize,
-                dof_adr: model.jnt_dofadr()[hinge] as usize,
-                hook,
-                hinge_radius,
-                opening: door_opening,
-                hooked: false,
-            }))
+            (Some(SceneObject::Box(b)), kg, Some(mu))
         }
-        Scene::Floor => None,
+        Scene::Fridge => (
+            Some(SceneObject::Door(place_door(&mut model, spec)?)),
+            None,
+            None,
+        ),
+        Scene::Floor => (None, None, None),
     };
     Ok(SceneSetup {
         scene,
@@ -312,6 +218,117 @@ pub fn prepare_loaded(
         object,
         object_mass,
         friction,
+    })
+}
+
+/// The box with its near face where the hands' fronts are at the planned contact, of `mass`
+/// and friction `mu` (on the model's arrays, before any data is made from it).
+fn place_box(
+    model: &mut MjModel,
+    spec: &TaskSpec,
+    mass: ObjectMass,
+    mu: f64,
+) -> Result<SlidingBox, SimError> {
+    let body = need_object(model, MjtObjBase::mjOBJ_BODY, "body", "object")?;
+    let geom = need_object(model, MjtObjBase::mjOBJ_GEOM, "geom", "object")?;
+    let jx = need_object(model, MjtObjBase::mjOBJ_JOINT, "joint", "object_x")?;
+    let jy = need_object(model, MjtObjBase::mjOBJ_JOINT, "joint", "object_y")?;
+    // Where the hands' fronts are at the contact.
+    let contact_rot = plan_contact_rot(spec, &RobotModel::hrp4());
+    let forward = Vector3::new(spec.kind.sign(), 0.0, 0.0);
+    let wrist = need_object(model, MjtObjBase::mjOBJ_BODY, "body", "r_wrist")?;
+    let site = need_object(model, MjtObjBase::mjOBJ_SITE, "site", "r_hand")?;
+    let reach = hand_reach(model, wrist, site, &contact_rot, &forward);
+    let half = model.geom_size()[geom];
+    let plate = model
+        .name_to_id(MjtObjBase::mjOBJ_GEOM, "object_plate")
+        .map(|g| {
+            let p = model.geom_size()[g][0];
+            let b = model.body_pos()[model.geom_bodyid()[g] as usize];
+            -b[0] - half[0] + p // the plate's front beyond the box face
+        })
+        .unwrap_or(0.0);
+    let face_x = spec.hands.contact_x_m + reach;
+    let centre = Vector3::new(face_x + half[0] + plate, 0.0, half[2]);
+    let m = match mass {
+        ObjectMass::Kg(m) => m,
+        ObjectMass::Fixed => spec.object.mass_kg,
+    };
+    let m0 = model.body_mass()[body];
+    model.body_mass_mut()[body] = m;
+    let scale = m / m0;
+    for v in model.body_inertia_mut()[body].iter_mut() {
+        *v *= scale;
+    }
+    model.body_pos_mut()[body] = [centre.x, centre.y, centre.z];
+    model.geom_friction_mut()[geom][0] = mu;
+    if let Some(g) = model.name_to_id(MjtObjBase::mjOBJ_GEOM, "object_plate") {
+        model.geom_friction_mut()[g][0] = mu;
+    }
+    // MuJoCo keeps the inertia of "simple" dofs (the box's three slides) as a constant
+    // computed when the model was compiled (dof_M0): without recomputing the constants, the
+    // box would weigh its new mass but move with its old inertia.
+    if scale != 1.0 {
+        set_const(model);
+    }
+    if mass == ObjectMass::Fixed {
+        // Fixed to the floor: the slide joints' ranges closed.
+        model.jnt_range_mut()[jx] = [0.0, 0.0];
+        model.jnt_range_mut()[jy] = [0.0, 0.0];
+    }
+    let sensor_adr = model
+        .name_to_id(MjtObjBase::mjOBJ_SENSOR, "object_force")
+        .map(|s| model.sensor_adr()[s] as usize);
+    Ok(SlidingBox {
+        body,
+        qpos_adr: model.jnt_qposadr()[jx] as usize,
+        start: centre,
+        sensor_adr,
+    })
+}
+
+/// The door hinged at the task's hinge point, its handle at the planned contact, opening the
+/// way the plan turns it.
+fn place_door(model: &mut MjModel, spec: &TaskSpec) -> Result<Door, PlayError> {
+    let arc = spec.arc.as_ref().ok_or_else(|| {
+        PlayError::Incompatible("the fridge scene plays pull plans with an [arc]".into())
+    })?;
+    // +1 when the door opens towards positive hinge angles.
+    let opening = arc.angle_rad.signum();
+    let body = need_object(model, MjtObjBase::mjOBJ_BODY, "body", "door")?;
+    let handle = need_object(model, MjtObjBase::mjOBJ_BODY, "body", "handle")?;
+    let hinge = need_object(model, MjtObjBase::mjOBJ_JOINT, "joint", "door_hinge")?;
+    let hook = need_object(model, MjtObjBase::mjOBJ_EQUALITY, "equality", "hook")?;
+    let y_hand = spec.stance.zmp_m.map_or(0.0, |z| z[1]) - spec.hands.half_width_m;
+    let panel = need_object(model, MjtObjBase::mjOBJ_GEOM, "geom", "door")?;
+    model.body_pos_mut()[body] = [arc.hinge_m[0], arc.hinge_m[1], 0.0];
+    // The door opens the way the plan turns it; closed is the range's end at 0.
+    model.jnt_range_mut()[hinge] = if opening > 0.0 {
+        [0.0, 1.6]
+    } else {
+        [-1.6, 0.0]
+    };
+    // The panel spans from the hinge to a little past the handle, behind it.
+    let dy = y_hand - arc.hinge_m[1];
+    model.geom_pos_mut()[panel][1] = 0.6 * dy;
+    model.geom_size_mut()[panel][1] = 0.6 * dy.abs();
+    model.body_pos_mut()[handle] = [
+        spec.hands.contact_x_m - arc.hinge_m[0],
+        y_hand - arc.hinge_m[1],
+        spec.hands.height_m,
+    ];
+    let hinge_radius = ((spec.hands.contact_x_m - arc.hinge_m[0]).powi(2)
+        + (y_hand - arc.hinge_m[1]).powi(2))
+    .sqrt();
+    Ok(Door {
+        handle,
+        start: Vector3::new(spec.hands.contact_x_m, y_hand, spec.hands.height_m),
+        qpos_adr: model.jnt_qposadr()[hinge] as usize,
+        dof_adr: model.jnt_dofadr()[hinge] as usize,
+        hook,
+        hinge_radius,
+        opening,
+        hooked: false,
     })
 }
 
