@@ -47,6 +47,9 @@ impl JointMap {
     }
 }
 
+/// A foot carrying more than this is on the floor [N].
+pub const FOOT_CONTACT_FORCE_N: f64 = 5.0;
+
 /// A scene with HRP-4, simulated.
 pub struct MujocoPlant {
     data: MjData<Box<MjModel>>,
@@ -186,7 +189,11 @@ impl Plant for MujocoPlant {
     }
 
     fn support_polygon(&self, out: &mut ConvexPolygon) -> Result<[bool; 2], BalanceError> {
-        let feet = floor_contacts(&self.data, &self.robot).feet;
+        // A foot is on the floor when its force sensor says so, as on the robot.
+        let feet = self
+            .robot
+            .feet
+            .map(|f| foot_wrench(&self.data, &f).force.z > FOOT_CONTACT_FORCE_N);
         support_polygon(&self.data, &self.robot, feet, out).map(|()| feet)
     }
 
