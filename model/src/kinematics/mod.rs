@@ -1,5 +1,6 @@
-//! Kinematics and momentum as free functions over a [`RobotModel`], a [`RobotState`] and a
-//! preallocated [`KinematicsData`] (Pinocchio's model / data split). Nothing here allocates
+//! Kinematics and momentum as free functions over a [`RobotModel`](crate::RobotModel), a
+//! [`RobotState`](crate::RobotState) and a preallocated [`KinematicsData`] (Pinocchio's
+//! model / data split). Nothing here allocates
 //! once the data exists.
 //!
 //! Velocities of the floating base are ξ_B = [v_B; ω_B] (thesis Eq. 1): the linear velocity of
