@@ -58,7 +58,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return cli::args::refuse(e),
+    };
     let result = match cli.command {
         Command::Bench(c) => cli::bench::run(c),
         Command::Compile(c) => cli::compile::run(c),

@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use wbc_compiler::compile::MotionPlan;
+use wbc_compiler::format::plan::PLAN_FORMAT_VERSION;
+use wbc_compiler::format::{KickFile, PlanFile, sha256_hex};
 use wbc_compiler::plan::Solver;
 use wbc_compiler::robot::RobotDescription;
 use wbc_compiler::task::{G, TaskSpec};
@@ -246,19 +248,22 @@ fn the_file_carries_the_task_and_is_readable() {
     ] {
         assert!(topics.contains(&t), "{t} missing: {topics:?}");
     }
-    let contents = wbc_compiler::mcap_io::read(&out).unwrap();
-    let meta = &contents.metadata[wbc_compiler::mcap_io::METADATA_NAME];
+    let plan = PlanFile::read(&out).unwrap();
+    let meta = &plan.metadata;
     let source = std::fs::read_to_string(repo("tasks/pull_fridge_door.toml")).unwrap();
-    assert_eq!(meta["task_source"], source);
+    assert_eq!(meta.task_source, source);
+    assert_eq!(meta.task_sha256, sha256_hex(source.as_bytes()));
+    // The task itself, as compiled, so that `wbc play` reads no TOML.
     assert_eq!(
-        meta["task_sha256"],
-        wbc_compiler::mcap_io::sha256_hex(source.as_bytes())
+        meta.task_spec.as_ref(),
+        Some(&TaskSpec::from_toml(&source, "t").unwrap())
     );
+    assert_eq!(meta.format_version, PLAN_FORMAT_VERSION);
     // Pulling: the force is negative, the CoM leans back.
-    let f = contents
-        .messages("/force")
+    let f = plan
+        .force
         .iter()
-        .map(|(_, v)| v["reference"].as_f64().unwrap())
+        .map(|(_, f)| f.reference)
         .fold(0.0, f64::min);
     assert!((f + 14.71).abs() < 0.01, "peak pull {f} N");
     let _ = std::fs::remove_dir_all(&d);
@@ -457,11 +462,11 @@ fn lq_warns_where_qp_keeps_the_zmp_inside_and_qp_refuses_the_impossible() {
         "qp",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let c = wbc_compiler::mcap_io::read(&out).unwrap();
-    let worst = c
-        .messages("/zmp")
+    let worst = PlanFile::read(&out)
+        .unwrap()
+        .zmp
         .iter()
-        .map(|(_, v)| v["support_margin"].as_f64().unwrap())
+        .map(|(_, z)| z.support_margin)
         .fold(f64::INFINITY, f64::min);
     assert!(worst >= 0.02 - 1e-6, "QP margin {worst} m");
     // A force that needs more lean than the legs give has no QP plan either.
@@ -587,25 +592,19 @@ fn kick_moves_the_com_onto_the_stance_foot_and_swings_the_other() {
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let c = wbc_compiler::mcap_io::read(&out).unwrap();
-    let com = c.messages("/com");
-    let right = c.messages("/foot/right");
-    let left = c.messages("/foot/left");
+    let kick = KickFile::read(&out).unwrap();
+    let com = &kick.com;
+    let [right, left] = &kick.feet;
     assert_eq!(com.len(), 901);
-    let v = |m: &serde_json::Value, f: &str, i: usize| m[f][i].as_f64().unwrap();
     // The stance (right) foot never moves; the CoM ends above it by 1 s.
     let r0 = &right[0].1;
     for (_, r) in right {
-        assert_eq!(r["pos"], r0["pos"]);
-        assert_eq!(r["support"], true);
+        assert_eq!(r.pos, r0.pos);
+        assert!(r.support);
     }
-    let at = |t: f64| {
-        com.iter()
-            .position(|(ns, _)| *ns as f64 * 1e-9 >= t - 1e-9)
-            .unwrap()
-    };
+    let at = |t: f64| com.iter().position(|(s, _)| *s >= t - 1e-9).unwrap();
     // (Above the centre of the right sole's box, 0.01 m outward of the sole frame.)
-    let dy = v(&com[at(1.0)].1, "pos", 1) - v(r0, "pos", 1);
+    let dy = com[at(1.0)].1.pos[1] - r0.pos[1];
     assert!(
         (dy + 0.01).abs() < 1e-9,
         "CoM y {dy} m from the right sole frame"
@@ -617,10 +616,10 @@ fn kick_moves_the_com_onto_the_stance_foot_and_swings_the_other() {
         &left[at(3.0)].1,
         &left[at(4.0)].1,
     );
-    assert!((v(l2, "pos", 2) - v(l0, "pos", 2) - 0.08).abs() < 1e-9);
-    assert!((v(l3, "pos", 0) - v(l0, "pos", 0) + 0.12).abs() < 1e-9);
-    assert!((v(l4, "pos", 0) - v(l0, "pos", 0) - 0.20).abs() < 1e-9);
-    assert_eq!(l2["support"], false);
+    assert!((l2.pos[2] - l0.pos[2] - 0.08).abs() < 1e-9);
+    assert!((l3.pos[0] - l0.pos[0] + 0.12).abs() < 1e-9);
+    assert!((l4.pos[0] - l0.pos[0] - 0.20).abs() < 1e-9);
+    assert!(!l2.support);
     // Bad kick fields are refused like any other.
     let text = std::fs::read_to_string(repo("tasks/kick.toml"))
         .unwrap()

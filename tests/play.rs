@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use common::{repo, wbc};
 
+use wbc_compiler::format::{PlanFile, PlayLog, Writer, plan};
 use wbc_compiler::stream::ReferenceStream;
 use wbc_player::play::ControllerOptions;
 use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Played, Scene, play};
@@ -56,9 +57,9 @@ fn cfg(mass: Option<ObjectMass>, speed_limit: bool, log: bool) -> PlayConfig {
     }
 }
 
-/// (t [s], value) of `path` in `topic` of a log.
-fn series(c: &wbc_compiler::mcap_io::McapContents, topic: &str, path: &[&str]) -> Vec<(f64, f64)> {
-    c.series(topic, path)
+/// The log of a play.
+fn log_of(p: &Played) -> PlayLog {
+    PlayLog::from_bytes(p.log.as_ref().expect("logged"), "log").expect("the log reads")
 }
 
 fn show(s: &PlaySummary) -> String {
@@ -81,29 +82,26 @@ fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
     assert!(margin > 0.0, "ZMP left the support polygon: {margin} m");
     assert_eq!(s.joint_limit_clamps, 0);
     // Finished by 6 s: the box is at rest from then on.
-    let log = wbc_compiler::mcap_io::read_bytes(p.log.as_ref().unwrap(), "log").unwrap();
-    let x = series(&log, "/play/object", &["displacement"]);
-    let at_6 = x.iter().find(|(t, _)| *t >= 6.0).unwrap().1;
-    let last = x.last().unwrap().1;
+    let log = log_of(&p);
+    let x = &log.object;
+    let at_6 = x.iter().find(|(t, _)| *t >= 6.0).unwrap().1.displacement;
+    let last = x.last().unwrap().1.displacement;
     assert!(
         (last - at_6).abs() < 1e-3,
         "still moving after 6 s: {at_6} → {last} m"
     );
     // The generalized ZMP was logged every cycle, with the hands as contacts while they
     // pressed on the box, and stayed inside its region.
-    let hands = series(&log, "/play/gzmp", &["hands"]);
     assert!(
-        hands.iter().any(|(_, n)| *n == 2.0),
+        log.gzmp.iter().any(|(_, g)| g.hands == 2),
         "the hands never counted"
     );
     let g = s.gzmp_margin_min_m.expect("GZMP computed with --log");
     assert!(g > 0.0, "GZMP margin {g} m");
     // Every target sent lies within its joint's range.
     let model = wbc_model::RobotModel::hrp4();
-    for (_, m) in log.messages("/play/joints") {
-        let target = m["target"].as_array().unwrap();
-        for (q, j) in target.iter().zip(&model.joints) {
-            let q = q.as_f64().unwrap();
+    for (_, m) in &log.joints {
+        for (&q, j) in m.target.iter().zip(&model.joints) {
             assert!(
                 q >= j.lower - 1e-12 && q <= j.upper + 1e-12,
                 "{} = {q}",
@@ -125,9 +123,13 @@ fn pull_fridge_door_opens_the_latch_and_the_door() {
     assert!(angle >= 30.0, "door at {angle} deg");
     assert!(s.door_open_30deg_at_s.unwrap() <= 12.0);
     // The latch held while the force ramped up (4–7 s) and gave way near its end.
-    let log = wbc_compiler::mcap_io::read_bytes(p.log.as_ref().unwrap(), "log").unwrap();
-    let door = series(&log, "/play/object", &["door_angle_deg"]);
-    let opened = door.iter().find(|(_, a)| *a > 1.0).unwrap().0;
+    let log = log_of(&p);
+    let opened = log
+        .object
+        .iter()
+        .find(|(_, o)| o.door_angle_deg.is_some_and(|a| a > 1.0))
+        .unwrap()
+        .0;
     assert!(
         (6.0..=8.0).contains(&opened),
         "the latch gave way at {opened} s"
@@ -338,40 +340,23 @@ fn corrupt_truncated_and_foreign_files_are_refused() {
 #[test]
 fn a_missing_sample_is_an_error_not_a_zero() {
     let file = compile("push_box_10kg", &[]);
-    let c = wbc_compiler::mcap_io::read(&file).unwrap();
-    let topics: Vec<(String, String)> = c
-        .channels
-        .iter()
-        .map(|(t, ch)| (t.clone(), ch.schema.clone()))
-        .collect();
-    let chans: Vec<(&str, &str, &str)> = topics
-        .iter()
-        .map(|(t, s)| (t.as_str(), s.as_str(), "{}"))
-        .collect();
-    let meta = c.metadata[wbc_compiler::mcap_io::METADATA_NAME].clone();
-    let mut w = wbc_compiler::mcap_io::JsonMcap::new(&chans, "wbc.compile", meta).unwrap();
-    // All messages in time order, the /com sample at t = 1 s left out.
-    let mut all: Vec<(u64, usize, &serde_json::Value)> = Vec::new();
-    for (i, (t, _)) in topics.iter().enumerate() {
-        for (ns, v) in c.messages(t) {
-            if !(t == "/com" && *ns == 1_000_000_000) {
-                all.push((*ns, i, v));
-            }
+    let c = PlanFile::read(&file).unwrap();
+    let mut w = Writer::plan(&c.metadata).unwrap();
+    // Every sample as compiled, the /com message at t = 1 s left out.
+    let mut phases = c.phases.iter().peekable();
+    for (k, (t, com)) in c.com.iter().enumerate() {
+        while let Some((_, p)) = phases.next_if(|(tp, _)| tp <= t) {
+            w.write(plan::PHASE, *t, p).unwrap();
         }
-    }
-    // Within a time, keep the compiled channel order (/phase first, then the six).
-    let order = [
-        "/phase",
-        "/com",
-        "/zmp",
-        "/force",
-        "/hand/right",
-        "/hand/left",
-        "/object",
-    ];
-    all.sort_by_key(|(ns, i, _)| (*ns, order.iter().position(|o| *o == topics[*i].0)));
-    for (ns, i, v) in all {
-        w.put(i, ns as f64 * 1e-9, v).unwrap();
+        if (t - 1.0).abs() > 1e-9 {
+            w.write(plan::COM, *t, com).unwrap();
+        }
+        w.write(plan::ZMP, *t, &c.zmp[k].1).unwrap();
+        w.write(plan::FORCE, *t, &c.force[k].1).unwrap();
+        for (ch, hand) in plan::HANDS.into_iter().zip(&c.hands) {
+            w.write(ch, *t, &hand[k].1).unwrap();
+        }
+        w.write(plan::OBJECT, *t, &c.object[k].1).unwrap();
     }
     let holed = scratch("holed.mcap");
     std::fs::write(&holed, w.finish().unwrap()).unwrap();

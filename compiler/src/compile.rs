@@ -7,8 +7,10 @@ use std::path::{Path, PathBuf};
 
 use wbc_model::{RobotModel, assets, mjcf};
 
+use crate::format::FormatError;
+use crate::format::kick::kick_bytes;
+use crate::format::plan::plan_bytes;
 use crate::kick::{self, KickSpec, KickTrajectory};
-use crate::mcap_io;
 use crate::plan::{self, PlanError, PlanOptions, Solver};
 use crate::robot::{self, DescribeError, RobotDescription};
 use crate::task::{self, TaskError, TaskSpec};
@@ -176,7 +178,7 @@ pub enum CompileError {
     },
     /// Writing the plan's bytes.
     #[error("writing the plan: {0}")]
-    Encode(String),
+    Encode(FormatError),
 }
 
 /// A compiled push or pull plan and what it was made from.
@@ -255,8 +257,8 @@ impl Compiled {
     /// The MCAP file's bytes (deterministic).
     pub fn to_bytes(&self) -> Result<Vec<u8>, CompileError> {
         match &self.plan {
-            Plan::Motion(m) => mcap_io::to_bytes(&m.spec, &self.source, &self.robot, &m.traj),
-            Plan::Kick { spec, traj } => kick::to_bytes(spec, &self.source, &self.robot, traj),
+            Plan::Motion(m) => plan_bytes(&m.spec, &self.source, &self.robot, &m.traj),
+            Plan::Kick { spec, traj } => kick_bytes(spec, &self.source, &self.robot, traj),
         }
         .map_err(CompileError::Encode)
     }

@@ -2,12 +2,10 @@
 //! onto the stance foot, 1–2 s the swing foot rises, 2–3 s it moves behind, 3–4 s it kicks.
 //! References for the CoM and both feet, for the RMC benches and the player.
 
-use std::collections::BTreeMap;
-
 use nalgebra::{Vector2, Vector3};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::mcap_io::{self, JsonMcap};
 use crate::robot::RobotDescription;
 use crate::task::{G, TaskError, check};
 use crate::trajectory::{ComRef, Phase};
@@ -133,7 +131,7 @@ impl KickSpec {
 }
 
 /// A foot's reference (`/foot/right`, `/foot/left`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct FootRef {
     /// Sole frame position [m].
     pub pos: [f64; 3],
@@ -145,6 +143,13 @@ pub struct FootRef {
     pub acc: [f64; 3],
     /// Whether the foot is on the ground.
     pub support: bool,
+}
+
+/// The cart-table ZMP of the CoM reference (`/zmp` of a kick file).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct KickZmp {
+    /// (x, y) [m].
+    pub planned: [f64; 2],
 }
 
 /// One sample of the kick.
@@ -285,61 +290,4 @@ pub fn plan(spec: &KickSpec, robot: &RobotDescription) -> KickTrajectory {
         samples,
         phases,
     }
-}
-
-const CHANNELS: &[(&str, &str, &str)] = &[
-    (
-        "/com",
-        "wbc.ComRef",
-        r#"{"type":"object","title":"CoM reference","properties":{"pos":{"type":"array","items":{"type":"number"}},"vel":{"type":"array","items":{"type":"number"}},"acc":{"type":"array","items":{"type":"number"}}}}"#,
-    ),
-    (
-        "/zmp",
-        "wbc.KickZmp",
-        r#"{"type":"object","title":"cart-table ZMP of the CoM reference","properties":{"planned":{"type":"array","items":{"type":"number"},"description":"(x, y) [m]"}}}"#,
-    ),
-    ("/foot/right", "wbc.FootRef", FOOT_SCHEMA),
-    ("/foot/left", "wbc.FootRef", FOOT_SCHEMA),
-    (
-        "/phase",
-        "wbc.Phase",
-        r#"{"type":"object","properties":{"name":{"type":"string"},"start":{"type":"number"},"end":{"type":"number"}}}"#,
-    ),
-];
-const FOOT_SCHEMA: &str = r#"{"type":"object","title":"foot reference","properties":{"pos":{"type":"array","items":{"type":"number"},"description":"sole position [m]"},"quat":{"type":"array","items":{"type":"number"}},"vel":{"type":"array","items":{"type":"number"}},"acc":{"type":"array","items":{"type":"number"}},"support":{"type":"boolean"}}}"#;
-
-#[derive(Serialize)]
-struct Zmp {
-    planned: [f64; 2],
-}
-
-/// The kick file's bytes (same conventions as [`mcap_io::to_bytes`]).
-pub fn to_bytes(
-    spec: &KickSpec,
-    source: &str,
-    robot: &RobotDescription,
-    traj: &KickTrajectory,
-) -> Result<Vec<u8>, String> {
-    let mut meta: BTreeMap<String, String> = mcap_io::task_metadata(
-        &spec.name,
-        "kick",
-        source,
-        traj.dt,
-        traj.samples.last().map_or(0.0, |s| s.t),
-        robot,
-    );
-    meta.insert("phases".into(), mcap_io::json(&traj.phases));
-    let mut f = JsonMcap::new(CHANNELS, mcap_io::METADATA_NAME, meta)?;
-    let mut phase = 0;
-    for s in &traj.samples {
-        while phase < traj.phases.len() && traj.phases[phase].start <= s.t + 1e-12 {
-            f.put(4, s.t, &traj.phases[phase])?;
-            phase += 1;
-        }
-        f.put(0, s.t, &s.com)?;
-        f.put(1, s.t, &Zmp { planned: s.zmp })?;
-        f.put(2, s.t, &s.feet[0])?;
-        f.put(3, s.t, &s.feet[1])?;
-    }
-    f.finish()
 }

@@ -9,7 +9,8 @@
 //! - [`trajectory`]: the compiled samples.
 //! - [`kick`]: the kicking motion of the RMC experiment (thesis §6.1).
 //! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
-//! - [`mcap_io`]: the MCAP file: writing (deterministic, atomic), reading, comparing.
+//! - [`format`]: the files, defined once: channels, typed metadata, writers and readers.
+//! - [`mcap_io`]: any MCAP file of JSON channels as JSON values (for [`diff`]).
 //! - [`stream`]: a compiled plan read one sample at a time (`wbc play`).
 //! - [`robot`]: what the planner needs to know about the robot, from its model.
 //! - [`balance`]: support polygons and the ZMP.
@@ -18,6 +19,7 @@ pub mod balance;
 pub mod bundled;
 pub mod compile;
 pub mod diff;
+pub mod format;
 pub mod kick;
 pub mod mcap_io;
 pub mod plan;

@@ -2,7 +2,7 @@
 //! needs it: the file is never loaded whole, and a sample that is missing, late or malformed is
 //! an error at that sample — never a silent zero.
 //!
-//! The metadata record comes first in files written by [`crate::mcap_io`], so the stream knows
+//! The metadata record comes first in files written by [`crate::format`], so the stream knows
 //! the robot and dt before the first sample. Truncation is caught before the first sample too:
 //! a complete MCAP file ends with the magic bytes.
 
@@ -14,7 +14,7 @@ use std::path::Path;
 use mcap::records::Record;
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader};
 
-use crate::mcap_io::METADATA_NAME;
+use crate::format::{FileChannel, PLAN_METADATA, PlanChannel, PlanKind, PlanMetadata};
 use crate::trajectory::{ComRef, ForceRef, HandRef, ObjectRef, Phase, Sample, ZmpRef};
 
 /// Why the stream stopped.
@@ -56,16 +56,6 @@ pub enum StreamError {
     },
 }
 
-/// The plan's channels, in the order they appear within a sample.
-const TOPICS: [&str; 6] = [
-    "/com",
-    "/zmp",
-    "/force",
-    "/hand/right",
-    "/hand/left",
-    "/object",
-];
-const PHASE: &str = "/phase";
 const MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
 
 #[derive(Default)]
@@ -77,18 +67,113 @@ struct Slots {
     object: Option<ObjectRef>,
 }
 
-/// A compiled plan, read one sample at a time.
-pub struct ReferenceStream {
+impl Slots {
+    fn filled(&self, c: PlanChannel) -> bool {
+        match c {
+            PlanChannel::Com => self.com.is_some(),
+            PlanChannel::Zmp => self.zmp.is_some(),
+            PlanChannel::Force => self.force.is_some(),
+            PlanChannel::HandRight => self.hands[0].is_some(),
+            PlanChannel::HandLeft => self.hands[1].is_some(),
+            PlanChannel::Object => self.object.is_some(),
+            PlanChannel::Phase => true,
+        }
+    }
+
+    /// Decodes `json` into the slot of `c`; false when that slot was filled already.
+    fn fill(&mut self, c: PlanChannel, json: &[u8]) -> Result<bool, serde_json::Error> {
+        Ok(match c {
+            PlanChannel::Com => put(&mut self.com, serde_json::from_slice(json)?),
+            PlanChannel::Zmp => put(&mut self.zmp, serde_json::from_slice(json)?),
+            PlanChannel::Force => put(&mut self.force, serde_json::from_slice(json)?),
+            PlanChannel::HandRight => put(&mut self.hands[0], serde_json::from_slice(json)?),
+            PlanChannel::HandLeft => put(&mut self.hands[1], serde_json::from_slice(json)?),
+            PlanChannel::Object => put(&mut self.object, serde_json::from_slice(json)?),
+            PlanChannel::Phase => true,
+        })
+    }
+
+    /// The sample at `t`, when every slot is filled.
+    fn sample(self, t: f64) -> Option<Sample> {
+        Some(Sample {
+            t,
+            com: self.com?,
+            zmp: self.zmp?,
+            force: self.force?,
+            hands: [self.hands[0]?, self.hands[1]?],
+            object: self.object?,
+        })
+    }
+}
+
+/// The channels every sample has (all but `/phase`), in file order.
+fn sample_channels() -> impl Iterator<Item = PlanChannel> {
+    PlanChannel::ALL.iter().copied().filter(|c| c.is_sample())
+}
+
+/// The file, record by record.
+struct Records {
     path: String,
     file: File,
     reader: LinearReader,
-    /// Channel id → index in [`TOPICS`] (6 for `/phase`, 7 for anything else).
-    topics: BTreeMap<u16, usize>,
+}
+
+impl Records {
+    fn corrupt(&self, message: String) -> StreamError {
+        StreamError::Corrupt {
+            path: self.path.clone(),
+            message,
+        }
+    }
+
+    fn not_a_plan(&self, message: String) -> StreamError {
+        StreamError::NotAPlan {
+            path: self.path.clone(),
+            message,
+        }
+    }
+
+    /// The next record of the file, or `None` at its end.
+    fn next(&mut self) -> Result<Option<Record<'static>>, StreamError> {
+        loop {
+            let event = match self.reader.next_event() {
+                None => return Ok(None),
+                Some(e) => e.map_err(|e| StreamError::Corrupt {
+                    path: self.path.clone(),
+                    message: e.to_string(),
+                })?,
+            };
+            match event {
+                LinearReadEvent::ReadRequest(need) => {
+                    let buf = self.reader.insert(need);
+                    let n = self.file.read(buf).map_err(|e| StreamError::Io {
+                        path: self.path.clone(),
+                        message: e.to_string(),
+                    })?;
+                    self.reader.notify_read(n);
+                }
+                LinearReadEvent::Record { opcode, data } => {
+                    let record = mcap::parse_record(opcode, data)
+                        .map_err(|e| StreamError::Corrupt {
+                            path: self.path.clone(),
+                            message: e.to_string(),
+                        })?
+                        .into_owned();
+                    return Ok(Some(record));
+                }
+            }
+        }
+    }
+}
+
+/// A compiled plan, read one sample at a time.
+pub struct ReferenceStream {
+    records: Records,
+    /// Channel id → channel (`None`: a channel play does not know).
+    topics: BTreeMap<u16, Option<PlanChannel>>,
     metadata: BTreeMap<String, String>,
-    dt: f64,
-    duration: f64,
+    plan: PlanMetadata,
     next_k: u64,
-    phases: Vec<Phase>,
     finished: bool,
 }
 
@@ -129,142 +214,86 @@ impl ReferenceStream {
             });
         }
         file.seek(SeekFrom::Start(0)).map_err(io)?;
-        let mut s = Self {
+        let mut records = Records {
             path: shown,
             file,
             reader: LinearReader::new(),
-            topics: BTreeMap::new(),
-            metadata: BTreeMap::new(),
-            dt: 0.0,
-            duration: 0.0,
+        };
+        let mut topics = BTreeMap::new();
+        let (metadata, plan) = read_header(&mut records, &mut topics)?;
+        Ok(Self {
+            records,
+            topics,
+            metadata,
+            plan,
             next_k: 0,
-            phases: Vec::new(),
             finished: false,
-        };
-        s.read_header()?;
-        Ok(s)
+        })
     }
 
-    fn corrupt(&self, message: String) -> StreamError {
-        StreamError::Corrupt {
-            path: self.path.clone(),
-            message,
-        }
-    }
-
-    fn not_a_plan(&self, message: String) -> StreamError {
-        StreamError::NotAPlan {
-            path: self.path.clone(),
-            message,
-        }
-    }
-
-    /// The next record of the file, or `None` at its end.
-    fn next_record(&mut self) -> Result<Option<Record<'static>>, StreamError> {
-        loop {
-            let event = match self.reader.next_event() {
-                None => return Ok(None),
-                Some(e) => e.map_err(|e| StreamError::Corrupt {
-                    path: self.path.clone(),
-                    message: e.to_string(),
-                })?,
-            };
-            match event {
-                LinearReadEvent::ReadRequest(need) => {
-                    let buf = self.reader.insert(need);
-                    let n = self.file.read(buf).map_err(|e| StreamError::Io {
-                        path: self.path.clone(),
-                        message: e.to_string(),
-                    })?;
-                    self.reader.notify_read(n);
-                }
-                LinearReadEvent::Record { opcode, data } => {
-                    let record = mcap::parse_record(opcode, data)
-                        .map_err(|e| StreamError::Corrupt {
-                            path: self.path.clone(),
-                            message: e.to_string(),
-                        })?
-                        .into_owned();
-                    return Ok(Some(record));
-                }
-            }
-        }
-    }
-
-    fn read_header(&mut self) -> Result<(), StreamError> {
-        loop {
-            match self.next_record()? {
-                None => return Err(self.corrupt("no metadata record".into())),
-                Some(Record::Channel(c)) => self.add_channel(c.id, &c.topic),
-                Some(Record::Metadata(m)) if m.name == METADATA_NAME => {
-                    self.metadata = m.metadata.into_iter().collect();
-                    break;
-                }
-                Some(Record::Message { .. }) => {
-                    return Err(self.not_a_plan(format!(
-                        "a message comes before the '{METADATA_NAME}' metadata record; \
-                         recompile it with this version of `wbc compile`"
-                    )));
-                }
-                Some(_) => {}
-            }
-        }
-        let kind = self.metadata.get("task_kind").cloned().unwrap_or_default();
-        if kind != "push" && kind != "pull" {
-            return Err(self.not_a_plan(format!(
-                "task_kind '{kind}': `wbc play` plays push and pull plans"
-            )));
-        }
-        let num = |s: &Self, k: &str| -> Result<f64, StreamError> {
-            s.metadata
-                .get(k)
-                .and_then(|v| v.parse::<f64>().ok())
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| s.not_a_plan(format!("metadata field {k} missing or not a number")))
-        };
-        self.dt = num(self, "dt_s")?;
-        self.duration = num(self, "duration_s")?;
-        if self.dt <= 0.0 {
-            return Err(self.not_a_plan(format!("dt_s = {} s is not positive", self.dt)));
-        }
-        if let Some(p) = self.metadata.get("phases") {
-            self.phases = serde_json::from_str(p)
-                .map_err(|e| self.not_a_plan(format!("metadata field phases: {e}")))?;
-        }
-        Ok(())
-    }
-
-    fn add_channel(&mut self, id: u16, topic: &str) {
-        let i = TOPICS
-            .iter()
-            .position(|t| *t == topic)
-            .unwrap_or(if topic == PHASE { 6 } else { 7 });
-        self.topics.insert(id, i);
-    }
-
-    /// The `wbc.compile` metadata record.
+    /// The `wbc.compile` metadata record, key by key.
     pub fn metadata(&self) -> &BTreeMap<String, String> {
         &self.metadata
     }
 
+    /// The `wbc.compile` metadata record, typed.
+    pub fn plan(&self) -> &PlanMetadata {
+        &self.plan
+    }
+
     /// Control period [s].
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.plan.dt_s
     }
 
     /// Time of the last sample [s].
     pub fn duration(&self) -> f64 {
-        self.duration
+        self.plan.duration_s
     }
 
     /// The phases listed in the metadata.
     pub fn phases(&self) -> &[Phase] {
-        &self.phases
+        &self.plan.phases
     }
 
     /// Number of samples the file should hold.
     pub fn expected_samples(&self) -> u64 {
-        (self.duration / self.dt).round() as u64 + 1
+        (self.duration() / self.dt()).round() as u64 + 1
+    }
+
+    fn sample_err(&self, t_s: f64, message: String) -> StreamError {
+        StreamError::Sample {
+            path: self.records.path.clone(),
+            t_s,
+            message,
+        }
+    }
+
+    /// At the end of the data: `None` after the last sample, else what is missing.
+    fn at_end(
+        &mut self,
+        slots: &Slots,
+        filled: usize,
+        t: f64,
+    ) -> Result<Option<Sample>, StreamError> {
+        if filled == 0 && self.next_k >= self.expected_samples() {
+            self.finished = true;
+            return Ok(None);
+        }
+        let message = if filled == 0 {
+            format!(
+                "the file ends after {} of {} samples",
+                self.next_k,
+                self.expected_samples()
+            )
+        } else {
+            let missing: Vec<&str> = sample_channels()
+                .filter(|c| !slots.filled(*c))
+                .map(PlanChannel::topic)
+                .collect();
+            format!("missing {}", missing.join(", "))
+        };
+        Err(self.sample_err(t, message))
     }
 
     /// The next sample, at t = k dt for k = 0, 1, …; `None` after the last one. A sample with a
@@ -273,127 +302,102 @@ impl ReferenceStream {
         if self.finished {
             return Ok(None);
         }
-        let t = self.next_k as f64 * self.dt;
+        let t = self.next_k as f64 * self.dt();
         let want = ns(t);
         let mut slots = Slots::default();
         let mut filled = 0;
-        let sample_err = |s: &Self, message: String| StreamError::Sample {
-            path: s.path.clone(),
-            t_s: t,
-            message,
-        };
-        while filled < TOPICS.len() {
-            let Some(record) = self.next_record()? else {
-                return Err(self.corrupt("the file ended without a footer".into()));
+        let needed = sample_channels().count();
+        while filled < needed {
+            let Some(record) = self.records.next()? else {
+                return Err(self
+                    .records
+                    .corrupt("the file ended without a footer".into()));
             };
             let (header, data) = match record {
                 Record::Channel(c) => {
-                    self.add_channel(c.id, &c.topic);
+                    self.topics.insert(c.id, PlanChannel::from_topic(&c.topic));
                     continue;
                 }
                 Record::Message { header, data } => (header, data),
-                Record::DataEnd(_) | Record::Footer(_) => {
-                    if filled == 0 && self.next_k >= self.expected_samples() {
-                        self.finished = true;
-                        return Ok(None);
-                    }
-                    let missing: Vec<&str> = TOPICS
-                        .iter()
-                        .zip(slot_filled(&slots))
-                        .filter(|(_, f)| !f)
-                        .map(|(t, _)| *t)
-                        .collect();
-                    return Err(sample_err(
-                        self,
-                        if filled == 0 {
-                            format!(
-                                "the file ends after {} of {} samples",
-                                self.next_k,
-                                self.expected_samples()
-                            )
-                        } else {
-                            format!("missing {}", missing.join(", "))
-                        },
-                    ));
-                }
+                Record::DataEnd(_) | Record::Footer(_) => return self.at_end(&slots, filled, t),
                 _ => continue,
             };
-            let Some(&i) = self.topics.get(&header.channel_id) else {
-                return Err(self.corrupt(format!(
+            let Some(&channel) = self.topics.get(&header.channel_id) else {
+                return Err(self.records.corrupt(format!(
                     "message on undeclared channel {}",
                     header.channel_id
                 )));
             };
-            if i >= 6 {
-                continue; // /phase (also in the metadata) or a channel play does not use
-            }
+            // /phase (also in the metadata) or a channel play does not use.
+            let Some(c) = channel.filter(|c| c.is_sample()) else {
+                continue;
+            };
             if header.log_time != want {
-                return Err(sample_err(
-                    self,
+                return Err(self.sample_err(
+                    t,
                     format!(
                         "{} comes at t = {:.4} s: the sample is missing or late (dt = {} s)",
-                        TOPICS[i],
+                        c.topic(),
                         header.log_time as f64 * 1e-9,
-                        self.dt
+                        self.dt()
                     ),
                 ));
             }
-            let bad = |e: serde_json::Error| StreamError::Sample {
-                path: self.path.clone(),
-                t_s: t,
-                message: format!("{}: {e}", TOPICS[i]),
-            };
-            let json = &data[..];
-            let fresh = match i {
-                0 => put(&mut slots.com, serde_json::from_slice(json).map_err(bad)?),
-                1 => put(&mut slots.zmp, serde_json::from_slice(json).map_err(bad)?),
-                2 => put(&mut slots.force, serde_json::from_slice(json).map_err(bad)?),
-                3 | 4 => put(
-                    &mut slots.hands[i - 3],
-                    serde_json::from_slice(json).map_err(bad)?,
-                ),
-                _ => put(
-                    &mut slots.object,
-                    serde_json::from_slice(json).map_err(bad)?,
-                ),
-            };
+            let fresh = slots
+                .fill(c, &data)
+                .map_err(|e| self.sample_err(t, format!("{}: {e}", c.topic())))?;
             if !fresh {
-                return Err(sample_err(self, format!("{} appears twice", TOPICS[i])));
+                return Err(self.sample_err(t, format!("{} appears twice", c.topic())));
             }
             filled += 1;
         }
         self.next_k += 1;
-        let sample = Sample {
-            t,
-            com: slots.com.expect("filled"),
-            zmp: slots.zmp.expect("filled"),
-            force: slots.force.expect("filled"),
-            hands: [
-                slots.hands[0].expect("filled"),
-                slots.hands[1].expect("filled"),
-            ],
-            object: slots.object.expect("filled"),
-        };
+        let sample = slots
+            .sample(t)
+            .ok_or_else(|| self.sample_err(t, "a channel is missing".into()))?;
         if !sample_is_finite(&sample) {
-            return Err(StreamError::Sample {
-                path: self.path.clone(),
-                t_s: t,
-                message: "a non-finite value".into(),
-            });
+            return Err(self.sample_err(t, "a non-finite value".into()));
         }
         Ok(Some(sample))
     }
 }
 
-fn slot_filled(s: &Slots) -> [bool; 6] {
-    [
-        s.com.is_some(),
-        s.zmp.is_some(),
-        s.force.is_some(),
-        s.hands[0].is_some(),
-        s.hands[1].is_some(),
-        s.object.is_some(),
-    ]
+/// Reads up to the `wbc.compile` record (declaring the channels before it in `topics`) and
+/// checks that it is a push or pull plan with a positive dt.
+fn read_header(
+    records: &mut Records,
+    topics: &mut BTreeMap<u16, Option<PlanChannel>>,
+) -> Result<(BTreeMap<String, String>, PlanMetadata), StreamError> {
+    let metadata: BTreeMap<String, String> = loop {
+        match records.next()? {
+            None => return Err(records.corrupt("no metadata record".into())),
+            Some(Record::Channel(c)) => {
+                topics.insert(c.id, PlanChannel::from_topic(&c.topic));
+            }
+            Some(Record::Metadata(m)) if m.name == PLAN_METADATA => {
+                break m.metadata.into_iter().collect();
+            }
+            Some(Record::Message { .. }) => {
+                return Err(records.not_a_plan(format!(
+                    "a message comes before the '{PLAN_METADATA}' metadata record; \
+                     recompile it with this version of `wbc compile`"
+                )));
+            }
+            Some(_) => {}
+        }
+    };
+    let plan = PlanMetadata::from_record(&metadata)
+        .map_err(|e| records.not_a_plan(format!("metadata record {PLAN_METADATA}: {e}")))?;
+    if plan.task_kind == PlanKind::Kick {
+        return Err(
+            records.not_a_plan("task_kind 'kick': `wbc play` plays push and pull plans".into())
+        );
+    }
+    let dt = plan.dt_s;
+    if !(dt > 0.0 && dt.is_finite() && plan.duration_s.is_finite()) {
+        return Err(records.not_a_plan(format!("dt_s = {dt} s is not positive")));
+    }
+    Ok((metadata, plan))
 }
 
 fn sample_is_finite(s: &Sample) -> bool {

@@ -6,13 +6,14 @@
 
 use std::path::{Path, PathBuf};
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Standard gravity [m/s²].
 pub const G: f64 = 9.80665;
 
 /// Push (the hands press the object away, +x) or pull (towards the robot, −x).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum TaskKind {
     /// Force on the object along +x.
@@ -32,7 +33,7 @@ impl TaskKind {
 }
 
 /// Which hands touch the object.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ActiveHands {
     /// Both hands share the force.
@@ -45,7 +46,7 @@ pub enum ActiveHands {
 }
 
 /// A task spec, as written in `tasks/*.toml`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TaskSpec {
     /// Task name.
@@ -98,7 +99,7 @@ fn default_model() -> PathBuf {
 }
 
 /// Centre of mass.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ComSpec {
     /// CoM height z_com during the task [m], in [0.3, 1.2].
@@ -106,7 +107,7 @@ pub struct ComSpec {
 }
 
 /// Hands.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HandsSpec {
     /// Hand height z_hand at the contact [m], in [0, 2].
@@ -135,7 +136,7 @@ fn default_pitch() -> f64 {
 }
 
 /// What the robot knows about the object.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSpec {
     /// Mass M [kg], > 0.
@@ -164,7 +165,7 @@ impl ObjectSpec {
 
 /// Phase durations [s]. The timeline: approach, preload (`object.t_max_s`), move, release,
 /// hold, then the arc if any.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PhaseSpec {
     /// Approach: CoM and hands from the initial posture to the start pose [s], in [0.1, 30].
@@ -186,7 +187,7 @@ fn default_release() -> f64 {
 }
 
 /// A circle about a vertical hinge, after the straight part (thesis §6.2.2).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ArcSpec {
     /// Hinge axis position (x, y) on the floor [m].
@@ -198,7 +199,7 @@ pub struct ArcSpec {
 }
 
 /// Stance. The support polygon follows from the model's soles placed here.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StanceSpec {
     /// Right sole frame origin (x, y) [m]; default: the model's key frame.
@@ -231,7 +232,7 @@ impl Default for StanceSpec {
 }
 
 /// The player's hand-speed limiter, V_limit = (x_ref − x) / t (thesis Eq. 70).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LimiterSpec {
     /// Horizon t [s], in (0, 10].
@@ -252,7 +253,7 @@ impl Default for LimiterSpec {
 }
 
 /// Preview control (Kajita's preview servo with integral action).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PreviewSpec {
     /// Weight Q on the output error y − y_ref [1/m²], > 0. (The thesis's Eq. 62 weighs the force

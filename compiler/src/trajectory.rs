@@ -1,10 +1,11 @@
 //! The compiled reference: one sample per control period. These are also the JSON messages
-//! of the MCAP file's channels (see [`crate::mcap_io`]).
+//! of the MCAP file's channels (see [`crate::format::plan`]).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// CoM reference (`/com`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct ComRef {
     /// Position [m].
     pub pos: [f64; 3],
@@ -15,7 +16,7 @@ pub struct ComRef {
 }
 
 /// Planned ZMP (`/zmp`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct ZmpRef {
     /// The ZMP the plan produces when the hands exert the reference force [m].
     pub planned: [f64; 2],
@@ -26,7 +27,7 @@ pub struct ZmpRef {
 }
 
 /// Hand force along x, on the object (`/force`): push > 0, pull < 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct ForceRef {
     /// The force profile [N] (Eq. 66 ramp, then μ M g + M a while the object moves).
     pub reference: f64,
@@ -35,7 +36,7 @@ pub struct ForceRef {
 }
 
 /// One hand's reference (`/hand/right`, `/hand/left`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct HandRef {
     /// Position [m].
     pub pos: [f64; 3],
@@ -52,7 +53,7 @@ pub struct HandRef {
 }
 
 /// The object's planned state (`/object`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct ObjectRef {
     /// Displacement of the contact point along x since the start [m] (the straight part).
     pub displacement: f64,
@@ -84,7 +85,7 @@ pub struct Sample {
 }
 
 /// A phase of the motion (`/phase`, one message at each phase's start).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Phase {
     /// `approach`, `preload`, `move`, `arc`, `release`, `hold`.
     pub name: String,
@@ -110,7 +111,7 @@ pub struct Trajectory {
 }
 
 /// The planner's constants, recorded in the file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Gains {
     /// `lq` (preview control) or `qp`.
     pub solver: String,

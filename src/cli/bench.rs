@@ -3,14 +3,14 @@
 use std::collections::BTreeMap;
 use std::hint::black_box;
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use clap::Subcommand;
 use serde::Serialize;
 use wbc_model::RobotModel;
 use wbc_model::ik::{arm, leg, numeric::NumericIk};
 use wbc_player::bench::{self, NumericPoint, Timing};
 
-use super::{Outcome, emit, emit_json};
+use super::{Outcome, args, emit, emit_json};
 
 #[derive(Subcommand)]
 pub enum BenchCommand {
@@ -18,8 +18,8 @@ pub enum BenchCommand {
     /// solve with corrections): median time and the CoM-velocity and angular-momentum errors
     /// it leaves, for pushing (legs and arms IK) and kicking (legs IK, arms free).
     Rmc {
-        /// Timed cycles per configuration.
-        #[arg(long, default_value_t = 2000)]
+        /// Timed cycles per configuration, in [1, 1000000].
+        #[arg(long, default_value_t = 2000, value_parser = args::count("--rounds", 1usize, 1_000_000))]
         rounds: usize,
         /// Also write the kicking experiment's tables, beside the thesis's, as markdown here
         /// (e.g. docs/results/kick.md).
@@ -32,8 +32,8 @@ pub enum BenchCommand {
     /// Planning push_box_10kg (preview control, hands, checks; no file writing) at 5 ms and
     /// 1 ms control periods, and the process's peak memory.
     Compile {
-        /// Timed runs per configuration; the median is reported.
-        #[arg(long, default_value_t = 51)]
+        /// Timed runs per configuration, in [1, 10000]; the median is reported.
+        #[arg(long, default_value_t = 51, value_parser = args::count("--rounds", 1usize, 10_000))]
         rounds: usize,
         /// Print JSON instead of text.
         #[arg(long)]
@@ -43,8 +43,8 @@ pub enum BenchCommand {
     /// (simulated over wall-clock time) and the controller's compute time per cycle, as
     /// medians over the runs.
     Play {
-        /// Runs; the medians are reported.
-        #[arg(long, default_value_t = 5)]
+        /// Runs, in [1, 1000]; the medians are reported.
+        #[arg(long, default_value_t = 5, value_parser = args::count("--runs", 1usize, 1000))]
         runs: usize,
         /// Print JSON instead of text.
         #[arg(long)]
@@ -53,11 +53,11 @@ pub enum BenchCommand {
     /// Closed-form arm and leg IK, whole-body FK + momentum matrices, and the iterative IK
     /// baseline at 10/50/100 iterations (HRP-4's right limbs; medians per call).
     Ik {
-        /// Targets per workload (random in-limit configurations, seeded).
-        #[arg(long, default_value_t = 2000)]
+        /// Targets per workload (random in-limit configurations, seeded), in [1, 1000000].
+        #[arg(long, default_value_t = 2000, value_parser = args::count("--targets", 1usize, 1_000_000))]
         targets: usize,
-        /// Timed passes over the targets; the median pass is reported.
-        #[arg(long, default_value_t = 31)]
+        /// Timed passes over the targets, in [1, 10000]; the median pass is reported.
+        #[arg(long, default_value_t = 31, value_parser = args::count("--rounds", 1usize, 10_000))]
         rounds: usize,
         /// Print JSON instead of text.
         #[arg(long)]
@@ -152,7 +152,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn play_bench(runs: usize) -> Result<PlayBench> {
     let bytes = wbc_compiler::bundled::push_box_10kg(0.005).to_bytes()?;
     let path = std::env::temp_dir().join(format!("wbc-bench-play-{}.mcap", std::process::id()));
-    wbc_compiler::mcap_io::write_atomic(&path, &bytes)?;
+    wbc_compiler::format::write_atomic(&path, &bytes)?;
     let mut out = Vec::new();
     for _ in 0..runs {
         let r = (|| -> Result<_> {
@@ -244,18 +244,23 @@ struct RmcBench {
 #[derive(Debug, Serialize)]
 struct KickRow {
     method: String,
+    /// The Jacobian RMC at the thesis's K_p = 0.1: its iteration limit.
+    #[serde(skip)]
+    thesis_jacobian_iterations: Option<usize>,
     result: bench::KickResult,
 }
 
 fn kick_rows() -> Vec<KickRow> {
     use wbc_player::rmc::{analytic, jacobian};
-    let mut methods: Vec<(String, bench::RmcMethod)> = vec![
+    let mut methods: Vec<(String, Option<usize>, bench::RmcMethod)> = vec![
         (
             "analytic (thesis)".into(),
+            None,
             bench::RmcMethod::Analytic(analytic::Options::default()),
         ),
         (
             "analytic, limb Jacobians, 2 corrections".into(),
+            None,
             bench::RmcMethod::Analytic(analytic::Options {
                 momentum: analytic::MomentumSolve::LimbJacobians,
                 refinements: 2,
@@ -264,6 +269,7 @@ fn kick_rows() -> Vec<KickRow> {
         ),
         (
             "analytic, limb Jacobians, 2 corrections, w_ω 0.1".into(),
+            None,
             bench::RmcMethod::Analytic(analytic::Options {
                 momentum: analytic::MomentumSolve::LimbJacobians,
                 refinements: 2,
@@ -275,6 +281,7 @@ fn kick_rows() -> Vec<KickRow> {
     for n in [10, 50, 100] {
         methods.push((
             format!("Jacobian, K_p = 0.1, max {n} iterations, w_ω 0.1"),
+            Some(n),
             bench::RmcMethod::Jacobian(jacobian::Options {
                 max_iterations: n,
                 gain: 0.1,
@@ -285,6 +292,7 @@ fn kick_rows() -> Vec<KickRow> {
     }
     methods.push((
         "Jacobian, K_p = 1, max 10 iterations, w_ω 0.1".into(),
+        None,
         bench::RmcMethod::Jacobian(jacobian::Options {
             max_iterations: 10,
             gain: 1.0,
@@ -294,8 +302,9 @@ fn kick_rows() -> Vec<KickRow> {
     ));
     methods
         .into_iter()
-        .map(|(method, m)| KickRow {
+        .map(|(method, thesis_jacobian_iterations, m)| KickRow {
             method,
+            thesis_jacobian_iterations,
             result: bench::kick_experiment(m),
         })
         .collect()
@@ -476,14 +485,10 @@ fn rmc_bench(rounds: usize) -> RmcBench {
         jacobian_us: kick
             .iter()
             .filter_map(|r| {
-                let n = r
-                    .method
-                    .strip_prefix("Jacobian, K_p = 0.1, max ")?
-                    .split(' ')
-                    .next()?
-                    .parse()
-                    .ok()?;
-                Some((n, r.result.cycle.median_ns * 1e-3))
+                Some((
+                    r.thesis_jacobian_iterations?,
+                    r.result.cycle.median_ns * 1e-3,
+                ))
             })
             .collect(),
         points,
@@ -498,12 +503,9 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
             markdown,
             json,
         } => {
-            if rounds == 0 || rounds > 1_000_000 {
-                bail!("--rounds = {rounds} is outside the allowed range [1, 1000000]");
-            }
             let r = rmc_bench(rounds);
             if let Some(path) = &markdown {
-                wbc_compiler::mcap_io::write_atomic(path, kick_markdown(&r.kick).as_bytes())?;
+                wbc_compiler::format::write_atomic(path, kick_markdown(&r.kick).as_bytes())?;
             }
             if json {
                 emit_json(&r)?;
@@ -578,9 +580,6 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
             Ok(Outcome::Success)
         }
         BenchCommand::Compile { rounds, json } => {
-            if rounds == 0 || rounds > 10_000 {
-                bail!("--rounds = {rounds} is outside the allowed range [1, 10000]");
-            }
             let r = compile_bench(rounds);
             if json {
                 emit_json(&r)?;
@@ -611,9 +610,6 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
             Ok(Outcome::Success)
         }
         BenchCommand::Play { runs, json } => {
-            if runs == 0 || runs > 1000 {
-                bail!("--runs = {runs} is outside the allowed range [1, 1000]");
-            }
             let r = play_bench(runs)?;
             if json {
                 emit_json(&r)?;
@@ -654,12 +650,6 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
             rounds,
             json,
         } => {
-            if targets == 0 || targets > 1_000_000 {
-                bail!("--targets = {targets} is outside the allowed range [1, 1000000]");
-            }
-            if rounds == 0 || rounds > 10_000 {
-                bail!("--rounds = {rounds} is outside the allowed range [1, 10000]");
-            }
             let r = ik(targets, rounds);
             if json {
                 emit_json(&r)?;

@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 use wbc_compiler::balance::{Contact, GzmpInput, RegionOptions, STANDARD_GRAVITY, analyze};
-use wbc_compiler::mcap_io;
+use wbc_compiler::format::{PlanFile, PlanKind, WbcFile};
 
 use super::{Outcome, emit, emit_json};
 
@@ -39,15 +39,6 @@ struct CheckReport {
     feet_only_margin_min_m: f64,
 }
 
-fn v3(v: &serde_json::Value, k: &str) -> Option<Vector3<f64>> {
-    let a = v.get(k)?;
-    Some(Vector3::new(
-        a.get(0)?.as_f64()?,
-        a.get(1)?.as_f64()?,
-        a.get(2)?.as_f64()?,
-    ))
-}
-
 /// The GZMP analysis at every sample of a compiled push or pull plan, and the feet's own
 /// support polygon.
 pub struct Along {
@@ -57,73 +48,72 @@ pub struct Along {
     pub feet: wbc_compiler::balance::ConvexPolygon,
 }
 
-/// Runs the GZMP analysis along the plan in `c` (read from `file`).
-pub fn gzmp_along(file: &std::path::Path, c: &mcap_io::McapContents) -> Result<Along> {
-    let meta = c.metadata.get(mcap_io::METADATA_NAME).with_context(|| {
-        format!(
-            "{}: no {} metadata: not a file from wbc compile",
-            file.display(),
-            mcap_io::METADATA_NAME
-        )
-    })?;
-    let kind = meta.get("task_kind").map(String::as_str).unwrap_or("");
-    let normal = match kind {
-        "push" => -Vector3::x(),
-        "pull" => Vector3::x(),
-        other => bail!(
-            "{}: task_kind = {other:?}: the GZMP analysis takes push or pull plans",
+/// The push or pull plan in `file` (read from `path`); another kind of file is an error.
+pub fn plan_of(file: WbcFile, path: &std::path::Path) -> Result<PlanFile> {
+    match file {
+        WbcFile::Plan(p) => Ok(*p),
+        WbcFile::Kick(_) => bail!(
+            "{}: task_kind = \"kick\": the GZMP analysis takes push or pull plans",
+            path.display()
+        ),
+        WbcFile::Log(_) => bail!(
+            "{}: a `wbc play` log: the GZMP analysis takes a plan from wbc compile",
+            path.display()
+        ),
+    }
+}
+
+/// Runs the GZMP analysis along `plan` (read from `file`).
+pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
+    let meta = &plan.metadata;
+    let normal = match meta.task_kind {
+        PlanKind::Push => -Vector3::x(),
+        PlanKind::Pull => Vector3::x(),
+        PlanKind::Kick => bail!(
+            "{}: task_kind = \"kick\": the GZMP analysis takes push or pull plans",
             file.display()
         ),
     };
-    let mass: f64 = meta
-        .get("robot_mass_kg")
-        .and_then(|m| m.parse().ok())
-        .context("robot_mass_kg missing")?;
-    let gains: serde_json::Value =
-        serde_json::from_str(meta.get("gains").map_or("", String::as_str))
-            .context("gains missing")?;
-    let polygon: Vec<Vector2<f64>> = gains["support_polygon"]
-        .as_array()
-        .context("support_polygon missing")?
+    let mass = meta.robot_mass_kg;
+    let gains = meta
+        .gains
+        .as_ref()
+        .with_context(|| format!("{}: gains missing", file.display()))?;
+    let polygon: Vec<Vector2<f64>> = gains
+        .support_polygon
         .iter()
-        .filter_map(|p| Some(Vector2::new(p.get(0)?.as_f64()?, p.get(1)?.as_f64()?)))
+        .map(|p| Vector2::new(p[0], p[1]))
         .collect();
     let feet = wbc_compiler::balance::ConvexPolygon::hull_of(&polygon)?;
-    let com = c.messages("/com");
-    let hands = [c.messages("/hand/right"), c.messages("/hand/left")];
-    if com.is_empty() {
+    if plan.com.is_empty() {
         bail!("{}: no /com channel", file.display());
     }
     let opts = RegionOptions::default();
     let mut contacts = Vec::with_capacity(polygon.len() + 2);
-    let mut samples = Vec::with_capacity(com.len());
-    for (k, (ns, v)) in com.iter().enumerate() {
-        let t = *ns as f64 * 1e-9;
-        let (p_g, acc) = (
-            v3(v, "pos").context("/com pos")?,
-            v3(v, "acc").context("/com acc")?,
-        );
+    let mut samples = Vec::with_capacity(plan.com.len());
+    for (k, (t, com)) in plan.com.iter().enumerate() {
+        let t = *t;
         contacts.clear();
         contacts.extend(
             polygon
                 .iter()
                 .map(|p| Contact::floor(Vector3::new(p.x, p.y, 0.0))),
         );
-        for h in &hands {
-            if let Some((_, hv)) = h.get(k)
-                && hv["active"] == true
-                && hv["contact"] == true
+        for h in &plan.hands {
+            if let Some((_, hand)) = h.get(k)
+                && hand.active
+                && hand.contact
             {
                 contacts.push(Contact {
-                    point: v3(hv, "pos").context("hand pos")?,
+                    point: Vector3::from(hand.pos),
                     normal,
                 });
             }
         }
         let input = GzmpInput {
             mass,
-            p_g,
-            p_g_ddot: acc,
+            p_g: Vector3::from(com.pos),
+            p_g_ddot: Vector3::from(com.acc),
             l_dot_g: Vector3::zeros(),
             gravity: STANDARD_GRAVITY,
         };
@@ -136,8 +126,8 @@ pub fn gzmp_along(file: &std::path::Path, c: &mcap_io::McapContents) -> Result<A
 }
 
 pub fn run(args: CheckArgs) -> Result<Outcome> {
-    let c = mcap_io::read(&args.file)?;
-    let along = gzmp_along(&args.file, &c)?;
+    let plan = plan_of(WbcFile::read(&args.file)?, &args.file)?;
+    let along = gzmp_along(&args.file, &plan)?;
     let mut report = CheckReport {
         file: args.file.display().to_string(),
         samples: along.samples.len(),

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use serde::Serialize;
 use wbc_compiler::plan::Solver;
-use wbc_compiler::{CompileOptions, TaskSource, compile, mcap_io};
+use wbc_compiler::{CompileOptions, TaskSource, compile, format};
 
 use super::{Outcome, emit, emit_json};
 
@@ -85,7 +85,7 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
     };
     let compiled = compile(&task, &opts)?;
     let bytes = compiled.to_bytes()?;
-    mcap_io::write_atomic(&args.output, &bytes)?;
+    format::write_atomic(&args.output, &bytes)?;
     for w in &compiled.warnings {
         eprintln!("wbc: warning: {w}");
     }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use wbc_compiler::{diff, mcap_io};
 
-use super::{Outcome, emit, emit_json};
+use super::{Outcome, args, emit, emit_json};
 
 /// `wbc diff` arguments.
 #[derive(clap::Args)]
@@ -14,8 +14,8 @@ pub struct DiffArgs {
     pub a: PathBuf,
     /// The file to compare with it.
     pub b: PathBuf,
-    /// Largest absolute difference accepted, in each field's own unit (m, N, s, …).
-    #[arg(long, default_value_t = 1e-6)]
+    /// Largest absolute difference accepted, in each field's own unit (m, N, s, …), ≥ 0.
+    #[arg(long, default_value_t = 1e-6, value_parser = args::real("--tol", |t| t >= 0.0, "[0, ∞)"))]
     pub tol: f64,
     /// Leave this channel out of the comparison (repeatable), e.g. `--ignore /play/timing`
     /// when comparing two `wbc play` logs: the controller's wall-clock time is the one thing
@@ -28,9 +28,6 @@ pub struct DiffArgs {
 }
 
 pub fn run(args: DiffArgs) -> Result<Outcome> {
-    if !(args.tol.is_finite() && args.tol >= 0.0) {
-        bail!("--tol = {} is outside the allowed range [0, ∞)", args.tol);
-    }
     let mut a = mcap_io::read(&args.a)?;
     let mut b = mcap_io::read(&args.b)?;
     for topic in &args.ignore {

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use serde::Serialize;
-use wbc_compiler::mcap_io;
+use wbc_compiler::format::{WbcFile, to_metadata};
 
 use super::{Outcome, emit, emit_json};
 
@@ -38,109 +38,95 @@ struct Inspect {
     zmp_margin_min_m: Option<f64>,
 }
 
-fn fold<'a>(
-    values: impl Iterator<Item = Option<f64>> + 'a,
-    f: fn(f64, f64) -> f64,
-    init: f64,
-) -> Option<f64> {
+/// `f` over `values` from `init`; `None` when there are none.
+fn fold(values: impl Iterator<Item = f64>, f: fn(f64, f64) -> f64, init: f64) -> Option<f64> {
     let mut any = false;
-    let r = values.flatten().fold(init, |a, b| {
+    let r = values.fold(init, |a, b| {
         any = true;
         f(a, b)
     });
     any.then_some(r)
 }
 
+/// The peaks of a plan (a kick has only the CoM; a log none of them).
+#[derive(Default)]
+struct Peaks {
+    force_reference: Option<f64>,
+    force_planned: Option<f64>,
+    com_x_range: Option<(f64, f64)>,
+    hand_speed: Option<f64>,
+    zmp_margin_min: Option<f64>,
+}
+
+fn com_x_range(com: &[(f64, wbc_compiler::trajectory::ComRef)]) -> Option<(f64, f64)> {
+    let x = || com.iter().map(|(_, c)| c.pos[0]);
+    fold(x(), f64::min, f64::INFINITY).zip(fold(x(), f64::max, f64::NEG_INFINITY))
+}
+
+fn peaks(file: &WbcFile) -> Peaks {
+    match file {
+        WbcFile::Plan(p) => {
+            let speed = |h: &wbc_compiler::trajectory::HandRef| {
+                let [x, y, z] = h.vel;
+                (x * x + y * y + z * z).sqrt()
+            };
+            let hands = p.hands.iter().flatten().map(|(_, h)| speed(h));
+            Peaks {
+                force_reference: fold(
+                    p.force.iter().map(|(_, f)| f.reference.abs()),
+                    f64::max,
+                    0.0,
+                ),
+                force_planned: fold(p.force.iter().map(|(_, f)| f.planned.abs()), f64::max, 0.0),
+                com_x_range: com_x_range(&p.com),
+                hand_speed: fold(hands, f64::max, 0.0),
+                zmp_margin_min: fold(
+                    p.zmp.iter().map(|(_, z)| z.support_margin),
+                    f64::min,
+                    f64::INFINITY,
+                ),
+            }
+        }
+        WbcFile::Kick(k) => Peaks {
+            com_x_range: com_x_range(&k.com),
+            ..Peaks::default()
+        },
+        WbcFile::Log(_) => Peaks::default(),
+    }
+}
+
 pub fn run(args: InspectArgs) -> Result<Outcome> {
-    let c = mcap_io::read(&args.file)?;
-    let duration = c
-        .channels
-        .values()
-        .flat_map(|ch| ch.messages.last())
-        .map(|m| m.0)
+    let file = WbcFile::read(&args.file)?;
+    let duration = file
+        .channels()
+        .iter()
+        .filter_map(|c| c.last_log_time_ns)
         .max()
         .unwrap_or(0) as f64
         * 1e-9;
-    let num = |v: &serde_json::Value, path: &[&str]| -> Option<f64> {
-        let mut v = v;
-        for p in path {
-            v = match p.parse::<usize>() {
-                Ok(i) => v.get(i)?,
-                Err(_) => v.get(*p)?,
-            };
-        }
-        v.as_f64()
-    };
-    let force = c.messages("/force");
-    let com = c.messages("/com");
-    let speed = |topic: &str| {
-        c.messages(topic).iter().map(move |(_, v)| {
-            let (x, y, z) = (
-                num(v, &["vel", "0"])?,
-                num(v, &["vel", "1"])?,
-                num(v, &["vel", "2"])?,
-            );
-            Some((x * x + y * y + z * z).sqrt())
-        })
-    };
+    let p = peaks(&file);
+    let mut metadata = file.record()?;
+    for k in ["task_source", "task_spec", "gains"] {
+        metadata.remove(k);
+    }
     let report = Inspect {
         file: args.file.display().to_string(),
         duration_s: duration,
-        channels: c
-            .channels
+        channels: file
+            .channels()
             .iter()
-            .map(|(t, ch)| Channel {
-                topic: t.clone(),
-                schema: ch.schema.clone(),
-                messages: ch.messages.len(),
+            .map(|c| Channel {
+                topic: c.topic.clone(),
+                schema: c.schema.clone(),
+                messages: c.messages,
             })
             .collect(),
-        metadata: [mcap_io::METADATA_NAME, "wbc.play"]
-            .iter()
-            .find_map(|k| c.metadata.get(*k))
-            .map(|m| {
-                m.iter()
-                    .filter(|(k, _)| k.as_str() != "task_source" && k.as_str() != "gains")
-                    .map(|(k, v)| (k.clone(), v.clone()))
-                    .collect()
-            })
-            .unwrap_or_default(),
-        force_reference_peak_n: fold(
-            force
-                .iter()
-                .map(|(_, v)| num(v, &["reference"]).map(f64::abs)),
-            f64::max,
-            0.0,
-        ),
-        force_planned_peak_n: fold(
-            force
-                .iter()
-                .map(|(_, v)| num(v, &["planned"]).map(f64::abs)),
-            f64::max,
-            0.0,
-        ),
-        com_x_range_m: fold(
-            com.iter().map(|(_, v)| num(v, &["pos", "0"])),
-            f64::min,
-            f64::INFINITY,
-        )
-        .zip(fold(
-            com.iter().map(|(_, v)| num(v, &["pos", "0"])),
-            f64::max,
-            f64::NEG_INFINITY,
-        )),
-        hand_speed_peak_m_s: fold(
-            speed("/hand/right").chain(speed("/hand/left")),
-            f64::max,
-            0.0,
-        ),
-        zmp_margin_min_m: fold(
-            c.messages("/zmp")
-                .iter()
-                .map(|(_, v)| num(v, &["support_margin"])),
-            f64::min,
-            f64::INFINITY,
-        ),
+        metadata,
+        force_reference_peak_n: p.force_reference,
+        force_planned_peak_n: p.force_planned,
+        com_x_range_m: p.com_x_range,
+        hand_speed_peak_m_s: p.hand_speed,
+        zmp_margin_min_m: p.zmp_margin_min,
     };
     if args.json {
         emit_json(&report)?;
@@ -150,9 +136,11 @@ pub fn run(args: InspectArgs) -> Result<Outcome> {
         for (k, v) in &report.metadata {
             w!(o, "  {k:<20} {v}");
         }
-        if let Some(p) = c.metadata.get(wbc_player::sim::play::SUMMARY_METADATA) {
+        if let WbcFile::Log(log) = &file
+            && let Some(summary) = &log.summary
+        {
             w!(o, "played (wbc play's summary; units in the field names):");
-            for (k, v) in p {
+            for (k, v) in to_metadata(summary)? {
                 w!(o, "  {k:<26} {v}");
             }
         }

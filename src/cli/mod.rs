@@ -11,6 +11,7 @@ macro_rules! w {
     }};
 }
 
+pub mod args;
 pub mod bench;
 pub mod check;
 pub mod compile;

@@ -4,11 +4,12 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
-use wbc_compiler::mcap_io;
+use wbc_compiler::format;
 use wbc_compiler::stream::ReferenceStream;
 use wbc_player::play::ControllerOptions;
-use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Scene, play};
+use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, play};
 
+use super::args::{self, SceneArg};
 use super::{Outcome, emit, emit_json};
 
 /// `wbc play` arguments.
@@ -16,16 +17,15 @@ use super::{Outcome, emit, emit_json};
 pub struct PlayArgs {
     /// A push or pull plan written by `wbc compile`.
     pub file: PathBuf,
-    /// Scene: push_box, fridge, force_sensor or floor [default: push_box for a push, fridge
-    /// for a pull].
-    #[arg(long)]
-    pub scene: Option<String>,
-    /// The box's actual mass [kg], or `inf` for a box fixed to the floor [default: the
-    /// task's].
-    #[arg(long, allow_negative_numbers = true)]
-    pub object_mass: Option<String>,
-    /// The box's actual friction coefficient on the floor [default: the task's].
-    #[arg(long, allow_negative_numbers = true)]
+    /// Scene [default: push_box for a push, fridge for a pull].
+    #[arg(long, value_enum)]
+    pub scene: Option<SceneArg>,
+    /// The box's actual mass [kg], in (0, 1000], or `inf` for a box fixed to the floor
+    /// [default: the task's].
+    #[arg(long, allow_negative_numbers = true, value_parser = args::object_mass)]
+    pub object_mass: Option<ObjectMass>,
+    /// The box's actual friction coefficient on the floor, in [0, 2] [default: the task's].
+    #[arg(long, allow_negative_numbers = true, value_parser = args::real("--friction", |m| (0.0..=2.0).contains(&m), "[0, 2]"))]
     pub friction: Option<f64>,
     /// Turn the hand-speed limit of Eq. (70) off.
     #[arg(long)]
@@ -51,16 +51,6 @@ pub struct PlayArgs {
     pub viewer: bool,
 }
 
-pub fn parse_mass(s: &str) -> Result<ObjectMass> {
-    if s.eq_ignore_ascii_case("inf") {
-        return Ok(ObjectMass::Fixed);
-    }
-    match s.parse::<f64>() {
-        Ok(m) if m.is_finite() => Ok(ObjectMass::Kg(m)),
-        _ => bail!("--object-mass = {s} is not a mass: give kilograms in (0, 1000] or inf"),
-    }
-}
-
 pub fn run(args: PlayArgs) -> Result<Outcome> {
     if args.viewer {
         bail!(
@@ -68,8 +58,6 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
              play headless and look at the log with `wbc plot` or Foxglove"
         );
     }
-    let scene = args.scene.as_deref().map(Scene::from_name).transpose()?;
-    let object_mass = args.object_mass.as_deref().map(parse_mass).transpose()?;
     if let Some(log) = &args.log
         && let Some(parent) = log.parent()
         && !parent.as_os_str().is_empty()
@@ -83,8 +71,8 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
     }
     let mut stream = ReferenceStream::open(&args.file)?;
     let cfg = PlayConfig {
-        scene,
-        object_mass,
+        scene: args.scene.map(Into::into),
+        object_mass: args.object_mass,
         friction: args.friction,
         controller: ControllerOptions {
             speed_limit: !args.no_speed_limit,
@@ -93,7 +81,7 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         },
         log: args.log.is_some(),
         record: if args.record.is_some() || args.pictures.storyboard.is_some() {
-            Some(args.pictures.options(args.record.clone())?)
+            Some(args.pictures.options(args.record.clone()))
         } else {
             None
         },
@@ -119,7 +107,7 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         b.finish_and_clear();
     }
     if let (Some(path), Some(bytes)) = (&args.log, &played.log) {
-        mcap_io::write_atomic(path, bytes)?;
+        format::write_atomic(path, bytes)?;
     }
     let s = &played.summary;
     if args.json {

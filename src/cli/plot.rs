@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use plotters::prelude::*;
-use wbc_compiler::mcap_io;
+use wbc_compiler::format::{self, KickFile, PlanFile, PlayLog, WbcFile};
 
-use super::Outcome;
+use super::{Outcome, args};
 
 /// `wbc plot` arguments.
 #[derive(clap::Args)]
@@ -17,10 +17,10 @@ pub struct PlotArgs {
     /// The SVG to write (atomically).
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Width × height in pixels.
-    #[arg(long, default_value_t = 900)]
+    /// Width × height in pixels, each in [200, 8000].
+    #[arg(long, default_value_t = 900, value_parser = args::count("--width", 200u32, 8000))]
     pub width: u32,
-    #[arg(long, default_value_t = 900)]
+    #[arg(long, default_value_t = 900, value_parser = args::count("--height", 200u32, 8000))]
     pub height: u32,
     /// Draw the floor instead (push and pull plans): the feet, the CoM's ground track, the
     /// GZMP's path and its region at a few times (Harada et al. 2006, Figs. 10–11).
@@ -34,38 +34,49 @@ const GREEN: RGBColor = RGBColor(44, 160, 44);
 const RED: RGBColor = RGBColor(214, 39, 40);
 const PURPLE: RGBColor = RGBColor(148, 103, 189);
 
+/// One curve: label, colour, (t [s], value) points.
+type Curve = (&'static str, RGBColor, Vec<(f64, f64)>);
+
+/// (t, f(message)) of every message that has the value.
+fn series<M>(messages: &[(f64, M)], f: impl Fn(&M) -> Option<f64>) -> Vec<(f64, f64)> {
+    messages
+        .iter()
+        .filter_map(|(t, m)| Some((*t, f(m)?)))
+        .collect()
+}
+
 /// The curves of a `wbc play` log: what was commanded against what the simulation did.
-fn played_curves(c: &mcap_io::McapContents) -> (Vec<Curve>, Vec<Curve>, Vec<Curve>) {
+fn played_curves(log: &PlayLog) -> (Vec<Curve>, Vec<Curve>, Vec<Curve>) {
     let com = vec![
         (
             "CoM x (reference)",
             BLUE,
-            series(c, "/play/com", &["reference", "0"]),
+            series(&log.com, |c| Some(c.reference[0])),
         ),
         (
             "CoM x (simulated)",
             ORANGE,
-            series(c, "/play/com", &["actual", "0"]),
+            series(&log.com, |c| Some(c.actual[0])),
         ),
         (
             "ZMP x (foot sensors)",
             GREEN,
-            series(c, "/play/zmp", &["measured", "0"]),
+            series(&log.zmp, |z| z.measured.map(|m| m[0])),
         ),
     ];
     let mut force = vec![
         (
             "right hand (wrist sensor)",
             RED,
-            series(c, "/play/hands", &["force", "0", "0"]),
+            series(&log.hands, |h| Some(h.force[0][0])),
         ),
         (
             "left hand (wrist sensor)",
             BLUE,
-            series(c, "/play/hands", &["force", "1", "0"]),
+            series(&log.hands, |h| Some(h.force[1][0])),
         ),
     ];
-    let sensor = series(c, "/play/object", &["sensor_force_n"]);
+    let sensor = series(&log.object, |o| o.sensor_force_n);
     if !sensor.is_empty() {
         force.push(("box sensor", PURPLE, sensor));
     }
@@ -73,27 +84,87 @@ fn played_curves(c: &mcap_io::McapContents) -> (Vec<Curve>, Vec<Curve>, Vec<Curv
         (
             "right hand x (command)",
             RED,
-            series(c, "/play/hands", &["command", "0", "0"]),
+            series(&log.hands, |h| Some(h.command[0][0])),
         ),
         (
             "right hand x (simulated)",
             ORANGE,
-            series(c, "/play/hands", &["actual", "0", "0"]),
+            series(&log.hands, |h| Some(h.actual[0][0])),
         ),
         (
             "left hand x (simulated)",
             BLUE,
-            series(c, "/play/hands", &["actual", "1", "0"]),
+            series(&log.hands, |h| Some(h.actual[1][0])),
         ),
     ];
     (com, force, hands)
 }
 
-/// One curve: label, colour, (t [s], value) points.
-type Curve = (&'static str, RGBColor, Vec<(f64, f64)>);
+/// The curves of a compiled plan: CoM and ZMP, force, hands.
+fn plan_curves(plan: &PlanFile) -> (Vec<Curve>, Vec<Curve>, Vec<Curve>) {
+    (
+        vec![
+            (
+                "CoM x (reference)",
+                BLUE,
+                series(&plan.com, |c| Some(c.pos[0])),
+            ),
+            (
+                "ZMP x (planned)",
+                ORANGE,
+                series(&plan.zmp, |z| Some(z.planned[0])),
+            ),
+            (
+                "ZMP x (reference)",
+                GREEN,
+                series(&plan.zmp, |z| Some(z.reference[0])),
+            ),
+        ],
+        vec![
+            (
+                "force (reference)",
+                BLUE,
+                series(&plan.force, |f| Some(f.reference)),
+            ),
+            (
+                "force (planned, Eq. 64)",
+                ORANGE,
+                series(&plan.force, |f| Some(f.planned)),
+            ),
+        ],
+        vec![
+            (
+                "right hand x",
+                RED,
+                series(&plan.hands[0], |h| Some(h.pos[0])),
+            ),
+            (
+                "left hand x",
+                BLUE,
+                series(&plan.hands[1], |h| Some(h.pos[0])),
+            ),
+        ],
+    )
+}
 
-fn series(c: &mcap_io::McapContents, topic: &str, path: &[&str]) -> Vec<(f64, f64)> {
-    c.series(topic, path)
+/// The curves of a kick: its CoM and cart-table ZMP.
+fn kick_curves(kick: &KickFile) -> (Vec<Curve>, Vec<Curve>, Vec<Curve>) {
+    (
+        vec![
+            (
+                "CoM x (reference)",
+                BLUE,
+                series(&kick.com, |c| Some(c.pos[0])),
+            ),
+            (
+                "ZMP x (planned)",
+                ORANGE,
+                series(&kick.zmp, |z| Some(z.planned[0])),
+            ),
+        ],
+        Vec::new(),
+        Vec::new(),
+    )
 }
 
 fn panel(
@@ -151,61 +222,16 @@ fn panel(
 }
 
 pub fn run(args: PlotArgs) -> Result<Outcome> {
-    if !(200..=8000).contains(&args.width) || !(200..=8000).contains(&args.height) {
-        bail!(
-            "--width/--height = {}×{} is outside the allowed range [200, 8000] px",
-            args.width,
-            args.height
-        );
-    }
-    let c = mcap_io::read(&args.file)?;
+    let file = WbcFile::read(&args.file)?;
     if args.floor {
-        return floor(&args, &c);
+        let plan = super::check::plan_of(file, &args.file)?;
+        return floor(&args, &plan);
     }
-    let name = [mcap_io::METADATA_NAME, "wbc.play"]
-        .iter()
-        .find_map(|k| c.metadata.get(*k).and_then(|m| m.get("task_name")))
-        .cloned()
-        .unwrap_or_else(|| args.file.display().to_string());
-    let played = !c.messages("/play/com").is_empty();
-    let (com, force, hands) = if played {
-        played_curves(&c)
-    } else {
-        (
-            vec![
-                ("CoM x (reference)", BLUE, series(&c, "/com", &["pos", "0"])),
-                (
-                    "ZMP x (planned)",
-                    ORANGE,
-                    series(&c, "/zmp", &["planned", "0"]),
-                ),
-                (
-                    "ZMP x (reference)",
-                    GREEN,
-                    series(&c, "/zmp", &["reference", "0"]),
-                ),
-            ],
-            vec![
-                (
-                    "force (reference)",
-                    BLUE,
-                    series(&c, "/force", &["reference"]),
-                ),
-                (
-                    "force (planned, Eq. 64)",
-                    ORANGE,
-                    series(&c, "/force", &["planned"]),
-                ),
-            ],
-            vec![
-                (
-                    "right hand x",
-                    RED,
-                    series(&c, "/hand/right", &["pos", "0"]),
-                ),
-                ("left hand x", BLUE, series(&c, "/hand/left", &["pos", "0"])),
-            ],
-        )
+    let name = file.plan().task_name.clone();
+    let (com, force, hands) = match &file {
+        WbcFile::Plan(p) => plan_curves(p),
+        WbcFile::Kick(k) => kick_curves(k),
+        WbcFile::Log(l) => played_curves(l),
     };
     if com
         .iter()
@@ -240,19 +266,15 @@ pub fn run(args: PlotArgs) -> Result<Outcome> {
         root.present()
             .map_err(|x| anyhow::anyhow!("drawing: {x}"))?;
     }
-    mcap_io::write_atomic(&args.output, svg.as_bytes())?;
+    format::write_atomic(&args.output, svg.as_bytes())?;
     Ok(Outcome::Success)
 }
 
 /// The floor view: feet, CoM track, GZMP path and regions.
-fn floor(args: &PlotArgs, c: &mcap_io::McapContents) -> Result<Outcome> {
-    let along = super::check::gzmp_along(&args.file, c)?;
+fn floor(args: &PlotArgs, plan: &PlanFile) -> Result<Outcome> {
+    let along = super::check::gzmp_along(&args.file, plan)?;
     let feet: Vec<(f64, f64)> = along.feet.vertices().iter().map(|p| (p.x, p.y)).collect();
-    let com: Vec<(f64, f64)> = series(c, "/com", &["pos", "0"])
-        .iter()
-        .zip(series(c, "/com", &["pos", "1"]))
-        .map(|(x, y)| (x.1, y.1))
-        .collect();
+    let com: Vec<(f64, f64)> = plan.com.iter().map(|(_, c)| (c.pos[0], c.pos[1])).collect();
     let gzmp: Vec<(f64, f64)> = along
         .samples
         .iter()
@@ -366,6 +388,6 @@ fn floor(args: &PlotArgs, c: &mcap_io::McapContents) -> Result<Outcome> {
             .map_err(e)?;
         root.present().map_err(e)?;
     }
-    mcap_io::write_atomic(&args.output, svg.as_bytes())?;
+    format::write_atomic(&args.output, svg.as_bytes())?;
     Ok(Outcome::Success)
 }

@@ -5,26 +5,27 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
-use wbc_compiler::mcap_io;
+use wbc_compiler::format;
 use wbc_compiler::task::TaskSpec;
 use wbc_player::sim::probe::{ProbeReport, ProbeSetup, probe};
-use wbc_player::sim::scene::Scene;
+use wbc_player::sim::scene::ObjectMass;
 
+use super::args::{self, ProbeSceneArg};
 use super::{Outcome, emit, emit_json};
 
 /// `wbc probe` arguments.
 #[derive(clap::Args)]
 pub struct ProbeArgs {
-    /// Scene: push_box or force_sensor.
-    #[arg(long, default_value = "push_box")]
-    pub scene: String,
-    /// The box's true mass [kg] or `inf` (for the simulation only: the probe does not see it)
-    /// [default: the template's].
-    #[arg(long, allow_negative_numbers = true)]
-    pub object_mass: Option<String>,
-    /// The box's true friction coefficient (for the simulation only) [default: the
+    /// Scene.
+    #[arg(long, value_enum, default_value_t = ProbeSceneArg::PushBox)]
+    pub scene: ProbeSceneArg,
+    /// The box's true mass [kg], in (0, 1000], or `inf` (for the simulation only: the probe
+    /// does not see it) [default: the template's].
+    #[arg(long, allow_negative_numbers = true, value_parser = args::object_mass)]
+    pub object_mass: Option<ObjectMass>,
+    /// The box's true friction coefficient, in [0, 2] (for the simulation only) [default: the
     /// template's].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = args::real("--friction", |m| (0.0..=2.0).contains(&m), "[0, 2]"))]
     pub friction: Option<f64>,
     /// The task whose geometry the probe uses and the learned task keeps [default: the
     /// bundled push_box_10kg].
@@ -40,22 +41,6 @@ pub struct ProbeArgs {
 }
 
 pub fn run(args: ProbeArgs) -> Result<Outcome> {
-    let scene = Scene::from_name(&args.scene)?;
-    let object_mass = args
-        .object_mass
-        .as_deref()
-        .map(super::play::parse_mass)
-        .transpose()?;
-    if let Some(wbc_player::sim::scene::ObjectMass::Kg(m)) = object_mass
-        && !(m > 0.0 && m <= wbc_player::sim::scene::MAX_OBJECT_MASS_KG)
-    {
-        bail!("--object-mass = {m} kg is outside the allowed range (0, 1000] kg, or inf");
-    }
-    if let Some(mu) = args.friction
-        && !(0.0..=2.0).contains(&mu)
-    {
-        bail!("--friction = {mu} is outside the allowed range [0, 2]");
-    }
     let (template, source) = match &args.template {
         Some(p) => TaskSpec::from_file(p)?,
         None => (
@@ -72,8 +57,8 @@ pub fn run(args: ProbeArgs) -> Result<Outcome> {
     let setup = ProbeSetup {
         template,
         template_source: source,
-        scene,
-        object_mass,
+        scene: args.scene.into(),
+        object_mass: args.object_mass,
         friction: args.friction,
     };
     let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
@@ -94,7 +79,7 @@ pub fn run(args: ProbeArgs) -> Result<Outcome> {
         b.finish_and_clear();
     }
     if let Some(text) = &report.task_toml {
-        mcap_io::write_atomic(&args.output, text.as_bytes())?;
+        format::write_atomic(&args.output, text.as_bytes())?;
     }
     if args.json {
         emit_json(&report)?;

@@ -4,26 +4,28 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use wbc_compiler::mcap_io;
-use wbc_compiler::task::TaskSpec;
+use wbc_compiler::format::PlayLog;
+use wbc_compiler::format::log::PlayedMass;
 use wbc_player::sim::record::{RecordOptions, Recorder};
-use wbc_player::sim::render::{PictureOptions, View, default_times, prepare_model};
+use wbc_player::sim::render::{PictureOptions, default_times, prepare_model};
 use wbc_player::sim::scene::{self, ObjectMass, Scene};
 
+use super::args::{self, Size, ViewArg};
 use super::{Outcome, emit, emit_json};
 
 /// Recording options (shared by `wbc play` and `wbc render`).
 #[derive(clap::Args, Debug, Clone)]
 pub struct RecordArgs {
-    /// Frames per second of the video.
-    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    /// Frames per second of the video, in (0, 120].
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true,
+          value_parser = args::real("--fps", |f| f > 0.0 && f <= wbc_player::sim::record::MAX_FPS, "(0, 120] frames/s"))]
     pub fps: f64,
-    /// Picture size, WIDTHxHEIGHT [px].
-    #[arg(long, default_value = "640x480")]
-    pub size: String,
+    /// Picture size, WIDTHxHEIGHT [px], each in [16, 1920].
+    #[arg(long, default_value = "640x480", value_parser = args::size)]
+    pub size: Size,
     /// Camera: side (from the robot's right, as the thesis's photos) or front.
-    #[arg(long, default_value = "side")]
-    pub view: String,
+    #[arg(long, value_enum, default_value_t = ViewArg::Side)]
+    pub view: ViewArg,
     /// Also write a storyboard: frames side by side with their times (thesis Fig. 16).
     #[arg(long, value_name = "OUT.png")]
     pub storyboard: Option<PathBuf>,
@@ -35,31 +37,19 @@ pub struct RecordArgs {
 
 impl RecordArgs {
     /// The options, with `output` the video (folder, .gif, .mp4) or none.
-    pub fn options(&self, output: Option<PathBuf>) -> Result<RecordOptions> {
-        let (w, h) = self
-            .size
-            .split_once(['x', 'X'])
-            .and_then(|(w, h)| Some((w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?)))
-            .with_context(|| {
-                format!(
-                    "--size = {}: give WIDTHxHEIGHT in pixels, e.g. 640x480",
-                    self.size
-                )
-            })?;
-        let view = View::from_name(&self.view)
-            .with_context(|| format!("--view '{}' is not one of: side, front", self.view))?;
-        Ok(RecordOptions {
+    pub fn options(&self, output: Option<PathBuf>) -> RecordOptions {
+        RecordOptions {
             output,
             storyboard: self.storyboard.clone(),
             storyboard_times: self.storyboard_times.clone(),
             fps: self.fps,
             picture: PictureOptions {
-                width: w,
-                height: h,
-                view,
+                width: self.size.width,
+                height: self.size.height,
+                view: self.view.into(),
                 from_left: false,
             },
-        })
+        }
     }
 }
 
@@ -82,66 +72,52 @@ pub fn run(args: RenderArgs) -> Result<Outcome> {
     if args.output.is_none() && args.record.storyboard.is_none() {
         bail!("nothing to render: give -o OUT (frames, .gif, .mp4) and/or --storyboard OUT.png");
     }
-    let mut opts = args.record.options(args.output.clone())?;
+    let mut opts = args.record.options(args.output.clone());
     opts.check()?;
-    let c = mcap_io::read(&args.log)?;
-    let meta = c.metadata.get("wbc.play").with_context(|| {
-        format!(
-            "{}: no wbc.play metadata: not a log from `wbc play --log`",
-            args.log.display()
-        )
-    })?;
-    let states = c.messages("/play/state");
-    if states.is_empty() {
+    let log = PlayLog::read(&args.log)?;
+    if log.state.is_empty() {
         bail!(
             "{}: no /play/state channel (logs from before wbc render carry no states; play the plan again with --log)",
             args.log.display()
         );
     }
-    let spec = TaskSpec::from_toml(
-        meta.get("task_source").map_or("", String::as_str),
-        "the log's task_source",
-    )?;
-    let scene_name = meta.get("play_scene").map_or("", String::as_str);
-    let scene = Scene::from_name(scene_name)?;
-    let mass = match meta.get("play_object_mass_kg").map(String::as_str) {
-        Some("inf") => Some(ObjectMass::Fixed),
-        Some(m) => m.parse().ok().map(ObjectMass::Kg),
-        None => None,
+    let meta = &log.metadata;
+    let spec = meta
+        .plan
+        .spec()
+        .with_context(|| format!("{}: the log's plan", args.log.display()))?;
+    let scene = Scene::from_name(&meta.play.scene)?;
+    let mass = match meta.play.object_mass_kg {
+        PlayedMass::Fixed => ObjectMass::Fixed,
+        PlayedMass::Kg(m) => ObjectMass::Kg(m),
     };
-    let mut setup = scene::prepare(&spec, scene, mass, None)?;
-    opts.picture.from_left = setup.camera_from_left(&spec);
+    let mut setup = scene::prepare(spec, scene, Some(mass), None)?;
+    opts.picture.from_left = setup.camera_from_left(spec);
     prepare_model(&mut setup.model, &opts.picture)?;
     let model = &setup.model;
     let mut data = model.make_data();
-    scene::reset(model, &mut data, &spec, setup.object.as_ref())?;
-    let phases: Vec<(String, f64, f64)> = serde_json::from_str::<
-        Vec<wbc_compiler::trajectory::Phase>,
-    >(meta.get("phases").map_or("[]", String::as_str))
-    .unwrap_or_default()
-    .into_iter()
-    .map(|p| (p.name, p.start, p.end))
-    .collect();
-    let duration = states.last().map_or(0.0, |(t, _)| *t as f64 * 1e-9);
+    scene::reset(model, &mut data, spec, setup.object.as_ref())?;
+    let phases: Vec<(String, f64, f64)> = meta
+        .plan
+        .phases
+        .iter()
+        .map(|p| (p.name.clone(), p.start, p.end))
+        .collect();
+    let duration = log.state.last().map_or(0.0, |(t, _)| *t);
     let mut rec = Recorder::new(model, &opts, default_times(&phases, duration))?;
     let nq = model.ffi().nq as usize;
     rec.capture(0.0, &mut data)?;
-    for (ns, v) in states {
-        let q = v["qpos"].as_array().context("/play/state: qpos")?;
-        if q.len() != nq {
+    for (t, state) in &log.state {
+        if state.qpos.len() != nq {
             bail!(
                 "{}: /play/state has {} positions, the scene {nq}: the log is from another model",
                 args.log.display(),
-                q.len()
+                state.qpos.len()
             );
         }
-        for (dst, src) in data.qpos_mut().iter_mut().zip(q) {
-            *dst = src
-                .as_f64()
-                .context("/play/state: a position is not a number")?;
-        }
+        data.qpos_mut().copy_from_slice(&state.qpos);
         data.forward();
-        rec.capture(*ns as f64 * 1e-9, &mut data)?;
+        rec.capture(*t, &mut data)?;
     }
     let report = rec.finish()?;
     if args.json {

@@ -6,7 +6,7 @@ use anyhow::Result;
 use clap::Subcommand;
 use wbc_player::sim::{load, stand};
 
-use super::{Outcome, emit, emit_json};
+use super::{Outcome, args, emit, emit_json};
 
 #[derive(Subcommand)]
 pub enum SimCommand {
@@ -15,7 +15,8 @@ pub enum SimCommand {
     /// Exits 1 when the robot falls.
     Stand {
         /// Simulated duration [s], in (0, 3600].
-        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true,
+              value_parser = args::real("--seconds", |s| s > 0.0 && s <= stand::MAX_SECONDS, "(0, 3600] s"))]
         seconds: f64,
         /// Key frame to stand in.
         #[arg(long, default_value = "half_sitting")]

@@ -92,7 +92,7 @@ pub fn describe(
     }
     Ok(RobotDescription {
         model_name: model.name.clone(),
-        model_sha256: crate::mcap_io::sha256_hex(model_text.as_bytes()),
+        model_sha256: crate::format::sha256_hex(model_text.as_bytes()),
         mass_kg: model.mass,
         soles,
         initial_feet: feet,

@@ -6,6 +6,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
+use tempfile::{NamedTempFile, TempDir};
+use wbc_compiler::format::atomic::{temp_dir_beside, temp_file_beside};
+
 use super::render::{Image, RenderError, png_bytes};
 
 /// Recording settings.
@@ -36,10 +39,13 @@ impl Default for RecordOptions {
     }
 }
 
+/// Largest video frame rate accepted [frames/s].
+pub const MAX_FPS: f64 = 120.0;
+
 impl RecordOptions {
     /// Checks the options' ranges.
     pub fn check(&self) -> Result<(), RenderError> {
-        if !(self.fps > 0.0 && self.fps <= 120.0) {
+        if !(self.fps > 0.0 && self.fps <= MAX_FPS) {
             return Err(RenderError::OutOfRange {
                 field: "--fps",
                 value: format!("{}", self.fps),
@@ -67,15 +73,17 @@ fn write_err(path: &Path, e: impl std::fmt::Display) -> RenderError {
 }
 
 enum Kind {
-    Frames { dir: PathBuf, n: usize },
-    Gif(Box<gif::Encoder<std::fs::File>>),
-    Mp4(Child),
+    /// PNG frames in a temporary folder.
+    Frames { dir: TempDir, n: usize },
+    /// An encoder writing into a temporary file.
+    Gif(Box<gif::Encoder<std::fs::File>>, NamedTempFile),
+    /// ffmpeg writing into a temporary file.
+    Mp4(Child, NamedTempFile),
 }
 
-/// A video being written.
+/// A video being written. Dropped unfinished, it leaves nothing behind.
 pub struct VideoSink {
     path: PathBuf,
-    tmp: PathBuf,
     kind: Option<Kind>,
     delay_cs: u16,
     frames: usize,
@@ -95,8 +103,6 @@ impl VideoSink {
     /// Opens `path` for `width` × `height` frames at `fps`: `.gif`, `.mp4`, or else a folder
     /// of PNG frames (which must not exist yet or be empty).
     pub fn open(path: &Path, width: u32, height: u32, fps: f64) -> Result<Self, RenderError> {
-        let tmp = wbc_compiler::mcap_io::temp_path_beside(path)
-            .ok_or_else(|| write_err(path, "not a file or folder name"))?;
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
@@ -107,13 +113,14 @@ impl VideoSink {
         }
         let kind = match ext.as_deref() {
             Some("gif") => {
-                let f = std::fs::File::create(&tmp).map_err(|e| write_err(path, e))?;
+                let tmp = temp_file_beside(path).map_err(|e| write_err(path, e))?;
+                let f = tmp.reopen().map_err(|e| write_err(path, e))?;
                 let w = u16::try_from(width).map_err(|e| write_err(path, e))?;
                 let h = u16::try_from(height).map_err(|e| write_err(path, e))?;
                 let mut enc = gif::Encoder::new(f, w, h, &[]).map_err(|e| write_err(path, e))?;
                 enc.set_repeat(gif::Repeat::Infinite)
                     .map_err(|e| write_err(path, e))?;
-                Kind::Gif(Box::new(enc))
+                Kind::Gif(Box::new(enc), tmp)
             }
             Some("mp4") => {
                 if !have_ffmpeg() {
@@ -123,6 +130,7 @@ impl VideoSink {
                          ffmpeg), or record to .gif or a folder of PNG frames instead",
                     ));
                 }
+                let tmp = temp_file_beside(path).map_err(|e| write_err(path, e))?;
                 let child = Command::new("ffmpeg")
                     .args([
                         "-loglevel",
@@ -135,12 +143,12 @@ impl VideoSink {
                     ])
                     .args(["-s", &format!("{width}x{height}"), "-r", &format!("{fps}")])
                     .args(["-i", "-", "-pix_fmt", "yuv420p", "-f", "mp4"])
-                    .arg(&tmp)
+                    .arg(tmp.path())
                     .stdin(Stdio::piped())
                     .stdout(Stdio::null())
                     .spawn()
                     .map_err(|e| write_err(path, format!("starting ffmpeg: {e}")))?;
-                Kind::Mp4(child)
+                Kind::Mp4(child, tmp)
             }
             _ => {
                 if path.exists() && std::fs::read_dir(path).map_or(true, |mut d| d.next().is_some())
@@ -151,16 +159,14 @@ impl VideoSink {
                          .gif or .mp4 file for a video)",
                     ));
                 }
-                std::fs::create_dir_all(&tmp).map_err(|e| write_err(path, e))?;
                 Kind::Frames {
-                    dir: tmp.clone(),
+                    dir: temp_dir_beside(path).map_err(|e| write_err(path, e))?,
                     n: 0,
                 }
             }
         };
         Ok(Self {
             path: path.to_path_buf(),
-            tmp,
             kind: Some(kind),
             delay_cs: (100.0 / fps).round().clamp(1.0, 65535.0) as u16,
             frames: 0,
@@ -172,17 +178,17 @@ impl VideoSink {
         let path = self.path.clone();
         match self.kind.as_mut() {
             Some(Kind::Frames { dir, n }) => {
-                let f = dir.join(format!("frame_{n:05}.png"));
+                let f = dir.path().join(format!("frame_{n:05}.png"));
                 std::fs::write(&f, png_bytes(img, false)?).map_err(|e| write_err(&path, e))?;
                 *n += 1;
             }
-            Some(Kind::Gif(enc)) => {
+            Some(Kind::Gif(enc, _)) => {
                 let mut frame =
                     gif::Frame::from_rgb_speed(img.width as u16, img.height as u16, &img.rgb, 20);
                 frame.delay = self.delay_cs;
                 enc.write_frame(&frame).map_err(|e| write_err(&path, e))?;
             }
-            Some(Kind::Mp4(child)) => {
+            Some(Kind::Mp4(child, _)) => {
                 let stdin = child
                     .stdin
                     .as_mut()
@@ -205,40 +211,43 @@ impl VideoSink {
     /// Completes the output and moves it to its name.
     pub fn finish(mut self) -> Result<PathBuf, RenderError> {
         let path = self.path.clone();
+        let err = |e: std::io::Error| write_err(&path, e);
         match self.kind.take() {
-            Some(Kind::Gif(enc)) => {
+            Some(Kind::Gif(enc, tmp)) => {
                 let f = enc.into_inner().map_err(|e| write_err(&path, e))?;
-                f.sync_all().map_err(|e| write_err(&path, e))?;
+                f.sync_all().map_err(err)?;
+                tmp.persist(&path).map_err(|e| err(e.error))?;
             }
-            Some(Kind::Mp4(mut child)) => {
+            Some(Kind::Mp4(mut child, tmp)) => {
                 drop(child.stdin.take());
-                let s = child.wait().map_err(|e| write_err(&path, e))?;
+                let s = child.wait().map_err(err)?;
                 if !s.success() {
                     return Err(write_err(&path, format!("ffmpeg failed ({s})")));
                 }
+                tmp.persist(&path).map_err(|e| err(e.error))?;
             }
-            _ => {}
+            Some(Kind::Frames { dir, .. }) => {
+                if path.is_dir() {
+                    // An empty folder given as the output: the frames replace it.
+                    std::fs::remove_dir(&path).map_err(err)?;
+                }
+                std::fs::rename(dir.path(), &path).map_err(err)?;
+                // Renamed: nothing is left to clean up.
+                let _ = dir.keep();
+            }
+            None => return Err(write_err(&path, "already finished")),
         }
-        if path.is_dir() {
-            // An empty folder given as the output: the frames replace it.
-            std::fs::remove_dir(&path).map_err(|e| write_err(&path, e))?;
-        }
-        std::fs::rename(&self.tmp, &path).map_err(|e| write_err(&path, e))?;
         Ok(path)
     }
 }
 
 impl Drop for VideoSink {
     fn drop(&mut self) {
-        if let Some(kind) = self.kind.take() {
-            // Not finished: leave nothing behind.
-            if let Kind::Mp4(mut child) = kind {
-                drop(child.stdin.take());
-                let _ = child.kill();
-                let _ = child.wait();
-            }
-            let _ = std::fs::remove_dir_all(&self.tmp);
-            let _ = std::fs::remove_file(&self.tmp);
+        // Not finished: the temporary file or folder goes with its handle; ffmpeg is stopped.
+        if let Some(Kind::Mp4(mut child, _)) = self.kind.take() {
+            drop(child.stdin.take());
+            let _ = child.kill();
+            let _ = child.wait();
         }
     }
 }
@@ -246,7 +255,7 @@ impl Drop for VideoSink {
 /// Writes `img` as a PNG at `path`, atomically.
 pub fn write_png(path: &Path, img: &Image) -> Result<(), RenderError> {
     let bytes = png_bytes(img, true)?;
-    wbc_compiler::mcap_io::write_atomic(path, &bytes).map_err(|e| write_err(path, e))
+    wbc_compiler::format::write_atomic(path, &bytes).map_err(|e| write_err(path, e))
 }
 
 /// What a recording produced.

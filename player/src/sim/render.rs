@@ -52,6 +52,9 @@ impl Default for PictureOptions {
     }
 }
 
+/// Smallest picture side accepted [px].
+pub const MIN_SIDE_PX: u32 = 16;
+
 /// Largest picture side accepted [px].
 pub const MAX_SIDE_PX: u32 = 1920;
 
@@ -114,7 +117,7 @@ pub fn camera(view: View, from_left: bool) -> MjvCamera {
 /// checks the size. Call before making data from the model.
 pub fn prepare_model(model: &mut MjModel, opts: &PictureOptions) -> Result<(), RenderError> {
     for (field, v) in [("width", opts.width), ("height", opts.height)] {
-        if !(16..=MAX_SIDE_PX).contains(&v) {
+        if !(MIN_SIDE_PX..=MAX_SIDE_PX).contains(&v) {
             return Err(RenderError::OutOfRange {
                 field,
                 value: format!("{v} px"),

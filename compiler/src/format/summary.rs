@@ -1,0 +1,90 @@
+//! What a `wbc play` run did: [`PlaySummary`], printed by `wbc play` and stored as the log's
+//! last metadata record, [`SUMMARY_METADATA`].
+
+use serde::{Deserialize, Serialize};
+
+/// Name of the log's last metadata record: the play's summary, one key per field.
+pub const SUMMARY_METADATA: &str = "wbc.play.summary";
+
+/// Within this distance of the support polygon's edge the ZMP is "at the edge" (the summary's
+/// `zmp_at_edge_s`) [m].
+pub const ZMP_EDGE_M: f64 = 0.002;
+
+/// What happened. Lengths in metres, forces in newtons, times in seconds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlaySummary {
+    /// The task played.
+    pub task: String,
+    /// The scene.
+    pub scene: String,
+    /// The box's mass [kg] (`null`: fixed to the floor; absent in scenes with no box).
+    pub object_mass_kg: Option<f64>,
+    /// Box–floor friction coefficient.
+    pub friction: Option<f64>,
+    /// Whether the hand-speed limit of Eq. (70) was on.
+    pub speed_limit: bool,
+    /// A body other than the feet touched the floor, or the waist came below 0.5 m.
+    pub fell: bool,
+    /// Why, when it fell.
+    pub fall_reason: Option<String>,
+    /// When [s].
+    pub fall_time_s: Option<f64>,
+    /// How far the object moved [m]: the box along x, or the door's handle.
+    pub object_displacement_m: f64,
+    /// Smallest distance of the measured ZMP (foot force sensors) inside the support polygon
+    /// of the feet on the floor [m]; negative: it left it.
+    pub zmp_margin_min_m: Option<f64>,
+    /// When [s].
+    pub zmp_margin_min_at_s: Option<f64>,
+    /// Smallest signed margin of the generalized ZMP (Harada et al. 2006) inside its region,
+    /// with the soles and the hands touching the object as contacts [m] (L̇_G taken as 0).
+    /// Computed when the play is logged (`--log`), `null` otherwise.
+    pub gzmp_margin_min_m: Option<f64>,
+    /// Time the ZMP spent within [`ZMP_EDGE_M`] of the support polygon's edge, where a foot
+    /// starts to roll about its toe or heel [s].
+    pub zmp_at_edge_s: f64,
+    /// Largest force of the active hands together on the object along the task direction
+    /// (push: +x, pull: −x), from the wrist force sensors [N].
+    pub hand_force_peak_n: f64,
+    /// Largest force through the measuring box's sensor (force_sensor scene) [N].
+    pub sensor_force_peak_n: Option<f64>,
+    /// First time the sensor force reached the task's breakaway force [s].
+    pub sensor_force_reached_at_s: Option<f64>,
+    /// The door's largest opening angle (fridge) [deg].
+    pub door_angle_deg: Option<f64>,
+    /// When the door passed 30° [s].
+    pub door_open_30deg_at_s: Option<f64>,
+    /// Largest commanded hand acceleration along x [m/s²] while on the object.
+    pub hand_cmd_acc_peak_mps2: f64,
+    /// Largest measured hand acceleration along x (encoder kinematics, 25 ms average) [m/s²].
+    pub hand_acc_peak_mps2: f64,
+    /// The hands' compliance along x used for the force lead (right, left) [mm/N].
+    pub hand_compliance_mm_per_n: [f64; 2],
+    /// Cycles in which Eq. (70) limited a hand.
+    pub speed_limited_cycles: u64,
+    /// Joint targets clamped to a joint's range before sending (the controller's own clamps
+    /// at position and velocity limits are in `rmc_clamped`).
+    pub joint_limit_clamps: u64,
+    /// The joints that were clamped before sending.
+    pub clamped_joints: Vec<String>,
+    /// Joint clamps inside the RMC (position or velocity limit), summed over cycles.
+    pub rmc_clamped: u64,
+    /// Cycles with a limb target out of reach.
+    pub unreachable_cycles: u64,
+    /// Simulated time [s].
+    pub duration_s: f64,
+    /// Control cycles run.
+    pub cycles: u64,
+    /// Control period [s].
+    pub dt_s: f64,
+    /// Physics time step [s].
+    pub physics_dt_s: f64,
+    /// Simulated over wall-clock time.
+    pub realtime_factor: f64,
+    /// Controller compute time per cycle: median [µs].
+    pub controller_us_p50: f64,
+    /// 99th percentile [µs].
+    pub controller_us_p99: f64,
+    /// Largest [µs].
+    pub controller_us_max: f64,
+}
