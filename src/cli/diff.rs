@@ -15,7 +15,7 @@ pub struct DiffArgs {
     /// The file to compare with it.
     pub b: PathBuf,
     /// Largest absolute difference accepted, in each field's own unit (m, N, s, …), ≥ 0.
-    #[arg(long, default_value_t = 1e-6, value_parser = args::real("--tol", |t| t >= 0.0, "[0, ∞)"))]
+    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true, value_parser = args::real("--tol", |t| t >= 0.0, "[0, ∞)"))]
     pub tol: f64,
     /// Leave this channel out of the comparison (repeatable), e.g. `--ignore /play/timing`
     /// when comparing two `wbc play` logs: the controller's wall-clock time is the one thing
