@@ -365,7 +365,41 @@ fn files_written_before_format_2_still_read() {
     ));
 }
 
-/// Writes a plan whose record or messages have been tampered with.
+/// An MCAP file of JSON channels `(topic, schema name)`, the metadata record `record` and one
+/// message at t = 0 on the first channel, written with the mcap crate alone.
+fn raw_mcap(
+    name: &str,
+    channels: &[(&str, &str)],
+    record: (&str, BTreeMap<String, String>),
+    first: &str,
+) -> PathBuf {
+    let mut w = mcap::WriteOptions::new()
+        .create(std::io::Cursor::new(Vec::new()))
+        .unwrap();
+    let mut ids = Vec::new();
+    for (topic, schema) in channels {
+        let sid = w.add_schema(schema, "jsonschema", b"{}").unwrap();
+        ids.push(w.add_channel(sid, topic, "json", &BTreeMap::new()).unwrap());
+    }
+    w.write_metadata(&mcap::records::Metadata {
+        name: record.0.into(),
+        metadata: record.1,
+    })
+    .unwrap();
+    let header = mcap::records::MessageHeader {
+        channel_id: ids[0],
+        sequence: 0,
+        log_time: 0,
+        publish_time: 0,
+    };
+    w.write_to_known_channel(&header, first.as_bytes()).unwrap();
+    w.finish().unwrap();
+    let path = scratch(name);
+    std::fs::write(&path, w.into_inner().into_inner()).unwrap();
+    path
+}
+
+/// A plan whose record or first `/com` message has been tampered with.
 fn tampered(name: &str, edit: impl FnOnce(&mut BTreeMap<String, String>), com: &str) -> PathBuf {
     let c = compiled("push_box_10kg");
     let m = c.motion().unwrap();
@@ -373,16 +407,11 @@ fn tampered(name: &str, edit: impl FnOnce(&mut BTreeMap<String, String>), com: &
         .to_record()
         .unwrap();
     edit(&mut record);
-    let chans: Vec<(&str, &str, &str)> = PlanChannel::ALL
+    let chans: Vec<(&str, &str)> = PlanChannel::ALL
         .iter()
-        .map(|c| (c.topic(), c.schema_name(), "{}"))
+        .map(|c| (c.topic(), c.schema_name()))
         .collect();
-    let mut w = wbc_compiler::mcap_io::JsonMcap::new(&chans, "wbc.compile", record).unwrap();
-    let v: serde_json::Value = serde_json::from_str(com).unwrap();
-    w.put(0, 0.0, &v).unwrap();
-    let path = scratch(name);
-    std::fs::write(&path, w.finish().unwrap()).unwrap();
-    path
+    raw_mcap(name, &chans, ("wbc.compile", record), com)
 }
 
 #[test]

@@ -5,7 +5,6 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::FormatError;
@@ -22,7 +21,7 @@ pub(crate) struct RawChannel {
 }
 
 /// What a file holds, channel by channel.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ChannelInfo {
     /// Topic.
     pub topic: String,
