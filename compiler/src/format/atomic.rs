@@ -4,6 +4,8 @@
 use std::io::Write;
 use std::path::Path;
 
+pub use tempfile::{NamedTempFile, TempDir};
+
 use super::FormatError;
 
 /// The folder `path` goes in and its file name (`None` when it names no file).
@@ -31,7 +33,7 @@ fn not_a_name(path: &Path) -> std::io::Error {
 /// A temporary file `.NAME.XXXXXX.tmp` in the folder of `path` (so that its rename to `path`
 /// stays on one file system), readable as a file created there would be; removed when
 /// dropped unless persisted.
-pub fn temp_file_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile> {
+pub fn temp_file_beside(path: &Path) -> std::io::Result<NamedTempFile> {
     let (dir, name) = split(path).ok_or_else(|| not_a_name(path))?;
     let prefix = format!(".{name}.");
     let mut b = builder(&prefix);
@@ -45,7 +47,7 @@ pub fn temp_file_beside(path: &Path) -> std::io::Result<tempfile::NamedTempFile>
 
 /// A temporary folder `.NAME.XXXXXX.tmp` beside `path`, removed with its contents when dropped
 /// unless kept.
-pub fn temp_dir_beside(path: &Path) -> std::io::Result<tempfile::TempDir> {
+pub fn temp_dir_beside(path: &Path) -> std::io::Result<TempDir> {
     let (dir, name) = split(path).ok_or_else(|| not_a_name(path))?;
     let prefix = format!(".{name}.");
     let mut b = builder(&prefix);

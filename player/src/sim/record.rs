@@ -6,8 +6,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
-use tempfile::{NamedTempFile, TempDir};
-use wbc_compiler::format::atomic::{temp_dir_beside, temp_file_beside};
+use wbc_compiler::format::atomic::{NamedTempFile, TempDir, temp_dir_beside, temp_file_beside};
 
 use super::render::{Image, RenderError, png_bytes};
 
