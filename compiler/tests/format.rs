@@ -440,11 +440,19 @@ fn files_wbc_did_not_write_are_refused_with_the_reason() {
     let e = PlanFile::read(&p3).unwrap_err().to_string();
     assert!(e.contains("/com") && e.contains("t = 0.0000 s"), "{e}");
     let p4 = tampered("foreign.mcap", |r| r.clear(), good);
-    let mut w =
-        wbc_compiler::mcap_io::JsonMcap::new(&[("/x", "x", "{}")], "other", BTreeMap::new())
-            .unwrap();
-    w.put(0, 0.0, &1).unwrap();
-    std::fs::write(&p4, w.finish().unwrap()).unwrap();
+    // A valid MCAP file that wbc did not write.
+    let mut w = mcap::Writer::new(std::io::Cursor::new(Vec::new())).unwrap();
+    let sid = w.add_schema("x", "jsonschema", b"{}").unwrap();
+    let ch = w.add_channel(sid, "/x", "json", &BTreeMap::new()).unwrap();
+    let header = mcap::records::MessageHeader {
+        channel_id: ch,
+        sequence: 0,
+        log_time: 0,
+        publish_time: 0,
+    };
+    w.write_to_known_channel(&header, b"1").unwrap();
+    w.finish().unwrap();
+    std::fs::write(&p4, w.into_inner().into_inner()).unwrap();
     let e = WbcFile::read(&p4).unwrap_err().to_string();
     assert!(e.contains("not a file from `wbc compile`"), "{e}");
     let e = PlayLog::read(&p4).unwrap_err().to_string();

@@ -21,7 +21,7 @@ pub(crate) fn ns(t: f64) -> u64 {
     (t * 1e9).round().max(0.0) as u64
 }
 
-/// The untyped writer under [`Writer`] (and the legacy `mcap_io::JsonMcap`).
+/// The untyped writer under [`Writer`].
 pub(crate) struct RawWriter {
     w: mcap::Writer<Cursor<Vec<u8>>>,
     seq: BTreeMap<u16, u32>,

@@ -3,23 +3,25 @@
 
 use nalgebra::Vector3;
 use wbc_compiler::balance::ConvexPolygon;
-use wbc_compiler::mcap_io::JsonMcap;
+use wbc_compiler::balance::GzmpAnalysis;
+use wbc_compiler::format::FormatError;
+use wbc_compiler::format::log::{
+    self, LogCom, LogGzmp, LogHands, LogJoints, LogObject, LogState, LogTiming, LogZmp,
+    PlayLogWriter, PlayMetadata,
+};
 use wbc_compiler::stream::ReferenceStream;
 use wbc_compiler::task::TaskSpec;
 use wbc_compiler::trajectory::Sample;
 
 use wbc_model::G;
 
-use super::balance::{GzmpTracker, MIN_SUPPORT_SHARE, SecondDifference, zmp_reading};
+use super::balance::{GzmpTracker, MIN_SUPPORT_SHARE, SecondDifference, ZmpReading, zmp_reading};
 use super::fall::Fall;
 use super::{Cycle, Observer, References, RunError};
 use crate::control::Controller;
-use crate::plant::Plant;
+use crate::plant::{ObjectTruth, Plant, Truth};
 
-pub use log::LOG_CHANNELS;
-
-/// Within this distance of the support polygon's edge the ZMP is "at the edge" [m].
-pub const ZMP_EDGE_M: f64 = 0.002;
+pub use wbc_compiler::format::summary::{PlaySummary, ZMP_EDGE_M};
 
 /// A compiled plan, read one sample at a time.
 pub struct StreamReferences<'a>(pub &'a mut ReferenceStream);
@@ -68,7 +70,7 @@ pub struct PlayStats {
 pub struct PlayObserver<'a> {
     /// What it saw.
     pub stats: PlayStats,
-    log: Option<JsonMcap>,
+    log: Option<PlayLogger>,
     sign: f64,
     breakaway: f64,
     min_support_n: f64,
@@ -88,7 +90,7 @@ impl<'a> PlayObserver<'a> {
         spec: &TaskSpec,
         (dt, duration): (f64, f64),
         mass: f64,
-        log: Option<JsonMcap>,
+        log: Option<PlayLogger>,
         progress: &'a mut dyn FnMut(f64, f64),
     ) -> Self {
         Self {
@@ -110,11 +112,11 @@ impl<'a> PlayObserver<'a> {
     }
 
     /// The log, when logging.
-    pub fn take_log(&mut self) -> Option<JsonMcap> {
+    pub fn take_log(&mut self) -> Option<PlayLogger> {
         self.log.take()
     }
 
-    fn object(&mut self, o: &crate::plant::ObjectTruth, t: f64) {
+    fn object(&mut self, o: &ObjectTruth, t: f64) {
         let s = &mut self.stats;
         s.displacement = o.displacement;
         if let Some(angle) = o.door_angle_deg {
@@ -202,19 +204,17 @@ impl Observer for PlayObserver<'_> {
             self.object(o, t);
         }
         if let Some(l) = self.log.as_mut() {
-            log::cycle(
-                l,
-                &log::CycleLog {
-                    cycle: c,
-                    truth: &truth,
-                    zmp: &zmp,
-                    force: &force,
-                    acc_x,
-                    gzmp: gzmp.as_ref(),
-                    gzmp_hands: n_hands,
-                    object: &object,
-                },
-            )?;
+            l.cycle(&CycleLog {
+                cycle: c,
+                truth: &truth,
+                zmp: &zmp,
+                force: &force,
+                acc_x,
+                gzmp: gzmp.as_ref(),
+                gzmp_hands: n_hands,
+                object: &object,
+            })
+            .map_err(|e| RunError::Log(e.to_string()))?;
         }
         (self.progress)(t, self.duration);
         Ok(())
@@ -240,308 +240,135 @@ pub struct PlayContext {
     pub physics_dt_s: f64,
 }
 
-/// What happened. Lengths in metres, forces in newtons, times in seconds.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct PlaySummary {
-    /// The task played.
-    pub task: String,
-    /// The scene.
-    pub scene: String,
-    /// The box's mass [kg] (`null`: fixed to the floor; absent in scenes with no box).
-    pub object_mass_kg: Option<f64>,
-    /// Box–floor friction coefficient.
-    pub friction: Option<f64>,
-    /// Whether the hand-speed limit of Eq. (70) was on.
-    pub speed_limit: bool,
-    /// A body other than the feet touched the floor, or the waist came below 0.5 m.
-    pub fell: bool,
-    /// Why, when it fell.
-    pub fall_reason: Option<String>,
-    /// When [s].
-    pub fall_time_s: Option<f64>,
-    /// How far the object moved [m]: the box along x, or the door's handle.
-    pub object_displacement_m: f64,
-    /// Smallest distance of the measured ZMP (foot force sensors) inside the support polygon
-    /// of the feet on the floor [m]; negative: it left it.
-    pub zmp_margin_min_m: Option<f64>,
-    /// When [s].
-    pub zmp_margin_min_at_s: Option<f64>,
-    /// Smallest signed margin of the generalized ZMP (Harada et al. 2006) inside its region,
-    /// with the soles and the hands touching the object as contacts [m] (L̇_G taken as 0).
-    /// Computed when the play is logged (`--log`), `null` otherwise.
-    pub gzmp_margin_min_m: Option<f64>,
-    /// Time the ZMP spent within 2 mm of the support polygon's edge, where a foot starts to
-    /// roll about its toe or heel [s].
-    pub zmp_at_edge_s: f64,
-    /// Largest force of the active hands together on the object along the task direction
-    /// (push: +x, pull: −x), from the wrist force sensors [N].
-    pub hand_force_peak_n: f64,
-    /// Largest force through the measuring box's sensor (force_sensor scene) [N].
-    pub sensor_force_peak_n: Option<f64>,
-    /// First time the sensor force reached the task's breakaway force [s].
-    pub sensor_force_reached_at_s: Option<f64>,
-    /// The door's largest opening angle (fridge) [deg].
-    pub door_angle_deg: Option<f64>,
-    /// When the door passed 30° [s].
-    pub door_open_30deg_at_s: Option<f64>,
-    /// Largest commanded hand acceleration along x [m/s²] while on the object.
-    pub hand_cmd_acc_peak_mps2: f64,
-    /// Largest measured hand acceleration along x (encoder kinematics, 25 ms average) [m/s²].
-    pub hand_acc_peak_mps2: f64,
-    /// The hands' compliance along x used for the force lead (right, left) [mm/N].
-    pub hand_compliance_mm_per_n: [f64; 2],
-    /// Cycles in which Eq. (70) limited a hand.
-    pub speed_limited_cycles: u64,
-    /// Joint targets clamped to a joint's range before sending (the controller's own clamps
-    /// at position and velocity limits are in `rmc_clamped`).
-    pub joint_limit_clamps: u64,
-    /// The joints that were clamped before sending.
-    pub clamped_joints: Vec<String>,
-    /// Joint clamps inside the RMC (position or velocity limit), summed over cycles.
-    pub rmc_clamped: u64,
-    /// Cycles with a limb target out of reach.
-    pub unreachable_cycles: u64,
-    /// Simulated time [s].
-    pub duration_s: f64,
-    /// Control cycles run.
-    pub cycles: u64,
-    /// Control period [s].
-    pub dt_s: f64,
-    /// Physics time step [s].
-    pub physics_dt_s: f64,
-    /// Simulated over wall-clock time.
-    pub realtime_factor: f64,
-    /// Controller compute time per cycle: median, 99th percentile, largest [µs].
-    pub controller_us_p50: f64,
-    /// 99th percentile [µs].
-    pub controller_us_p99: f64,
-    /// Largest [µs].
-    pub controller_us_max: f64,
-}
-
-impl PlaySummary {
-    /// The summary of a run of `run` periods that observed `stats`, on `joints` (model
-    /// order), taking `wall_s` [s] of wall-clock time.
-    pub fn new(
-        ctx: &PlayContext,
-        run: &super::RunStats,
-        stats: &PlayStats,
-        joints: &[wbc_model::Joint],
-        wall_s: f64,
-    ) -> Self {
-        let mut times = run.controller_us.clone();
-        times.sort_unstable_by(f64::total_cmp);
-        let pct = |p: f64| -> f64 {
-            if times.is_empty() {
-                0.0
-            } else {
-                times[((times.len() as f64 * p) as usize).min(times.len() - 1)]
-            }
-        };
-        let sim_time = run.cycles as f64 * ctx.dt_s;
-        Self {
-            task: ctx.task.clone(),
-            scene: ctx.scene.clone(),
-            object_mass_kg: ctx.object_mass_kg,
-            friction: ctx.friction,
-            speed_limit: ctx.speed_limit,
-            fell: run.fall.is_some(),
-            fall_reason: run.fall.as_ref().map(|f| f.reason.clone()),
-            fall_time_s: run.fall.as_ref().map(|f| f.time_s),
-            object_displacement_m: stats.displacement,
-            zmp_margin_min_m: stats.zmp_margin_min.map(|m| m.0),
-            zmp_margin_min_at_s: stats.zmp_margin_min.map(|m| m.1),
-            gzmp_margin_min_m: stats.gzmp_margin_min.filter(|m| m.is_finite()),
-            zmp_at_edge_s: stats.zmp_at_edge_cycles as f64 * ctx.dt_s,
-            hand_force_peak_n: stats.hand_force_peak,
-            sensor_force_peak_n: stats.sensor_peak,
-            sensor_force_reached_at_s: stats.sensor_reached,
-            door_angle_deg: stats.door_angle,
-            door_open_30deg_at_s: stats.door_30,
-            hand_cmd_acc_peak_mps2: stats.cmd_acc_peak,
-            hand_acc_peak_mps2: stats.acc_peak,
-            hand_compliance_mm_per_n: run.hand_compliance.map(|c| c * 1e3),
-            speed_limited_cycles: stats.speed_limited,
-            joint_limit_clamps: run.joint_limit_clamps,
-            clamped_joints: joints
-                .iter()
-                .zip(&run.clamped_joints)
-                .filter(|(_, c)| **c)
-                .map(|(j, _)| j.name.clone())
-                .collect(),
-            rmc_clamped: run.rmc_clamped,
-            unreachable_cycles: run.unreachable_cycles,
-            duration_s: sim_time,
-            cycles: run.cycles,
-            dt_s: ctx.dt_s,
-            physics_dt_s: ctx.physics_dt_s,
-            realtime_factor: sim_time / wall_s.max(1e-9),
-            controller_us_p50: pct(0.5),
-            controller_us_p99: pct(0.99),
-            controller_us_max: times.last().copied().unwrap_or(0.0),
+/// The summary of a run of `run` periods that observed `stats`, on `joints` (model order),
+/// taking `wall_s` [s] of wall-clock time.
+pub fn summarize(
+    ctx: &PlayContext,
+    run: &super::RunStats,
+    stats: &PlayStats,
+    joints: &[wbc_model::Joint],
+    wall_s: f64,
+) -> PlaySummary {
+    let mut times = run.controller_us.clone();
+    times.sort_unstable_by(f64::total_cmp);
+    let pct = |p: f64| -> f64 {
+        if times.is_empty() {
+            0.0
+        } else {
+            times[((times.len() as f64 * p) as usize).min(times.len() - 1)]
         }
+    };
+    let sim_time = run.cycles as f64 * ctx.dt_s;
+    PlaySummary {
+        task: ctx.task.clone(),
+        scene: ctx.scene.clone(),
+        object_mass_kg: ctx.object_mass_kg,
+        friction: ctx.friction,
+        speed_limit: ctx.speed_limit,
+        fell: run.fall.is_some(),
+        fall_reason: run.fall.as_ref().map(|f| f.reason.clone()),
+        fall_time_s: run.fall.as_ref().map(|f| f.time_s),
+        object_displacement_m: stats.displacement,
+        zmp_margin_min_m: stats.zmp_margin_min.map(|m| m.0),
+        zmp_margin_min_at_s: stats.zmp_margin_min.map(|m| m.1),
+        gzmp_margin_min_m: stats.gzmp_margin_min.filter(|m| m.is_finite()),
+        zmp_at_edge_s: stats.zmp_at_edge_cycles as f64 * ctx.dt_s,
+        hand_force_peak_n: stats.hand_force_peak,
+        sensor_force_peak_n: stats.sensor_peak,
+        sensor_force_reached_at_s: stats.sensor_reached,
+        door_angle_deg: stats.door_angle,
+        door_open_30deg_at_s: stats.door_30,
+        hand_cmd_acc_peak_mps2: stats.cmd_acc_peak,
+        hand_acc_peak_mps2: stats.acc_peak,
+        hand_compliance_mm_per_n: run.hand_compliance.map(|c| c * 1e3),
+        speed_limited_cycles: stats.speed_limited,
+        joint_limit_clamps: run.joint_limit_clamps,
+        clamped_joints: joints
+            .iter()
+            .zip(&run.clamped_joints)
+            .filter(|(_, c)| **c)
+            .map(|(j, _)| j.name.clone())
+            .collect(),
+        rmc_clamped: run.rmc_clamped,
+        unreachable_cycles: run.unreachable_cycles,
+        duration_s: sim_time,
+        cycles: run.cycles,
+        dt_s: ctx.dt_s,
+        physics_dt_s: ctx.physics_dt_s,
+        realtime_factor: sim_time / wall_s.max(1e-9),
+        controller_us_p50: pct(0.5),
+        controller_us_p99: pct(0.99),
+        controller_us_max: times.last().copied().unwrap_or(0.0),
     }
 }
 
-/// The play log's channels (until the typed file format replaces them).
-mod log {
-    use serde::Serialize;
-    use wbc_compiler::balance::GzmpAnalysis;
-    use wbc_compiler::mcap_io::JsonMcap;
+/// One cycle on every channel of the log.
+struct CycleLog<'a> {
+    cycle: &'a Cycle<'a>,
+    truth: &'a Truth<'a>,
+    zmp: &'a ZmpReading,
+    force: &'a [Vector3<f64>; 2],
+    acc_x: [f64; 2],
+    gzmp: Option<&'a GzmpAnalysis>,
+    gzmp_hands: usize,
+    object: &'a ObjectTruth,
+}
 
-    use super::super::balance::ZmpReading;
-    use super::super::{Cycle, RunError};
-    use crate::plant::{ObjectTruth, Truth};
-    use nalgebra::Vector3;
+fn arr(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
 
-    /// Topic, schema name, JSON schema of each channel, in the order [`cycle`] writes them.
-    pub const LOG_CHANNELS: &[(&str, &str, &str)] = &[
-        (
-            "/play/joints",
-            "wbc.PlayJoints",
-            r#"{"type":"object","title":"joint targets sent and angles measured, in model order [rad]","properties":{"target":{"type":"array","items":{"type":"number"}},"measured":{"type":"array","items":{"type":"number"}}}}"#,
-        ),
-        (
-            "/play/com",
-            "wbc.PlayCom",
-            r#"{"type":"object","title":"CoM [m]","properties":{"reference":{"type":"array","items":{"type":"number"}},"controller":{"type":"array","items":{"type":"number"},"description":"of the commanded configuration"},"actual":{"type":"array","items":{"type":"number"},"description":"in the simulation"}}}"#,
-        ),
-        (
-            "/play/zmp",
-            "wbc.PlayZmp",
-            r#"{"type":"object","title":"ZMP from the foot force sensors","properties":{"measured":{"type":"array","items":{"type":"number"},"description":"(x, y) [m]"},"margin":{"type":"number","description":"signed distance inside the support polygon [m]"},"support_n":{"type":"number","description":"vertical force on the feet [N]"}}}"#,
-        ),
-        (
-            "/play/hands",
-            "wbc.PlayHands",
-            r#"{"type":"object","title":"hands (right, left)","properties":{"command":{"type":"array","description":"commanded positions [m]"},"actual":{"type":"array","description":"positions in the simulation [m]"},"force":{"type":"array","description":"force on the object from the wrist sensors [N]"},"cmd_vel_x":{"type":"array","description":"[m/s]"},"cmd_acc_x":{"type":"array","description":"[m/s^2]"},"acc_x":{"type":"array","description":"measured (encoders) [m/s^2]"},"limited":{"type":"array","description":"Eq. (70) active"}}}"#,
-        ),
-        (
-            "/play/object",
-            "wbc.PlayObject",
-            r#"{"type":"object","title":"the object","properties":{"pos":{"type":"array","items":{"type":"number"},"description":"[m]"},"displacement":{"type":"number","description":"[m]"},"door_angle_deg":{"type":"number","description":"[deg]"},"sensor_force_n":{"type":"number","description":"force into the box through its sensor [N]"}}}"#,
-        ),
-        (
-            "/play/gzmp",
-            "wbc.PlayGzmp",
-            r#"{"type":"object","title":"generalized ZMP (Harada et al. 2006) of the simulated motion, feet and touching hands as contacts","properties":{"gzmp":{"type":"array","items":{"type":"number"},"description":"(x, y) on the floor [m]"},"margin":{"type":"number","description":"signed distance inside the GZMP region [m]"},"balanced":{"type":"boolean"},"hands":{"type":"integer","description":"hand contacts counted"}}}"#,
-        ),
-        (
-            "/play/state",
-            "wbc.PlayState",
-            r#"{"type":"object","title":"the simulation's generalized positions (MuJoCo qpos: robot base, joints, the object's joints), for wbc render","properties":{"qpos":{"type":"array","items":{"type":"number"}}}}"#,
-        ),
-        (
-            "/play/timing",
-            "wbc.PlayTiming",
-            r#"{"type":"object","title":"controller compute time","properties":{"controller_us":{"type":"number","description":"[us]"},"rmc_clamped":{"type":"integer"},"unreachable":{"type":"integer"}}}"#,
-        ),
-    ];
+/// The log being written, with the buffers its owned messages reuse (no allocation a cycle).
+pub struct PlayLogger {
+    writer: PlayLogWriter,
+    joints: LogJoints,
+    state: LogState,
+}
 
-    #[derive(Serialize)]
-    struct LogJoints<'a> {
-        target: &'a [f64],
-        measured: &'a [f64],
-    }
-    #[derive(Serialize)]
-    struct LogCom {
-        reference: [f64; 3],
-        controller: [f64; 3],
-        actual: [f64; 3],
-    }
-    #[derive(Serialize)]
-    struct LogZmp {
-        measured: Option<[f64; 2]>,
-        margin: Option<f64>,
-        support_n: f64,
-    }
-    #[derive(Serialize)]
-    struct LogHands {
-        command: [[f64; 3]; 2],
-        actual: [[f64; 3]; 2],
-        force: [[f64; 3]; 2],
-        cmd_vel_x: [f64; 2],
-        cmd_acc_x: [f64; 2],
-        acc_x: [f64; 2],
-        limited: [bool; 2],
-    }
-    #[derive(Serialize)]
-    struct LogObject {
-        pos: [f64; 3],
-        displacement: f64,
-        door_angle_deg: Option<f64>,
-        sensor_force_n: Option<f64>,
-    }
-    #[derive(Serialize)]
-    struct LogGzmp {
-        gzmp: Option<[f64; 2]>,
-        margin: Option<f64>,
-        balanced: Option<bool>,
-        hands: usize,
-    }
-    #[derive(Serialize)]
-    struct LogState<'a> {
-        qpos: &'a [f64],
-    }
-    #[derive(Serialize)]
-    struct LogTiming {
-        controller_us: f64,
-        rmc_clamped: usize,
-        unreachable: usize,
+impl PlayLogger {
+    /// A log of a play described by `metadata`.
+    pub fn new(metadata: &PlayMetadata) -> Result<Self, RunError> {
+        Ok(Self {
+            writer: PlayLogWriter::new(metadata).map_err(|e| RunError::Log(e.to_string()))?,
+            joints: LogJoints::default(),
+            state: LogState::default(),
+        })
     }
 
-    fn arr(v: &Vector3<f64>) -> [f64; 3] {
-        [v.x, v.y, v.z]
+    /// Ends the log with `summary`: its bytes.
+    pub fn finish(self, summary: &PlaySummary) -> Result<Vec<u8>, RunError> {
+        self.writer
+            .finish(summary)
+            .map_err(|e| RunError::Log(e.to_string()))
     }
 
-    /// What one cycle logs.
-    pub struct CycleLog<'a> {
-        pub cycle: &'a Cycle<'a>,
-        pub truth: &'a Truth<'a>,
-        pub zmp: &'a ZmpReading,
-        pub force: &'a [Vector3<f64>; 2],
-        pub acc_x: [f64; 2],
-        pub gzmp: Option<&'a GzmpAnalysis>,
-        pub gzmp_hands: usize,
-        pub object: &'a ObjectTruth,
-    }
-
-    /// Writes one cycle on every channel.
-    pub fn cycle(l: &mut JsonMcap, c: &CycleLog) -> Result<(), RunError> {
-        let e = RunError::Log;
+    fn cycle(&mut self, c: &CycleLog) -> Result<(), FormatError> {
         let (cy, rep) = (c.cycle, c.cycle.report);
         let t = cy.next.t;
-        l.put(
-            0,
-            t,
-            &LogJoints {
-                target: cy.targets,
-                measured: cy.encoders,
-            },
-        )
-        .map_err(e)?;
-        l.put(
-            1,
+        let w = &mut self.writer;
+        copy_into(&mut self.joints.target, cy.targets);
+        copy_into(&mut self.joints.measured, cy.encoders);
+        w.write(log::JOINTS, t, &self.joints)?;
+        w.write(
+            log::COM,
             t,
             &LogCom {
                 reference: cy.next.com.pos,
                 controller: arr(&rep.com),
                 actual: arr(&c.truth.com),
             },
-        )
-        .map_err(e)?;
-        l.put(
-            2,
+        )?;
+        w.write(
+            log::ZMP,
             t,
             &LogZmp {
                 measured: c.zmp.zmp.map(|z| [z.x, z.y]),
                 margin: c.zmp.margin.filter(|m| m.is_finite()),
                 support_n: c.zmp.support_n,
             },
-        )
-        .map_err(e)?;
-        l.put(
-            3,
+        )?;
+        w.write(
+            log::HANDS,
             t,
             &LogHands {
                 command: rep.hand_cmd.map(|p| arr(&p)),
@@ -552,10 +379,9 @@ mod log {
                 acc_x: c.acc_x,
                 limited: rep.hand_axis.map(|a| a.limited),
             },
-        )
-        .map_err(e)?;
-        l.put(
-            4,
+        )?;
+        w.write(
+            log::OBJECT,
             t,
             &LogObject {
                 pos: arr(&c.object.pos),
@@ -563,10 +389,9 @@ mod log {
                 door_angle_deg: c.object.door_angle_deg,
                 sensor_force_n: c.object.sensor_force_n,
             },
-        )
-        .map_err(e)?;
-        l.put(
-            5,
+        )?;
+        w.write(
+            log::GZMP,
             t,
             &LogGzmp {
                 gzmp: c.gzmp.map(|a| [a.gzmp.x, a.gzmp.y]),
@@ -574,11 +399,11 @@ mod log {
                 balanced: c.gzmp.map(|a| a.balanced),
                 hands: c.gzmp_hands,
             },
-        )
-        .map_err(e)?;
-        l.put(6, t, &LogState { qpos: c.truth.qpos }).map_err(e)?;
-        l.put(
-            7,
+        )?;
+        copy_into(&mut self.state.qpos, c.truth.qpos);
+        w.write(log::STATE, t, &self.state)?;
+        w.write(
+            log::TIMING,
             t,
             &LogTiming {
                 controller_us: cy.controller_us,
@@ -586,6 +411,11 @@ mod log {
                 unreachable: rep.rmc.unreachable,
             },
         )
-        .map_err(e)
     }
+}
+
+/// Copies `src` into `dst`, reusing its storage.
+fn copy_into(dst: &mut Vec<f64>, src: &[f64]) {
+    dst.clear();
+    dst.extend_from_slice(src);
 }

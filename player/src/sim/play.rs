@@ -4,9 +4,11 @@
 
 use std::time::Instant;
 
-use wbc_compiler::mcap_io::JsonMcap;
+use wbc_compiler::format::log::{PlayMetadata, PlaySettings, PlayedMass};
+use wbc_compiler::format::plan::PlanMetadata;
+use wbc_compiler::format::sha256_hex;
 use wbc_compiler::stream::{ReferenceStream, StreamError};
-use wbc_compiler::task::{TaskKind, TaskSpec};
+use wbc_compiler::task::TaskKind;
 use wbc_model::assets;
 use wbc_model::{RobotModel, RobotState};
 
@@ -15,12 +17,11 @@ use super::plant::MujocoPlant;
 use super::scene::MAX_OBJECT_MASS_KG;
 pub use super::scene::{ObjectMass, Scene};
 use crate::control::{ControlError, Controller, ControllerOptions};
-use crate::runtime::play::{LOG_CHANNELS, PlayContext, PlayObserver, StreamReferences};
+use crate::runtime::play::{PlayContext, PlayLogger, PlayObserver, StreamReferences, summarize};
 pub use crate::runtime::play::{PlaySummary, ZMP_EDGE_M};
 use crate::runtime::{self, RunError, RunOptions};
 
-/// Name of the log's last metadata record: the play's summary, field by field (JSON values).
-pub const SUMMARY_METADATA: &str = "wbc.play.summary";
+pub use wbc_compiler::format::summary::SUMMARY_METADATA;
 
 /// What to play.
 #[derive(Debug, Clone, Default)]
@@ -85,11 +86,12 @@ pub fn play(
     cfg: &PlayConfig,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<Played, PlayError> {
-    let meta = stream.metadata().clone();
-    let source = meta.get("task_source").cloned().unwrap_or_default();
-    let spec = TaskSpec::from_toml(&source, "the reference's task_source")
-        .map_err(|e| PlayError::Incompatible(e.to_string()))?;
-    check_model(&meta)?;
+    let plan = stream.plan().clone();
+    let spec = plan
+        .spec()
+        .map_err(|e| PlayError::Incompatible(e.to_string()))?
+        .clone();
+    check_model(&plan)?;
     check_config(cfg)?;
     let scene = cfg.scene.unwrap_or_else(|| Scene::for_task(&spec));
     // The scene, its object placed where the task plans the contact.
@@ -110,7 +112,7 @@ pub fn play(
         robot_model.clone(),
         &spec,
         start,
-        meta.get("hand_goal_x_m").and_then(|v| v.parse().ok()),
+        plan.hand_goal_x_m,
         cfg.controller,
     )?;
     let ctx = PlayContext {
@@ -124,25 +126,20 @@ pub fn play(
         physics_dt_s: plant.physics_dt(),
     };
     let log = if cfg.log {
-        let mut m = meta.clone();
-        m.insert("play_scene".into(), scene.name().into());
-        m.insert(
-            "play_speed_limit".into(),
-            cfg.controller.speed_limit.to_string(),
-        );
-        m.insert(
-            "play_object_mass_kg".into(),
-            match cfg.object_mass {
-                Some(ObjectMass::Fixed) => "inf".into(),
-                _ => format!("{}", object_mass.unwrap_or(spec.object.mass_kg)),
+        let played = PlayMetadata {
+            plan,
+            play: PlaySettings {
+                scene: scene.name().to_string(),
+                speed_limit: cfg.controller.speed_limit,
+                object_mass_kg: match cfg.object_mass {
+                    Some(ObjectMass::Fixed) => PlayedMass::Fixed,
+                    _ => PlayedMass::Kg(object_mass.unwrap_or(spec.object.mass_kg)),
+                },
+                friction: friction.unwrap_or(spec.object.friction),
+                physics_dt_s: ctx.physics_dt_s,
             },
-        );
-        m.insert(
-            "play_friction".into(),
-            format!("{}", friction.unwrap_or(spec.object.friction)),
-        );
-        m.insert("play_physics_dt_s".into(), format!("{}", ctx.physics_dt_s));
-        Some(JsonMcap::new(LOG_CHANNELS, "wbc.play", m).map_err(PlayError::Log)?)
+        };
+        Some(PlayLogger::new(&played)?)
     } else {
         None
     };
@@ -174,22 +171,12 @@ pub fn play(
     let run = runtime::run(&mut plant, &mut controller, &mut refs, &mut observer, &opts)?;
     let record = plant.finish_recording()?;
     let elapsed = wall.elapsed().as_secs_f64() - record.as_ref().map_or(0.0, |r| r.wall_s);
-    let summary = PlaySummary::new(&ctx, &run, &observer.stats, &robot_model.joints, elapsed);
-    let log = match observer.take_log() {
-        Some(mut l) => {
-            // The summary, as a last metadata record (`wbc inspect` shows it).
-            let mut m = std::collections::BTreeMap::new();
-            if let Ok(serde_json::Value::Object(fields)) = serde_json::to_value(&summary) {
-                for (k, v) in fields {
-                    m.insert(k, v.to_string());
-                }
-            }
-            l.put_metadata(SUMMARY_METADATA, m)
-                .map_err(PlayError::Log)?;
-            Some(l.finish().map_err(PlayError::Log)?)
-        }
-        None => None,
-    };
+    let summary = summarize(&ctx, &run, &observer.stats, &robot_model.joints, elapsed);
+    // The summary, as a last metadata record (`wbc inspect` shows it).
+    let log = observer
+        .take_log()
+        .map(|l| l.finish(&summary))
+        .transpose()?;
     Ok(Played {
         summary,
         log,
@@ -198,16 +185,16 @@ pub fn play(
 }
 
 /// The plan must be for the robot this build simulates.
-fn check_model(meta: &std::collections::BTreeMap<String, String>) -> Result<(), PlayError> {
-    let hrp4_sha = wbc_compiler::mcap_io::sha256_hex(assets::HRP4.text.as_bytes());
-    let file_sha = meta.get("model_sha256").cloned().unwrap_or_default();
-    if file_sha == hrp4_sha {
+fn check_model(plan: &PlanMetadata) -> Result<(), PlayError> {
+    let hrp4_sha = sha256_hex(assets::HRP4.text.as_bytes());
+    if plan.model_sha256 == hrp4_sha {
         return Ok(());
     }
+    let file_sha = &plan.model_sha256;
     Err(PlayError::Incompatible(format!(
         "the reference was compiled for robot model '{}' (sha256 {}), not the bundled HRP-4 \
          (sha256 {hrp4_sha}); recompile it with this wbc",
-        meta.get("model_name").map_or("?", String::as_str),
+        plan.model_name,
         if file_sha.is_empty() {
             "none"
         } else {
