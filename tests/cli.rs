@@ -1,27 +1,11 @@
 //! The `wbc` binary as a user meets it: help, version, `model info`, and bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
+use std::process::Output;
 
-fn wbc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbc"))
-        .args(args)
-        // Run from elsewhere: the binary must not depend on the working directory.
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("wbc runs")
-}
+mod common;
 
-fn repo(p: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(p)
-        .display()
-        .to_string()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{repo, stderr, wbc};
 
 /// A scratch file for one test, removed when dropped.
 struct Scratch(PathBuf);

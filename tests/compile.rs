@@ -2,33 +2,18 @@
 //! `wbc check`, `wbc plot`, and bad input. (The plan's physics: `compiler/tests/plan.rs`.)
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use wbc_compiler::format::plan::PLAN_FORMAT_VERSION;
 use wbc_compiler::format::{KickFile, PlanFile, sha256_hex};
 use wbc_compiler::task::TaskSpec;
 
-fn repo(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
-}
+mod common;
 
-fn wbc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wbc"))
-        .args(args)
-        .output()
-        .expect("wbc runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{repo_path as repo, stderr, wbc};
 
 /// A scratch folder for one test.
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("wbc-compile-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir("compile", name)
 }
 
 #[test]

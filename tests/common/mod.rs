@@ -16,10 +16,25 @@ pub fn wbc(args: &[&str]) -> Output {
 
 /// A path in the repository.
 pub fn repo(p: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(p)
-        .display()
-        .to_string()
+    repo_path(p).display().to_string()
+}
+
+/// A path in the repository.
+pub fn repo_path(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+/// What a run printed on standard error.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh, empty scratch folder for one test.
+pub fn scratch_dir(prefix: &str, name: &str) -> PathBuf {
+    let d = scratch(prefix, name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("a scratch folder");
+    d
 }
 
 /// A scratch path for one test binary, unique to this process.
