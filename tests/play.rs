@@ -256,6 +256,7 @@ fn play_fails(args: &[&str], expect: &str) {
         "{args:?}: wanted '{expect}' in: {err}"
     );
     assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
     assert!(!log.exists(), "a log was written despite the error");
 }
 
@@ -286,6 +287,15 @@ fn corrupt_truncated_and_foreign_files_are_refused() {
     let junk = scratch("junk.mcap");
     std::fs::write(&junk, vec![7u8; 4096]).unwrap();
     play_fails(&[&junk.display().to_string()], "not a readable MCAP file");
+    // A 25-byte file whose one record states a 2⁴⁸-byte length (the reader once tried to
+    // allocate it and aborted): exit 2, one line.
+    let huge = scratch("huge-record.mcap");
+    std::fs::write(
+        &huge,
+        b"\x89MCAP0\r\n\x01\xff\xff\xff\xff\xff\xff\x00\x00\x89MCAP0\r\n",
+    )
+    .unwrap();
+    play_fails(&[&huge.display().to_string()], "length exceeds limit");
     // A kick plan (no hands, no object).
     let kick = compile("kick", &[]);
     play_fails(&[&kick.display().to_string()], "plays push and pull plans");

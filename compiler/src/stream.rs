@@ -12,7 +12,7 @@ use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
 
 use mcap::records::Record;
-use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader};
+use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
 use crate::format::{FileChannel, PLAN_METADATA, PlanChannel, PlanKind, PlanMetadata};
 use crate::trajectory::{ComRef, ForceRef, HandRef, ObjectRef, Phase, Sample, ZmpRef};
@@ -217,7 +217,11 @@ impl ReferenceStream {
         let mut records = Records {
             path: shown,
             file,
-            reader: LinearReader::new(),
+            // No record is longer than the file: a corrupt length must not be allocated.
+            reader: LinearReader::new_with_options(
+                LinearReaderOptions::default()
+                    .with_record_length_limit(usize::try_from(len).unwrap_or(usize::MAX)),
+            ),
         };
         let mut topics = BTreeMap::new();
         let (metadata, plan) = read_header(&mut records, &mut topics)?;
