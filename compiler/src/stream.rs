@@ -135,6 +135,11 @@ impl Records {
 
     /// The next record of the file, or `None` at its end.
     fn next(&mut self) -> Result<Option<Record<'static>>, StreamError> {
+        crate::format::guard::catching(|| self.read_next())
+            .unwrap_or_else(|message| Err(self.corrupt(message)))
+    }
+
+    fn read_next(&mut self) -> Result<Option<Record<'static>>, StreamError> {
         loop {
             let event = match self.reader.next_event() {
                 None => return Ok(None),

@@ -19,6 +19,7 @@
 pub mod atomic;
 pub mod channel;
 pub mod file;
+pub(crate) mod guard;
 pub mod kick;
 pub mod log;
 pub mod metadata;

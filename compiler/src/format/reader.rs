@@ -57,6 +57,15 @@ impl RawFile {
 
     /// Reads MCAP bytes; `path` is only used in messages.
     pub(crate) fn from_bytes(bytes: &[u8], path: &str) -> Result<Self, FormatError> {
+        super::guard::catching(|| Self::parse(bytes, path)).unwrap_or_else(|message| {
+            Err(FormatError::Corrupt {
+                path: path.to_string(),
+                message,
+            })
+        })
+    }
+
+    fn parse(bytes: &[u8], path: &str) -> Result<Self, FormatError> {
         use mcap::records::Record;
         let corrupt = |m: String| FormatError::Corrupt {
             path: path.to_string(),
