@@ -159,22 +159,32 @@ pub enum CompileError {
         message: String,
     },
     /// The legs cannot hold the stance at the task's CoM height.
-    #[error("{task}: stance and com.height_m = {z_com_m} m: {source}")]
+    #[error("{task}: stance and com.height_m = {z_com_m} m: {error}")]
     Stance {
         /// The task.
         task: String,
         /// The CoM height asked for [m].
         z_com_m: f64,
         /// The cause.
-        source: DescribeError,
+        error: DescribeError,
     },
     /// The planner found no plan.
-    #[error("{task}: {source}")]
+    #[error("{task}: {error}")]
     Plan {
         /// The task.
         task: String,
         /// The cause.
-        source: PlanError,
+        error: PlanError,
+    },
+    /// A limb cannot follow the plan.
+    #[error(
+        "{task}: infeasible plan: {error}; lower the hands, shorten the distance or the force, or move the contact (--allow-infeasible compiles it anyway)"
+    )]
+    Infeasible {
+        /// The task.
+        task: String,
+        /// Where and why.
+        error: crate::feasibility::Infeasible,
     },
     /// Writing the plan's bytes.
     #[error("writing the plan: {0}")]
@@ -304,17 +314,28 @@ pub fn compile_spec(
     let desc = robot.describe(&spec.initial_key)?;
     let feet = plan::stance_feet(spec, &desc);
     let range = robot::lean_available(&robot.model, &spec.initial_key, feet, spec.com.height_m)
-        .map_err(|source| CompileError::Stance {
+        .map_err(|error| CompileError::Stance {
             task: origin.to_string(),
             z_com_m: spec.com.height_m,
-            source,
+            error,
         })?;
-    let plan_err = |source| CompileError::Plan {
+    let plan_err = |error| CompileError::Plan {
         task: origin.to_string(),
-        source,
+        error,
     };
-    let traj =
+    let mut traj =
         plan_within(spec, &desc, opts.solver, range, opts.allow_infeasible).map_err(plan_err)?;
+    // Every sample through the limbs' IK, as the player will run them.
+    if let Err(error) = crate::feasibility::check(&robot.model, &spec.initial_key, feet, &traj) {
+        if !opts.allow_infeasible {
+            return Err(CompileError::Infeasible {
+                task: origin.to_string(),
+                error,
+            });
+        }
+        traj.warnings
+            .push(format!("compiled with --allow-infeasible: {error}"));
+    }
     // The QP plan is compared with the thesis's LQ plan of the same task.
     let lq = match opts.solver {
         Solver::Lq => None,

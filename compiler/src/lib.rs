@@ -8,6 +8,7 @@
 //! - [`plan`]: spec → reference trajectories: force profile, CoM, hands (thesis §4).
 //! - [`trajectory`]: the compiled samples.
 //! - [`kick`]: the kicking motion of the RMC experiment (thesis §6.1).
+//! - [`feasibility`]: every sample through the limbs' closed-form IK (joint ranges, speeds).
 //! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
 //! - [`format`]: the files, defined once: channels, typed metadata, writers and readers.
 //! - [`mcap_io`]: any MCAP file of JSON channels as JSON values (for [`diff`]).
@@ -19,6 +20,7 @@ pub mod balance;
 pub mod bundled;
 pub mod compile;
 pub mod diff;
+pub mod feasibility;
 pub mod format;
 pub mod kick;
 pub mod mcap_io;

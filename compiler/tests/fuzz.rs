@@ -117,10 +117,12 @@ fn plan_bytes() -> Vec<u8> {
         .replace("move_s = 1.6", "move_s = 0.1")
         .replace("hold_s = 1.0", "hold_s = 0.0");
     let task = TaskSource::from_text(text, "fuzz.toml", &repo("tasks"));
-    compile(&task, &CompileOptions::default())
-        .unwrap()
-        .to_bytes()
-        .unwrap()
+    // Too fast for the arms, but the readers are what is tested here.
+    let opts = CompileOptions {
+        allow_infeasible: true,
+        ..CompileOptions::default()
+    };
+    compile(&task, &opts).unwrap().to_bytes().unwrap()
 }
 
 /// Every reader over `bytes` (written to `path`): errors are fine, panics are not.

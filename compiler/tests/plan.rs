@@ -242,3 +242,48 @@ fn the_planned_hand_poses_are_reachable_by_the_arms() {
         }
     }
 }
+
+/// Whole-body feasibility: the bundled plans pass every sample through the limbs' IK; a task
+/// whose hands must reach far beyond the arms is refused naming the limb, the time and the
+/// amount, and compiles with --allow-infeasible with that as a warning.
+#[test]
+fn plans_the_arms_cannot_follow_are_refused_with_the_limb_and_time() {
+    for task in [
+        "tasks/push_box_10kg.toml",
+        "tasks/push_box_20kg.toml",
+        "tasks/pull_fridge_door.toml",
+        "tasks/push_force_sensor_10kg.toml",
+    ] {
+        compile(
+            &TaskSource::read(&repo(task)).unwrap(),
+            &CompileOptions::default(),
+        )
+        .unwrap_or_else(|e| panic!("{task}: {e}"));
+    }
+    let text = std::fs::read_to_string(repo("tasks/push_box_10kg.toml"))
+        .unwrap()
+        .replace("contact_x_m = 0.40", "contact_x_m = 0.75");
+    let task = TaskSource::from_text(text, "far.toml", &repo("tasks"));
+    let e = compile(&task, &CompileOptions::default())
+        .expect_err("the hands cannot reach 0.75 m ahead")
+        .to_string();
+    assert!(
+        e.contains("infeasible plan") && e.contains(" arm at ") && e.contains(" s: "),
+        "{e}"
+    );
+    let c = compile(
+        &task,
+        &CompileOptions {
+            allow_infeasible: true,
+            ..CompileOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        c.warnings
+            .iter()
+            .any(|w| w.contains("--allow-infeasible") && w.contains(" arm at ")),
+        "{:?}",
+        c.warnings
+    );
+}

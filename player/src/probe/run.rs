@@ -151,8 +151,8 @@ pub fn probe(
         match fast.as_ref().map(|c| c.motion().map(|m| &m.traj)) {
             Ok(Some(p)) => report.fast_motion(&learned, p),
             Ok(None) => {}
-            Err(CompileError::Plan { source, .. }) => {
-                report.fast_motion_error = Some(source.to_string())
+            Err(CompileError::Plan { error, .. }) => {
+                report.fast_motion_error = Some(error.to_string())
             }
             Err(err) => report.fast_motion_error = Some(err.to_string()),
         }
