@@ -1,0 +1,78 @@
+//! The plan-to-play contract on seeded random push tasks (issue 21): every task inside the
+//! documented ranges that `wbc compile` and `wbc check` accept plays in MuJoCo without falling,
+//! against the box it was planned for and against 0.6× and 1.5× its mass (speed limit on).
+//! `scripts/random-tasks.py` runs the same draw at any size and also plays the rejected ones.
+
+mod common;
+
+use common::{scratch_dir, wbc};
+use serde_json::Value;
+use wbc_model::workloads::Rng;
+
+/// The ranges of the contract: mass, friction, hand height, contact, distance, move and ramp
+/// times, CoM height.
+fn task(rng: &mut Rng, i: usize) -> String {
+    format!(
+        "name = \"random_{i}\"\nkind = \"push\"\n\
+         [com]\nheight_m = {zc:.4}\n\
+         [hands]\nheight_m = {zh:.4}\ncontact_x_m = {cx:.4}\n\
+         [object]\nmass_kg = {m:.3}\nfriction = {mu:.4}\nt_max_s = {tmax:.3}\n\
+         [phases]\napproach_s = 2.0\nmove_s = {mv:.3}\ndistance_m = {d:.4}\nrelease_s = 0.4\nhold_s = 1.0\n",
+        m = rng.range(3.0, 30.0),
+        mu = rng.range(0.15, 0.6),
+        zh = rng.range(0.95, 1.30),
+        cx = rng.range(0.36, 0.44),
+        d = rng.range(0.05, 0.15),
+        mv = rng.range(1.0, 2.5),
+        tmax = rng.range(1.5, 3.0),
+        zc = rng.range(0.72, 0.78),
+    )
+}
+
+fn mass_of(toml: &str) -> f64 {
+    toml.lines()
+        .find_map(|l| l.strip_prefix("mass_kg = "))
+        .and_then(|v| v.parse().ok())
+        .expect("the task's mass")
+}
+
+#[test]
+#[ignore = "the contract does not hold yet (issue 21): an accepted plan of this draw falls in its hold phase, the hands left on the box while the CoM returns; run with --ignored"]
+fn accepted_random_plans_play_without_falling() {
+    let d = scratch_dir("contract", "random");
+    let mut rng = Rng(0xC0_47_2A_C7);
+    let (mut accepted, mut played) = (0, 0);
+    for i in 0..24 {
+        let toml = task(&mut rng, i);
+        let path = d.join(format!("random_{i}.toml"));
+        std::fs::write(&path, &toml).unwrap();
+        let plan = d.join(format!("random_{i}.mcap"));
+        let (p, f) = (path.to_str().unwrap(), plan.to_str().unwrap());
+        if !wbc(&["compile", p, "-o", f]).status.success() {
+            assert!(!plan.exists(), "a refused plan leaves no file");
+            continue;
+        }
+        if !wbc(&["check", f]).status.success() {
+            continue;
+        }
+        accepted += 1;
+        let m = mass_of(&toml);
+        for factor in [1.0, 0.6, 1.5] {
+            let mass = format!("{:.3}", factor * m);
+            let o = wbc(&["play", f, "--object-mass", &mass, "--json"]);
+            let s: Value = serde_json::from_slice(&o.stdout)
+                .unwrap_or_else(|e| panic!("{toml}: {e}: {}", String::from_utf8_lossy(&o.stderr)));
+            assert_eq!(
+                s["fell"], false,
+                "accepted plan fell against {mass} kg:\n{toml}\n{s}"
+            );
+            played += 1;
+        }
+    }
+    eprintln!("contract: {accepted} of 24 random tasks accepted, {played} plays, none fell");
+    assert!(
+        accepted > 0,
+        "no random task was accepted: the draw tests nothing"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
