@@ -399,6 +399,12 @@ impl TaskSpec {
 
     /// Every range check of `docs/task-format.md`.
     pub fn validate(&self) -> Result<(), TaskError> {
+        self.validate_robot_and_object()?;
+        self.validate_motion()
+    }
+
+    /// The control period, the CoM, the hands and the object.
+    fn validate_robot_and_object(&self) -> Result<(), TaskError> {
         check(
             "dt_s",
             self.dt_s,
@@ -466,6 +472,11 @@ impl TaskSpec {
             o.t_max_s > 0.0 && o.t_max_s <= 30.0,
             "(0, 30] s",
         )?;
+        Ok(())
+    }
+
+    /// The phases, the arc, the stance, the limiter and the preview.
+    fn validate_motion(&self) -> Result<(), TaskError> {
         let p = &self.phases;
         check(
             "phases.approach_s",

@@ -508,136 +508,27 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
                 wbc_compiler::format::write_atomic(path, kick_markdown(&r.kick).as_bytes())?;
             }
             if json {
-                emit_json(&r)?;
+                emit_json(&r)?
             } else {
-                let mut o = String::new();
-                w!(
-                    o,
-                    "one RMC cycle (dt = 5 ms), HRP-4 from half-sitting, CoM at (0.05, -0.03, 0) m/s, median of {} cycles",
-                    r.rounds
-                );
-                w!(
-                    o,
-                    "{:<6} {:<16} {:>11} {:>12} {:>20} {:>14}",
-                    "split",
-                    "momentum",
-                    "corrections",
-                    "cycle [µs]",
-                    "CoM vel. err [m/s]",
-                    "|L| [kg m²/s]"
-                );
-                for p in &r.points {
-                    w!(
-                        o,
-                        "{:<6} {:<16} {:>11} {:>12.2} {:>20.2e} {:>14.2e}",
-                        p.split,
-                        p.momentum,
-                        p.refinements,
-                        p.cycle_us,
-                        p.com_velocity_error_m_s,
-                        p.angular_momentum
-                    );
-                }
-                w!(o);
-                w!(
-                    o,
-                    "the kick (thesis §6.1), 900 cycles: median cycle, worst swing-foot and CoM errors"
-                );
-                for k in &r.kick {
-                    let foot = k
-                        .result
-                        .swing_foot_max_err_m
-                        .iter()
-                        .flatten()
-                        .fold(0.0f64, |a, b| a.max(*b));
-                    let com = k
-                        .result
-                        .com_max_err_m
-                        .iter()
-                        .flatten()
-                        .fold(0.0f64, |a, b| a.max(*b));
-                    if k.result.diverged {
-                        w!(
-                            o,
-                            "  {:<42} {:>8.2} µs   diverged (more than 5 cm off the references)",
-                            k.method,
-                            k.result.cycle.median_ns * 1e-3
-                        );
-                    } else {
-                        w!(
-                            o,
-                            "  {:<42} {:>8.2} µs   foot {:>9.3e} m   CoM {:>9.3e} m   failed {}",
-                            k.method,
-                            k.result.cycle.median_ns * 1e-3,
-                            foot,
-                            com,
-                            k.result.failures
-                        );
-                    }
-                }
-                emit(&o)?;
+                emit(&rmc_text(&r))?
             }
             Ok(Outcome::Success)
         }
         BenchCommand::Compile { rounds, json } => {
             let r = compile_bench(rounds);
             if json {
-                emit_json(&r)?;
+                emit_json(&r)?
             } else {
-                let mut o = String::new();
-                w!(o, "planning push_box_10kg, median of {} runs", r.rounds);
-                w!(
-                    o,
-                    "  LQ preview, dt = 5 ms   {:>8.3} ms   ({} samples)",
-                    r.lq_5ms_ms,
-                    r.samples[0]
-                );
-                w!(
-                    o,
-                    "  LQ preview, dt = 1 ms   {:>8.3} ms   ({} samples)",
-                    r.lq_1ms_ms,
-                    r.samples[1]
-                );
-                w!(o, "  QP, dt = 5 ms           {:>8.3} ms", r.qp_5ms_ms);
-                w!(
-                    o,
-                    "peak memory               {}",
-                    r.peak_memory_mb
-                        .map_or("-".into(), |m| format!("{m:.1} MB"))
-                );
-                emit(&o)?;
+                emit(&compile_text(&r))?
             }
             Ok(Outcome::Success)
         }
         BenchCommand::Play { runs, json } => {
             let r = play_bench(runs)?;
             if json {
-                emit_json(&r)?;
+                emit_json(&r)?
             } else {
-                let mut o = String::new();
-                w!(
-                    o,
-                    "wbc play push_box_10kg (push_box scene, {:.1} s simulated), medians of {} runs",
-                    r.duration_s,
-                    r.runs
-                );
-                w!(
-                    o,
-                    "  realtime factor      {:.1}× (slowest run {:.1}×)",
-                    r.realtime_factor_median,
-                    r.realtime_factor_min
-                );
-                w!(
-                    o,
-                    "  controller per cycle p50 {:.1} µs, p99 {:.1} µs, max {:.1} µs",
-                    r.controller_us_p50,
-                    r.controller_us_p99,
-                    r.controller_us_max
-                );
-                if r.fell {
-                    w!(o, "  a run FELL");
-                }
-                emit(&o)?;
+                emit(&play_text(&r))?
             }
             Ok(if r.fell {
                 Outcome::CheckFailed
@@ -652,13 +543,137 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
         } => {
             let r = ik(targets, rounds);
             if json {
-                emit_json(&r)?;
+                emit_json(&r)?
             } else {
-                emit(&text(&r))?;
+                emit(&text(&r))?
             }
             Ok(Outcome::Success)
         }
     }
+}
+
+/// `wbc bench rmc` as text.
+fn rmc_text(r: &RmcBench) -> String {
+    let mut o = String::new();
+    w!(
+        o,
+        "one RMC cycle (dt = 5 ms), HRP-4 from half-sitting, CoM at (0.05, -0.03, 0) m/s, median of {} cycles",
+        r.rounds
+    );
+    w!(
+        o,
+        "{:<6} {:<16} {:>11} {:>12} {:>20} {:>14}",
+        "split",
+        "momentum",
+        "corrections",
+        "cycle [µs]",
+        "CoM vel. err [m/s]",
+        "|L| [kg m²/s]"
+    );
+    for p in &r.points {
+        w!(
+            o,
+            "{:<6} {:<16} {:>11} {:>12.2} {:>20.2e} {:>14.2e}",
+            p.split,
+            p.momentum,
+            p.refinements,
+            p.cycle_us,
+            p.com_velocity_error_m_s,
+            p.angular_momentum
+        );
+    }
+    w!(o);
+    w!(
+        o,
+        "the kick (thesis §6.1), 900 cycles: median cycle, worst swing-foot and CoM errors"
+    );
+    for k in &r.kick {
+        let foot = k
+            .result
+            .swing_foot_max_err_m
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, b| a.max(*b));
+        let com = k
+            .result
+            .com_max_err_m
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, b| a.max(*b));
+        if k.result.diverged {
+            w!(
+                o,
+                "  {:<42} {:>8.2} µs   diverged (more than 5 cm off the references)",
+                k.method,
+                k.result.cycle.median_ns * 1e-3
+            );
+        } else {
+            w!(
+                o,
+                "  {:<42} {:>8.2} µs   foot {:>9.3e} m   CoM {:>9.3e} m   failed {}",
+                k.method,
+                k.result.cycle.median_ns * 1e-3,
+                foot,
+                com,
+                k.result.failures
+            );
+        }
+    }
+    o
+}
+
+/// `wbc bench compile` as text.
+fn compile_text(r: &CompileBench) -> String {
+    let mut o = String::new();
+    w!(o, "planning push_box_10kg, median of {} runs", r.rounds);
+    w!(
+        o,
+        "  LQ preview, dt = 5 ms   {:>8.3} ms   ({} samples)",
+        r.lq_5ms_ms,
+        r.samples[0]
+    );
+    w!(
+        o,
+        "  LQ preview, dt = 1 ms   {:>8.3} ms   ({} samples)",
+        r.lq_1ms_ms,
+        r.samples[1]
+    );
+    w!(o, "  QP, dt = 5 ms           {:>8.3} ms", r.qp_5ms_ms);
+    w!(
+        o,
+        "peak memory               {}",
+        r.peak_memory_mb
+            .map_or("-".into(), |m| format!("{m:.1} MB"))
+    );
+    o
+}
+
+/// `wbc bench play` as text.
+fn play_text(r: &PlayBench) -> String {
+    let mut o = String::new();
+    w!(
+        o,
+        "wbc play push_box_10kg (push_box scene, {:.1} s simulated), medians of {} runs",
+        r.duration_s,
+        r.runs
+    );
+    w!(
+        o,
+        "  realtime factor      {:.1}× (slowest run {:.1}×)",
+        r.realtime_factor_median,
+        r.realtime_factor_min
+    );
+    w!(
+        o,
+        "  controller per cycle p50 {:.1} µs, p99 {:.1} µs, max {:.1} µs",
+        r.controller_us_p50,
+        r.controller_us_p99,
+        r.controller_us_max
+    );
+    if r.fell {
+        w!(o, "  a run FELL");
+    }
+    o
 }
 
 fn ik(targets: usize, rounds: usize) -> IkBench {

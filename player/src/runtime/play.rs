@@ -179,12 +179,12 @@ impl Observer for PlayObserver<'_> {
         let mut gzmp = None;
         let mut n_hands = 0;
         if self.log.is_some() && self.gzmp.ready() && zmp.margin.is_some() {
-            let pressing: Vec<usize> = (0..2)
-                .filter(|&i| c.next.hands[i].active && self.sign * force[i].x > 1.0)
-                .collect();
-            n_hands = pressing.len();
+            let pressing = [0, 1].map(|i| c.next.hands[i].active && self.sign * force[i].x > 1.0);
+            n_hands = pressing.iter().filter(|p| **p).count();
             let normal = Vector3::new(-self.sign, 0.0, 0.0);
-            let hands = pressing.iter().map(|&i| (truth.hands[i], normal));
+            let hands = (0..2)
+                .filter(|&i| pressing[i])
+                .map(|i| (truth.hands[i], normal));
             gzmp = self.gzmp.analyze(
                 &self.polygon,
                 plant.floor_height(),
