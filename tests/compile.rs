@@ -508,6 +508,32 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     // The 20 kg push leans the CoM past the toes: the feet alone would not hold it, the hands do.
     assert!(v["feet_only_margin_min_m"].as_f64().unwrap() < 0.0, "{v}");
     assert!(v["margin_min_m"].as_f64().unwrap() > 0.0, "{v}");
+    // The margin is the one from the first contact on, and every limb follows the plan.
+    let contact = v["first_contact_s"].as_f64().unwrap();
+    assert!((contact - 3.0).abs() < 1e-9, "push_box_20kg's approach is 3 s: {v}");
+    assert!(v["margin_min_at_s"].as_f64().unwrap() >= contact, "{v}");
+    assert_eq!(v["feasible"], true, "{v}");
+
+    // The 30 kg push keeps its GZMP inside the region, but its arms cannot follow it: the
+    // verdict compile gives, exit 1.
+    let h30 = d.join("heavy30.mcap");
+    let o = wbc(&[
+        "compile",
+        repo("tasks/push_heavy_30kg.toml").to_str().unwrap(),
+        "-o",
+        h30.to_str().unwrap(),
+        "--allow-infeasible",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wbc(&["check", h30.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(o.status.code(), Some(1), "{v}");
+    assert_eq!(v["balanced"], true, "{v}");
+    assert_eq!(v["feasible"], false, "{v}");
+    assert!(
+        v["infeasible"].as_str().unwrap().contains(" arm at "),
+        "{v}"
+    );
 
     let heavy = d.join("heavy.mcap");
     let o = wbc(&[

@@ -14,7 +14,7 @@ use wbc_model::ik::{IkError, Pose, Side, arm, leg};
 use wbc_model::kinematics::{KinematicsData, forward_kinematics, link_pose, site_pose};
 use wbc_model::{RobotModel, RobotState};
 
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Sample, Trajectory};
 
 /// How far a limb may miss its target with its joints within their ranges [m], [rad]: the
 /// player's IK takes the nearest pose, and its CoM feedback and the arms' compliance absorb a
@@ -169,13 +169,23 @@ pub fn check(
     feet: [Vector2<f64>; 2],
     traj: &Trajectory,
 ) -> Result<(), Infeasible> {
+    check_samples(model, key, feet, &traj.samples, traj.dt)
+}
+
+/// [`check`] on samples `dt` [s] apart.
+pub fn check_samples(
+    model: &RobotModel,
+    key: &str,
+    feet: [Vector2<f64>; 2],
+    samples: &[Sample],
+    dt: f64,
+) -> Result<(), Infeasible> {
     let Some(body) = Body::new(model, key, feet) else {
         return Ok(()); // a model without HRP-4's limbs is described elsewhere
     };
     let mut state = body.key.clone();
     let mut previous = state.q.clone();
-    let dt = traj.dt;
-    for (k, s) in traj.samples.iter().enumerate() {
+    for (k, s) in samples.iter().enumerate() {
         let fail = |limb, what| Infeasible {
             t_s: s.t,
             limb,

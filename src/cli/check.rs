@@ -1,4 +1,6 @@
-//! `wbc check`: the generalized ZMP and its region (Harada et al. 2006) along a compiled plan.
+//! `wbc check`: the generalized ZMP and its region (Harada et al. 2006) along a compiled plan,
+//! from the first contact on, and the plan's whole-body kinematic feasibility (the check
+//! `wbc compile` makes: every sample through the limbs' closed-form IK).
 //! The contacts: the support polygon's corners on the floor, and each active hand while it
 //! touches the object, with the object's face normal (−x when pushing, +x when pulling).
 
@@ -28,9 +30,17 @@ struct CheckReport {
     samples: usize,
     /// Whether the GZMP stays inside its region at every sample.
     balanced: bool,
-    /// Smallest signed margin of the GZMP inside the region [m] and when [s].
+    /// The first time a hand touches the object [s] (`null`: never).
+    first_contact_s: Option<f64>,
+    /// Smallest signed margin of the GZMP inside the region from the first contact on (the
+    /// whole plan without one) [m] and when [s].
     margin_min_m: f64,
     margin_min_at_s: f64,
+    /// Whether every limb can follow the plan (the bundled HRP-4's closed-form IK; `null`
+    /// for a plan made for another model).
+    feasible: Option<bool>,
+    /// Where a limb cannot, with the joint and the amount.
+    infeasible: Option<String>,
     /// First time the GZMP leaves the region [s], with the margin then [m].
     first_unbalanced_s: Option<f64>,
     first_unbalanced_margin_m: Option<f64>,
@@ -125,21 +135,51 @@ pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
     Ok(Along { samples, feet })
 }
 
+/// The plan through the limbs' IK, when it was made for the bundled HRP-4: `None` otherwise.
+fn feasibility(plan: &PlanFile) -> Result<Option<Result<(), String>>> {
+    let meta = &plan.metadata;
+    let robot = wbc_compiler::compile::Robot::hrp4();
+    if meta.model_sha256 != wbc_compiler::format::sha256_hex(robot.text.as_bytes()) {
+        return Ok(None);
+    }
+    let spec = meta.spec()?;
+    let desc = robot.describe(&spec.initial_key)?;
+    let feet = wbc_compiler::plan::stance_feet(spec, &desc);
+    let verdict = wbc_compiler::feasibility::check_samples(
+        &robot.model,
+        &spec.initial_key,
+        feet,
+        &plan.samples(),
+        meta.dt_s,
+    );
+    Ok(Some(verdict.map_err(|e| e.to_string())))
+}
+
 pub fn run(args: CheckArgs) -> Result<Outcome> {
     let plan = plan_of(WbcFile::read(&args.file)?, &args.file)?;
     let along = gzmp_along(&args.file, &plan)?;
+    let first_contact = plan.hands[0]
+        .iter()
+        .chain(&plan.hands[1])
+        .filter(|(_, h)| h.active && h.contact)
+        .map(|(t, _)| *t)
+        .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.min(t))));
+    let kinematics = feasibility(&plan)?;
     let mut report = CheckReport {
         file: args.file.display().to_string(),
         samples: along.samples.len(),
         balanced: true,
+        first_contact_s: first_contact,
         margin_min_m: f64::INFINITY,
         margin_min_at_s: 0.0,
+        feasible: kinematics.as_ref().map(Result::is_ok),
+        infeasible: kinematics.and_then(Result::err),
         first_unbalanced_s: None,
         first_unbalanced_margin_m: None,
         feet_only_margin_min_m: f64::INFINITY,
     };
     for (t, a) in &along.samples {
-        if a.margin < report.margin_min_m {
+        if a.margin < report.margin_min_m && first_contact.is_none_or(|c| *t >= c) {
             report.margin_min_m = a.margin;
             report.margin_min_at_s = *t;
         }
@@ -159,9 +199,12 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         w!(o, "{}: {} samples", report.file, report.samples);
         w!(
             o,
-            "GZMP margin   {:.4} m min, at {:.3} s (inside the GZMP region)",
+            "GZMP margin   {:.4} m min, at {:.3} s (inside the GZMP region{})",
             report.margin_min_m,
-            report.margin_min_at_s
+            report.margin_min_at_s,
+            report.first_contact_s.map_or(String::new(), |t| format!(
+                ", from the first contact at {t:.3} s"
+            ))
         );
         w!(
             o,
@@ -175,9 +218,20 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
             ),
             _ => w!(o, "verdict       balanced throughout"),
         }
+        match (&report.feasible, &report.infeasible) {
+            (Some(false), Some(why)) => w!(o, "limbs         INFEASIBLE: {why}"),
+            (Some(_), _) => w!(
+                o,
+                "limbs         every sample within reach and joint limits"
+            ),
+            _ => w!(
+                o,
+                "limbs         not checked (a plan for another robot model)"
+            ),
+        }
         emit(&o)?;
     }
-    Ok(if report.balanced {
+    Ok(if report.balanced && report.feasible != Some(false) {
         Outcome::Success
     } else {
         Outcome::CheckFailed

@@ -319,6 +319,31 @@ pub struct PlanFile {
 }
 
 impl PlanFile {
+    /// The plan's samples, the channels side by side (as long as the shortest of them).
+    pub fn samples(&self) -> Vec<crate::trajectory::Sample> {
+        let n = [
+            self.com.len(),
+            self.zmp.len(),
+            self.force.len(),
+            self.hands[0].len(),
+            self.hands[1].len(),
+            self.object.len(),
+        ]
+        .into_iter()
+        .min()
+        .unwrap_or(0);
+        (0..n)
+            .map(|k| crate::trajectory::Sample {
+                t: self.com[k].0,
+                com: self.com[k].1,
+                zmp: self.zmp[k].1,
+                force: self.force[k].1,
+                hands: [self.hands[0][k].1, self.hands[1][k].1],
+                object: self.object[k].1,
+            })
+            .collect()
+    }
+
     /// Reads a push or pull plan. Another kind of file is an error.
     pub fn read(path: &Path) -> Result<Self, FormatError> {
         Self::from_raw(&RawFile::read(path)?)
