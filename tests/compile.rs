@@ -510,7 +510,10 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     assert!(v["margin_min_m"].as_f64().unwrap() > 0.0, "{v}");
     // The margin is the one from the first contact on, and every limb follows the plan.
     let contact = v["first_contact_s"].as_f64().unwrap();
-    assert!((contact - 3.0).abs() < 1e-9, "push_box_20kg's approach is 3 s: {v}");
+    assert!(
+        (contact - 3.0).abs() < 1e-9,
+        "push_box_20kg's approach is 3 s: {v}"
+    );
     assert!(v["margin_min_at_s"].as_f64().unwrap() >= contact, "{v}");
     assert_eq!(v["feasible"], true, "{v}");
 
