@@ -203,7 +203,14 @@ fn bad_task_files_are_refused_with_the_field_and_range() {
             "hands",
             "height_m = 1.23",
             "height_m = -0.2",
-            &["hands.height_m", "[0, 2] m"],
+            &["hands.height_m", "[0.3, 2] m"],
+        ),
+        (
+            // Issue 21: at 0 m the planned force was NaN in the file.
+            "hands_at_the_floor",
+            "height_m = 1.23",
+            "height_m = 0.0",
+            &["hands.height_m", "[0.3, 2] m", "lever arm"],
         ),
         (
             "lean",

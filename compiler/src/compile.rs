@@ -186,6 +186,16 @@ pub enum CompileError {
         /// Where and why.
         error: crate::feasibility::Infeasible,
     },
+    /// A reference came out non-finite (never written, never streamed to a robot).
+    #[error("{task}: the plan's {field} is not finite at t = {t_s:.3} s")]
+    NonFinite {
+        /// The task.
+        task: String,
+        /// Which reference.
+        field: &'static str,
+        /// Trajectory time [s].
+        t_s: f64,
+    },
     /// Writing the plan's bytes.
     #[error("writing the plan: {0}")]
     Encode(FormatError),
@@ -325,6 +335,13 @@ pub fn compile_spec(
     };
     let mut traj =
         plan_within(spec, &desc, opts.solver, range, opts.allow_infeasible).map_err(plan_err)?;
+    if let Some((field, t_s)) = first_non_finite(&traj) {
+        return Err(CompileError::NonFinite {
+            task: origin.to_string(),
+            field,
+            t_s,
+        });
+    }
     // Every sample through the limbs' IK, as the player will run them.
     if let Err(error) = crate::feasibility::check(&robot.model, &spec.initial_key, feet, &traj) {
         if !opts.allow_infeasible {
@@ -352,6 +369,35 @@ pub fn compile_spec(
             lq,
         })),
         warnings,
+    })
+}
+
+/// The first reference of the plan that is not a finite number: (which, when [s]).
+fn first_non_finite(traj: &Trajectory) -> Option<(&'static str, f64)> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    traj.samples.iter().find_map(|s| {
+        let field = if !finite(&[s.com.pos, s.com.vel, s.com.acc].concat()) {
+            "/com"
+        } else if !finite(&[s.force.reference, s.force.planned]) {
+            "/force"
+        } else if !s
+            .hands
+            .iter()
+            .all(|h| finite(&[h.pos, h.vel, h.acc].concat()) && finite(&h.quat))
+        {
+            "/hand"
+        } else if !finite(&[
+            s.zmp.planned[0],
+            s.zmp.planned[1],
+            s.object.displacement,
+            s.object.velocity,
+            s.object.acceleration,
+        ]) {
+            "/zmp or /object"
+        } else {
+            return None;
+        };
+        Some((field, s.t))
     })
 }
 

@@ -422,8 +422,8 @@ impl TaskSpec {
         check(
             "hands.height_m",
             h.height_m,
-            (0.0..=2.0).contains(&h.height_m),
-            "[0, 2] m",
+            (0.3..=2.0).contains(&h.height_m),
+            "[0.3, 2] m (z_hand is the force's lever arm, Eq. 58: the CoM balances the force by leaning z_hand F / (m g), and at 0 no lean balances it)",
         )?;
         check(
             "hands.contact_x_m",
