@@ -57,14 +57,6 @@ pub enum SceneObject {
 }
 
 impl SceneObject {
-    /// Where its body starts [m].
-    pub fn start(&self) -> Vector3<f64> {
-        match self {
-            Self::Box(b) => b.start,
-            Self::Door(d) => d.start,
-        }
-    }
-
     /// Reacts to the robot's command: the hook engages when the right hand grasps.
     pub fn on_command<M: ModelType>(&mut self, data: &mut MjData<M>, cmd: &Command) {
         if let Self::Door(d) = self

@@ -12,6 +12,7 @@ use super::measure::{
     floor_contacts, floor_height, support_force, support_polygon, zmp_from_sensors,
 };
 use super::robot::SimRobot;
+use crate::runtime::balance::MIN_SUPPORT_SHARE;
 use crate::runtime::fall::fallen;
 
 /// Longest simulation `stand` accepts [s].
@@ -151,7 +152,7 @@ pub fn stand(model: &MjModel, cfg: &StandConfig) -> Result<StandReport, SimError
             break;
         }
 
-        let supported = support_force(&data, &robot) >= 0.1 * weight;
+        let supported = support_force(&data, &robot) >= MIN_SUPPORT_SHARE * weight;
         let margin = match (supported, zmp_from_sensors(&data, &robot)) {
             (true, Ok(zmp)) => {
                 zmp_last = zmp;
