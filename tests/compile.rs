@@ -317,7 +317,7 @@ fn lq_warns_where_qp_keeps_the_zmp_inside_and_qp_refuses_the_impossible() {
     let o = wbc(&["compile", t1.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("infeasible plan: right arm at"),
+        stderr(&o).contains("infeasible plan: right arm at") && stderr(&o).contains("mm short"),
         "{}",
         stderr(&o)
     );
@@ -524,8 +524,8 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     assert!(v["margin_min_at_s"].as_f64().unwrap() >= contact, "{v}");
     assert_eq!(v["feasible"], true, "{v}");
 
-    // The 30 kg push keeps its GZMP inside the region, but its arms cannot follow it: the
-    // verdict compile gives, exit 1.
+    // The 30 kg push keeps its GZMP inside the region, but its feet cannot hold the lean if
+    // the hands deliver less than planned: the verdict compile gives, exit 1.
     let h30 = d.join("heavy30.mcap");
     let o = wbc(&[
         "compile",
@@ -541,7 +541,7 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     assert_eq!(v["balanced"], true, "{v}");
     assert_eq!(v["feasible"], false, "{v}");
     assert!(
-        v["infeasible"].as_str().unwrap().contains(" arm at "),
+        v["infeasible"].as_str().unwrap().contains("the ZMP moves"),
         "{v}"
     );
 

@@ -1,7 +1,7 @@
 //! The plan-to-play contract on seeded random push tasks (issue 21): every task inside the
 //! documented ranges that `wbc compile` and `wbc check` accept plays in MuJoCo without falling,
 //! against the box it was planned for and against 0.6× and 1.5× its mass (speed limit on).
-//! `scripts/random-tasks.py` runs the same draw at any size and also plays the rejected ones.
+//! `scripts/contract-truth.py` draws more tasks (its own RNG) and also plays the refused ones.
 
 mod common;
 
@@ -37,7 +37,6 @@ fn mass_of(toml: &str) -> f64 {
 }
 
 #[test]
-#[ignore = "the contract does not hold yet (issue 21): an accepted plan of this draw falls in its hold phase, the hands left on the box while the CoM returns; run with --ignored"]
 fn accepted_random_plans_play_without_falling() {
     let d = scratch_dir("contract", "random");
     let mut rng = Rng(0xC0_47_2A_C7);
@@ -70,9 +69,10 @@ fn accepted_random_plans_play_without_falling() {
         }
     }
     eprintln!("contract: {accepted} of 24 random tasks accepted, {played} plays, none fell");
+    // The contract's other half: it must not refuse everything (24 draws: a third or more).
     assert!(
-        accepted > 0,
-        "no random task was accepted: the draw tests nothing"
+        accepted >= 8,
+        "only {accepted} of 24 random tasks accepted: the contract refuses too much"
     );
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -9,7 +9,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{repo, wbc};
+use common::{repo, stderr, wbc};
 
 use wbc_compiler::format::{PlanFile, PlayLog, Writer, plan};
 use wbc_compiler::stream::ReferenceStream;
@@ -176,7 +176,10 @@ fn push_box_20kg_plan_against_other_boxes() {
 }
 
 /// Thesis §6.3.2, Figs. 25–26: the 10 kg plan against a 30 kg box. Without the limit the
-/// hands over-accelerate and the robot falls or nearly falls; with it neither happens.
+/// hands accelerate harder and the robot falls or nearly falls; with it the hands stay slow
+/// and it does not fall. (Since the RMC stopped feeding IK branch jumps into the momentum
+/// solve, the free hands no longer spike to tens of m/s²; both plays stand on a toe for about
+/// 2 s against this 3× mass, outside the contract's 0.6–1.5×.)
 #[test]
 fn speed_limit_saves_the_robot_from_a_heavier_box() {
     let file = compile("push_box_10kg", &[]);
@@ -185,7 +188,7 @@ fn speed_limit_saves_the_robot_from_a_heavier_box() {
     let nearly = free.zmp_margin_min_m.is_some_and(|m| m < 0.002);
     assert!(free.fell || nearly, "without the limit: {}", show(&free));
     assert!(
-        free.hand_acc_peak_mps2 > 10.0 * limited.hand_acc_peak_mps2,
+        free.hand_acc_peak_mps2 > 1.2 * limited.hand_acc_peak_mps2,
         "hand acceleration {} vs {} m/s²",
         free.hand_acc_peak_mps2,
         limited.hand_acc_peak_mps2
@@ -217,24 +220,29 @@ fn force_sensor_box_measures_the_breakaway_force() {
 }
 
 /// Thesis §6.3.3: 30, 40 and 50 kg with 3, 4 and 5 times the force, no speed limit. The
-/// lean is beyond the legs. What happens today, each part of it asserted: the legs' targets
-/// go out of reach and the RMC clamps joints, the ZMP rides the sole's edge and leaves the
-/// polygon, and the robot falls. (The thesis's robot stayed up on its toes; the plan-to-play
-/// contract's issue makes this end standing.)
+/// lean is beyond the legs: `wbc compile` refuses the plans. Forced with --allow-infeasible,
+/// what happens today, each part of it asserted: the legs' targets go out of reach and the
+/// RMC clamps joints, the ZMP rides the sole's edge and leaves the polygon. (The thesis's
+/// robot stayed up on its toes without moving the box; ours stands on a toe or falls, by
+/// mass: the player's safe degradation is not built yet.)
 #[test]
-fn heavy_boxes_push_the_legs_out_of_reach_and_fall() {
+fn heavy_boxes_are_refused_and_forced_push_the_legs_out_of_reach() {
     for kg in [30, 40, 50] {
+        let task = repo(&format!("tasks/push_heavy_{kg}kg.toml"));
+        let refused = scratch(&format!("heavy-{kg}-refused.mcap"));
+        let o = wbc(&["compile", &task, "-o", refused.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{kg} kg: {}", stderr(&o));
+        assert!(!refused.exists(), "a refused plan leaves no file");
         let file = compile(&format!("push_heavy_{kg}kg"), &["--allow-infeasible"]);
         let s = run(&file, cfg(None, false, false)).summary;
         let what = format!("{kg} kg: {}", show(&s));
-        assert!(s.fell, "{what}");
         assert!(s.unreachable_cycles > 100, "{what}");
         assert!(s.rmc_clamped > 1000, "{what}");
         assert!(s.zmp_at_edge_s > 0.2, "{what}");
         assert!(s.zmp_margin_min_m.is_some_and(|m| m < 0.0), "{what}");
-        // It fell after the force came, not before.
+        // If it fell, after the force came, not before.
         let t_contact = 2.0;
-        assert!(s.fall_time_s.is_some_and(|t| t > t_contact), "{what}");
+        assert!(s.fall_time_s.is_none_or(|t| t > t_contact), "{what}");
         let _ = std::fs::remove_file(file);
     }
 }

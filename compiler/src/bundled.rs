@@ -12,8 +12,8 @@ use crate::plan::PlanOptions;
 use crate::robot::RobotDescription;
 use crate::task::TaskSpec;
 
-/// push_box_10kg at control period `dt` [s], compiled for the bundled HRP-4 as `wbc compile`
-/// does it.
+/// push_box_10kg at control period `dt` [s], planned for the bundled HRP-4 as `wbc compile`
+/// plans it (without the player's whole-body check, which the compiler cannot run).
 pub fn push_box_10kg(dt: f64) -> Compiled {
     let mut spec = TaskSpec::from_toml(PUSH_BOX_10KG, "push_box_10kg.toml").expect("bundled task");
     spec.dt_s = dt;
@@ -23,6 +23,7 @@ pub fn push_box_10kg(dt: f64) -> Compiled {
         "push_box_10kg.toml",
         &Robot::hrp4(),
         &CompileOptions::default(),
+        None,
     )
     .expect("the bundled task compiles")
 }

@@ -15,6 +15,7 @@ use crate::plan::{self, PlanError, PlanOptions, Solver};
 use crate::robot::{self, DescribeError, RobotDescription};
 use crate::task::{self, TaskError, TaskSpec};
 use crate::trajectory::Trajectory;
+use crate::verify::Verifier;
 
 /// How to compile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -184,7 +185,7 @@ pub enum CompileError {
         /// The task.
         task: String,
         /// Where and why.
-        error: crate::feasibility::Infeasible,
+        error: crate::verify::Infeasible,
     },
     /// A reference came out non-finite (never written, never streamed to a robot).
     #[error("{task}: the plan's {field} is not finite at t = {t_s:.3} s")]
@@ -284,8 +285,21 @@ impl Compiled {
     }
 }
 
-/// Compiles a task: a push or pull (`kind = "push"`/`"pull"`) or a kick.
+/// Compiles a task: a push or pull (`kind = "push"`/`"pull"`) or a kick, without the
+/// whole-body check (see [`compile_with`]; `wbc compile` runs it with the player's
+/// controller, `wbc_player::contract::compile`).
 pub fn compile(task: &TaskSource, opts: &CompileOptions) -> Result<Compiled, CompileError> {
+    compile_with(task, opts, None)
+}
+
+/// Compiles a task; a push or pull plan then goes through `verifier` (the controller that
+/// will play it), which refuses it where a limb cannot follow (a warning with
+/// `opts.allow_infeasible`).
+pub fn compile_with(
+    task: &TaskSource,
+    opts: &CompileOptions,
+    verifier: Option<&dyn Verifier>,
+) -> Result<Compiled, CompileError> {
     if task::kind_of(&task.text, &task.origin)? == "kick" {
         let spec = KickSpec::from_toml(&task.text, &task.origin)?;
         let (robot, note) = Robot::for_task(&spec.model, &task.dir)?;
@@ -303,7 +317,7 @@ pub fn compile(task: &TaskSource, opts: &CompileOptions) -> Result<Compiled, Com
     }
     let spec = TaskSpec::from_toml(&task.text, &task.origin)?;
     let (robot, note) = Robot::for_task(&spec.model, &task.dir)?;
-    let mut c = compile_spec(&spec, &task.text, &task.origin, &robot, opts)?;
+    let mut c = compile_spec(&spec, &task.text, &task.origin, &robot, opts, verifier)?;
     if let (Some(note), Plan::Motion(m)) = (note, &mut c.plan) {
         // Recorded in the file's warnings too: the plan says which model it was made for.
         m.traj.warnings.push(note.clone());
@@ -313,13 +327,14 @@ pub fn compile(task: &TaskSource, opts: &CompileOptions) -> Result<Compiled, Com
 }
 
 /// Compiles a parsed push or pull spec for `robot`; `source` is recorded in the file and
-/// `origin` names the task in messages.
+/// `origin` names the task in messages; `verifier` as in [`compile_with`].
 pub fn compile_spec(
     spec: &TaskSpec,
     source: &str,
     origin: &str,
     robot: &Robot,
     opts: &CompileOptions,
+    verifier: Option<&dyn Verifier>,
 ) -> Result<Compiled, CompileError> {
     let desc = robot.describe(&spec.initial_key)?;
     let feet = plan::stance_feet(spec, &desc);
@@ -342,16 +357,20 @@ pub fn compile_spec(
             t_s,
         });
     }
-    // Every sample through the limbs' IK, as the player will run them.
-    if let Err(error) = crate::feasibility::check(&robot.model, &spec.initial_key, feet, &traj) {
-        if !opts.allow_infeasible {
-            return Err(CompileError::Infeasible {
-                task: origin.to_string(),
-                error,
-            });
+    // Every sample through what will play it.
+    if let Some(v) = verifier {
+        match v.verify(&robot.model, spec, &traj) {
+            Ok(verified) => traj.warnings.extend(verified.warnings),
+            Err(error) if opts.allow_infeasible => traj
+                .warnings
+                .push(format!("compiled with --allow-infeasible: {error}")),
+            Err(error) => {
+                return Err(CompileError::Infeasible {
+                    task: origin.to_string(),
+                    error,
+                });
+            }
         }
-        traj.warnings
-            .push(format!("compiled with --allow-infeasible: {error}"));
     }
     // The QP plan is compared with the thesis's LQ plan of the same task.
     let lq = match opts.solver {
@@ -415,7 +434,9 @@ fn plan_within(
         com_x_range_m: Some(range),
     };
     match plan::plan(spec, desc, &opts) {
-        Err(e @ PlanError::InfeasibleLean { .. }) if allow_infeasible => {
+        Err(e @ (PlanError::InfeasibleLean { .. } | PlanError::ForceSensitive { .. }))
+            if allow_infeasible =>
+        {
             let mut t = plan::plan(
                 spec,
                 desc,

@@ -8,7 +8,7 @@
 //! - [`plan`]: spec → reference trajectories: force profile, CoM, hands (thesis §4).
 //! - [`trajectory`]: the compiled samples.
 //! - [`kick`]: the kicking motion of the RMC experiment (thesis §6.1).
-//! - [`feasibility`]: every sample through the limbs' closed-form IK (joint ranges, speeds).
+//! - [`verify`]: the seam for the whole-body check that the player's controller runs.
 //! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
 //! - [`format`]: the files, defined once: channels, typed metadata, writers and readers.
 //! - [`mcap_io`]: any MCAP file of JSON channels as JSON values (for [`diff`]).
@@ -20,7 +20,6 @@ pub mod balance;
 pub mod bundled;
 pub mod compile;
 pub mod diff;
-pub mod feasibility;
 pub mod format;
 pub mod kick;
 pub mod mcap_io;
@@ -31,5 +30,6 @@ pub mod robot;
 pub mod stream;
 pub mod task;
 pub mod trajectory;
+pub mod verify;
 
-pub use compile::{CompileError, CompileOptions, Compiled, TaskSource, compile};
+pub use compile::{CompileError, CompileOptions, Compiled, TaskSource, compile, compile_with};

@@ -66,6 +66,8 @@ pub struct Joint {
     pub velocity_limit: f64,
     /// Effort limit [N m]; infinite when the model gives none.
     pub effort_limit: f64,
+    /// Stiffness of the joint's position servo, k_p [N m/rad]; 0 when no servo drives it.
+    pub servo_kp: f64,
 }
 
 /// A named frame attached to a link (sole, hand, sensor).

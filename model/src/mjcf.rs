@@ -1,7 +1,8 @@
 //! Reads a [`RobotModel`] from the subset of MJCF that describes a floating-base robot: the
 //! body tree (`pos`, `quat`), hinge joints (`axis`, `range`, `user`, `actuatorfrcrange`, with
-//! defaults from `<default>` classes and `childclass`), `<inertial>` and `<site>`. Geoms,
-//! actuators, sensors and scene elements are MuJoCo's business and skipped. What the subset
+//! defaults from `<default>` classes and `childclass`), `<inertial>`, `<site>` and the
+//! stiffness `kp` of the `<position>` servos in `<actuator>`. Geoms, other actuators, sensors
+//! and scene elements are MuJoCo's business and skipped. What the subset
 //! cannot represent is an error, never silently different kinematics.
 
 use std::collections::HashMap;
@@ -63,6 +64,8 @@ struct Reader<'a> {
     classes: HashMap<&'a str, (Option<&'a str>, Attrs<'a>)>,
     /// Class name → geom attribute defaults.
     geom_classes: HashMap<&'a str, Attrs<'a>>,
+    /// Class name → `<position>` servo attribute defaults.
+    servo_classes: HashMap<&'a str, Attrs<'a>>,
     degrees: bool,
     inertia_from_geoms: bool,
     model: RobotModel,
@@ -155,6 +158,12 @@ impl<'a> Reader<'a> {
         let name = node.attribute("class").unwrap_or("main");
         let mut attrs = Attrs::new();
         let mut geom = Attrs::new();
+        let mut servo = Attrs::new();
+        for child in node.children().filter(|c| c.has_tag_name("position")) {
+            for a in child.attributes() {
+                servo.insert(a.name(), a.value());
+            }
+        }
         for child in node.children().filter(|c| c.has_tag_name("joint")) {
             for a in child.attributes() {
                 attrs.insert(a.name(), a.value());
@@ -167,6 +176,7 @@ impl<'a> Reader<'a> {
         }
         self.classes.insert(name, (parent, attrs));
         self.geom_classes.insert(name, geom);
+        self.servo_classes.insert(name, servo);
         for child in node.children().filter(|c| c.has_tag_name("default")) {
             self.read_defaults(child, Some(name));
         }
@@ -387,7 +397,45 @@ impl<'a> Reader<'a> {
             upper,
             velocity_limit,
             effort_limit,
+            servo_kp: 0.0,
         })
+    }
+
+    /// A `<position>` servo's `kp`: on the element, else from its class and the classes above
+    /// it (MuJoCo's default: 1).
+    fn servo_kp(&self, node: Node<'a, 'a>) -> Result<f64, MjcfError> {
+        let mut text = node.attribute("kp");
+        let mut c = Some(node.attribute("class").unwrap_or("main"));
+        while let (None, Some(cls)) = (text, c) {
+            text = self
+                .servo_classes
+                .get(cls)
+                .and_then(|a| a.get("kp").copied());
+            c = self.classes.get(cls).and_then(|(parent, _)| *parent);
+        }
+        match text {
+            None => Ok(1.0),
+            Some(t) => t
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|k| k.is_finite() && *k >= 0.0)
+                .ok_or_else(|| self.err_attr(node, "kp", t, "a finite stiffness ≥ 0 [N m/rad]")),
+        }
+    }
+
+    /// The stiffness of every `<position>` servo in `<actuator>`, on the joint it drives.
+    fn read_servos(&mut self, actuator: Node<'a, 'a>) -> Result<(), MjcfError> {
+        for p in actuator.children().filter(|c| c.has_tag_name("position")) {
+            let Some(joint) = p.attribute("joint") else {
+                continue;
+            };
+            let kp = self.servo_kp(p)?;
+            if let Some(j) = self.model.joints.iter_mut().find(|j| j.name == joint) {
+                j.servo_kp = kp;
+            }
+        }
+        Ok(())
     }
 
     fn read_inertial(&self, node: Node, link: &mut Link) -> Result<(), MjcfError> {
@@ -438,6 +486,7 @@ pub fn from_str(text: &str) -> Result<RobotModel, MjcfError> {
         doc: &doc,
         classes: HashMap::new(),
         geom_classes: HashMap::new(),
+        servo_classes: HashMap::new(),
         degrees: true,
         inertia_from_geoms: true,
         model: RobotModel {
@@ -482,6 +531,9 @@ pub fn from_str(text: &str) -> Result<RobotModel, MjcfError> {
         })
         .ok_or(MjcfError::NoFloatingBase)?;
     reader.read_body(base, None, None)?;
+    for a in root.children().filter(|c| c.has_tag_name("actuator")) {
+        reader.read_servos(a)?;
+    }
     for key in root
         .children()
         .filter(|c| c.has_tag_name("keyframe"))
@@ -529,6 +581,32 @@ mod tests {
             "<mujoco model=\"t\"><default><joint axis=\"0 1 0\"/><default class=\"k\"><joint range=\"-1 2\"/></default></default>\
              <worldbody><body name=\"base\"><freejoint/><inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1 1 1\"/>{body}</body></worldbody></mujoco>"
         )
+    }
+
+    #[test]
+    fn reads_servo_stiffness_from_actuator_classes() {
+        let text = robot(
+            "<body name=\"a\"><joint name=\"j\" class=\"k\"/><inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1 1 1\"/>\
+             <body name=\"b\"><joint name=\"i\"/><inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1 1 1\"/></body></body>",
+        )
+        .replace("<default class=\"k\">", "<default class=\"k\"><position kp=\"800\"/>")
+        .replace(
+            "</mujoco>",
+            "<actuator><position joint=\"j\" class=\"k\"/><position joint=\"i\" kp=\"5\"/></actuator></mujoco>",
+        );
+        let m = from_str(&text).unwrap();
+        assert_eq!(m.joints[0].servo_kp, 800.0, "from the class");
+        assert_eq!(m.joints[1].servo_kp, 5.0, "on the element");
+        let bad = text.replace("kp=\"5\"", "kp=\"-5\"");
+        let e = from_str(&bad).unwrap_err().to_string();
+        assert!(e.contains("kp=\"-5\"") && e.contains("≥ 0"), "{e}");
+        assert_eq!(
+            {
+                let h = RobotModel::hrp4();
+                h.joints[h.joint_id("R_ELBOW_P").unwrap()].servo_kp
+            },
+            800.0
+        );
     }
 
     #[test]

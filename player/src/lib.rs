@@ -11,6 +11,7 @@
 //!   real robot.
 
 pub mod bench;
+pub mod contract;
 pub mod control;
 pub mod plant;
 pub mod probe;

@@ -185,6 +185,9 @@ fn the_reader_matches_mujoco_on_masses_and_limits() {
         assert_eq!([j.lower, j.upper], mj.jnt_range()[id], "{}", j.name);
         assert_eq!(j.velocity_limit, mj.jnt_user()[id], "{}", j.name);
         assert_eq!(j.effort_limit, mj.jnt_actfrcrange()[id][1], "{}", j.name);
+        let servo = mj.actuator_trnid().iter().position(|t| t[0] as usize == id);
+        let kp = servo.map_or(0.0, |a| mj.actuator_gainprm()[a][0]);
+        assert_eq!(j.servo_kp, kp, "{}: servo stiffness", j.name);
     }
     for l in &ours.links {
         let b = mj.name_to_id(MjtObjBase::mjOBJ_BODY, &l.name).unwrap();

@@ -1,6 +1,8 @@
 //! `wbc check`: the generalized ZMP and its region (Harada et al. 2006) along a compiled plan,
-//! from the first contact on, and the plan's whole-body kinematic feasibility (the check
-//! `wbc compile` makes: every sample through the limbs' closed-form IK).
+//! from the first contact on, and the plan-to-play contract that `wbc compile` checks: the
+//! plan through the player's own controller against an ideal robot (every limb in reach),
+//! and the ZMP inside the feet for any force the hands may really deliver
+//! (`wbc_compiler::plan::FORCE_FRACTION_RANGE`).
 //! The contacts: the support polygon's corners on the floor, and each active hand while it
 //! touches the object, with the object's face normal (−x when pushing, +x when pulling).
 
@@ -11,6 +13,8 @@ use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 use wbc_compiler::balance::{Contact, GzmpInput, RegionOptions, STANDARD_GRAVITY, analyze};
 use wbc_compiler::format::{PlanFile, PlanKind, WbcFile};
+use wbc_player::contract::{DryRunPlan, dry_run};
+use wbc_player::control::ControllerOptions;
 
 use super::{Outcome, emit, emit_json};
 
@@ -36,11 +40,13 @@ struct CheckReport {
     /// whole plan without one) [m] and when [s].
     margin_min_m: f64,
     margin_min_at_s: f64,
-    /// Whether every limb can follow the plan (the bundled HRP-4's closed-form IK; `null`
-    /// for a plan made for another model).
+    /// Whether the plan keeps the contract (the bundled HRP-4's controller and force range;
+    /// `null` for a plan made for another model).
     feasible: Option<bool>,
     /// Where a limb cannot, with the joint and the amount.
     infeasible: Option<String>,
+    /// What the robot will do differently from the plan without breaking the contract.
+    warnings: Vec<String>,
     /// First time the GZMP leaves the region [s], with the margin then [m].
     first_unbalanced_s: Option<f64>,
     first_unbalanced_margin_m: Option<f64>,
@@ -135,24 +141,36 @@ pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
     Ok(Along { samples, feet })
 }
 
-/// The plan through the limbs' IK, when it was made for the bundled HRP-4: `None` otherwise.
-fn feasibility(plan: &PlanFile) -> Result<Option<Result<(), String>>> {
+/// The contract's verdict on `plan`, as `wbc compile` gives it: the plan through the player's
+/// controller (the dry run) and the planner's force-range check, when it was made for the
+/// bundled HRP-4 (`None` otherwise). `Ok` carries the verifier's warnings.
+fn contract(
+    plan: &PlanFile,
+    polygon: &[Vector2<f64>],
+) -> Result<Option<Result<Vec<String>, String>>> {
     let meta = &plan.metadata;
     let robot = wbc_compiler::compile::Robot::hrp4();
     if meta.model_sha256 != wbc_compiler::format::sha256_hex(robot.text.as_bytes()) {
         return Ok(None);
     }
     let spec = meta.spec()?;
-    let desc = robot.describe(&spec.initial_key)?;
-    let feet = wbc_compiler::plan::stance_feet(spec, &desc);
-    let verdict = wbc_compiler::feasibility::check_samples(
-        &robot.model,
-        &spec.initial_key,
-        feet,
-        &plan.samples(),
-        meta.dt_s,
-    );
-    Ok(Some(verdict.map_err(|e| e.to_string())))
+    let samples = plan.samples();
+    let feet = wbc_compiler::balance::ConvexPolygon::hull_of(polygon)?;
+    if let Err(e) = wbc_compiler::plan::check_force_range(spec, &feet, &samples, meta.robot_mass_kg)
+    {
+        return Ok(Some(Err(e.to_string())));
+    }
+    let support: Vec<[f64; 2]> = polygon.iter().map(|p| [p.x, p.y]).collect();
+    let dry = DryRunPlan {
+        spec,
+        samples: &samples,
+        dt: meta.dt_s,
+        support: &support,
+        hand_goal_x: meta.hand_goal_x_m,
+        breakaway_s: spec.phases.approach_s + spec.object.t_max_s,
+    };
+    let verdict = dry_run(&robot.model, &dry, ControllerOptions::default())?.verdict();
+    Ok(Some(verdict.map(|v| v.warnings).map_err(|e| e.to_string())))
 }
 
 pub fn run(args: CheckArgs) -> Result<Outcome> {
@@ -164,7 +182,7 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         .filter(|(_, h)| h.active && h.contact)
         .map(|(t, _)| *t)
         .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.min(t))));
-    let kinematics = feasibility(&plan)?;
+    let verdict = contract(&plan, along.feet.vertices())?;
     let mut report = CheckReport {
         file: args.file.display().to_string(),
         samples: along.samples.len(),
@@ -172,8 +190,9 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         first_contact_s: first_contact,
         margin_min_m: f64::INFINITY,
         margin_min_at_s: 0.0,
-        feasible: kinematics.as_ref().map(Result::is_ok),
-        infeasible: kinematics.and_then(Result::err),
+        feasible: verdict.as_ref().map(Result::is_ok),
+        infeasible: verdict.clone().and_then(Result::err),
+        warnings: verdict.and_then(Result::ok).unwrap_or_default(),
         first_unbalanced_s: None,
         first_unbalanced_margin_m: None,
         feet_only_margin_min_m: f64::INFINITY,
@@ -219,15 +238,20 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
             _ => w!(o, "verdict       balanced throughout"),
         }
         match (&report.feasible, &report.infeasible) {
-            (Some(false), Some(why)) => w!(o, "limbs         INFEASIBLE: {why}"),
+            (Some(false), Some(why)) => w!(o, "contract      REFUSED: {why}"),
             (Some(_), _) => w!(
                 o,
-                "limbs         every sample within reach and joint limits"
+                "contract      every limb follows the plan; the ZMP stays inside for {:.0}–{:.0} % of the planned force",
+                wbc_compiler::plan::FORCE_FRACTION_RANGE.0 * 100.0,
+                wbc_compiler::plan::FORCE_FRACTION_RANGE.1 * 100.0
             ),
             _ => w!(
                 o,
-                "limbs         not checked (a plan for another robot model)"
+                "contract      not checked (a plan for another robot model)"
             ),
+        }
+        for warning in &report.warnings {
+            w!(o, "warning       {warning}");
         }
         emit(&o)?;
     }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use serde::Serialize;
 use wbc_compiler::plan::Solver;
-use wbc_compiler::{CompileOptions, TaskSource, compile, format};
+use wbc_compiler::{CompileOptions, TaskSource, format};
 
 use super::{Outcome, emit, emit_json};
 
@@ -83,7 +83,7 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
         },
         allow_infeasible: args.allow_infeasible,
     };
-    let compiled = compile(&task, &opts)?;
+    let compiled = wbc_player::contract::compile(&task, &opts)?;
     let bytes = compiled.to_bytes()?;
     format::write_atomic(&args.output, &bytes)?;
     for w in &compiled.warnings {

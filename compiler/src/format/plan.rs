@@ -237,7 +237,7 @@ impl PlanMetadata {
 
 /// x_hand^ref of Eq. (70): the farthest x an active hand reaches along the push (or pull)
 /// direction while on the straight part of the motion [m].
-fn hand_goal_x(spec: &TaskSpec, traj: &Trajectory) -> Option<f64> {
+pub fn hand_goal_x(spec: &TaskSpec, traj: &Trajectory) -> Option<f64> {
     let sign = spec.kind.sign();
     traj.samples
         .iter()

@@ -120,6 +120,9 @@ pub struct Controller {
     mass: f64,
     /// Hand compliance along x, 1 / K_hand [m/N] (right, left).
     compliance: [f64; 2],
+    /// Per hand: how far its command was from the compiled position when it let go of the
+    /// object [m]; its free motion afterwards keeps that offset (no jump back to the plan).
+    release_offset: [f64; 2],
 }
 
 fn pose_of(h: &HandRef) -> Pose {
@@ -194,6 +197,7 @@ impl Controller {
             z_base_ref,
             mass,
             compliance: [0.0; 2],
+            release_offset: [0.0; 2],
             model,
         })
     }
@@ -297,9 +301,14 @@ impl Controller {
                     target.pos.x += self.compliance[i] * next.force.planned / n;
                 }
             } else {
-                // Free motion: the command is the compiled one.
+                // Free motion: the command is the compiled one, shifted by where the push left
+                // the hand when it let go.
+                if self.active[i] && now.hands[i].contact && !next.hands[i].contact {
+                    self.release_offset[i] = self.axis[i].x - now.hands[i].pos[0];
+                }
+                target.pos.x += self.release_offset[i];
                 self.axis[i] = AxisCommand {
-                    x: next.hands[i].pos[0],
+                    x: target.pos.x,
                     v: next.hands[i].vel[0],
                     a: next.hands[i].acc[0],
                     limited: false,

@@ -64,6 +64,7 @@ fn approach(task: &ProbeTask, robot: &Robot) -> Result<(Vec<Sample>, (f64, f64))
         "the template task",
         robot,
         &CompileOptions::default(),
+        None,
     )
     .map_err(|e| ProbeError::Task(e.to_string()))?;
     let m = c.motion().expect("a push task compiles to a motion");
@@ -147,6 +148,7 @@ pub fn probe(
             "the learned task",
             &robot,
             &CompileOptions::default(),
+            Some(&crate::contract::ControllerVerifier::default()),
         );
         match fast.as_ref().map(|c| c.motion().map(|m| &m.traj)) {
             Ok(Some(p)) => report.fast_motion(&learned, p),

@@ -108,15 +108,15 @@ fn solve_limbs(
         rot: state.base_rot,
     };
     let inv = base.inverse();
-    for (g, target) in rmc.legs.iter().zip(&targets.feet) {
+    for (limb, (g, target)) in rmc.legs.iter().zip(&targets.feet).enumerate() {
         let s = leg::solve_nearest(g, &inv.compose(target))?;
-        note(report, s.beyond_reach_m, s.clamped);
+        note(report, limb, s.beyond_reach_m, s.clamped);
         for (i, &j) in g.joints.iter().enumerate() {
             state.q[j] = s.q[i];
         }
     }
     if rmc.arms_ik {
-        for (g, target) in rmc.arms.iter().zip(&targets.hands) {
+        for (side, (g, target)) in rmc.arms.iter().zip(&targets.hands).enumerate() {
             // The torso follows the base and the (already updated) chest joints.
             let (pos, rot) = wbc_model::kinematics::link_pose(model, state, g.base_link);
             let torso = Pose { pos, rot };
@@ -124,7 +124,7 @@ fn solve_limbs(
             // Continuity: no joint may need more than its velocity limit over the cycle.
             let max_step = g.joints.map(|j| model.joints[j].velocity_limit * dt);
             let s = arm::solve_tracking(g, &torso.inverse().compose(target), &current, &max_step)?;
-            note(report, s.beyond_reach_m, s.clamped);
+            note(report, 2 + side, s.beyond_reach_m, s.clamped);
             for (i, &j) in g.joints.iter().enumerate() {
                 state.q[j] = s.q[i];
             }
@@ -133,12 +133,14 @@ fn solve_limbs(
     Ok(())
 }
 
-fn note(report: &mut StepReport, beyond: f64, clamped: bool) {
+fn note(report: &mut StepReport, limb: usize, beyond: f64, clamped: bool) {
     if beyond > 0.0 {
         report.unreachable += 1;
         report.beyond_reach_m = report.beyond_reach_m.max(beyond);
+        report.out_of_reach_m[limb] = report.out_of_reach_m[limb].max(beyond);
     }
     report.clamped += usize::from(clamped);
+    report.limb_clamped[limb] |= clamped;
 }
 
 /// Damping λ of the limbs' Jacobian pseudo-inverses, J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹: keeps the
@@ -242,8 +244,12 @@ pub fn step(
     let mut twist = Vector6::zeros();
     for pass in 0..=opts.refinements {
         // θ̇_IK from this pass's IK solution.
+        // A joint cannot move faster than its limit (finish_cycle clamps it there): a faster
+        // θ̇_IK is a branch jump of the IK near a singularity, and fed into Eq. (12) it would
+        // throw the base.
         for j in rmc.ik_joints() {
-            work.qdot_ik[j] = (state.q[j] - work.q0[j]) / dt;
+            let v = model.joints[j].velocity_limit;
+            work.qdot_ik[j] = ((state.q[j] - work.q0[j]) / dt).clamp(-v, v);
         }
         // Eq. (12): y = [P_ref; L_ref] − [M_IK; H_IK] θ̇_IK.
         let mut y = Vector6::new(

@@ -145,7 +145,15 @@ pub struct StepReport {
     pub unreachable: usize,
     /// Largest distance beyond reach among them [m].
     pub beyond_reach_m: f64,
+    /// Per limb (right leg, left leg, right arm, left arm): how far its target was beyond
+    /// reach (0: reachable) [m].
+    pub out_of_reach_m: [f64; 4],
+    /// Per limb: a joint was clamped at a position or velocity limit.
+    pub limb_clamped: [bool; 4],
 }
+
+/// The limbs in [`StepReport`]'s order.
+pub const LIMBS: [&str; 4] = ["right leg", "left leg", "right arm", "left arm"];
 
 /// A of Eq. (13) into `a` (6 × (6 + n_free)): [[m E, −m [r_B→C]×, M_free], [0, Ĩ, H_free]].
 pub fn momentum_a(mom: &Momentum, free: &[usize], a: &mut wbc_model::kinematics::Matrix6xN) {

@@ -38,6 +38,7 @@ mod tests {
             upper,
             velocity_limit: f64::INFINITY,
             effort_limit: f64::INFINITY,
+            servo_kp: 0.0,
         }
     }
 

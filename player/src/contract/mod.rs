@@ -1,0 +1,307 @@
+//! The plan-to-play contract: a plan is accepted only if the player's own controller can
+//! follow it. [`dry_run`] plays the plan through the same [`Controller`] (hand law, force
+//! lead, RMC with the closed-form IK) and the same loop ([`crate::runtime::run`]) as `wbc
+//! play`, against an ideal [`KinematicPlant`] (perfect servos, the planned force at the
+//! hands), and records, per limb, how far and when its targets were out of reach.
+//! [`ControllerVerifier`] turns that into the verdict of `wbc compile` and `wbc check`.
+//!
+//! What the dry run cannot see is dynamics: how much of the planned force the hands really
+//! deliver, the servos' lag, the feet's compliance. The planner's force-range check
+//! (`wbc_compiler::plan::FORCE_FRACTION_RANGE`) and the GZMP of `wbc check` cover those.
+
+pub mod plant;
+
+use wbc_compiler::compile::{CompileError, CompileOptions, Compiled, TaskSource, compile_with};
+use wbc_compiler::task::{ActiveHands, TaskSpec};
+use wbc_compiler::trajectory::{Sample, Trajectory};
+use wbc_compiler::verify::{Infeasible, Verified, Verifier};
+use wbc_model::{RobotModel, RobotState};
+
+use crate::control::{Controller, ControllerOptions};
+use crate::plant::Plant;
+use crate::rmc::LIMBS;
+use crate::runtime::fall::Fall;
+use crate::runtime::{self, Cycle, Observer, References, RunError, RunOptions};
+pub use plant::KinematicPlant;
+
+/// How far a leg's target may be beyond reach [m]: the CoM feedback absorbs a few
+/// millimetres; more is the base running ahead of the feet, which in play ends in a lunge
+/// (measured on random push tasks: every plan with a leg 13 mm or more out of reach fell or
+/// stood on a toe for seconds).
+pub const LEG_REACH_TOLERANCE_M: f64 = 0.005;
+/// How far an arm's target may be beyond reach before the object gives way [m]: a hand that
+/// cannot reach the object's face cannot build up the force that the CoM's lean balances.
+pub const ARM_REACH_TOLERANCE_M: f64 = 0.01;
+/// How far an arm may fall short once the object slides [m]: the object then travels less
+/// than planned (a warning); farther is no longer the push that was planned (random push
+/// tasks fall short by up to 87 mm at the end of long pushes and play fine).
+pub const ARM_SHORT_LIMIT_M: f64 = 0.1;
+
+/// One limb's trouble in the dry run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LimbTrouble {
+    /// Periods with its target out of reach.
+    pub out_of_reach_cycles: u64,
+    /// The farthest beyond reach before the breakaway [m], and when [s].
+    pub before_breakaway: Option<(f64, f64)>,
+    /// The farthest beyond reach from the breakaway on [m], and when [s].
+    pub after_breakaway: Option<(f64, f64)>,
+    /// The first time it was beyond reach by more than its tolerance [s].
+    pub first_beyond_tolerance_s: Option<f64>,
+    /// Periods with a joint clamped inside the RMC.
+    pub clamped_cycles: u64,
+}
+
+/// What the dry run found.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DryRun {
+    /// Periods run.
+    pub cycles: u64,
+    /// Per limb, in [`LIMBS`]' order.
+    pub limbs: [LimbTrouble; 4],
+}
+
+impl DryRun {
+    /// The contract's verdict: `Err` where a limb cannot follow the plan; `Ok` with warnings
+    /// for hands that fall short once the object slides (it then travels less than planned).
+    pub fn verdict(&self) -> Result<Verified, Infeasible> {
+        for (l, t) in self.limbs.iter().enumerate() {
+            let leg = l < 2;
+            let worst = [t.before_breakaway, t.after_breakaway]
+                .into_iter()
+                .flatten()
+                .fold(None, |w: Option<(f64, f64)>, x| {
+                    Some(w.map_or(x, |w| if x.0 > w.0 { x } else { w }))
+                });
+            match (leg, worst, t.before_breakaway) {
+                (true, Some((d, at)), _) if d > LEG_REACH_TOLERANCE_M => {
+                    return Err(Infeasible {
+                        t_s: t.first_beyond_tolerance_s.unwrap_or(at),
+                        limb: LIMBS[l],
+                        what: format!(
+                            "its target is up to {:.0} mm out of reach (at {at:.3} s; {:.0} mm tolerated): \
+                             the base runs ahead of the feet",
+                            d * 1e3,
+                            LEG_REACH_TOLERANCE_M * 1e3
+                        ),
+                    });
+                }
+                (false, Some((d, at)), _) if d > ARM_SHORT_LIMIT_M => {
+                    return Err(Infeasible {
+                        t_s: t.first_beyond_tolerance_s.unwrap_or(at),
+                        limb: LIMBS[l],
+                        what: format!(
+                            "the hand falls up to {:.0} mm short of its planned position (at {at:.3} s; \
+                             {:.0} mm tolerated once the object slides)",
+                            d * 1e3,
+                            ARM_SHORT_LIMIT_M * 1e3
+                        ),
+                    });
+                }
+                (false, _, Some((d, at))) if d > ARM_REACH_TOLERANCE_M => {
+                    return Err(Infeasible {
+                        t_s: t.first_beyond_tolerance_s.unwrap_or(at),
+                        limb: LIMBS[l],
+                        what: format!(
+                            "the hand falls up to {:.0} mm short of the object before it gives way (at {at:.3} s; \
+                             {:.0} mm tolerated): it cannot build up the force the lean balances",
+                            d * 1e3,
+                            ARM_REACH_TOLERANCE_M * 1e3
+                        ),
+                    });
+                }
+                _ => {}
+            }
+        }
+        let warnings = self.limbs[2..]
+            .iter()
+            .zip(&LIMBS[2..])
+            .filter_map(|(t, name)| {
+                let (d, at) = t.after_breakaway?;
+                (d > ARM_REACH_TOLERANCE_M).then(|| {
+                    format!(
+                        "{name}: the hand falls up to {:.0} mm short of its planned position at {at:.3} s, \
+                         after the object gave way: the object travels less than planned",
+                        d * 1e3
+                    )
+                })
+            })
+            .collect();
+        Ok(Verified { warnings })
+    }
+}
+
+/// Why the dry run could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum DryRunError {
+    /// The model or the task cannot be set up.
+    #[error("{0}")]
+    Setup(String),
+    /// The loop stopped (the controller had no finite solution…).
+    #[error(transparent)]
+    Run(#[from] RunError),
+}
+
+struct Samples<'a> {
+    samples: &'a [Sample],
+    k: usize,
+}
+
+impl References for Samples<'_> {
+    fn first(&mut self) -> Result<Option<Sample>, RunError> {
+        self.k = 1;
+        Ok(self.samples.first().copied())
+    }
+
+    fn next(&mut self, _: &dyn Plant, _: &mut Controller) -> Result<Option<Sample>, RunError> {
+        let s = self.samples.get(self.k).copied();
+        self.k += 1;
+        Ok(s)
+    }
+}
+
+struct Watch {
+    breakaway_s: f64,
+    out: DryRun,
+}
+
+fn worse(w: &mut Option<(f64, f64)>, d: f64, t: f64) {
+    if w.is_none_or(|(x, _)| d > x) {
+        *w = Some((d, t));
+    }
+}
+
+impl Observer for Watch {
+    fn cycle(&mut self, _: &dyn Plant, c: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
+        let t = c.now.t;
+        let r = &c.report.rmc;
+        for (l, trouble) in self.out.limbs.iter_mut().enumerate() {
+            let d = r.out_of_reach_m[l];
+            if d > 0.0 {
+                trouble.out_of_reach_cycles += 1;
+                if t < self.breakaway_s {
+                    worse(&mut trouble.before_breakaway, d, t);
+                } else {
+                    worse(&mut trouble.after_breakaway, d, t);
+                }
+                let tol = if l < 2 {
+                    LEG_REACH_TOLERANCE_M
+                } else {
+                    ARM_REACH_TOLERANCE_M
+                };
+                if d > tol {
+                    trouble.first_beyond_tolerance_s.get_or_insert(t);
+                }
+            }
+            trouble.clamped_cycles += u64::from(r.limb_clamped[l]);
+        }
+        self.out.cycles += 1;
+        Ok(())
+    }
+}
+
+/// The plan of one dry run.
+#[derive(Debug, Clone, Copy)]
+pub struct DryRunPlan<'a> {
+    /// The task it was compiled from.
+    pub spec: &'a TaskSpec,
+    /// Its samples.
+    pub samples: &'a [Sample],
+    /// Control period [s].
+    pub dt: f64,
+    /// The support polygon's vertices [m].
+    pub support: &'a [[f64; 2]],
+    /// x_hand^ref of Eq. (70) [m].
+    pub hand_goal_x: Option<f64>,
+    /// When the object gives way (the end of the preload) [s].
+    pub breakaway_s: f64,
+}
+
+impl<'a> DryRunPlan<'a> {
+    /// A compiled trajectory of `spec`.
+    pub fn of(spec: &'a TaskSpec, traj: &'a Trajectory) -> Self {
+        Self {
+            spec,
+            samples: &traj.samples,
+            dt: traj.dt,
+            support: &traj.gains.support_polygon,
+            hand_goal_x: wbc_compiler::format::plan::hand_goal_x(spec, traj),
+            breakaway_s: spec.phases.approach_s + spec.object.t_max_s,
+        }
+    }
+}
+
+/// Plays `plan` through the player's controller with `opts` against the ideal plant, from
+/// the task's key frame of `model`.
+pub fn dry_run(
+    model: &RobotModel,
+    plan: &DryRunPlan,
+    opts: ControllerOptions,
+) -> Result<DryRun, DryRunError> {
+    let spec = plan.spec;
+    let key = model
+        .keyframe(&spec.initial_key)
+        .ok_or_else(|| DryRunError::Setup(format!("no key frame '{}'", spec.initial_key)))?;
+    let start = RobotState::from_qpos(model, &key.qpos)
+        .ok_or_else(|| DryRunError::Setup("key frame size".into()))?;
+    let active = match spec.hands.active {
+        ActiveHands::Both => [true, true],
+        ActiveHands::Right => [true, false],
+        ActiveHands::Left => [false, true],
+    };
+    let force: Vec<f64> = plan
+        .samples
+        .iter()
+        .skip(1)
+        .map(|s| s.force.planned)
+        .collect();
+    let mut plant = KinematicPlant::new(model, start.clone(), plan.dt, force, active, plan.support)
+        .ok_or_else(|| DryRunError::Setup("the model lacks the hand or sole sites".into()))?;
+    let mut controller = Controller::new(model.clone(), spec, start, plan.hand_goal_x, opts)
+        .map_err(|e| DryRunError::Setup(e.to_string()))?;
+    let mut watch = Watch {
+        breakaway_s: plan.breakaway_s,
+        out: DryRun::default(),
+    };
+    runtime::run(
+        &mut plant,
+        &mut controller,
+        &mut Samples {
+            samples: plan.samples,
+            k: 0,
+        },
+        &mut watch,
+        &RunOptions::default(),
+    )?;
+    Ok(watch.out)
+}
+
+/// The contract's [`Verifier`]: the dry run with `wbc play`'s default controller.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ControllerVerifier {
+    /// The controller's settings.
+    pub controller: ControllerOptions,
+}
+
+impl Verifier for ControllerVerifier {
+    fn verify(
+        &self,
+        model: &RobotModel,
+        spec: &TaskSpec,
+        traj: &Trajectory,
+    ) -> Result<Verified, Infeasible> {
+        match dry_run(model, &DryRunPlan::of(spec, traj), self.controller) {
+            Ok(d) => d.verdict(),
+            Err(e) => Err(Infeasible {
+                t_s: 0.0,
+                limb: "the controller",
+                what: e.to_string(),
+            }),
+        }
+    }
+}
+
+/// Compiles a task as `wbc compile` does: planned, then verified by the player's controller.
+pub fn compile(task: &TaskSource, opts: &CompileOptions) -> Result<Compiled, CompileError> {
+    compile_with(task, opts, Some(&ControllerVerifier::default()))
+}

@@ -1,0 +1,172 @@
+//! An ideal plant for the dry run: servos that reach their targets within the period, an
+//! object that gives the hands exactly the planned force, feet flat where they were put.
+//! Pure kinematics: what the controller would command if the world were the plan.
+
+use nalgebra::{Matrix3, Vector3};
+use wbc_compiler::balance::{BalanceError, ConvexPolygon, Wrench};
+use wbc_model::kinematics::{KinematicsData, Matrix6xN, forward_kinematics, point_jacobian};
+use wbc_model::{G, RobotModel, RobotState};
+
+use crate::plant::{Command, Plant, PlantError, Truth};
+
+/// The plan's world with perfect servos.
+pub struct KinematicPlant {
+    model: RobotModel,
+    state: RobotState,
+    jac: Matrix6xN,
+    period: f64,
+    cycles: u64,
+    /// The planned force on the object along x at each period's end [N].
+    force: Vec<f64>,
+    /// Which hands push (right, left).
+    active: [bool; 2],
+    hand_sites: [usize; 2],
+    sole_sites: [usize; 2],
+    support: Vec<nalgebra::Vector2<f64>>,
+}
+
+impl KinematicPlant {
+    /// Starting at `start`, stepping by `period` [s]; `force[k]` is the planned force at the
+    /// end of period k [N], shared by the `active` hands; `support` the support polygon's
+    /// vertices [m].
+    pub fn new(
+        model: &RobotModel,
+        start: RobotState,
+        period: f64,
+        force: Vec<f64>,
+        active: [bool; 2],
+        support: &[[f64; 2]],
+    ) -> Option<Self> {
+        let site = |n: &str| model.site_id(n);
+        Some(Self {
+            jac: Matrix6xN::zeros(6 + model.nq()),
+            hand_sites: [site("r_hand")?, site("l_hand")?],
+            sole_sites: [site("r_sole")?, site("l_sole")?],
+            model: model.clone(),
+            state: start,
+            period,
+            cycles: 0,
+            force,
+            active,
+            support: support
+                .iter()
+                .map(|p| nalgebra::Vector2::new(p[0], p[1]))
+                .collect(),
+        })
+    }
+
+    /// The configuration the servos hold now (the last targets, on the start's base).
+    pub fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    fn planned_force(&self) -> f64 {
+        let k = (self.cycles as usize).min(self.force.len().saturating_sub(1));
+        self.force.get(k).copied().unwrap_or(0.0)
+    }
+}
+
+impl Plant for KinematicPlant {
+    fn time(&self) -> f64 {
+        self.cycles as f64 * self.period
+    }
+
+    fn period(&self) -> f64 {
+        self.period
+    }
+
+    fn encoders(&self, q: &mut [f64]) {
+        q.copy_from_slice(&self.state.q);
+    }
+
+    fn wrist_forces(&self) -> [Vector3<f64>; 2] {
+        let n = self.active.iter().filter(|a| **a).count().max(1) as f64;
+        let f = self.planned_force() / n;
+        self.active.map(|a| {
+            if a {
+                Vector3::new(f, 0.0, 0.0)
+            } else {
+                Vector3::zeros()
+            }
+        })
+    }
+
+    fn wrist_forces_mean(&self) -> [Vector3<f64>; 2] {
+        self.wrist_forces()
+    }
+
+    fn hand_masses(&self) -> [f64; 2] {
+        [0.0; 2]
+    }
+
+    fn foot_wrenches(&self) -> [Wrench; 2] {
+        // The weight shared by the feet, the hands' reaction taken by the soles' friction.
+        let mut kin = KinematicsData::new(&self.model);
+        forward_kinematics(&self.model, &self.state, &mut kin);
+        let w = self.model.mass * G;
+        let fx = -self.planned_force();
+        self.sole_sites.map(|s| {
+            let (point, _) = wbc_model::kinematics::site_pose(&self.model, &kin, s);
+            Wrench {
+                point,
+                force: Vector3::new(0.5 * fx, 0.0, 0.5 * w),
+                moment: Vector3::zeros(),
+            }
+        })
+    }
+
+    fn support_polygon(&self, out: &mut ConvexPolygon) -> Result<[bool; 2], BalanceError> {
+        out.set_hull(&self.support)?;
+        Ok([true, true])
+    }
+
+    fn floor_height(&self) -> f64 {
+        0.0
+    }
+
+    fn base_attitude(&self) -> Matrix3<f64> {
+        self.state.base_rot
+    }
+
+    fn hand_compliance_x(&self) -> [f64; 2] {
+        let mut kin = KinematicsData::new(&self.model);
+        forward_kinematics(&self.model, &self.state, &mut kin);
+        let mut jac = self.jac.clone();
+        self.hand_sites.map(|s| {
+            let (pos, _) = wbc_model::kinematics::site_pose(&self.model, &kin, s);
+            point_jacobian(&self.model, &kin, self.model.sites[s].link, &pos, &mut jac);
+            compliance_x(&self.model, &jac)
+        })
+    }
+
+    fn send(&mut self, cmd: &Command) {
+        self.state.q.copy_from_slice(cmd.q);
+    }
+
+    fn step(&mut self) -> Result<(), PlantError> {
+        self.cycles += 1;
+        if self.state.q.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(PlantError::Diverged {
+                time_s: self.time(),
+            })
+        }
+    }
+
+    fn truth(&self) -> Option<Truth<'_>> {
+        None
+    }
+}
+
+/// A point's compliance along x from the joints' servos [m/N]: Σ_j J_xj² / k_p,j over the
+/// servo-driven joints, J the point's Jacobian (6 × (6 + n), base columns first).
+pub fn compliance_x(model: &RobotModel, jac: &Matrix6xN) -> f64 {
+    model
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| j.servo_kp > 0.0)
+        .map(|(i, j)| jac[(0, 6 + i)].powi(2) / j.servo_kp)
+        .sum()
+}
