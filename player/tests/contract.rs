@@ -84,3 +84,32 @@ fn plans_the_arms_cannot_follow_are_refused_with_the_limb_and_time() {
     );
     assert!(v.is_err(), "{v:?}");
 }
+
+/// Issue 21's cases, refused with the reason: a contact 1.5 m ahead (it compiled, checked and
+/// fell at 1.39 s), and 15 kg / μ 0.4 / hands at 1.10 m (it fell at 5.56 s).
+#[test]
+fn the_issues_falling_plans_are_refused_with_the_reason() {
+    let base = std::fs::read_to_string(repo("tasks/push_box_10kg.toml")).unwrap();
+    let far = base.replace("contact_x_m = 0.40", "contact_x_m = 1.5");
+    let e = contract::compile(
+        &TaskSource::from_text(far, "far.toml", &repo("tasks")),
+        &CompileOptions::default(),
+    )
+    .expect_err("1.5 m is beyond the arms")
+    .to_string();
+    assert!(
+        e.contains("right arm at") && e.contains("before it gives way"),
+        "{e}"
+    );
+    let heavy = base
+        .replace("mass_kg = 10.0", "mass_kg = 15.0")
+        .replace("friction = 0.3", "friction = 0.4")
+        .replace("height_m = 1.23", "height_m = 1.10");
+    let e = contract::compile(
+        &TaskSource::from_text(heavy, "k15.toml", &repo("tasks")),
+        &CompileOptions::default(),
+    )
+    .expect_err("the lean is more than the feet hold for 40 % of the force")
+    .to_string();
+    assert!(e.contains("40 %") && e.contains("the ZMP moves"), "{e}");
+}

@@ -86,18 +86,6 @@ impl DryRun {
                         ),
                     });
                 }
-                (false, Some((d, at)), _) if d > ARM_SHORT_LIMIT_M => {
-                    return Err(Infeasible {
-                        t_s: t.first_beyond_tolerance_s.unwrap_or(at),
-                        limb: LIMBS[l],
-                        what: format!(
-                            "the hand falls up to {:.0} mm short of its planned position (at {at:.3} s; \
-                             {:.0} mm tolerated once the object slides)",
-                            d * 1e3,
-                            ARM_SHORT_LIMIT_M * 1e3
-                        ),
-                    });
-                }
                 (false, _, Some((d, at))) if d > ARM_REACH_TOLERANCE_M => {
                     return Err(Infeasible {
                         t_s: t.first_beyond_tolerance_s.unwrap_or(at),
@@ -107,6 +95,18 @@ impl DryRun {
                              {:.0} mm tolerated): it cannot build up the force the lean balances",
                             d * 1e3,
                             ARM_REACH_TOLERANCE_M * 1e3
+                        ),
+                    });
+                }
+                (false, Some((d, at)), _) if d > ARM_SHORT_LIMIT_M => {
+                    return Err(Infeasible {
+                        t_s: t.first_beyond_tolerance_s.unwrap_or(at),
+                        limb: LIMBS[l],
+                        what: format!(
+                            "the hand falls up to {:.0} mm short of its planned position (at {at:.3} s; \
+                             {:.0} mm tolerated once the object slides)",
+                            d * 1e3,
+                            ARM_SHORT_LIMIT_M * 1e3
                         ),
                     });
                 }
