@@ -161,14 +161,7 @@ fn contract(
         return Ok(Some(Err(e.to_string())));
     }
     let support: Vec<[f64; 2]> = polygon.iter().map(|p| [p.x, p.y]).collect();
-    let dry = DryRunPlan {
-        spec,
-        samples: &samples,
-        dt: meta.dt_s,
-        support: &support,
-        hand_goal_x: meta.hand_goal_x_m,
-        breakaway_s: spec.phases.approach_s + spec.object.t_max_s,
-    };
+    let dry = DryRunPlan::new(spec, &samples, meta.dt_s, &support, meta.hand_goal_x_m);
     let verdict = dry_run(&robot.model, &dry, ControllerOptions::default())?.verdict();
     Ok(Some(verdict.map(|v| v.warnings).map_err(|e| e.to_string())))
 }

@@ -218,16 +218,34 @@ pub struct DryRunPlan<'a> {
 }
 
 impl<'a> DryRunPlan<'a> {
-    /// A compiled trajectory of `spec`.
-    pub fn of(spec: &'a TaskSpec, traj: &'a Trajectory) -> Self {
+    /// The samples of a plan of `spec` (period `dt` [s], support polygon `support` [m],
+    /// x_hand^ref `hand_goal_x` [m]); the breakaway at the end of the task's preload.
+    pub fn new(
+        spec: &'a TaskSpec,
+        samples: &'a [Sample],
+        dt: f64,
+        support: &'a [[f64; 2]],
+        hand_goal_x: Option<f64>,
+    ) -> Self {
         Self {
             spec,
-            samples: &traj.samples,
-            dt: traj.dt,
-            support: &traj.gains.support_polygon,
-            hand_goal_x: wbc_compiler::format::plan::hand_goal_x(spec, traj),
+            samples,
+            dt,
+            support,
+            hand_goal_x,
             breakaway_s: spec.phases.approach_s + spec.object.t_max_s,
         }
+    }
+
+    /// A compiled trajectory of `spec`.
+    pub fn of(spec: &'a TaskSpec, traj: &'a Trajectory) -> Self {
+        Self::new(
+            spec,
+            &traj.samples,
+            traj.dt,
+            &traj.gains.support_polygon,
+            wbc_compiler::format::plan::hand_goal_x(spec, traj),
+        )
     }
 }
 
