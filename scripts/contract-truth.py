@@ -59,8 +59,9 @@ with ThreadPoolExecutor(2) as ex: rows=list(ex.map(one,range(N)))
 json.dump(rows,open(f"{out}/rows.json",'w'),indent=1)
 for x in rows:
     f=''.join(k[0].upper() if x[k]['fell'] else k[0] for k in ('matched','light','heavy') if x[k]['fell'] or (x[k]['edge'] or 0)>0.02)
-    print(f"{x['i']:2d} {'ACC' if x['compiled'] and x['checked'] else 'rej'} fell={f or '-':3s} "+' '.join(f"{k[0]}:{'F' if x[k]['fell'] else ''}e{x[k]['edge']:.2f}" for k in ('matched','light','heavy'))+' '+(x['compile_err'][-160:] if not x['compiled'] else ''))
+    print(f"{x['i']:2d} {'ACC' if x['compiled'] and x['checked'] else 'rej'} fell={f or '-':3s} "+' '.join(f"{k[0]}:abort@{x[k]['aborted']:.2f}" for k in ('matched','light','heavy') if x[k]['aborted'] is not None)+' '+' '.join(f"{k[0]}:{'F' if x[k]['fell'] else ''}e{x[k]['edge']:.2f}" for k in ('matched','light','heavy'))+' '+(x['compile_err'][-160:] if not x['compiled'] else ''))
 acc=[x for x in rows if x['compiled'] and x['checked']]; rej=[x for x in rows if not (x['compiled'] and x['checked'])]
 F=lambda x: any(x[k]['fell'] for k in ('matched','light','heavy'))
 E=lambda x: any((x[k]['edge'] or 0)>0.25 for k in ('matched','light','heavy'))
-print(f"accepted {len(acc)}/{len(rows)}; accepted that fell {sum(map(F,acc))}; accepted on a toe >0.25 s {sum(E(x) and not F(x) for x in acc)}; refused that play fine (no fall, no toe) {sum(not F(x) and not E(x) for x in rej)}/{len(rej)}; refused that do not fall {sum(not F(x) for x in rej)}/{len(rej)}")
+A=lambda x: any(x[k]['aborted'] is not None for k in ('matched','light','heavy'))
+print(f"accepted {len(acc)}/{len(rows)}; accepted that fell {sum(map(F,acc))}; accepted that aborted {sum(map(A,acc))}; refused that aborted {sum(map(A,rej))} (of which fell {sum(A(x) and F(x) for x in rej)}); accepted on a toe >0.25 s {sum(E(x) and not F(x) for x in acc)}; refused that play fine (no fall, no toe) {sum(not F(x) and not E(x) for x in rej)}/{len(rej)}; refused that do not fall {sum(not F(x) for x in rej)}/{len(rej)}")

@@ -30,7 +30,8 @@ done
 run push_box_10kg push_box_10kg
 run pull_fridge_door pull_fridge_door
 for m in 10 20 30 inf; do run "push_box_20kg_vs_${m}" push_box_20kg --object-mass "$m"; done
-run push_box_10kg_vs_30_no_limit push_box_10kg --object-mass 30 --no-speed-limit
-run push_box_10kg_vs_30_limit push_box_10kg --object-mass 30
+run push_box_10kg_vs_30_no_limit push_box_10kg --object-mass 30 --no-speed-limit --play-to-end
+run push_box_10kg_vs_30_limit push_box_10kg --object-mass 30 --play-to-end
 run push_force_sensor_10kg push_force_sensor_10kg --scene force_sensor
 for k in 30 40 50; do run "push_heavy_${k}kg" "push_heavy_${k}kg" --no-speed-limit; done
+for k in 30 40 50; do run "push_heavy_${k}kg" "push_heavy_${k}kg_to_end" --no-speed-limit --play-to-end; done

@@ -183,8 +183,13 @@ fn push_box_20kg_plan_against_other_boxes() {
 #[test]
 fn speed_limit_saves_the_robot_from_a_heavier_box() {
     let file = compile("push_box_10kg", &[]);
-    let free = run(&file, cfg(Some(ObjectMass::Kg(30.0)), false, false)).summary;
-    let limited = run(&file, cfg(Some(ObjectMass::Kg(30.0)), true, false)).summary;
+    // The thesis's comparison, played to the end (no guard).
+    let to_end = |speed_limit| PlayConfig {
+        play_to_end: true,
+        ..cfg(Some(ObjectMass::Kg(30.0)), speed_limit, false)
+    };
+    let free = run(&file, to_end(false)).summary;
+    let limited = run(&file, to_end(true)).summary;
     let nearly = free.zmp_margin_min_m.is_some_and(|m| m < 0.002);
     assert!(free.fell || nearly, "without the limit: {}", show(&free));
     assert!(
@@ -221,12 +226,13 @@ fn force_sensor_box_measures_the_breakaway_force() {
 
 /// Thesis §6.3.3: 30, 40 and 50 kg with 3, 4 and 5 times the force, no speed limit. The
 /// lean is beyond the legs: `wbc compile` refuses the plans. Forced with --allow-infeasible,
-/// what happens today, each part of it asserted: the legs' targets go out of reach and the
-/// RMC clamps joints, the ZMP rides the sole's edge and leaves the polygon. (The thesis's
-/// robot stayed up on its toes without moving the box; ours stands on a toe or falls, by
-/// mass: the player's safe degradation is not built yet.)
+/// they end like the thesis's robot (which stayed up without moving the box): the guard
+/// abandons the plan when the legs run out of reach or the ZMP rides the sole's edge, the
+/// robot lets go and stands up, the box has moved a few centimetres, and the summary says
+/// why. Played to the end instead (`--play-to-end`), the legs' targets go out of reach, the
+/// RMC clamps joints and the ZMP rides the sole's edge and leaves the polygon.
 #[test]
-fn heavy_boxes_are_refused_and_forced_push_the_legs_out_of_reach() {
+fn heavy_boxes_are_refused_and_forced_end_standing() {
     for kg in [30, 40, 50] {
         let task = repo(&format!("tasks/push_heavy_{kg}kg.toml"));
         let refused = scratch(&format!("heavy-{kg}-refused.mcap"));
@@ -236,15 +242,59 @@ fn heavy_boxes_are_refused_and_forced_push_the_legs_out_of_reach() {
         let file = compile(&format!("push_heavy_{kg}kg"), &["--allow-infeasible"]);
         let s = run(&file, cfg(None, false, false)).summary;
         let what = format!("{kg} kg: {}", show(&s));
-        assert!(s.unreachable_cycles > 100, "{what}");
-        assert!(s.rmc_clamped > 1000, "{what}");
-        assert!(s.zmp_at_edge_s > 0.2, "{what}");
-        assert!(s.zmp_margin_min_m.is_some_and(|m| m < 0.0), "{what}");
-        // If it fell, after the force came, not before.
-        let t_contact = 2.0;
-        assert!(s.fall_time_s.is_none_or(|t| t > t_contact), "{what}");
+        assert!(!s.fell, "{what}");
+        let t = s.aborted_at_s.expect("the guard abandons the plan");
+        assert!(t > 2.0 && t < 4.0, "{what}");
+        assert!(
+            s.abort_reason
+                .as_ref()
+                .is_some_and(|r| r.contains("legs") || r.contains("edge")),
+            "{what}"
+        );
+        assert!(s.object_displacement_m < 0.1, "{what}");
+        let to_end = run(
+            &file,
+            PlayConfig {
+                play_to_end: true,
+                ..cfg(None, false, false)
+            },
+        )
+        .summary;
+        let what = format!("{kg} kg to the end: {}", show(&to_end));
+        assert!(to_end.aborted_at_s.is_none(), "{what}");
+        assert!(to_end.unreachable_cycles > 100, "{what}");
+        assert!(to_end.rmc_clamped > 1000, "{what}");
+        assert!(to_end.zmp_at_edge_s > 0.2, "{what}");
+        assert!(to_end.zmp_margin_min_m.is_some_and(|m| m < 0.0), "{what}");
         let _ = std::fs::remove_file(file);
     }
+}
+
+/// `wbc play` of a plan the robot cannot follow: exit 1, the abort's time and reason in the
+/// summary and the text, the robot standing; `--play-to-end` plays it on without the guard.
+#[test]
+fn an_abandoned_plan_exits_1_and_says_why() {
+    let file = compile("push_heavy_40kg", &["--allow-infeasible"]);
+    let f = file.to_str().unwrap();
+    let o = wbc(&["play", f, "--no-speed-limit", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["fell"], false, "{v}");
+    assert!(v["aborted_at_s"].as_f64().is_some_and(|t| t > 2.0), "{v}");
+    assert!(
+        v["abort_reason"].as_str().is_some_and(|r| r.contains("mm")),
+        "{v}"
+    );
+    let o = wbc(&["play", f, "--no-speed-limit"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("aborted") && text.contains("stood up"),
+        "{text}"
+    );
+    let o = wbc(&["play", f, "--no-speed-limit", "--play-to-end", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["aborted_at_s"].is_null(), "{v}");
+    let _ = std::fs::remove_file(file);
 }
 
 // ---- bad input: exit 2, a message naming what is wrong, no log written, no panic ----

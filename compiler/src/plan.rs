@@ -107,7 +107,7 @@ pub enum PlanError {
 pub const FORCE_FRACTION_RANGE: (f64, f64) = (0.4, 1.5);
 
 /// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ over `duration`: (s, ds/dt, d²s/dt²).
-fn min_jerk(t: f64, duration: f64) -> (f64, f64, f64) {
+pub fn min_jerk(t: f64, duration: f64) -> (f64, f64, f64) {
     let tau = (t / duration).clamp(0.0, 1.0);
     if t <= 0.0 || t >= duration {
         return (tau, 0.0, 0.0);

@@ -236,6 +236,8 @@ fn summary() -> PlaySummary {
         fell: true,
         fall_reason: Some("body 'r_wrist' touched the floor".into()),
         fall_time_s: Some(3.5),
+        aborted_at_s: None,
+        abort_reason: None,
         object_displacement_m: 0.125,
         zmp_margin_min_m: Some(-0.5),
         zmp_margin_min_at_s: Some(3.25),

@@ -34,6 +34,11 @@ pub struct PlayArgs {
     /// control of the hands).
     #[arg(long)]
     pub no_force_lead: bool,
+    /// Follow the plan to its end even when the robot cannot: no abort when a leg or an arm
+    /// cannot follow it or the ZMP rides the sole's edge (to watch what an infeasible plan
+    /// does; a fall is then likely).
+    #[arg(long)]
+    pub play_to_end: bool,
     /// Write every cycle to this MCAP file (atomically, at the end).
     #[arg(long)]
     pub log: Option<PathBuf>,
@@ -80,6 +85,7 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             ..ControllerOptions::default()
         },
         log: args.log.is_some(),
+        play_to_end: args.play_to_end,
         record: if args.record.is_some() || args.pictures.storyboard.is_some() {
             Some(args.pictures.options(args.record.clone()))
         } else {
@@ -139,7 +145,7 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         }
         emit(&o)?;
     }
-    Ok(if s.fell {
+    Ok(if s.fell || s.aborted_at_s.is_some() {
         Outcome::CheckFailed
     } else {
         Outcome::Success
@@ -167,6 +173,12 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
         "speed limit         {}",
         if s.speed_limit { "on (Eq. 70)" } else { "off" }
     );
+    if let (Some(r), Some(t)) = (&s.abort_reason, s.aborted_at_s) {
+        w!(
+            o,
+            "aborted             at {t:.3} s: {r}; the robot let go and stood up"
+        );
+    }
     match (&s.fall_reason, s.fall_time_s) {
         (Some(r), Some(t)) => w!(o, "fell                yes, at {t:.3} s: {r}"),
         _ => w!(o, "fell                no"),

@@ -29,6 +29,13 @@ pub struct PlaySummary {
     pub fall_reason: Option<String>,
     /// When [s].
     pub fall_time_s: Option<f64>,
+    /// When the player abandoned the plan because the robot could not follow it (a leg or an
+    /// arm out of reach, the ZMP on the sole's edge) and stood up again instead [s].
+    #[serde(default)]
+    pub aborted_at_s: Option<f64>,
+    /// Why.
+    #[serde(default)]
+    pub abort_reason: Option<String>,
     /// How far the object moved [m]: the box along x, or the door's handle.
     pub object_displacement_m: f64,
     /// Smallest distance of the measured ZMP (foot force sensors) inside the support polygon

@@ -24,18 +24,7 @@ use crate::runtime::fall::Fall;
 use crate::runtime::{self, Cycle, Observer, References, RunError, RunOptions};
 pub use plant::KinematicPlant;
 
-/// How far a leg's target may be beyond reach [m]: the CoM feedback absorbs a few
-/// millimetres; more is the base running ahead of the feet, which in play ends in a lunge
-/// (measured on random push tasks: every plan with a leg 13 mm or more out of reach fell or
-/// stood on a toe for seconds).
-pub const LEG_REACH_TOLERANCE_M: f64 = 0.005;
-/// How far an arm's target may be beyond reach before the object gives way [m]: a hand that
-/// cannot reach the object's face cannot build up the force that the CoM's lean balances.
-pub const ARM_REACH_TOLERANCE_M: f64 = 0.01;
-/// How far an arm may fall short once the object slides [m]: the object then travels less
-/// than planned (a warning); farther is no longer the push that was planned (random push
-/// tasks fall short by up to 87 mm at the end of long pushes and play fine).
-pub const ARM_SHORT_LIMIT_M: f64 = 0.1;
+pub use crate::runtime::guard::{ARM_REACH_TOLERANCE_M, ARM_SHORT_LIMIT_M, LEG_REACH_TOLERANCE_M};
 
 /// One limb's trouble in the dry run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

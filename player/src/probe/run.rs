@@ -120,9 +120,12 @@ pub fn probe(
         progress,
     );
     let wall = Instant::now();
+    // The probe guards its balance itself, phase by phase.
     let opts = RunOptions {
         stop_on_fall: true,
         grasp_on_contact: false,
+        guard: None,
+        sign: 1.0,
     };
     let run = runtime::run(plant, &mut controller, &mut refs, &mut Quiet, &opts)?;
     let elapsed = wall.elapsed().as_secs_f64();

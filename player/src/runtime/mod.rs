@@ -10,15 +10,19 @@
 //! - [`balance`]: the ZMP from the foot sensors, the GZMP with the hands as contacts.
 //! - [`fall`]: when the robot has fallen.
 //! - [`clamp`]: joint targets within range.
+//! - [`guard`]: when the plan must be abandoned; [`recovery`]: standing up again after it.
 //! - [`play`]: `wbc play`'s references, statistics and log.
 
 pub mod balance;
 pub mod clamp;
 pub mod fall;
+pub mod guard;
 pub mod play;
+pub mod recovery;
 
 use std::time::Instant;
 
+use wbc_compiler::balance::ConvexPolygon;
 use wbc_compiler::stream::StreamError;
 use wbc_compiler::trajectory::Sample;
 
@@ -98,6 +102,20 @@ pub struct RunOptions {
     /// The hands grasp what they touch while the references say they are in contact (a pull:
     /// the hook on the handle).
     pub grasp_on_contact: bool,
+    /// Abandon the references for a [`recovery::Recovery`] when the [`guard`] says the robot
+    /// cannot follow them; `None`: follow them to the end whatever happens.
+    pub guard: Option<guard::GuardOptions>,
+    /// The task's direction along x (+1 push, −1 pull), for the recovery.
+    pub sign: f64,
+}
+
+/// The plan abandoned: why, and when.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Abort {
+    /// What the guard saw.
+    pub reason: String,
+    /// Trajectory time [s].
+    pub time_s: f64,
 }
 
 /// What the loop itself counted.
@@ -107,6 +125,8 @@ pub struct RunStats {
     pub cycles: u64,
     /// The first fall.
     pub fall: Option<Fall>,
+    /// When and why the references were abandoned.
+    pub abort: Option<Abort>,
     /// Joint targets clamped to a joint's range before sending.
     pub joint_limit_clamps: u64,
     /// Per joint (model order): whether it was clamped before sending.
@@ -141,9 +161,18 @@ pub fn run(
         return Err(RunError::Empty);
     };
     let mut lead_set = false;
+    let mut guard = opts.guard.map(|g| guard::Guard::new(g, dt));
+    let mut recovery: Option<recovery::Recovery> = None;
+    let mass = controller.model().mass;
+    let min_support = balance::MIN_SUPPORT_SHARE * mass * wbc_model::G;
+    let mut polygon = ConvexPolygon::default();
     loop {
         plant.encoders(&mut encoders);
-        let Some(next) = references.next(plant, controller)? else {
+        let next = match recovery.as_mut() {
+            Some(r) => r.next(plant, controller)?,
+            None => references.next(plant, controller)?,
+        };
+        let Some(next) = next else {
             break;
         };
         let t0 = Instant::now();
@@ -178,6 +207,27 @@ pub fn run(
                 time_s: next.t,
             });
         }
+        // The guard watches the manipulation: before the contact and once the hands have let
+        // go, the plan itself is what brings the robot back over its feet.
+        let manipulating = next.hands.iter().any(|h| h.active && h.contact);
+        if recovery.is_none()
+            && manipulating
+            && let Some(g) = guard.as_mut()
+        {
+            let margin = balance::zmp_reading(plant, &mut polygon, min_support).margin;
+            if let Some(reason) = g.check(&report.rmc, margin) {
+                stats.abort = Some(Abort {
+                    reason,
+                    time_s: next.t,
+                });
+                recovery = Some(recovery::Recovery::new(
+                    &next,
+                    &report,
+                    opts.sign,
+                    min_support,
+                ));
+            }
+        }
         let cycle = Cycle {
             now: &now,
             next: &next,
@@ -186,12 +236,50 @@ pub fn run(
             targets: &targets,
             controller_us,
         };
-        references.after_cycle(plant, &cycle);
+        if recovery.is_none() {
+            references.after_cycle(plant, &cycle);
+        }
         observer.cycle(plant, &cycle, stats.fall.as_ref())?;
         if opts.stop_on_fall && stats.fall.is_some() {
             break;
         }
         now = next;
     }
+    if stats.fall.is_none() {
+        stats.fall = falling_at_end(plant, &mut polygon, min_support, now.t);
+    }
     Ok(stats)
 }
+
+/// A fall in progress when the run ends: the feet carry almost nothing, or the CoM is well
+/// outside the support polygon.
+fn falling_at_end(
+    plant: &dyn Plant,
+    polygon: &mut ConvexPolygon,
+    min_support: f64,
+    t: f64,
+) -> Option<Fall> {
+    let z = balance::zmp_reading(plant, polygon, min_support);
+    let reason = if z.support_n < min_support {
+        Some(format!(
+            "falling at the end: the feet carry {:.0} N, under {:.0} N",
+            z.support_n, min_support
+        ))
+    } else if let (Some(truth), Some(m)) = (plant.truth(), z.margin)
+        && m.is_finite()
+    {
+        let d = polygon.signed_distance(&truth.com.xy());
+        (d < -FALLING_COM_OUTSIDE_M).then(|| {
+            format!(
+                "falling at the end: the CoM is {:.3} m outside the support polygon",
+                -d
+            )
+        })
+    } else {
+        None
+    };
+    reason.map(|reason| Fall { reason, time_s: t })
+}
+
+/// A CoM this far outside the support polygon at the end of a run is falling [m].
+pub const FALLING_COM_OUTSIDE_M: f64 = 0.02;

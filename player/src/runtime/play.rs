@@ -268,6 +268,8 @@ pub fn summarize(
         fell: run.fall.is_some(),
         fall_reason: run.fall.as_ref().map(|f| f.reason.clone()),
         fall_time_s: run.fall.as_ref().map(|f| f.time_s),
+        aborted_at_s: run.abort.as_ref().map(|a| a.time_s),
+        abort_reason: run.abort.as_ref().map(|a| a.reason.clone()),
         object_displacement_m: stats.displacement,
         zmp_margin_min_m: stats.zmp_margin_min.map(|m| m.0),
         zmp_margin_min_at_s: stats.zmp_margin_min.map(|m| m.1),

@@ -17,6 +17,7 @@ use super::plant::MujocoPlant;
 use super::scene::MAX_OBJECT_MASS_KG;
 pub use super::scene::{ObjectMass, Scene};
 use crate::control::{ControlError, Controller, ControllerOptions};
+use crate::runtime::guard::GuardOptions;
 use crate::runtime::play::{PlayContext, PlayLogger, PlayObserver, StreamReferences, summarize};
 pub use crate::runtime::play::{PlaySummary, ZMP_EDGE_M};
 use crate::runtime::{self, RunError, RunOptions};
@@ -38,6 +39,9 @@ pub struct PlayConfig {
     pub log: bool,
     /// Render the run (video frames, storyboard); `None`: no rendering at all.
     pub record: Option<super::record::RecordOptions>,
+    /// Follow the plan to its end even when the robot cannot (no guard, no recovery): to
+    /// watch what an infeasible plan does, as the thesis's experiments do.
+    pub play_to_end: bool,
 }
 
 /// A played plan: its summary and, when asked for, the log's bytes (an MCAP file).
@@ -166,6 +170,8 @@ pub fn play(
     let opts = RunOptions {
         stop_on_fall: false,
         grasp_on_contact: spec.kind == TaskKind::Pull,
+        guard: (!cfg.play_to_end).then(GuardOptions::default),
+        sign: spec.kind.sign(),
     };
     let mut refs = StreamReferences(stream);
     let run = runtime::run(&mut plant, &mut controller, &mut refs, &mut observer, &opts)?;
