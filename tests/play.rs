@@ -270,6 +270,37 @@ fn heavy_boxes_are_refused_and_forced_end_standing() {
     }
 }
 
+/// Issue 21: push_box_10kg without the speed limit against its own 10 kg box was in the air
+/// from 6.1 s (the hands left on the box in the hold while the CoM returned, the arms out of
+/// reach), and with 2 s more hold it fell. The hands now withdraw with the CoM: every limb in
+/// reach, the ZMP well inside, also with a 3 s hold.
+#[test]
+fn the_hold_phase_keeps_the_arms_in_reach() {
+    let text = std::fs::read_to_string(repo("tasks/push_box_10kg.toml"))
+        .unwrap()
+        .replace("hold_s = 1.0", "hold_s = 3.0");
+    let task = scratch("hold3.toml");
+    std::fs::write(&task, text).unwrap();
+    for (task, name) in [
+        (repo("tasks/push_box_10kg.toml"), "hold1"),
+        (task.display().to_string(), "hold3"),
+    ] {
+        let plan = scratch(&format!("{name}.mcap"));
+        let o = wbc(&["compile", &task, "-o", plan.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let o = wbc(&["play", plan.to_str().unwrap(), "--no-speed-limit", "--json"]);
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert!(o.status.success(), "{name}: {v}");
+        assert_eq!(v["fell"], false, "{name}: {v}");
+        assert_eq!(v["unreachable_cycles"], 0, "{name}: {v}");
+        assert!(
+            v["zmp_margin_min_m"].as_f64().unwrap() > 0.03,
+            "{name}: {v}"
+        );
+        let _ = std::fs::remove_file(plan);
+    }
+}
+
 /// `wbc play` of a plan the robot cannot follow: exit 1, the abort's time and reason in the
 /// summary and the text, the robot standing; `--play-to-end` plays it on without the guard.
 #[test]

@@ -185,19 +185,28 @@ fn the_drawn_boxes_span_the_ranges() {
 }
 
 fn cannot_move(mass: &str, friction: &str) {
-    let learned = scratch(&format!("cannot-{mass}.toml"));
-    let out = wbc(&[
-        "probe",
-        "--template",
-        &repo(TEMPLATE),
+    cannot_move_with(Some(TEMPLATE), mass, friction);
+}
+
+/// `template`: `None` for the probe's default (push_box_10kg, hands at 1.23 m).
+fn cannot_move_with(template: Option<&str>, mass: &str, friction: &str) {
+    let learned = scratch(&format!("cannot-{mass}-{}.toml", template.is_some()));
+    let template = template.map(repo);
+    let learned_s = learned.to_str().unwrap().to_string();
+    let mut args = vec!["probe"];
+    if let Some(t) = &template {
+        args.extend(["--template", t.as_str()]);
+    }
+    args.extend([
         "--object-mass",
         mass,
         "--friction",
         friction,
         "-o",
-        learned.to_str().unwrap(),
+        &learned_s,
         "--json",
     ]);
+    let out = wbc(&args);
     let r = json(&out);
     assert_eq!(out.status.code(), Some(1), "{r}");
     assert_eq!(r["outcome"], "cannot_move", "{r}");
@@ -222,6 +231,13 @@ fn cannot_move(mass: &str, friction: &str) {
 #[test]
 fn a_fixed_box_cannot_be_moved() {
     cannot_move("inf", "0.3");
+}
+
+/// With the default template too (it fell at 10.3 s after pressing with 300 N, issue 21).
+#[test]
+fn a_fixed_box_cannot_be_moved_with_the_default_template() {
+    cannot_move_with(None, "inf", "0.3");
+    cannot_move_with(None, "40", "0.4");
 }
 
 #[test]
@@ -291,4 +307,47 @@ fn bad_input_is_refused_with_the_field_and_range() {
     ]);
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("push"));
+}
+
+/// Issue 21: the README's first probe example, with the default template (hands at 1.23 m):
+/// the learned fast motion used to fall at 4.5 s. Now it compiles (the contract accepts it)
+/// and plays without falling against the same box.
+#[test]
+fn the_default_templates_learned_motion_plays() {
+    let learned = scratch("default-12kg.toml");
+    let plan = scratch("default-12kg.mcap");
+    let out = wbc(&[
+        "probe",
+        "--object-mass",
+        "12",
+        "--friction",
+        "0.35",
+        "-o",
+        learned.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", json(&out));
+    let c = wbc(&[
+        "compile",
+        learned.to_str().unwrap(),
+        "-o",
+        plan.to_str().unwrap(),
+    ]);
+    assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
+    let p = wbc(&[
+        "play",
+        plan.to_str().unwrap(),
+        "--object-mass",
+        "12",
+        "--friction",
+        "0.35",
+        "--json",
+    ]);
+    let s = json(&p);
+    assert!(p.status.success(), "{s}");
+    assert_eq!(s["fell"], false, "{s}");
+    assert!(s["aborted_at_s"].is_null(), "{s}");
+    for f in [learned, plan] {
+        let _ = std::fs::remove_file(f);
+    }
 }

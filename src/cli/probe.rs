@@ -128,7 +128,8 @@ fn text(r: &ProbeReport, out: &std::path::Path) -> String {
     );
     w!(
         o,
-        "largest force       {:.1} N (safe limit {:.1} N)",
+        "largest force       {:.1} N over 50 ms, {:.1} N in a 5 ms cycle (safe limit {:.1} N)",
+        r.max_force_50ms_n,
         r.max_force_n,
         r.safe_force_n
     );

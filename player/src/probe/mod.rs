@@ -29,6 +29,10 @@ pub use run::{ProbeError, ProbeTask, probe};
 
 use estimate::{Estimate, G, LowPass, SlideSample};
 
+/// The time constant of the force the prober controls: the wrist sensors' cycle means
+/// low-passed [s].
+pub const FORCE_TAU_S: f64 = 0.05;
+
 /// The probe's limits and regimes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProbeConfig {
@@ -279,7 +283,7 @@ impl Prober {
             com: LowPass::new(0.5),
             com_dx: 0.0,
             com_v: 0.0,
-            force: LowPass::new(0.05),
+            force: LowPass::new(FORCE_TAU_S),
             f_target: 0.0,
             f_peak: 0.0,
             touching: 0.0,

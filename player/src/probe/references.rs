@@ -8,6 +8,7 @@ use wbc_compiler::balance::ConvexPolygon;
 use wbc_compiler::trajectory::Sample;
 use wbc_model::G;
 
+use super::estimate::LowPass;
 use super::{Measurement, ProbePhase, Prober};
 use crate::control::Controller;
 use crate::plant::Plant;
@@ -27,6 +28,9 @@ pub struct ProbeStats {
     pub gzmp_margin_min: Option<f64>,
     /// Largest force of the working hands (cycle means).
     pub max_force: f64,
+    /// Largest force of the working hands low-passed over the prober's 50 ms, the force it
+    /// controls (the cycle means spike with the contact's chatter).
+    pub max_force_50ms: f64,
     /// When the hands first touched (the load began).
     pub touched_at: Option<f64>,
     /// When they let go (the return began).
@@ -50,6 +54,7 @@ pub struct ProbeReferences<'a> {
     polygon: ConvexPolygon,
     gzmp: GzmpTracker,
     last_limits: (usize, usize),
+    force_50ms: LowPass,
     min_support_n: f64,
     mass: f64,
     progress: &'a mut dyn FnMut(f64, &str),
@@ -70,6 +75,7 @@ impl<'a> ProbeReferences<'a> {
         Self {
             prober,
             stats: ProbeStats::default(),
+            force_50ms: LowPass::new(super::FORCE_TAU_S),
             approach,
             contact,
             zmp_x: contact.zmp.reference[0],
@@ -192,6 +198,8 @@ impl References for ProbeReferences<'_> {
         let f = plant.wrist_forces_mean();
         let force_x = self.active.iter().map(|&i| f[i].x).sum::<f64>();
         self.stats.max_force = self.stats.max_force.max(force_x);
+        let filtered = self.force_50ms.update(force_x, plant.period());
+        self.stats.max_force_50ms = self.stats.max_force_50ms.max(filtered);
         let t = self.stats.t;
         match self.prober.phase() {
             ProbePhase::Load if self.stats.touched_at.is_none() => self.stats.touched_at = Some(t),

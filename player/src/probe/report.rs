@@ -35,6 +35,10 @@ pub struct ProbeReport {
     pub breakaway_force_n: Option<f64>,
     /// The largest force the hands applied (wrist sensors, cycle means) [N].
     pub max_force_n: f64,
+    /// The largest force the hands applied, low-passed over 50 ms like the force the probe
+    /// controls [N]. (Against a fixed box it passes the safe limit by 11–64 % for 50 ms when
+    /// the hands let go, at the return's start: issue 21.)
+    pub max_force_50ms_n: f64,
     /// The largest force the probe would apply [N] (80 % of the legs' lean).
     pub safe_force_n: f64,
     /// Amplitude of the sliding regimes' acceleration [m/s²].
@@ -102,6 +106,7 @@ impl ProbeReport {
             force_sigma_n: None,
             breakaway_force_n: None,
             max_force_n: stats.max_force,
+            max_force_50ms_n: stats.max_force_50ms,
             safe_force_n: cfg.max_force_n,
             acceleration_amplitude_mps2: (prober.acceleration() > 0.0)
                 .then_some(prober.acceleration()),
