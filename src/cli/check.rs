@@ -47,6 +47,8 @@ struct CheckReport {
     infeasible: Option<String>,
     /// What the robot will do differently from the plan without breaking the contract.
     warnings: Vec<String>,
+    /// The joint nearest its effort limit (static: gravity and the planned hand force).
+    torque_max: Option<TorqueMax>,
     /// First time the GZMP leaves the region [s], with the margin then [m].
     first_unbalanced_s: Option<f64>,
     first_unbalanced_margin_m: Option<f64>,
@@ -144,10 +146,7 @@ pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
 /// The contract's verdict on `plan`, as `wbc compile` gives it: the plan through the player's
 /// controller (the dry run) and the planner's force-range check, when it was made for the
 /// bundled HRP-4 (`None` otherwise). `Ok` carries the verifier's warnings.
-fn contract(
-    plan: &PlanFile,
-    polygon: &[Vector2<f64>],
-) -> Result<Option<Result<Vec<String>, String>>> {
+fn contract(plan: &PlanFile, polygon: &[Vector2<f64>]) -> Result<Option<Contract>> {
     let meta = &plan.metadata;
     let robot = wbc_compiler::compile::Robot::hrp4();
     if meta.model_sha256 != wbc_compiler::format::sha256_hex(robot.text.as_bytes()) {
@@ -156,14 +155,40 @@ fn contract(
     let spec = meta.spec()?;
     let samples = plan.samples();
     let feet = wbc_compiler::balance::ConvexPolygon::hull_of(polygon)?;
-    if let Err(e) = wbc_compiler::plan::check_force_range(spec, &feet, &samples, meta.robot_mass_kg)
-    {
-        return Ok(Some(Err(e.to_string())));
-    }
     let support: Vec<[f64; 2]> = polygon.iter().map(|p| [p.x, p.y]).collect();
     let dry = DryRunPlan::new(spec, &samples, meta.dt_s, &support, meta.hand_goal_x_m);
-    let verdict = dry_run(&robot.model, &dry, ControllerOptions::default())?.verdict();
-    Ok(Some(verdict.map(|v| v.warnings).map_err(|e| e.to_string())))
+    let run = dry_run(&robot.model, &dry, ControllerOptions::default())?;
+    let verdict =
+        match wbc_compiler::plan::check_force_range(spec, &feet, &samples, meta.robot_mass_kg) {
+            Err(e) => Err(e.to_string()),
+            Ok(()) => run.verdict().map(|v| v.warnings).map_err(|e| e.to_string()),
+        };
+    let torque = run
+        .effort
+        .iter()
+        .max_by(|a, b| a.ratio.total_cmp(&b.ratio))
+        .map(|e| TorqueMax {
+            joint: e.name.clone(),
+            percent_of_limit: 100.0 * e.ratio,
+            at_s: e.at_s,
+        });
+    Ok(Some(Contract { verdict, torque }))
+}
+
+/// The contract's verdict on a plan: `Ok` with the verifier's warnings, or why not.
+struct Contract {
+    verdict: Result<Vec<String>, String>,
+    torque: Option<TorqueMax>,
+}
+
+/// The joint nearest its effort limit in the dry run.
+#[derive(Serialize, Clone)]
+struct TorqueMax {
+    joint: String,
+    /// Its largest static torque, in per cent of its effort limit.
+    percent_of_limit: f64,
+    /// When [s].
+    at_s: f64,
 }
 
 pub fn run(args: CheckArgs) -> Result<Outcome> {
@@ -175,7 +200,9 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         .filter(|(_, h)| h.active && h.contact)
         .map(|(t, _)| *t)
         .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.min(t))));
-    let verdict = contract(&plan, along.feet.vertices())?;
+    let contract = contract(&plan, along.feet.vertices())?;
+    let torque = contract.as_ref().and_then(|c| c.torque.clone());
+    let verdict = contract.map(|c| c.verdict);
     let mut report = CheckReport {
         file: args.file.display().to_string(),
         samples: along.samples.len(),
@@ -186,6 +213,7 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         feasible: verdict.as_ref().map(Result::is_ok),
         infeasible: verdict.clone().and_then(Result::err),
         warnings: verdict.and_then(Result::ok).unwrap_or_default(),
+        torque_max: torque,
         first_unbalanced_s: None,
         first_unbalanced_margin_m: None,
         feet_only_margin_min_m: f64::INFINITY,
@@ -242,6 +270,15 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
                 o,
                 "contract      not checked (a plan for another robot model)"
             ),
+        }
+        if let Some(t) = &report.torque_max {
+            w!(
+                o,
+                "torque        {} at {:.0} % of its effort limit at {:.3} s (static: gravity and the planned hand force)",
+                t.joint,
+                t.percent_of_limit,
+                t.at_s
+            );
         }
         for warning in &report.warnings {
             w!(o, "warning       {warning}");

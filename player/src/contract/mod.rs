@@ -9,6 +9,7 @@
 //! deliver, the servos' lag, the feet's compliance. The planner's force-range check
 //! (`wbc_compiler::plan::FORCE_FRACTION_RANGE`) and the GZMP of `wbc check` cover those.
 
+pub mod effort;
 pub mod plant;
 
 use wbc_compiler::compile::{CompileError, CompileOptions, Compiled, TaskSource, compile_with};
@@ -41,6 +42,19 @@ pub struct LimbTrouble {
     pub clamped_cycles: u64,
 }
 
+/// A joint's largest static torque in the dry run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointEffort {
+    /// The joint.
+    pub name: String,
+    /// Its largest static torque over its effort limit [1].
+    pub ratio: f64,
+    /// When [s].
+    pub at_s: f64,
+    /// Its effort limit [N m].
+    pub limit_nm: f64,
+}
+
 /// What the dry run found.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct DryRun {
@@ -48,6 +62,9 @@ pub struct DryRun {
     pub cycles: u64,
     /// Per limb, in [`LIMBS`]' order.
     pub limbs: [LimbTrouble; 4],
+    /// Per joint (model order): the largest static torque, gravity plus the planned hand
+    /// force ([`effort`]).
+    pub effort: Vec<JointEffort>,
 }
 
 impl DryRun {
@@ -101,6 +118,23 @@ impl DryRun {
                 }
                 _ => {}
             }
+        }
+        if let Some(e) = self
+            .effort
+            .iter()
+            .filter(|e| e.ratio > 1.0)
+            .max_by(|a, b| a.ratio.total_cmp(&b.ratio))
+        {
+            return Err(Infeasible {
+                t_s: e.at_s,
+                limb: "a joint's torque",
+                what: format!(
+                    "{} needs {:.1} N m (static: gravity and the planned hand force), beyond its {:.1} N m effort limit",
+                    e.name,
+                    e.ratio * e.limit_nm,
+                    e.limit_nm
+                ),
+            });
         }
         let warnings = self.limbs[2..]
             .iter()
@@ -280,6 +314,17 @@ pub fn dry_run(
         &mut watch,
         &RunOptions::default(),
     )?;
+    watch.out.effort = plant
+        .effort()
+        .iter()
+        .zip(&model.joints)
+        .map(|(&(ratio, at_s), j)| JointEffort {
+            name: j.name.clone(),
+            ratio,
+            at_s,
+            limit_nm: j.effort_limit,
+        })
+        .collect();
     Ok(watch.out)
 }
 
@@ -311,4 +356,56 @@ impl Verifier for ControllerVerifier {
 /// Compiles a task as `wbc compile` does: planned, then verified by the player's controller.
 pub fn compile(task: &TaskSource, opts: &CompileOptions) -> Result<Compiled, CompileError> {
     compile_with(task, opts, Some(&ControllerVerifier::default()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn effort(ratio: f64) -> JointEffort {
+        JointEffort {
+            name: "R_ELBOW_P".into(),
+            ratio,
+            at_s: 3.2,
+            limit_nm: 46.99,
+        }
+    }
+
+    #[test]
+    fn the_verdict_names_the_limb_or_the_joint_and_the_amount() {
+        let fine = DryRun {
+            effort: vec![effort(0.5)],
+            ..DryRun::default()
+        };
+        assert!(fine.verdict().unwrap().warnings.is_empty());
+        let e = DryRun {
+            effort: vec![effort(1.1)],
+            ..DryRun::default()
+        }
+        .verdict()
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("R_ELBOW_P needs 51.7 N m") && e.contains("3.200 s"),
+            "{e}"
+        );
+        let mut leg = DryRun::default();
+        leg.limbs[0].after_breakaway = Some((0.02, 4.0));
+        leg.limbs[0].first_beyond_tolerance_s = Some(3.9);
+        let e = leg.verdict().unwrap_err().to_string();
+        assert!(
+            e.starts_with("right leg at 3.900 s") && e.contains("20 mm"),
+            "{e}"
+        );
+        let mut short = DryRun::default();
+        short.limbs[2].after_breakaway = Some((0.05, 6.0));
+        let v = short.verdict().unwrap();
+        assert!(v.warnings[0].contains("50 mm short"), "{:?}", v.warnings);
+        short.limbs[3].before_breakaway = Some((0.02, 2.5));
+        let e = short.verdict().unwrap_err().to_string();
+        assert!(
+            e.contains("left arm") && e.contains("before it gives way"),
+            "{e}"
+        );
+    }
 }

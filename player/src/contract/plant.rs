@@ -7,6 +7,7 @@ use wbc_compiler::balance::{BalanceError, ConvexPolygon, Wrench};
 use wbc_model::kinematics::{KinematicsData, Matrix6xN, forward_kinematics, point_jacobian};
 use wbc_model::{G, RobotModel, RobotState};
 
+use super::effort::{Beyond, PointForce, static_torques};
 use crate::plant::{Command, Plant, PlantError, Truth};
 
 /// The plan's world with perfect servos.
@@ -23,6 +24,11 @@ pub struct KinematicPlant {
     hand_sites: [usize; 2],
     sole_sites: [usize; 2],
     support: Vec<nalgebra::Vector2<f64>>,
+    kin: KinematicsData,
+    beyond: Beyond,
+    tau: Vec<f64>,
+    /// Per joint: the largest static torque over its effort limit [1], and when [s].
+    effort: Vec<(f64, f64)>,
 }
 
 impl KinematicPlant {
@@ -38,10 +44,21 @@ impl KinematicPlant {
         support: &[[f64; 2]],
     ) -> Option<Self> {
         let site = |n: &str| model.site_id(n);
+        let hand_sites = [site("r_hand")?, site("l_hand")?];
+        let sole_sites = [site("r_sole")?, site("l_sole")?];
+        let mut kin = KinematicsData::new(model);
+        forward_kinematics(model, &start, &mut kin);
         Some(Self {
             jac: Matrix6xN::zeros(6 + model.nq()),
-            hand_sites: [site("r_hand")?, site("l_hand")?],
-            sole_sites: [site("r_sole")?, site("l_sole")?],
+            hand_sites,
+            sole_sites,
+            kin,
+            beyond: Beyond::new(
+                model,
+                &[hand_sites[0], hand_sites[1], sole_sites[0], sole_sites[1]],
+            ),
+            tau: vec![0.0; model.nq()],
+            effort: vec![(0.0, 0.0); model.nq()],
             model: model.clone(),
             state: start,
             period,
@@ -55,9 +72,57 @@ impl KinematicPlant {
         })
     }
 
-    /// The configuration the servos hold now (the last targets, on the start's base).
+    /// The configuration the servos hold now (the last targets, on the start's base); its
+    /// kinematics are those of the last step.
     pub fn state(&self) -> &RobotState {
         &self.state
+    }
+
+    /// Per joint: the largest static torque it needed over its effort limit [1] (gravity
+    /// and the planned hand force, [`super::effort`]), and when [s].
+    pub fn effort(&self) -> &[(f64, f64)] {
+        &self.effort
+    }
+
+    /// The static torques of the configuration the servos hold, with the planned force at
+    /// the hands and the floor's reaction shared by the soles.
+    fn record_effort(&mut self) {
+        forward_kinematics(&self.model, &self.state, &mut self.kin);
+        let pos = |s: usize| wbc_model::kinematics::site_pose(&self.model, &self.kin, s).0;
+        let hands = self.wrist_forces();
+        let pushed: f64 = hands.iter().map(|f| f.x).sum();
+        let w = self.model.mass * G;
+        let forces = [
+            PointForce {
+                at: pos(self.hand_sites[0]),
+                force: -hands[0],
+            },
+            PointForce {
+                at: pos(self.hand_sites[1]),
+                force: -hands[1],
+            },
+            PointForce {
+                at: pos(self.sole_sites[0]),
+                force: Vector3::new(0.5 * pushed, 0.0, 0.5 * w),
+            },
+            PointForce {
+                at: pos(self.sole_sites[1]),
+                force: Vector3::new(0.5 * pushed, 0.0, 0.5 * w),
+            },
+        ];
+        static_torques(&self.model, &self.kin, &self.beyond, &forces, &mut self.tau);
+        let t = self.time();
+        for ((e, tau), joint) in self
+            .effort
+            .iter_mut()
+            .zip(&self.tau)
+            .zip(&self.model.joints)
+        {
+            let ratio = tau.abs() / joint.effort_limit;
+            if ratio > e.0 {
+                *e = (ratio, t);
+            }
+        }
     }
 
     fn planned_force(&self) -> f64 {
@@ -101,12 +166,11 @@ impl Plant for KinematicPlant {
 
     fn foot_wrenches(&self) -> [Wrench; 2] {
         // The weight shared by the feet, the hands' reaction taken by the soles' friction.
-        let mut kin = KinematicsData::new(&self.model);
-        forward_kinematics(&self.model, &self.state, &mut kin);
+        let kin = &self.kin;
         let w = self.model.mass * G;
         let fx = -self.planned_force();
         self.sole_sites.map(|s| {
-            let (point, _) = wbc_model::kinematics::site_pose(&self.model, &kin, s);
+            let (point, _) = wbc_model::kinematics::site_pose(&self.model, kin, s);
             Wrench {
                 point,
                 force: Vector3::new(0.5 * fx, 0.0, 0.5 * w),
@@ -129,12 +193,11 @@ impl Plant for KinematicPlant {
     }
 
     fn hand_compliance_x(&self) -> [f64; 2] {
-        let mut kin = KinematicsData::new(&self.model);
-        forward_kinematics(&self.model, &self.state, &mut kin);
+        let kin = &self.kin;
         let mut jac = self.jac.clone();
         self.hand_sites.map(|s| {
-            let (pos, _) = wbc_model::kinematics::site_pose(&self.model, &kin, s);
-            point_jacobian(&self.model, &kin, self.model.sites[s].link, &pos, &mut jac);
+            let (pos, _) = wbc_model::kinematics::site_pose(&self.model, kin, s);
+            point_jacobian(&self.model, kin, self.model.sites[s].link, &pos, &mut jac);
             compliance_x(&self.model, &jac)
         })
     }
@@ -146,6 +209,7 @@ impl Plant for KinematicPlant {
     fn step(&mut self) -> Result<(), PlantError> {
         self.cycles += 1;
         if self.state.q.iter().all(|x| x.is_finite()) {
+            self.record_effort();
             Ok(())
         } else {
             Err(PlantError::Diverged {
