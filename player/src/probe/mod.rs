@@ -557,8 +557,11 @@ impl Prober {
         };
         let limit = self.unload_from / rate + 3.0;
         // As the body leans back the hands, held on the object, may come out of reach:
-        // then let go with the lean that is left (the CoM is well inside the feet).
-        let out_of_reach = m.out_of_reach > 0 || m.joints_at_limit > self.limits_at_slide + 2;
+        // then let go with the lean that is left (the CoM is well inside the feet). Only a
+        // target out of reach: joints clamp for a few cycles when the hands turn round at
+        // the unload's start, and letting go then, at the full force, sent the force to 1.6
+        // times the safe limit as the body fell onto the hands.
+        let out_of_reach = m.out_of_reach > 0;
         if self.touching >= 0.1 || c.in_phase > limit || out_of_reach {
             self.enter(ProbePhase::Return, m.t);
         }
@@ -586,9 +589,11 @@ impl Prober {
         // 0.05 m/s) and a falling one fast (0.15 m/s): a force that vanishes would otherwise
         // leave the robot leaning onto its toes. Back to 0 at the end.
         let slow = self.com.update(f.max(0.0), dt);
-        // While unloading the force only falls, slowly: the lean follows it closely.
+        // While unloading the force only falls, slowly: the lean follows it closely, and
+        // never above the falling target (the measured force chatters above it; a lean
+        // that followed it rose and pressed the body onto the hands).
         let lean_force = if self.phase == ProbePhase::Unload {
-            f.max(0.0)
+            f.max(0.0).min(self.f_target)
         } else {
             slow
         };
@@ -601,9 +606,16 @@ impl Prober {
                     / (self.cfg.robot_mass_kg * G)
             }
         };
+        // Unloading, the lean only goes back: one still catching up with the load (it
+        // follows the force filtered over 0.5 s) would press the body onto the hands.
+        let prev = self.com_dx;
+        let lean_target = if self.phase == ProbePhase::Unload {
+            lean_target.min(prev)
+        } else {
+            lean_target
+        };
         // Smoothly: the lean's speed (≤ 5 cm/s) changes by at most 0.2 m/s² (a step in the
         // CoM's speed would swing the ZMP by z/g times the acceleration it takes).
-        let prev = self.com_dx;
         let v_des = ((lean_target - prev) / 0.3).clamp(-0.05, 0.05);
         let dv = 0.2 * dt;
         self.com_v += (v_des - self.com_v).clamp(-dv, dv);

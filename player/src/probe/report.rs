@@ -36,8 +36,9 @@ pub struct ProbeReport {
     /// The largest force the hands applied (wrist sensors, cycle means) [N].
     pub max_force_n: f64,
     /// The largest force the hands applied, low-passed over 50 ms like the force the probe
-    /// controls [N]. (Against a fixed box it passes the safe limit by 11–64 % for 50 ms when
-    /// the hands let go, at the return's start: issue 21.)
+    /// controls [N]. (Against a fixed box it passes the safe limit when the hands start to
+    /// unload: the elbows reach their fold limit, the arms' IK clamps and the contact
+    /// chatters; 76 N against 52.9 N with hands at 1.23 m, 72 N against 65.1 N at 1.00 m.)
     pub max_force_50ms_n: f64,
     /// The largest force the probe would apply [N] (80 % of the legs' lean).
     pub safe_force_n: f64,
