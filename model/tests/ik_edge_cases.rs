@@ -192,3 +192,30 @@ fn a_model_without_the_assumed_arm_is_refused() {
     let e = arm::ArmGeometry::from_model(&model, Side::Right).unwrap_err();
     assert_eq!(e.joint, "R_WRIST_P");
 }
+
+/// A hand pulled in towards the shoulder past the elbow's fold limit, a millimetre per
+/// control cycle (a torso leaning onto hands that rest on a box): the tracking solution
+/// slides along the limit, it does not hop between arm angles from one cycle to the next
+/// (the probe's arms chattered so, and the contact with them).
+#[test]
+fn an_arm_folded_past_its_elbow_limit_moves_smoothly() {
+    let model = hrp4();
+    let g = arm::ArmGeometry::from_model(&model, Side::Right).unwrap();
+    let mut q = [-0.45, -0.2, 0.1, g.lower[3] + 0.05, 0.0, 0.7, 0.0];
+    let start = arm::forward(&g, &q);
+    let dt = 0.005;
+    let max_step = g.joints.map(|j| model.joints[j].velocity_limit * dt);
+    let mut worst: f64 = 0.0;
+    for k in 1..=60 {
+        let mut target = start;
+        // Towards the shoulder (the arm's base origin) and on past the fold limit.
+        let inward = (start.pos - g.shoulder).normalize();
+        target.pos -= inward * (0.001 * k as f64);
+        let s = arm::solve_tracking(&g, &target, &q, &max_step).unwrap();
+        let step = s.q.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        worst = worst.max(step);
+        q = s.q;
+    }
+    assert!(q[3] <= g.lower[3] + 1e-9, "the elbow reached its limit: {q:?}");
+    assert!(worst < 0.05, "a joint jumped by {worst} rad in one cycle");
+}

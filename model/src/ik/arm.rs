@@ -521,7 +521,7 @@ pub fn solve_tracking(
         x_sw *= l.clamp(near, far) / l;
     }
     let mut fams = [None, None];
-    families(g, &x_sw, &r7, &mut fams);
+    families_or_elbow_limit(g, &x_sw, &r7, &mut fams);
     let mut best: Option<(f64, [f64; 7], f64)> = None;
     for f in fams.iter().flatten() {
         let psi = psi_nearest_elbow(g, f, &x_sw, current);
@@ -667,6 +667,24 @@ fn arc_distance(a: f64, b: f64) -> f64 {
 
 /// When no ψ is feasible: the ψ (among crossings and midpoints) with the smallest worst
 /// violation, joints clamped.
+/// The solution families of [`families`]; when even the elbow is out of its range, the one
+/// with the elbow at its nearest limit.
+fn families_or_elbow_limit(
+    g: &ArmGeometry,
+    x_sw: &Vector3<f64>,
+    r7: &Matrix3<f64>,
+    fams: &mut [Option<Family>; 2],
+) {
+    families(g, x_sw, r7, fams);
+    if fams.iter().all(Option::is_none) {
+        let l = x_sw.norm();
+        let c4 = ((l * l - g.d_se * g.d_se - g.d_ew * g.d_ew) / (2.0 * g.d_se * g.d_ew))
+            .clamp(-1.0, 1.0);
+        let t4 = (-c4.acos()).clamp(g.lower[3], g.upper[3]);
+        fams[0] = Some(Family::new(x_sw, r7, g, t4));
+    }
+}
+
 fn least_violating(
     g: &ArmGeometry,
     x_sw: &Vector3<f64>,
@@ -674,15 +692,7 @@ fn least_violating(
     current: &[f64; 7],
 ) -> ([f64; 7], f64) {
     let mut fams = [None, None];
-    families(g, x_sw, r7, &mut fams);
-    if fams.iter().all(Option::is_none) {
-        // Even the elbow is out of its range: take the nearest elbow limit.
-        let l = x_sw.norm();
-        let c4 = ((l * l - g.d_se * g.d_se - g.d_ew * g.d_ew) / (2.0 * g.d_se * g.d_ew))
-            .clamp(-1.0, 1.0);
-        let t4 = (-c4.acos()).clamp(g.lower[3], g.upper[3]);
-        fams[0] = Some(Family::new(x_sw, r7, g, t4));
-    }
+    families_or_elbow_limit(g, x_sw, r7, &mut fams);
     let mut crossings = [0.0; 2 + 6 * 2 * 2];
     let mut best = (f64::INFINITY, [0.0; 7], 0.0);
     for f in fams.iter().flatten() {
@@ -700,6 +710,10 @@ fn least_violating(
             consider(w[0]);
             consider(0.5 * (w[0] + w[1]));
         }
+        // The arm angle nearest the current elbow too: among equally bad candidates the
+        // nearest wins, and without it the choice hops between the sampled angles from one
+        // cycle to the next (an arm folded at its elbow limit chattered so).
+        consider(psi_nearest_elbow(g, f, x_sw, current));
     }
     let mut q = best.1;
     for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
