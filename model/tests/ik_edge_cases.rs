@@ -212,10 +212,17 @@ fn an_arm_folded_past_its_elbow_limit_moves_smoothly() {
         let inward = (start.pos - g.shoulder).normalize();
         target.pos -= inward * (0.001 * k as f64);
         let s = arm::solve_tracking(&g, &target, &q, &max_step).unwrap();
-        let step = s.q.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let step =
+            s.q.iter()
+                .zip(&q)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
         worst = worst.max(step);
         q = s.q;
     }
-    assert!(q[3] <= g.lower[3] + 1e-9, "the elbow reached its limit: {q:?}");
+    assert!(
+        q[3] <= g.lower[3] + 1e-9,
+        "the elbow reached its limit: {q:?}"
+    );
     assert!(worst < 0.05, "a joint jumped by {worst} rad in one cycle");
 }
