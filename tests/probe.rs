@@ -212,12 +212,20 @@ fn cannot_move_with(template: Option<&str>, mass: &str, friction: &str) {
     assert_eq!(r["outcome"], "cannot_move", "{r}");
     assert_eq!(r["fell"], false, "{r}");
     assert!(num(&r, "zmp_margin_min_m") > 0.0, "{r}");
-    // It pushed up to the safe force, and no further than the object's give.
+    // It pushed up to the safe force or as far as its arms allow, and no further than the
+    // object's give.
     assert!(
-        num(&r, "max_force_n") >= 0.95 * num(&r, "safe_force_n"),
+        num(&r, "max_force_n") >= 0.95 * num(&r, "safe_force_n")
+            || r["message"].as_str().unwrap().contains("arms reached"),
         "{r}"
     );
     assert!(num(&r, "object_displacement_m") < 0.005, "{r}");
+    // … and not much further than the safe force (the force it controls, over 50 ms).
+    assert!(
+        num(&r, "max_force_50ms_n")
+            <= (1.0 + wbc_player::probe::SAFE_FORCE_TOLERANCE) * num(&r, "safe_force_n"),
+        "{r}"
+    );
     assert!(
         r["message"].as_str().unwrap().contains("did not move"),
         "{r}"

@@ -29,6 +29,12 @@ pub use run::{ProbeError, ProbeTask, probe};
 
 use estimate::{Estimate, G, LowPass, SlideSample};
 
+/// How far the force the probe controls (over [`FORCE_TAU_S`]) may pass the safe force, as a
+/// fraction of it [1]: the lean still catching up with the load when the probe decides
+/// carries the body a millimetre further onto a fixed box (measured: 7 % with the hands at
+/// 1.23 m, 11 % at 1.00 m).
+pub const SAFE_FORCE_TOLERANCE: f64 = 0.15;
+
 /// The time constant of the force the prober controls: the wrist sensors' cycle means
 /// low-passed [s].
 pub const FORCE_TAU_S: f64 = 0.05;
@@ -72,6 +78,10 @@ pub struct ProbeConfig {
     pub chunk_s: f64,
     /// Smallest ZMP margin inside the support polygon at which the force may still grow [m].
     pub zmp_guard_m: f64,
+    /// Smallest distance of a working arm's joint to its range's end at which the force may
+    /// still grow [rad]: leaning onto hands whose elbows are folded to their limit, the
+    /// force rises with the lean alone and the arms' IK clamps.
+    pub arm_guard_rad: f64,
     /// Mass below the wrist force sensors, all working hands together [kg].
     pub hand_mass_kg: f64,
     /// How far the hands may travel from the contact while probing [m] (their reach).
@@ -104,6 +114,7 @@ impl ProbeConfig {
             periods: 4,
             chunk_s: 0.4,
             zmp_guard_m: 0.02,
+            arm_guard_rad: 0.05,
             hand_mass_kg: 0.0,
             max_travel_m: 0.055,
             damping_s: 0.03,
@@ -176,6 +187,9 @@ pub struct Measurement {
     pub joints_at_limit: usize,
     /// Limbs whose targets are out of reach.
     pub out_of_reach: usize,
+    /// How close the working arms' joint targets come to their ranges' ends [rad]
+    /// (infinite when not known).
+    pub arm_limit_margin_rad: f64,
 }
 
 /// The references for the next cycle.
@@ -207,6 +221,8 @@ pub enum ProbeOutcome {
     CannotMove {
         /// The largest force applied [N].
         max_force_n: f64,
+        /// The arms reached their joints' limits before the safe force (it was lower).
+        arms_limited: bool,
     },
     /// The hands found nothing within reach.
     NothingThere,
@@ -243,6 +259,8 @@ pub struct Prober {
     chunk_starts: Vec<usize>,
     stop_reason: Option<&'static str>,
     limits_at_slide: usize,
+    /// When a working arm first came within `arm_guard_rad` of a joint limit while loading.
+    arms_limited_at: Option<f64>,
     /// The hands' measured x when the probe began [m].
     x_start: f64,
     /// The arms' compliance along x at the breakaway [m/N].
@@ -294,6 +312,7 @@ impl Prober {
             chunk_starts: Vec::new(),
             stop_reason: None,
             limits_at_slide: 0,
+            arms_limited_at: None,
             x_start: 0.0,
             compliance: 1.5e-4,
             unload_from: 0.0,
@@ -445,7 +464,11 @@ impl Prober {
     fn load(&mut self, m: &Measurement, c: &Cycle) {
         // Raise the target force at a limited rate, not past the safe force, and not
         // while the ZMP is near the support polygon's edge.
-        if c.zmp_ok {
+        let arms_ok = m.arm_limit_margin_rad > self.cfg.arm_guard_rad;
+        if !arms_ok && self.arms_limited_at.is_none() {
+            self.arms_limited_at = Some(m.t);
+        }
+        if c.zmp_ok && arms_ok && self.arms_limited_at.is_none() {
             self.f_target =
                 (self.f_target + self.cfg.force_rate_n_per_s * c.dt).min(self.cfg.max_force_n);
         }
@@ -463,12 +486,21 @@ impl Prober {
             self.limits_at_slide = m.joints_at_limit;
             self.hand_v = self.hand_v.max(0.0);
             self.enter(ProbePhase::Slide, m.t);
+        } else if self.arms_limited_at.is_some_and(|t0| m.t - t0 > 0.3) {
+            // The arms at their limits without the object moving: as far as this posture
+            // can push.
+            self.outcome = Some(ProbeOutcome::CannotMove {
+                max_force_n: self.f_peak,
+                arms_limited: true,
+            });
+            self.start_unload(c.f, m.t);
         } else if self.f_target >= self.cfg.max_force_n && c.in_phase > 1.0 {
             // Held at the safe force for a second without moving.
             let held = self.f_target >= self.cfg.max_force_n && c.f > 0.9 * self.cfg.max_force_n;
             if held || c.in_phase > self.cfg.max_force_n / self.cfg.force_rate_n_per_s + 3.0 {
                 self.outcome = Some(ProbeOutcome::CannotMove {
                     max_force_n: self.f_peak,
+                    arms_limited: false,
                 });
                 self.start_unload(c.f, m.t);
             }
@@ -592,8 +624,11 @@ impl Prober {
         // While unloading the force only falls, slowly: the lean follows it closely, and
         // never above the falling target (the measured force chatters above it; a lean
         // that followed it rose and pressed the body onto the hands).
+        // A force above the target that the hands cannot relieve (an arm folded at its
+        // limit cannot pull the hand back) is relieved by leaning back by its excess.
         let lean_force = if self.phase == ProbePhase::Unload {
-            f.max(0.0).min(self.f_target)
+            let f = f.max(0.0);
+            f.min(self.f_target) - (f - self.f_target).max(0.0)
         } else {
             slow
         };
@@ -606,10 +641,11 @@ impl Prober {
                     / (self.cfg.robot_mass_kg * G)
             }
         };
-        // Unloading, the lean only goes back: one still catching up with the load (it
-        // follows the force filtered over 0.5 s) would press the body onto the hands.
+        // Unloading, or with the arms at their limits, the lean only goes back: one still
+        // catching up with the load (it follows the force filtered over 0.5 s) would press
+        // the body onto the hands.
         let prev = self.com_dx;
-        let lean_target = if self.phase == ProbePhase::Unload {
+        let lean_target = if self.phase == ProbePhase::Unload || self.arms_limited_at.is_some() {
             lean_target.min(prev)
         } else {
             lean_target
@@ -723,6 +759,7 @@ mod tests {
                 gzmp_margin: None,
                 joints_at_limit: 0,
                 out_of_reach: 0,
+                arm_limit_margin_rad: f64::INFINITY,
             }
         }
     }
@@ -788,7 +825,7 @@ mod tests {
     fn a_fixed_box_ends_at_the_safe_force() {
         let mut b = plant(10.0, 0.3, true, 0.01);
         let (p, _) = run(&mut b);
-        let Some(ProbeOutcome::CannotMove { max_force_n }) = p.outcome() else {
+        let Some(ProbeOutcome::CannotMove { max_force_n, .. }) = p.outcome() else {
             panic!("{:?}", p.outcome());
         };
         let safe = p.config().max_force_n;

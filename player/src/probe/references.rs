@@ -11,6 +11,7 @@ use wbc_model::G;
 use super::estimate::LowPass;
 use super::{Measurement, ProbePhase, Prober};
 use crate::control::Controller;
+use wbc_model::ik::{Side, arm::ArmGeometry};
 use crate::plant::Plant;
 use crate::runtime::balance::{GzmpTracker, MIN_SUPPORT_SHARE, zmp_reading};
 use crate::runtime::{Cycle, References, RunError};
@@ -55,6 +56,8 @@ pub struct ProbeReferences<'a> {
     gzmp: GzmpTracker,
     last_limits: (usize, usize),
     force_50ms: LowPass,
+    /// The working arms' joints (from the model, on the first measurement).
+    arm_joints: Option<Vec<usize>>,
     min_support_n: f64,
     mass: f64,
     progress: &'a mut dyn FnMut(f64, &str),
@@ -76,6 +79,7 @@ impl<'a> ProbeReferences<'a> {
             prober,
             stats: ProbeStats::default(),
             force_50ms: LowPass::new(super::FORCE_TAU_S),
+            arm_joints: None,
             approach,
             contact,
             zmp_x: contact.zmp.reference[0],
@@ -137,6 +141,7 @@ impl<'a> ProbeReferences<'a> {
             gzmp_margin,
             joints_at_limit: self.last_limits.0,
             out_of_reach: self.last_limits.1,
+            arm_limit_margin_rad: self.arm_limit_margin(controller),
         }
     }
 
@@ -157,6 +162,30 @@ impl<'a> ProbeReferences<'a> {
         s.force.planned = 0.0;
         s.force.reference = 0.0;
         s
+    }
+
+    /// How close the working arms' joint targets are to their ranges' ends [rad].
+    fn arm_limit_margin(&mut self, controller: &Controller) -> f64 {
+        let model = controller.model();
+        if self.arm_joints.is_none() {
+            let sides = [Side::Right, Side::Left];
+            self.arm_joints = Some(
+                self.active
+                    .iter()
+                    .filter_map(|&i| ArmGeometry::from_model(model, sides[i]).ok())
+                    .flat_map(|g| g.joints)
+                    .collect(),
+            );
+        }
+        let q = &controller.state().q;
+        self.arm_joints
+            .iter()
+            .flatten()
+            .map(|&j| {
+                let jt = &model.joints[j];
+                (q[j] - jt.lower).min(jt.upper - q[j])
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The phase's name: the approach, then the prober's phases.

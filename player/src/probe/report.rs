@@ -36,9 +36,7 @@ pub struct ProbeReport {
     /// The largest force the hands applied (wrist sensors, cycle means) [N].
     pub max_force_n: f64,
     /// The largest force the hands applied, low-passed over 50 ms like the force the probe
-    /// controls [N]. (Against a fixed box it passes the safe limit when the hands start to
-    /// unload: the elbows reach their fold limit, the arms' IK clamps and the contact
-    /// chatters; 76 N against 52.9 N with hands at 1.23 m, 72 N against 65.1 N at 1.00 m.)
+    /// controls [N]: within the safe force plus [`super::SAFE_FORCE_TOLERANCE`].
     pub max_force_50ms_n: f64,
     /// The largest force the probe would apply [N] (80 % of the legs' lean).
     pub safe_force_n: f64,
@@ -142,14 +140,26 @@ impl ProbeReport {
                 estimate: e,
                 ..
             }) => report.learned(&e, breakaway_force_n),
-            Some(ProbeOutcome::CannotMove { max_force_n }) => {
+            Some(ProbeOutcome::CannotMove {
+                max_force_n,
+                arms_limited,
+            }) => {
                 report.outcome = "cannot_move";
-                report.message = format!(
-                    "the object did not move up to {max_force_n:.1} N, the largest force the \
-                     robot can balance here (safe limit {:.1} N): it is fixed or too heavy; no \
-                     task written",
-                    cfg.max_force_n
-                );
+                report.message = if arms_limited {
+                    format!(
+                        "the object did not move up to {max_force_n:.1} N, where the arms reached \
+                         their joints' limits leaning onto it (the legs' safe limit is {:.1} N): it \
+                         is fixed or too heavy for this posture; no task written",
+                        cfg.max_force_n
+                    )
+                } else {
+                    format!(
+                        "the object did not move up to {max_force_n:.1} N, the largest force the \
+                         robot can balance here (safe limit {:.1} N): it is fixed or too heavy; \
+                         no task written",
+                        cfg.max_force_n
+                    )
+                };
             }
             Some(ProbeOutcome::NothingThere) => {
                 report.outcome = "nothing_there";
