@@ -445,6 +445,9 @@ impl ObjectState {
             if self.moving {
                 a = (f_planned - sign * o.sliding_force()) / o.mass_kg; // Eq. (65)
             }
+        } else if self.moving {
+            // Released, it slides on until friction stops it.
+            a = -sign * o.sliding_force() / o.mass_kg;
         }
         a
     }

@@ -264,6 +264,12 @@ fn summary() -> PlaySummary {
         controller_us_p50: 10.5,
         controller_us_p99: 40.25,
         controller_us_max: 150.0,
+        force_tracking_rms_n: Some(3.5),
+        force_ratio: Some(0.82),
+        force_chatter_n: Some(2.2),
+        zmp_tracking_rms_m: Some(0.01),
+        zmp_deviation_max_m: Some(0.043),
+        distance_ratio: Some(0.79),
     }
 }
 

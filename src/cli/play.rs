@@ -210,6 +210,23 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
         s.zmp_at_edge_s
     );
     w!(o, "hand force peak     {:.1} N", s.hand_force_peak_n);
+    if let (Some(ratio), Some(rms), Some(chatter)) =
+        (s.force_ratio, s.force_tracking_rms_n, s.force_chatter_n)
+    {
+        w!(
+            o,
+            "force vs plan       {ratio:.2}× the planned force, RMS error {rms:.1} N, chatter {chatter:.2} N (std about a 50 ms mean)"
+        );
+    }
+    if let (Some(rms), Some(max)) = (s.zmp_tracking_rms_m, s.zmp_deviation_max_m) {
+        w!(
+            o,
+            "ZMP vs plan         {rms:.4} m RMS, {max:.4} m at most, during contact"
+        );
+    }
+    if let Some(r) = s.distance_ratio {
+        w!(o, "distance            {r:.2}× the task's distance");
+    }
     w!(
         o,
         "hand acc peak       {:.2} m/s² commanded, {:.2} m/s² measured; limited {} cycles",

@@ -94,4 +94,25 @@ pub struct PlaySummary {
     pub controller_us_p99: f64,
     /// Largest [µs].
     pub controller_us_max: f64,
+    /// RMS of the working hands' summed force (wrist sensors) minus the planned force
+    /// (Eq. 64) during contact [N].
+    #[serde(default)]
+    pub force_tracking_rms_n: Option<f64>,
+    /// Measured over planned force, summed over the contact [1].
+    #[serde(default)]
+    pub force_ratio: Option<f64>,
+    /// Per-hand standard deviation of the wrist force (the sensor averaged over each control
+    /// period, as the controller reads it) about its own 50 ms moving mean during contact,
+    /// the larger hand's [N].
+    #[serde(default)]
+    pub force_chatter_n: Option<f64>,
+    /// RMS distance of the measured ZMP (foot sensors) from the plan's ZMP during contact [m].
+    #[serde(default)]
+    pub zmp_tracking_rms_m: Option<f64>,
+    /// Largest distance of the measured ZMP from the plan's during contact [m].
+    #[serde(default)]
+    pub zmp_deviation_max_m: Option<f64>,
+    /// How far the object moved over the task's distance [1] (`null` along a door's arc).
+    #[serde(default)]
+    pub distance_ratio: Option<f64>,
 }

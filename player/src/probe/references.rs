@@ -11,10 +11,10 @@ use wbc_model::G;
 use super::estimate::LowPass;
 use super::{Measurement, ProbePhase, Prober};
 use crate::control::Controller;
-use wbc_model::ik::{Side, arm::ArmGeometry};
 use crate::plant::Plant;
 use crate::runtime::balance::{GzmpTracker, MIN_SUPPORT_SHARE, zmp_reading};
 use crate::runtime::{Cycle, References, RunError};
+use wbc_model::ik::{Side, arm::ArmGeometry};
 
 /// Longest probe [s] (simulated).
 pub const MAX_PROBE_S: f64 = 60.0;

@@ -9,6 +9,7 @@
 //!
 //! - [`balance`]: the ZMP from the foot sensors, the GZMP with the hands as contacts.
 //! - [`fall`]: when the robot has fallen.
+//! - [`fidelity`]: how faithfully a play delivers its plan's force, ZMP and distance.
 //! - [`clamp`]: joint targets within range.
 //! - [`guard`]: when the plan must be abandoned; [`recovery`]: standing up again after it.
 //! - [`play`]: `wbc play`'s references, statistics and log.
@@ -16,6 +17,7 @@
 pub mod balance;
 pub mod clamp;
 pub mod fall;
+pub mod fidelity;
 pub mod guard;
 pub mod play;
 pub mod recovery;

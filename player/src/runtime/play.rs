@@ -64,6 +64,8 @@ pub struct PlayStats {
     pub acc_peak: f64,
     /// Periods in which Eq. (70) limited a hand.
     pub speed_limited: u64,
+    /// Force, ZMP and distance against the plan.
+    pub fidelity: super::fidelity::Fidelity,
 }
 
 /// The statistics of a play and its log, cycle by cycle.
@@ -73,6 +75,8 @@ pub struct PlayObserver<'a> {
     log: Option<PlayLogger>,
     sign: f64,
     breakaway: f64,
+    /// The task's distance, for a straight push or pull (none along a door's arc) [m].
+    distance_m: f64,
     min_support_n: f64,
     mass: f64,
     polygon: ConvexPolygon,
@@ -98,6 +102,11 @@ impl<'a> PlayObserver<'a> {
             log,
             sign: spec.kind.sign(),
             breakaway: spec.object.breakaway_force(),
+            distance_m: if spec.arc.is_some() {
+                0.0
+            } else {
+                spec.phases.distance_m
+            },
             min_support_n: MIN_SUPPORT_SHARE * mass * G,
             mass,
             polygon: ConvexPolygon::default(),
@@ -168,6 +177,20 @@ impl Observer for PlayObserver<'_> {
                 s.speed_limited += u64::from(c.report.hand_axis[i].limited);
             }
         }
+        let measured_zmp = zmp.zmp.map(|p| [p.x, p.y]);
+        // The force as the 200 Hz controller reads it: the 1 kHz sensor averaged over the
+        // period (its instantaneous samples carry 1 ms contact impacts, aliased at 200 Hz).
+        let force_mean = plant.wrist_forces_mean();
+        let moved = truth
+            .as_ref()
+            .and_then(|tr| tr.object)
+            .map_or(0.0, |o| o.displacement);
+        self.stats.fidelity.push(
+            [0, 1].map(|i| (working(i), self.sign * force_mean[i].x)),
+            self.sign * c.next.force.planned,
+            measured_zmp.map(|m| (m, c.next.zmp.planned)),
+            (moved, self.distance_m),
+        );
         let Some(truth) = truth else {
             (self.progress)(t, self.duration);
             return Ok(());
@@ -259,6 +282,7 @@ pub fn summarize(
         }
     };
     let sim_time = run.cycles as f64 * ctx.dt_s;
+    let fidelity = stats.fidelity.numbers();
     PlaySummary {
         task: ctx.task.clone(),
         scene: ctx.scene.clone(),
@@ -301,6 +325,12 @@ pub fn summarize(
         controller_us_p50: pct(0.5),
         controller_us_p99: pct(0.99),
         controller_us_max: times.last().copied().unwrap_or(0.0),
+        force_tracking_rms_n: fidelity.force_tracking_rms_n,
+        force_ratio: fidelity.force_ratio,
+        force_chatter_n: fidelity.force_chatter_n,
+        zmp_tracking_rms_m: fidelity.zmp_tracking_rms_m,
+        zmp_deviation_max_m: fidelity.zmp_deviation_max_m,
+        distance_ratio: fidelity.distance_ratio,
     }
 }
 

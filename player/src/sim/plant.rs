@@ -65,6 +65,10 @@ pub struct MujocoPlant {
     cycles: u64,
     floor_z: f64,
     wrist_mean: [Vector3<f64>; 2],
+    /// The servo targets at the period's start and end: ramped over the period's physics
+    /// steps (see [`Plant::step`]).
+    ctrl_from: Vec<f64>,
+    ctrl_to: Vec<f64>,
     recorder: Option<Recorder>,
 }
 
@@ -93,6 +97,7 @@ impl MujocoPlant {
         data.forward();
         let attitude = Attitude::new(data.model(), &data, sim_robot.waist_body)?;
         let floor_z = floor_height(&data, &sim_robot);
+        let ctrl = data.ctrl().to_vec();
         Ok(Self {
             data,
             robot: sim_robot,
@@ -107,6 +112,8 @@ impl MujocoPlant {
             cycles: 0,
             floor_z,
             wrist_mean: [Vector3::zeros(); 2],
+            ctrl_from: ctrl.clone(),
+            ctrl_to: ctrl,
             recorder: None,
         })
     }
@@ -211,10 +218,10 @@ impl Plant for MujocoPlant {
     }
 
     fn send(&mut self, cmd: &Command) {
-        let ctrl = self.data.ctrl_mut();
+        self.ctrl_from.copy_from_slice(self.data.ctrl());
         for (q, a) in cmd.q.iter().zip(&self.joints.actuator) {
             if let Some(a) = a {
-                ctrl[*a] = *q;
+                self.ctrl_to[*a] = *q;
             }
         }
         if let Some(o) = self.object.as_mut() {
@@ -224,10 +231,23 @@ impl Plant for MujocoPlant {
 
     fn step(&mut self) -> Result<(), PlantError> {
         // The wrist sensors at the physics rate, averaged over the period (a 1 kHz F/T sensor
-        // read by a 200 Hz controller); the gyro integrated at the physics rate.
+        // read by a 200 Hz controller); the gyro integrated at the physics rate. The servo
+        // targets ramp linearly from the last period's to this one's over its physics steps,
+        // as a servo amplifier interpolates a 200 Hz command: a step every 5 ms against the
+        // palm's contact was a train of impacts (2 N of force chatter on push_box_10kg).
         self.wrist_mean = [Vector3::zeros(); 2];
         let n = self.substeps as f64;
-        for _ in 0..self.substeps {
+        for k in 0..self.substeps {
+            let s = (k + 1) as f64 / n;
+            for ((c, a), b) in self
+                .data
+                .ctrl_mut()
+                .iter_mut()
+                .zip(&self.ctrl_from)
+                .zip(&self.ctrl_to)
+            {
+                *c = a + (b - a) * s;
+            }
             if let Some(o) = &self.object {
                 o.before_step(&mut self.data);
             }
