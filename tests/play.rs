@@ -81,6 +81,21 @@ fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
     let margin = s.zmp_margin_min_m.expect("ZMP measured");
     assert!(margin > 0.0, "ZMP left the support polygon: {margin} m");
     assert_eq!(s.joint_limit_clamps, 0);
+    // The fidelity numbers (issue 15), where they stand today (0.87×, 0.71 N, 0.041 m, 0.79):
+    // a regression guard until the hand law and the model make them meet the issue's bars.
+    let ratio = s.force_ratio.expect("force ratio");
+    assert!((0.8..1.1).contains(&ratio), "force ratio {ratio}");
+    assert!(s.force_chatter_n.expect("chatter") < 1.0, "{}", show(s));
+    assert!(
+        s.zmp_deviation_max_m.expect("ZMP deviation") < 0.05,
+        "{}",
+        show(s)
+    );
+    let d = s.distance_ratio.expect("distance ratio");
+    assert!(
+        d > 0.7 && (d * 0.10 - s.object_displacement_m).abs() < 1e-9,
+        "{d}"
+    );
     // Finished by 6 s: the box is at rest from then on.
     let log = log_of(&p);
     let x = &log.object;
