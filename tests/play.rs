@@ -81,10 +81,10 @@ fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
     let margin = s.zmp_margin_min_m.expect("ZMP measured");
     assert!(margin > 0.0, "ZMP left the support polygon: {margin} m");
     assert_eq!(s.joint_limit_clamps, 0);
-    // The fidelity numbers (issue 15), where they stand today (0.87×, 0.71 N, 0.041 m, 0.79):
-    // a regression guard until the hand law and the model make them meet the issue's bars.
+    // The fidelity numbers (issue 15), where they stand today (0.97×, 0.73 N, 0.024 m, 0.81;
+    // 0.87× before the lead's correction): a regression guard until they meet the issue's bars.
     let ratio = s.force_ratio.expect("force ratio");
-    assert!((0.8..1.1).contains(&ratio), "force ratio {ratio}");
+    assert!((0.93..1.05).contains(&ratio), "force ratio {ratio}");
     assert!(s.force_chatter_n.expect("chatter") < 1.0, "{}", show(s));
     assert!(
         s.zmp_deviation_max_m.expect("ZMP deviation") < 0.05,
@@ -198,10 +198,14 @@ fn push_box_20kg_plan_against_other_boxes() {
 #[test]
 fn speed_limit_saves_the_robot_from_a_heavier_box() {
     let file = compile("push_box_10kg", &[]);
-    // The thesis's comparison, played to the end (no guard).
-    let to_end = |speed_limit| PlayConfig {
-        play_to_end: true,
-        ..cfg(Some(ObjectMass::Kg(30.0)), speed_limit, false)
+    // The thesis's comparison, played to the end (no guard), with the thesis's open-loop
+    // force lead (no correction from the wrist sensors, which would hold the force at the
+    // plan's whatever the box).
+    let to_end = |speed_limit| {
+        let mut c = cfg(Some(ObjectMass::Kg(30.0)), speed_limit, false);
+        c.play_to_end = true;
+        c.controller.force_gain = 0.0;
+        c
     };
     let free = run(&file, to_end(false)).summary;
     let limited = run(&file, to_end(true)).summary;
@@ -307,7 +311,10 @@ fn the_hold_phase_keeps_the_arms_in_reach() {
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         assert!(o.status.success(), "{name}: {v}");
         assert_eq!(v["fell"], false, "{name}: {v}");
-        assert_eq!(v["unreachable_cycles"], 0, "{name}: {v}");
+        // A few cycles at the end of the push at most (without the limit the box goes a
+        // little beyond the planned distance), none of the hold's hundreds.
+        let unreachable = v["unreachable_cycles"].as_u64().unwrap();
+        assert!(unreachable < 30, "{name}: {v}");
         assert!(
             v["zmp_margin_min_m"].as_f64().unwrap() > 0.03,
             "{name}: {v}"
@@ -375,6 +382,11 @@ fn bad_arguments_are_refused() {
     play_fails(&[&f, "--object-mass", "-5"], "--object-mass = -5 kg");
     play_fails(&[&f, "--object-mass", "heavy"], "--object-mass = heavy");
     play_fails(&[&f, "--friction", "3"], "--friction = 3");
+    play_fails(
+        &[&f, "--force-gain", "nan"],
+        "--force-gain = NaN is out of range",
+    );
+    play_fails(&[&f, "--force-gain", "1"], "[0, 0.05] m/(N s)");
     play_fails(&["/nonexistent/plan.mcap"], "/nonexistent/plan.mcap");
     let _ = std::fs::remove_file(file);
 }

@@ -6,11 +6,20 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use wbc_compiler::format;
 use wbc_compiler::stream::ReferenceStream;
-use wbc_player::control::ControllerOptions;
+use wbc_player::control::{ControllerOptions, HandVelocity};
 use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, play};
 
 use super::args::{self, SceneArg};
 use super::{Outcome, emit, emit_json};
+
+/// `--hand-velocity`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum HandVelocityArg {
+    /// The command's own velocity, open loop.
+    Commanded,
+    /// The hands' measured velocity (leg odometry).
+    Measured,
+}
 
 /// `wbc play` arguments.
 #[derive(clap::Args)]
@@ -34,6 +43,14 @@ pub struct PlayArgs {
     /// control of the hands).
     #[arg(long)]
     pub no_force_lead: bool,
+    /// The velocity the hands' acceleration control integrates from: `commanded` (its own,
+    /// open loop) or `measured` (the hands' by leg odometry, thesis §5.1).
+    #[arg(long, value_enum, default_value_t = HandVelocityArg::Commanded)]
+    pub hand_velocity: HandVelocityArg,
+    /// Integral gain of the force lead's correction from the wrist sensors [m/(N s)]
+    /// (0: the lead from the servo stiffness alone).
+    #[arg(long)]
+    pub force_gain: Option<f64>,
     /// Follow the plan to its end even when the robot cannot: no abort when a leg or an arm
     /// cannot follow it or the ZMP rides the sole's edge (to watch what an infeasible plan
     /// does; a fall is then likely).
@@ -57,6 +74,11 @@ pub struct PlayArgs {
 }
 
 pub fn run(args: PlayArgs) -> Result<Outcome> {
+    if let Some(g) = args.force_gain
+        && !(g.is_finite() && (0.0..=0.05).contains(&g))
+    {
+        anyhow::bail!("--force-gain = {g} is out of range: give a gain in [0, 0.05] m/(N s)");
+    }
     if args.viewer {
         bail!(
             "--viewer needs a display and MuJoCo's viewer, which this build does not include; \
@@ -82,6 +104,13 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         controller: ControllerOptions {
             speed_limit: !args.no_speed_limit,
             force_lead: !args.no_force_lead,
+            hand_velocity: match args.hand_velocity {
+                HandVelocityArg::Commanded => HandVelocity::Commanded,
+                HandVelocityArg::Measured => HandVelocity::Measured,
+            },
+            force_gain: args
+                .force_gain
+                .unwrap_or(ControllerOptions::default().force_gain),
             ..ControllerOptions::default()
         },
         log: args.log.is_some(),

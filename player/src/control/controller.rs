@@ -23,6 +23,13 @@ pub struct ControllerOptions {
     /// Control the working hands by acceleration (thesis §5.1); off: they follow the
     /// references' positions (the probe, which computes its own hand positions).
     pub hand_acceleration_control: bool,
+    /// Where the acceleration control takes its velocity from.
+    pub hand_velocity: HandVelocity,
+    /// Integral gain of the force lead's correction [m/(N s)]: the lead grows while a hand
+    /// delivers less than its share of the planned force and shrinks while it delivers more
+    /// (the servo stiffness alone underestimates the compliance between command and contact:
+    /// the body and the contact give too). 0: the lead from the servo stiffness alone.
+    pub force_gain: f64,
     /// CoM feedback gain K_p of Eqs. (67)–(68) [1/s].
     pub com_gain: f64,
     /// Exert the planned hand force by leading the hand command into the object by
@@ -38,6 +45,8 @@ impl Default for ControllerOptions {
         Self {
             speed_limit: true,
             hand_acceleration_control: true,
+            hand_velocity: HandVelocity::default(),
+            force_gain: FORCE_GAIN,
             com_gain: 20.0,
             force_lead: true,
             // The free joints (chest, neck) take most of the angular momentum: with the base's
@@ -49,6 +58,18 @@ impl Default for ControllerOptions {
             },
         }
     }
+}
+
+/// The velocity the hands' acceleration control integrates from (thesis §5.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HandVelocity {
+    /// Its own commanded velocity, open loop.
+    #[default]
+    Commanded,
+    /// The hand's measured velocity, from the difference of consecutive hand positions by leg
+    /// odometry (the thesis: "calculated from the difference between two time-sequential hand
+    /// positions"); the command starts from the measured position each cycle.
+    Measured,
 }
 
 /// What one cycle commanded and measured, for the log.
@@ -123,7 +144,28 @@ pub struct Controller {
     /// Per hand: how far its command was from the compiled position when it let go of the
     /// object [m]; its free motion afterwards keeps that offset (no jump back to the plan).
     release_offset: [f64; 2],
+    /// Per hand: the last odometry x [m] and the filtered measured velocity [m/s]
+    /// ([`HandVelocity::Measured`]).
+    hand_odometry: [Option<(f64, f64)>; 2],
+    /// Per hand: what its wrist sensor read over the last period along x [N].
+    wrist_force: [f64; 2],
+    /// Per hand: the force lead's integral correction [m].
+    lead_correction: [f64; 2],
+    /// Per arm: its target was out of reach in the last cycle (its force deficit is then not
+    /// the lead's to correct).
+    arm_out_of_reach: [bool; 2],
 }
+
+/// The force lead's correction gain [m/(N s)] (`ControllerOptions::force_gain`): on
+/// push_box_10kg and push_box_20kg it brings the delivered force from 0.87× and 0.78× of the
+/// plan to 0.97× and 0.96× (0.002: 0.95×, 0.94×; 0.02 oscillates, 6.6 N of chatter).
+pub const FORCE_GAIN: f64 = 0.005;
+
+/// The largest correction of the force lead [m].
+const LEAD_CORRECTION_MAX_M: f64 = 0.01;
+
+/// The time constant of the measured hand velocity's low-pass [s].
+const HAND_VELOCITY_TAU_S: f64 = 0.02;
 
 fn pose_of(h: &HandRef) -> Pose {
     let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
@@ -198,6 +240,10 @@ impl Controller {
             mass,
             compliance: [0.0; 2],
             release_offset: [0.0; 2],
+            hand_odometry: [None; 2],
+            wrist_force: [0.0; 2],
+            lead_correction: [0.0; 2],
+            arm_out_of_reach: [false; 2],
             model,
         })
     }
@@ -206,6 +252,12 @@ impl Controller {
     /// (robot facts) at the contact posture. The force lead is F_planned / (n_hands K_hand).
     pub fn set_hand_compliance(&mut self, compliance: [f64; 2]) {
         self.compliance = compliance.map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
+    }
+
+    /// What the wrist sensors read over the last period along x, per hand (right, left) [N],
+    /// for the force lead's correction ([`ControllerOptions::force_gain`]).
+    pub fn set_wrist_forces(&mut self, f: [f64; 2]) {
+        self.wrist_force = f.map(|x| if x.is_finite() { x } else { 0.0 });
     }
 
     /// The base's attitude as the robot estimates it (IMU), for the leg odometry of
@@ -286,19 +338,46 @@ impl Controller {
                 // ended up.
                 target.pos.x += self.axis[i].x - self.limits[i].x_goal;
             } else if working && now.hands[i].contact && self.opts.hand_acceleration_control {
+                let mut x_measured = report.hand_measured[i].x;
+                if self.opts.hand_velocity == HandVelocity::Measured {
+                    // The command starts from where the hand is (leg odometry), at the speed
+                    // it moves.
+                    let x = m.hands_from_feet[i].x;
+                    let v = match self.hand_odometry[i] {
+                        Some((x0, v0)) => {
+                            v0 + ((x - x0) / dt - v0) * (dt / (HAND_VELOCITY_TAU_S + dt))
+                        }
+                        None => self.axis[i].v,
+                    };
+                    self.hand_odometry[i] = Some((x, v));
+                    self.axis[i].x = x;
+                    self.axis[i].v = v;
+                    x_measured = x;
+                }
                 let a = &mut self.axis[i];
-                hand::step(
-                    a,
-                    now.hands[i].acc[0],
-                    report.hand_measured[i].x,
-                    &self.limits[i],
-                    dt,
-                );
+                hand::step(a, now.hands[i].acc[0], x_measured, &self.limits[i], dt);
                 target.pos.x = a.x;
                 if self.opts.force_lead {
-                    // The planned force (Eq. 64) shared by the working hands, as a lead.
+                    // The planned force (Eq. 64) shared by the working hands, as a lead,
+                    // corrected by the integral of the force the hand falls short by.
                     let n = self.active.iter().filter(|a| **a).count().max(1) as f64;
-                    target.pos.x += self.compliance[i] * next.force.planned / n;
+                    let share = next.force.planned / n;
+                    // Pulls hook onto their handle: corrected against the hook's force, the
+                    // fridge's pull delivered 1.23× its plan (measured); pushes only.
+                    let gain = if self.limits[i].direction > 0.0 {
+                        self.opts.force_gain
+                    } else {
+                        0.0
+                    };
+                    let mut dc = gain * (share - self.wrist_force[i]) * dt;
+                    if self.arm_out_of_reach[i] {
+                        // A hand short of the object by its reach: leading it further would
+                        // only take it further out of reach.
+                        dc = dc.min(0.0);
+                    }
+                    let c = &mut self.lead_correction[i];
+                    *c = (*c + dc).clamp(-LEAD_CORRECTION_MAX_M, LEAD_CORRECTION_MAX_M);
+                    target.pos.x += self.compliance[i] * share + *c;
                 }
             } else {
                 // Free motion: the command is the compiled one, shifted by where the push left
@@ -345,6 +424,7 @@ impl Controller {
             &self.opts.rmc,
         )
         .map_err(|source| ControlError::Rmc { t_s: now.t, source })?;
+        self.arm_out_of_reach = [2, 3].map(|l| report.rmc.out_of_reach_m[l] > 0.0);
         Ok(report)
     }
 }

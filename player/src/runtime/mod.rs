@@ -178,6 +178,8 @@ pub fn run(
             break;
         };
         let t0 = Instant::now();
+        let f = plant.wrist_forces_mean();
+        controller.set_wrist_forces([f[0].x, f[1].x]);
         let report = controller.step(&now, &next, &encoders, dt)?;
         let controller_us = t0.elapsed().as_secs_f64() * 1e6;
         stats.controller_us.push(controller_us);
