@@ -60,7 +60,22 @@
     </default>
     <default class="hand">
       <joint armature="0.002"/>
-      <position kp="20" kv="0.2"/>
+      <!-- critically damped (they rang at zeta 0.5 and shook the wrist sensors) -->
+      <position kp="20" kv="1"/>
+    </default>
+    <!-- The fingers do not touch anything: the hands push with their palms. Folding under a
+         few newtons, they were a soft, ringing contact in front of the wrist sensors. -->
+    <default class="finger">
+      <geom contype="0" conaffinity="0"/>
+    </default>
+    <!-- The palm pushes. Its contact rules over the object's (priority 2 over 1): normal
+         force only (condim 1; with friction, the hands' small vertical motions on the box face
+         load and unload the box on the floor, which changed its friction in step with the
+         push and biased the probe's mass estimate by tens of per cent), and soft, a rubber
+         pad of a few millimetres (solref time constant 10 ms, critically damped) in front of
+         the position-servoed wrists. The same model plays, probes and renders. -->
+    <default class="palm">
+      <geom priority="2" condim="1" solref="0.01 1"/>
     </default>
   </default>
 
@@ -178,18 +193,18 @@
                       <body name="r_wrist" pos="0 0 0">
                         <joint name="R_WRIST_R" class="wrist" axis="1 0 0" range="-1.60570288444444 1.60570288444444" actuatorfrcrange="-12.4 12.4" user="4.1154863762"/>
                         <inertial pos="-0.00357307 -0.00756083 -0.07562434" mass="0.38811052" fullinertia="0.00041744 0.00053272 0.00022506 -2.58e-06 -3.079e-05 -4.178e-05"/>
-                        <geom type="box" size="0.035 0.02 0.045" pos="0 0 -0.06"/>
+                        <geom class="palm" type="box" size="0.035 0.02 0.045" pos="0 0 -0.06"/>
                         <site name="r_wrist_ft" pos="0 0 -0.04435" size="0.005"/>
                         <site name="r_hand" pos="0 0.04 -0.09" size="0.01"/>
                         <body name="R_HAND_J0_LINK" pos="0.03419 0 -0.039" quat="0.978867388761681 0 0.204496051841809 0">
                           <joint name="R_HAND_J0" class="hand" axis="0 0 1" range="0 1.5707963" actuatorfrcrange="-1.06 1.06" user="16.9541283539"/>
                           <inertial pos="0.03905018 0.0103447 -0.02583122" mass="0.02982352" fullinertia="1.307e-05 2.885e-05 2.119e-05 -6.2e-06 1.249e-05 4.36e-06"/>
-                          <geom type="capsule" size="0.01" fromto="0 0 0 0.04 0 -0.03"/>
+                          <geom class="finger" type="capsule" size="0.01" fromto="0 0 0 0.04 0 -0.03"/>
                         </body>
                         <body name="R_HAND_J1_LINK" pos="0 0 -0.111">
                           <joint name="R_HAND_J1" class="hand" axis="1 0 0" range="-0.174532922222222 1.5707963" actuatorfrcrange="-1.59 1.59" user="11.2992615774"/>
                           <inertial pos="-0.00505767193884895 -1.05038218412272e-05 -0.0315301409768852" mass="0.10633819" fullinertia="6.98734794253494e-05 0.000120836593991382 5.29230640361357e-05 -3.3601598686429e-08 2.64803963386838e-07 6.39589800775555e-07"/>
-                          <geom type="box" size="0.035 0.012 0.035" pos="0 0 -0.045"/>
+                          <geom class="finger" type="box" size="0.035 0.012 0.035" pos="0 0 -0.045"/>
                         </body>
                       </body>
                     </body>
@@ -221,18 +236,18 @@
                       <body name="l_wrist" pos="0 0 0">
                         <joint name="L_WRIST_R" class="wrist" axis="1 0 0" range="-1.60570288444444 1.60570288444444" actuatorfrcrange="-12.4 12.4" user="4.1154863762"/>
                         <inertial pos="-0.00241915 0.00756006 -0.07562466" mass="0.38811052" fullinertia="0.00041745 0.00053559 0.00022792 4.71e-06 -6.41e-05 4.177e-05"/>
-                        <geom type="box" size="0.035 0.02 0.045" pos="0 0 -0.06"/>
+                        <geom class="palm" type="box" size="0.035 0.02 0.045" pos="0 0 -0.06"/>
                         <site name="l_wrist_ft" pos="0 0 -0.04435" size="0.005"/>
                         <site name="l_hand" pos="0 -0.04 -0.09" size="0.01"/>
                         <body name="L_HAND_J0_LINK" pos="0.03419 0 -0.039" quat="0.978867388761681 0 0.204496051841809 0">
                           <joint name="L_HAND_J0" class="hand" axis="0 0 1" range="-1.5707963 0" actuatorfrcrange="-1.06 1.06" user="16.9541283539"/>
                           <inertial pos="0.03905018 -0.0103447 -0.02583122" mass="0.02982352" fullinertia="1.307e-05 2.885e-05 2.119e-05 6.2e-06 1.249e-05 -4.36e-06"/>
-                          <geom type="capsule" size="0.01" fromto="0 0 0 0.04 0 -0.03"/>
+                          <geom class="finger" type="capsule" size="0.01" fromto="0 0 0 0.04 0 -0.03"/>
                         </body>
                         <body name="L_HAND_J1_LINK" pos="0 0 -0.111">
                           <joint name="L_HAND_J1" class="hand" axis="1 0 0" range="-1.5707963 0.174532922222222" actuatorfrcrange="-1.59 1.59" user="11.2992615774"/>
                           <inertial pos="-0.00475839857754585 0.000117662099520407 -0.0315301409768852" mass="0.10633819" fullinertia="6.98720189724597e-05 0.000120830736447854 5.29157460397179e-05 -3.06422190450852e-08 3.16769271229544e-07 2.69128645078006e-07"/>
-                          <geom type="box" size="0.035 0.012 0.035" pos="0 0 -0.045"/>
+                          <geom class="finger" type="box" size="0.035 0.012 0.035" pos="0 0 -0.045"/>
                         </body>
                       </body>
                     </body>

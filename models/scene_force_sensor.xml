@@ -26,7 +26,7 @@
       <joint name="object_y" type="slide" axis="0 1 0" limited="true" range="-5 5"/>
       <joint name="object_z" type="slide" axis="0 0 1"/>
       <inertial pos="0 0 0" mass="10" diaginertia="1.3 1.1 0.4"/>
-      <geom name="object" type="box" size="0.15 0.35 0.68" rgba="0.75 0.6 0.4 1" priority="1" solref="0.004 1" friction="0.3 0.005 0.0001" contype="1" conaffinity="1"/>
+      <geom name="object" type="box" size="0.15 0.35 0.68" rgba="0.75 0.6 0.4 1" priority="1" condim="1" solref="0.004 1" contype="1" conaffinity="1"/>
       <body name="object_plate" pos="-0.16 0 0">
         <inertial pos="0 0 0" mass="0.2" diaginertia="0.01 0.01 0.01"/>
         <geom name="object_plate" type="box" size="0.01 0.30 0.25" pos="0 0 0.55" rgba="0.3 0.5 0.8 1" priority="1" solref="0.004 1" friction="0.3 0.005 0.0001" contype="1" conaffinity="1"/>

@@ -5,13 +5,22 @@
   are closed to [0, 0], fixing the box to the floor).
 
   The box slides on three slide joints and cannot tip: the thesis's boxes slide, and a box pushed
-  1.23 m up would otherwise topple before it moves. Its geom has priority 1, so its friction
-  coefficient (not the floor's or the hand's) is the one MuJoCo uses in its contacts.
-  noslip_iterations: see scene_wall.xml (soles creep under a steady tangential load otherwise).
+  1.23 m up would otherwise topple before it moves. Its friction is Coulomb's, mu M g on the x and
+  y slides as the joints' dry friction (frictionloss, set by `wbc play` and `wbc probe` from the
+  mass and friction): static = dynamic, as the thesis's Eq. (63) assumes. Its geom touches the
+  floor with the normal force only (condim 1; priority 1 over the floor) and the palms rule its
+  contacts with the hands (priority 2, frictionless: models/hrp4.xml), so its normal load is its
+  weight. Floor-contact friction at its four corners came in 1 ms impulses while it slid (0.57 N
+  of wrist-force chatter on push_box_10kg against 0.16 N now), and softened to smooth them it let
+  the box creep at 77 % of mu M g.
+  noslip_iterations 10: see scene_wall.xml. Without it the soles creep under the push's steady
+  tangential load (the leg odometry then reads the hands 7 mm ahead of where they are, and Eq. 70
+  stops them short), and dry friction creeps below its limit. It costs about a tenth of the
+  play's speed.
 -->
 <mujoco model="hrp4_push_box">
   <include file="hrp4.xml"/>
-  <option noslip_iterations="0"/>
+  <option noslip_iterations="10"/>
   <statistic center="0.3 0 0.75" extent="1.8"/>
   <visual>
     <global offwidth="640" offheight="480" azimuth="150" elevation="-15"/>
@@ -31,7 +40,7 @@
       <joint name="object_y" type="slide" axis="0 1 0" limited="true" range="-5 5"/>
       <joint name="object_z" type="slide" axis="0 0 1"/>
       <inertial pos="0 0 0" mass="10" diaginertia="1.3 1.1 0.4"/>
-      <geom name="object" type="box" size="0.15 0.35 0.68" rgba="0.75 0.6 0.4 1" priority="1" solref="0.004 1" friction="0.3 0.005 0.0001" contype="1" conaffinity="1"/>
+      <geom name="object" type="box" size="0.15 0.35 0.68" rgba="0.75 0.6 0.4 1" priority="1" condim="1" solref="0.004 1" contype="1" conaffinity="1"/>
     </body>
   </worldbody>
 </mujoco>

@@ -312,12 +312,13 @@ fn lq_warns_where_qp_keeps_the_zmp_inside_and_qp_refuses_the_impossible() {
         .unwrap()
         .replace("t_max_s = 2.0", "t_max_s = 0.1");
     std::fs::write(&t1, text).unwrap();
-    // The hands fly to the contact in 0.1 s: faster than the arms can, so it is refused…
+    // The LQ plan's own ZMP leaves the feet, so it is refused…
     let out = d.join("lq.mcap");
     let o = wbc(&["compile", t1.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("infeasible plan: right arm at") && stderr(&o).contains("mm short"),
+        stderr(&o).contains("the planned ZMP leaves the support polygon by")
+            && stderr(&o).contains("--solver qp"),
         "{}",
         stderr(&o)
     );

@@ -22,7 +22,10 @@ fn scratch(name: &str) -> PathBuf {
 
 /// Compiles `tasks/{task}.toml` into a scratch file.
 fn compile(task: &str, extra: &[&str]) -> PathBuf {
-    let out = scratch(&format!("{task}.mcap"));
+    // One file per call: tests run in parallel and remove their files.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let out = scratch(&format!("{task}-{n}.mcap"));
     let mut args = vec![
         "compile".to_string(),
         repo(&format!("tasks/{task}.toml")),
@@ -37,6 +40,30 @@ fn compile(task: &str, extra: &[&str]) -> PathBuf {
         "compile {task}: {}",
         String::from_utf8_lossy(&o.stderr)
     );
+    out
+}
+
+/// A bundled task compiled with the thesis's limiter horizon t = 1 s (§6.3.2) instead of the
+/// default (the move's time over 8).
+fn compile_thesis_limiter(task: &str) -> PathBuf {
+    let text = std::fs::read_to_string(repo(&format!("tasks/{task}.toml")))
+        .unwrap()
+        .replace("[phases]", "[limiter]\nhorizon_s = 1.0\n\n[phases]")
+        .replace(
+            "model = \"../models/hrp4.xml\"",
+            &format!("model = {:?}", repo("models/hrp4.xml")),
+        );
+    let task_file = scratch(&format!("{task}_t1.toml"));
+    std::fs::write(&task_file, text).unwrap();
+    let out = scratch(&format!("{task}_t1.mcap"));
+    let o = wbc(&[
+        "compile",
+        task_file.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_file(task_file);
     out
 }
 
@@ -181,26 +208,28 @@ fn push_box_20kg_plan_against_other_boxes() {
     }
     let best = margins.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
     assert_eq!(best.0, "20 kg", "margins: {margins:?}");
-    // The fixed box does not move; the lighter box moves farthest.
+    // The fixed box does not move; the planned and the lighter box reach the distance (the
+    // hands stop at their goal), the heavier one does not.
     assert!(margins[3].2.abs() < 1e-3, "{margins:?}");
     assert!(
-        margins[0].2 > margins[1].2 && margins[1].2 > margins[2].2,
+        margins[0].2 > 0.95 * 0.05 && margins[1].2 > 0.95 * 0.05 && margins[2].2 < margins[1].2,
         "{margins:?}"
     );
     let _ = std::fs::remove_file(file);
 }
 
-/// Thesis §6.3.2, Figs. 25–26: the 10 kg plan against a 30 kg box. Without the limit the
-/// hands accelerate harder and the robot falls or nearly falls; with it the hands stay slow
-/// and it does not fall. (Since the RMC stopped feeding IK branch jumps into the momentum
-/// solve, the free hands no longer spike to tens of m/s²; both plays stand on a toe for about
-/// 2 s against this 3× mass, outside the contract's 0.6–1.5×.)
+/// Thesis §6.3.2, Figs. 25–26: the 10 kg plan against a 30 kg box, with the thesis's limiter
+/// (t = 1 s) and without, played to the end with the open-loop force lead (no correction from
+/// the wrist sensors). In the thesis the hands, integrating their measured velocity, speed up
+/// and the robot falls without the limit. Our hands integrate their own command, so they never
+/// run faster than the plan: against the heavy box, held back, their distance to the goal keeps
+/// V_limit above the plan's speed, the limit never engages, and both plays stand the same (on a
+/// toe for about 2 s: 3× the mass is outside the contract's 0.6–1.5×). (Until the limiter read
+/// x_hand by leg odometry, the hand measured on the controller's own base ran ahead of where it
+/// was and made the limit engage here.)
 #[test]
-fn speed_limit_saves_the_robot_from_a_heavier_box() {
-    let file = compile("push_box_10kg", &[]);
-    // The thesis's comparison, played to the end (no guard), with the thesis's open-loop
-    // force lead (no correction from the wrist sensors, which would hold the force at the
-    // plan's whatever the box).
+fn a_heavier_box_does_not_run_the_hands_away() {
+    let file = compile_thesis_limiter("push_box_10kg");
     let to_end = |speed_limit| {
         let mut c = cfg(Some(ObjectMass::Kg(30.0)), speed_limit, false);
         c.play_to_end = true;
@@ -209,17 +238,12 @@ fn speed_limit_saves_the_robot_from_a_heavier_box() {
     };
     let free = run(&file, to_end(false)).summary;
     let limited = run(&file, to_end(true)).summary;
-    let nearly = free.zmp_margin_min_m.is_some_and(|m| m < 0.002);
-    assert!(free.fell || nearly, "without the limit: {}", show(&free));
-    assert!(
-        free.hand_acc_peak_mps2 > 1.2 * limited.hand_acc_peak_mps2,
-        "hand acceleration {} vs {} m/s²",
-        free.hand_acc_peak_mps2,
-        limited.hand_acc_peak_mps2
-    );
-    assert!(!limited.fell, "with the limit: {}", show(&limited));
-    assert!(limited.hand_acc_peak_mps2 < 2.0, "{}", show(&limited));
-    assert!(limited.speed_limited_cycles > 0);
+    for (what, s) in [("without the limit", &free), ("with it", &limited)] {
+        assert!(!s.fell, "{what}: {}", show(s));
+        assert!(s.hand_acc_peak_mps2 < 2.0, "{what}: {}", show(s));
+        assert!(s.object_displacement_m < 0.02, "{what}: {}", show(s));
+    }
+    assert_eq!(limited.speed_limited_cycles, 0, "{}", show(&limited));
     let _ = std::fs::remove_file(file);
 }
 

@@ -434,9 +434,11 @@ fn plan_within(
         com_x_range_m: Some(range),
     };
     match plan::plan(spec, desc, &opts) {
-        Err(e @ (PlanError::InfeasibleLean { .. } | PlanError::ForceSensitive { .. }))
-            if allow_infeasible =>
-        {
+        Err(
+            e @ (PlanError::InfeasibleLean { .. }
+            | PlanError::ForceSensitive { .. }
+            | PlanError::ZmpOutside { .. }),
+        ) if allow_infeasible => {
             let mut t = plan::plan(
                 spec,
                 desc,

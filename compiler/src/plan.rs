@@ -65,6 +65,18 @@ pub enum PlanError {
         /// `ahead` or `behind`.
         direction: &'static str,
     },
+    /// The plan's own ZMP leaves the support polygon (preview control is unconstrained).
+    #[error(
+        "the planned ZMP leaves the support polygon by {depth_m:.3} m at t = {t_s:.3} s: the plan itself tips the robot over; \
+         give the approach or the force ramp more time, or compile with --solver qp (which keeps the ZMP inside)",
+        depth_m = -margin_m
+    )]
+    ZmpOutside {
+        /// When it is deepest outside [s].
+        t_s: f64,
+        /// Its signed margin then (< 0) [m].
+        margin_m: f64,
+    },
     /// With the hands delivering a fraction of the planned force within
     /// [`FORCE_FRACTION_RANGE`], the ZMP would leave the support polygon.
     #[error(
@@ -120,16 +132,65 @@ pub fn min_jerk(t: f64, duration: f64) -> (f64, f64, f64) {
 }
 
 /// The planned object acceleration along its direction of motion during the move: a smooth
-/// speed-up over the first quarter, then constant speed, covering `distance` in `duration`
+/// speed-up over the first quarter, then constant speed, covering `cruise_m` in `duration`
 /// [m/s²]. (The object slows down and stops by friction when the force is released.)
-fn move_acceleration(t: f64, duration: f64, distance: f64) -> f64 {
+fn move_acceleration(t: f64, duration: f64, cruise_m: f64) -> f64 {
     let ta = 0.25 * duration;
-    let v_cruise = distance / (duration - ta / 2.0);
+    let v_cruise = cruise_m / (duration - ta / 2.0);
     if (0.0..ta).contains(&t) {
         v_cruise / ta * (1.0 - (2.0 * PI * t / ta).cos())
     } else {
         0.0
     }
+}
+
+/// How far an object sliding at `v0` [m/s] at the move's end goes on [m] while the release
+/// ramps the force μ M g cos(π t / (2 t_release)) down (Eq. 63 with a = (F − μ M g) / M),
+/// then slides free until friction stops it.
+fn release_slide(spec: &TaskSpec, v0: f64) -> f64 {
+    const STEPS: usize = 4000;
+    let (mu_g, t_r) = (spec.object.friction * G, spec.phases.release_s);
+    let h = t_r / STEPS as f64;
+    let (mut s, mut v) = (0.0, v0);
+    for k in 0..STEPS {
+        if v <= 0.0 {
+            return s;
+        }
+        // Midpoint rule on the release's deceleration μ g (1 − cos).
+        let a = mu_g * ((PI / (2.0 * t_r) * (k as f64 + 0.5) * h).cos() - 1.0);
+        let v1 = (v + a * h).max(0.0);
+        s += 0.5 * (v + v1) * h;
+        v = v1;
+    }
+    s + v * v / (2.0 * mu_g)
+}
+
+/// Where the object comes to rest [m] when the move covers `cruise_m` [m] under the reference
+/// force.
+fn rest_after_cruise(spec: &TaskSpec, cruise_m: f64) -> f64 {
+    let move_s = spec.phases.move_s;
+    cruise_m + release_slide(spec, cruise_m / (move_s - 0.125 * move_s))
+}
+
+/// The distance the move covers [m] so that the object comes to rest at `phases.distance_m`
+/// after the release's slide (solved by bisection; the slide grows with the cruise speed). A
+/// frictionless object is held at the distance instead and cruises all of it; so does a door
+/// (its straight part ends at the unlatching).
+fn cruise_distance(spec: &TaskSpec) -> f64 {
+    let d = spec.phases.distance_m;
+    if spec.object.friction <= 0.0 || spec.arc.is_some() {
+        return d;
+    }
+    let (mut lo, mut hi) = (0.0, d);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if rest_after_cruise(spec, mid) > d {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    lo
 }
 
 /// The phase boundaries [s].
@@ -141,6 +202,8 @@ struct Timeline {
     arc_end: f64,
     release_end: f64,
     end: f64,
+    /// The distance the move covers, [`cruise_distance`] [m].
+    cruise_m: f64,
 }
 
 impl Timeline {
@@ -158,6 +221,7 @@ impl Timeline {
             arc_end,
             release_end,
             end: release_end + p.hold_s,
+            cruise_m: cruise_distance(spec),
         }
     }
 
@@ -196,7 +260,7 @@ fn force_reference(spec: &TaskSpec, tl: &Timeline, t: f64) -> f64 {
         sign * o.breakaway_force() * (PI / (2.0 * o.t_max_s) * (t - tl.contact)).sin()
     } else if t < tl.move_end {
         // Eq. (63): μ M g + M a, a the planned acceleration.
-        let a = move_acceleration(t - tl.breakaway, spec.phases.move_s, spec.phases.distance_m);
+        let a = move_acceleration(t - tl.breakaway, spec.phases.move_s, tl.cruise_m);
         sign * (sliding + o.mass_kg * a)
     } else if t < tl.arc_end {
         0.0 // the door swings freely once unlatched
@@ -475,6 +539,17 @@ impl ObjectState {
     }
 }
 
+/// Where the object comes to rest [m] under the planned force at each sample (`None` before
+/// the contact), with the same dynamics as the plan's object.
+fn object_rest(spec: &TaskSpec, tl: &Timeline, forces: impl Iterator<Item = Option<f64>>) -> f64 {
+    let mut obj = ObjectState::default();
+    for (k, f) in forces.enumerate() {
+        let a = obj.acceleration(spec, tl, k as f64 * spec.dt_s, f.unwrap_or(0.0));
+        obj.advance(spec, a, spec.dt_s);
+    }
+    obj.s
+}
+
 /// How far the hands back off the object's face after the release [m].
 pub const WITHDRAW_M: f64 = 0.02;
 /// How long they take for it, at most [s].
@@ -597,7 +672,7 @@ pub fn plan(
     let m = robot.mass_kg;
     let (z_c, z_h) = (spec.com.height_m, spec.hands.height_m);
     let sign = spec.kind.sign();
-    let tl = Timeline::new(spec);
+    let mut tl = Timeline::new(spec);
     let steps = (tl.end / dt).round() as usize + 1;
     let (polygon, zmp_ref) = stance(spec, robot)?;
 
@@ -605,29 +680,56 @@ pub fn plan(
     let model = CartTable::new(dt, z_c, G);
     let n_preview = (spec.preview.horizon_s / dt).round() as usize;
     let gains = PreviewGains::new(&model, spec.preview.q, spec.preview.r, n_preview, dt)?;
-    let force_ref: Vec<f64> = (0..steps + n_preview)
-        .map(|k| force_reference(spec, &tl, k as f64 * dt))
-        .collect();
-    let y_ref: Vec<f64> = force_ref
-        .iter()
-        .map(|f| zmp_ref.x + z_h * f / (m * G))
-        .collect();
-    let (com0, approach) = (robot.initial_com, spec.phases.approach_s);
-    let xs = com_x(
-        &ComProblem {
+    let com_plan = |tl: &Timeline| -> Result<_, PlanError> {
+        let force_ref: Vec<f64> = (0..steps + n_preview)
+            .map(|k| force_reference(spec, tl, k as f64 * dt))
+            .collect();
+        let y_ref: Vec<f64> = force_ref
+            .iter()
+            .map(|f| zmp_ref.x + z_h * f / (m * G))
+            .collect();
+        let xs = com_x(
+            &ComProblem {
+                spec,
+                model: &model,
+                gains: &gains,
+                polygon: &polygon,
+                zmp_ref,
+                com0: robot.initial_com,
+                force_ref: &force_ref,
+                y_ref: &y_ref,
+                steps,
+                mass: m,
+            },
+            opts,
+        )?;
+        Ok((force_ref, xs))
+    };
+    let (mut force_ref, mut xs) = com_plan(&tl)?;
+    // The object moves under the force the CoM balances (Eq. 64), which lags the reference:
+    // its rest point misses the distance by the lag's share of the release slide (7 mm on
+    // push_box_10kg). One Newton step on the cruise brings it within 0.1 mm.
+    if tl.cruise_m != spec.phases.distance_m {
+        let f_planned = |k: usize, x: &Vector3<f64>| {
+            let in_contact = k as f64 * dt >= tl.contact;
+            in_contact.then(|| m * G / z_h * ((model.c * x)[0] - zmp_ref.x))
+        };
+        let miss = object_rest(
             spec,
-            model: &model,
-            gains: &gains,
-            polygon: &polygon,
-            zmp_ref,
-            com0,
-            force_ref: &force_ref,
-            y_ref: &y_ref,
-            steps,
-            mass: m,
-        },
-        opts,
-    )?;
+            &tl,
+            xs.iter().enumerate().map(|(k, x)| f_planned(k, x)),
+        ) - sign * spec.phases.distance_m;
+        if miss.abs() > 1e-4 {
+            // Newton's step, the slope d(rest)/d(cruise) from the reference's dynamics.
+            let slope = (rest_after_cruise(spec, tl.cruise_m + 1e-4)
+                - rest_after_cruise(spec, tl.cruise_m))
+                / 1e-4;
+            tl.cruise_m -= sign * miss / slope;
+            (force_ref, xs) = com_plan(&tl)?;
+        }
+    }
+    let com0 = robot.initial_com;
+    let approach = spec.phases.approach_s;
     let hand_plan = HandPlan::new(spec, robot, zmp_ref);
 
     let mut obj = ObjectState::default();
@@ -702,6 +804,11 @@ pub fn plan(
         ));
     }
     check_lean(spec, opts, zmp_ref, lean_max, &force_ref)?;
+    if let Some((t_s, margin_m)) = worst_margin.filter(|(_, w)| *w < 0.0)
+        && opts.com_x_range_m.is_some()
+    {
+        return Err(PlanError::ZmpOutside { t_s, margin_m });
+    }
     if opts.com_x_range_m.is_some() {
         check_force_range(spec, &polygon, &samples, m)?;
     }

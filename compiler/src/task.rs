@@ -170,9 +170,10 @@ impl ObjectSpec {
 pub struct PhaseSpec {
     /// Approach: CoM and hands from the initial posture to the start pose [s], in [0.1, 30].
     pub approach_s: f64,
-    /// Move: the object travels `distance_m` in this time [s], in [0.1, 30].
+    /// Move: the object is pushed (or pulled) for this time [s], in [0.1, 30].
     pub move_s: f64,
-    /// Distance the object travels during the move [m], in (0, 1].
+    /// Distance the object travels [m], in (0, 1]: where it comes to rest after the release's
+    /// slide (a door: the straight part, to the unlatching).
     pub distance_m: f64,
     /// Release: the force ramps back to zero [s], in [0.05, 10].
     #[serde(default = "default_release")]
@@ -232,25 +233,22 @@ impl Default for StanceSpec {
 }
 
 /// The player's hand-speed limiter, V_limit = (x_ref − x) / t (thesis Eq. 70).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LimiterSpec {
-    /// Horizon t [s], in (0, 10].
-    #[serde(default = "default_limiter")]
-    pub horizon_s: f64,
+    /// Horizon t [s], in (0, 10]; default the move's time over 8
+    /// ([`LIMITER_HORIZON_MOVE_SHARE`]). The thesis's t = 1 s is for a light box's runaway
+    /// hands (§6.3.2): against a matched box it caps a hand at its distance to go over t, so its
+    /// last approach is exponential with time constant t, and a 1.6 s move covers 76 % of its
+    /// distance in MuJoCo (push_box_10kg; 97 % with t = 0.2 s, `docs/results/fidelity.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub horizon_s: Option<f64>,
 }
 
-fn default_limiter() -> f64 {
-    1.0
-}
-
-impl Default for LimiterSpec {
-    fn default() -> Self {
-        Self {
-            horizon_s: default_limiter(),
-        }
-    }
-}
+/// The limiter's default horizon as a share of the move's time: the matched hands then reach
+/// the distance with the plan (the cap binds about one horizon before the move ends, with a
+/// seventh of the distance to go).
+pub const LIMITER_HORIZON_MOVE_SHARE: f64 = 0.125;
 
 /// Preview control (Kajita's preview servo with integral action).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -385,6 +383,14 @@ impl TaskSpec {
         let spec: TaskSpec = parse_toml(text, path)?;
         spec.validate()?;
         Ok(spec)
+    }
+
+    /// The limiter's horizon t of Eq. (70) [s]: the task's, or the move's time times
+    /// [`LIMITER_HORIZON_MOVE_SHARE`].
+    pub fn limiter_horizon_s(&self) -> f64 {
+        self.limiter
+            .horizon_s
+            .unwrap_or(LIMITER_HORIZON_MOVE_SHARE * self.phases.move_s)
     }
 
     /// Reads and validates a task file.
@@ -553,13 +559,9 @@ impl TaskSpec {
             (0.0..=0.1).contains(&s.margin_m),
             "[0, 0.1] m",
         )?;
-        let l = &self.limiter;
-        check(
-            "limiter.horizon_s",
-            l.horizon_s,
-            l.horizon_s > 0.0 && l.horizon_s <= 10.0,
-            "(0, 10] s",
-        )?;
+        if let Some(h) = self.limiter.horizon_s {
+            check("limiter.horizon_s", h, h > 0.0 && h <= 10.0, "(0, 10] s")?;
+        }
         let pr = &self.preview;
         check("preview.q", pr.q, pr.q > 0.0, "(0, ∞)")?;
         check("preview.r", pr.r, pr.r > 0.0, "(0, ∞)")?;
@@ -585,7 +587,8 @@ mod tests {
         let s = TaskSpec::from_toml(MINIMAL, "t.toml").unwrap();
         assert_eq!(s.dt_s, 0.005);
         assert_eq!(s.stance.margin_m, 0.02);
-        assert_eq!(s.limiter.horizon_s, 1.0);
+        assert_eq!(s.limiter.horizon_s, None);
+        assert_eq!(s.limiter_horizon_s(), 0.125);
         assert_eq!(
             (s.preview.q, s.preview.r, s.preview.horizon_s),
             (1.0, 1e-6, 1.6)

@@ -239,6 +239,7 @@ fn summary() -> PlaySummary {
         aborted_at_s: None,
         abort_reason: None,
         object_displacement_m: 0.125,
+        object_settled_at_s: Some(5.5),
         zmp_margin_min_m: Some(-0.5),
         zmp_margin_min_at_s: Some(3.25),
         gzmp_margin_min_m: None,

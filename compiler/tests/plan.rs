@@ -33,10 +33,10 @@ fn push_box_10kg_leans_by_z_hand_f_over_mg_while_the_force_is_constant() {
     let f = spec.object.friction * spec.object.mass_kg * G; // 3 kgf = μ M g
     let expected = spec.hands.height_m * f / (m * G);
     // The box slides at constant speed from 4.4 s to 5.6 s: the force is μ M g there. The
-    // CoM settles from the speed-up by 4.55 s; from about 4.85 s it already moves back ahead
+    // CoM settles from the speed-up by 4.55 s; from about 4.8 s it already moves back ahead
     // of the release at 5.6 s (the cart-table's ZMP needs the CoM to move first).
     let mut checked = 0;
-    for s in traj.samples.iter().filter(|s| s.t >= 4.55 && s.t <= 4.85) {
+    for s in traj.samples.iter().filter(|s| s.t >= 4.55 && s.t <= 4.80) {
         assert!(
             (s.force.reference - f).abs() < 1e-9,
             "t = {}: F_ref {}",
@@ -139,10 +139,10 @@ fn the_box_moves_as_the_planned_com_pushes_it() {
         "the box should slide for a while ({sliding} samples)"
     );
     let end = traj.samples.last().unwrap();
-    // distance_m during the move, and a little more while friction stops it.
+    // It comes to rest at distance_m: the move leaves room for the release's slide.
     let slid = end.object.displacement;
     assert!(
-        slid > spec.phases.distance_m && slid < spec.phases.distance_m + 0.03,
+        (slid - spec.phases.distance_m).abs() < 5e-4,
         "slid {slid} m"
     );
     assert!(end.object.velocity.abs() < 1e-9);

@@ -212,7 +212,14 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
         (Some(r), Some(t)) => w!(o, "fell                yes, at {t:.3} s: {r}"),
         _ => w!(o, "fell                no"),
     }
-    w!(o, "object moved        {:.4} m", s.object_displacement_m);
+    match s.object_settled_at_s {
+        Some(t) => w!(
+            o,
+            "object moved        {:.4} m, at rest from {t:.2} s",
+            s.object_displacement_m
+        ),
+        None => w!(o, "object moved        {:.4} m", s.object_displacement_m),
+    }
     if let Some(a) = s.door_angle_deg {
         w!(
             o,
@@ -244,7 +251,7 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
     {
         w!(
             o,
-            "force vs plan       {ratio:.2}× the planned force, RMS error {rms:.1} N, chatter {chatter:.2} N (std about a 50 ms mean)"
+            "force vs plan       {ratio:.2}× the planned force, RMS error {rms:.1} N, chatter {chatter:.2} N (std about a centred 50 ms mean)"
         );
     }
     if let (Some(rms), Some(max)) = (s.zmp_tracking_rms_m, s.zmp_deviation_max_m) {

@@ -178,7 +178,7 @@ impl PlanMetadata {
             task_spec: Some(spec.clone()),
             com_height_m: Some(spec.com.height_m),
             hand_height_m: Some(spec.hands.height_m),
-            limiter_horizon_s: Some(spec.limiter.horizon_s),
+            limiter_horizon_s: Some(spec.limiter_horizon_s()),
             preview: Some(spec.preview.clone()),
             gains: Some(traj.gains.clone()),
             phases: traj.phases.clone(),

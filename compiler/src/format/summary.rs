@@ -38,6 +38,9 @@ pub struct PlaySummary {
     pub abort_reason: Option<String>,
     /// How far the object moved [m]: the box along x, or the door's handle.
     pub object_displacement_m: f64,
+    /// From when the object stayed within 1 mm of where it ended [s] (`null`: it never moved).
+    #[serde(default)]
+    pub object_settled_at_s: Option<f64>,
     /// Smallest distance of the measured ZMP (foot force sensors) inside the support polygon
     /// of the feet on the floor [m]; negative: it left it.
     pub zmp_margin_min_m: Option<f64>,
@@ -102,7 +105,7 @@ pub struct PlaySummary {
     #[serde(default)]
     pub force_ratio: Option<f64>,
     /// Per-hand standard deviation of the wrist force (the sensor averaged over each control
-    /// period, as the controller reads it) about its own 50 ms moving mean during contact,
+    /// period, as the controller reads it) about its own centred 50 ms moving mean during contact,
     /// the larger hand's [N].
     #[serde(default)]
     pub force_chatter_n: Option<f64>,

@@ -65,7 +65,18 @@ pub struct DryRun {
     /// Per joint (model order): the largest static torque, gravity plus the planned hand
     /// force ([`effort`]).
     pub effort: Vec<JointEffort>,
+    /// The share of the task's distance the hands cover under the hand-speed limiter of
+    /// Eq. (70) (its goal x_hand^ref less their last shortfall, over the distance) [1];
+    /// `None` with the limiter off or for a door.
+    pub limited_travel: Option<f64>,
 }
+
+/// Below this share of the task's distance covered under the limiter (ideal hands, matched
+/// object), the plan is accepted with a warning: the object travels less than planned. The
+/// dry run's hands carry the planned force's deflection to the end; in MuJoCo the force is
+/// lower on the final approach and the object goes 3–5 points further (push_box_10kg: 73 %
+/// against 76 % played with t = 1 s, 92 % against 97 % with the default t).
+pub const LIMITED_TRAVEL_MIN: f64 = 0.9;
 
 impl DryRun {
     /// The contract's verdict: `Err` where a limb cannot follow the plan; `Ok` with warnings
@@ -149,6 +160,15 @@ impl DryRun {
                     )
                 })
             })
+            .chain(self.limited_travel.filter(|r| *r < LIMITED_TRAVEL_MIN).map(|r| {
+                format!(
+                    "the hand-speed limiter (Eq. 70) lets the hands cover about {:.0} % of the distance: \
+                     its cap (x_ref − x) / t makes their last approach exponential with time constant t, \
+                     too slow for the move's time; give the move more time, a shorter limiter.horizon_s, \
+                     or play with --no-speed-limit",
+                    r * 100.0
+                )
+            }))
             .collect();
         Ok(Verified { warnings })
     }
@@ -185,6 +205,7 @@ impl References for Samples<'_> {
 
 struct Watch {
     breakaway_s: f64,
+    distance_m: f64,
     out: DryRun,
 }
 
@@ -217,6 +238,9 @@ impl Observer for Watch {
                 }
             }
             trouble.clamped_cycles += u64::from(r.limb_clamped[l]);
+        }
+        if let Some(short) = c.report.goal_shortfall_m {
+            self.out.limited_travel = Some(1.0 - short.max(0.0) / self.distance_m);
         }
         self.out.cycles += 1;
         Ok(())
@@ -302,15 +326,17 @@ pub fn dry_run(
         .map_err(|e| DryRunError::Setup(e.to_string()))?;
     let mut watch = Watch {
         breakaway_s: plan.breakaway_s,
+        distance_m: spec.phases.distance_m,
         out: DryRun::default(),
+    };
+    let mut samples = Samples {
+        samples: plan.samples,
+        k: 0,
     };
     runtime::run(
         &mut plant,
         &mut controller,
-        &mut Samples {
-            samples: plan.samples,
-            k: 0,
-        },
+        &mut samples,
         &mut watch,
         &RunOptions::default(),
     )?;

@@ -29,6 +29,8 @@ pub struct KinematicPlant {
     tau: Vec<f64>,
     /// Per joint: the largest static torque over its effort limit [1], and when [s].
     effort: Vec<(f64, f64)>,
+    /// The right sole's orientation where it was put (the start's) in the world.
+    sole_rot: Matrix3<f64>,
 }
 
 impl KinematicPlant {
@@ -48,7 +50,9 @@ impl KinematicPlant {
         let sole_sites = [site("r_sole")?, site("l_sole")?];
         let mut kin = KinematicsData::new(model);
         forward_kinematics(model, &start, &mut kin);
+        let sole_rot = wbc_model::kinematics::site_pose(model, &kin, sole_sites[0]).1;
         Some(Self {
+            sole_rot,
             jac: Matrix6xN::zeros(6 + model.nq()),
             hand_sites,
             sole_sites,
@@ -189,7 +193,10 @@ impl Plant for KinematicPlant {
     }
 
     fn base_attitude(&self) -> Matrix3<f64> {
-        self.state.base_rot
+        // The servos hold the targets on the start's base; the base itself turns so that the
+        // right sole stays where it was put (what an IMU on the robot would read).
+        let sole = wbc_model::kinematics::site_pose(&self.model, &self.kin, self.sole_sites[0]).1;
+        self.sole_rot * sole.transpose() * self.state.base_rot
     }
 
     fn hand_compliance_x(&self) -> [f64; 2] {

@@ -83,6 +83,10 @@ pub struct CycleReport {
     pub hand_measured: [Vector3<f64>; 2],
     /// Push-axis command: velocity [m/s], acceleration [m/s²], limited by Eq. (70).
     pub hand_axis: [AxisCommand; 2],
+    /// How far the hands working on the object are short of their goal x_hand^ref by the
+    /// limiter's measurement (Eq. 70), the larger of the two [m]; `None` with the limiter off
+    /// or no hand pushing or pulling along x.
+    pub goal_shortfall_m: Option<f64>,
     /// The controller's CoM (of its reference configuration) [m].
     pub com: Vector3<f64>,
     /// The CoM of the encoder configuration on the controller's base [m].
@@ -218,7 +222,7 @@ impl Controller {
         let limit = HandLimits {
             x_goal,
             direction,
-            horizon_s: opts.speed_limit.then_some(spec.limiter.horizon_s),
+            horizon_s: opts.speed_limit.then_some(spec.limiter_horizon_s()),
         };
         let z_base_ref = start.base_pos.z;
         let mass = model.mass;
@@ -338,7 +342,11 @@ impl Controller {
                 // ended up.
                 target.pos.x += self.axis[i].x - self.limits[i].x_goal;
             } else if working && now.hands[i].contact && self.opts.hand_acceleration_control {
-                let mut x_measured = report.hand_measured[i].x;
+                // x_hand of Eq. (70): where the hand is by leg odometry with the IMU's
+                // attitude (thesis §5.1 measures it). On the controller's own reference base
+                // it read the hand 2 mm ahead of where it was at push_box_10kg's goal, and
+                // the limit stopped the hands short by that.
+                let mut x_measured = m.hands_from_feet[i].x;
                 if self.opts.hand_velocity == HandVelocity::Measured {
                     // The command starts from where the hand is (leg odometry), at the speed
                     // it moves.
@@ -353,6 +361,12 @@ impl Controller {
                     self.axis[i].x = x;
                     self.axis[i].v = v;
                     x_measured = x;
+                }
+                let lim = &self.limits[i];
+                if lim.horizon_s.is_some() {
+                    let short = lim.direction * (lim.x_goal - x_measured);
+                    report.goal_shortfall_m =
+                        Some(report.goal_shortfall_m.map_or(short, |s: f64| s.max(short)));
                 }
                 let a = &mut self.axis[i];
                 hand::step(a, now.hands[i].acc[0], x_measured, &self.limits[i], dt);

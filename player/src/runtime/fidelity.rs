@@ -2,8 +2,10 @@
 //! force the CoM's lean balances (Eq. 64), its chatter, the measured ZMP against the plan's,
 //! and the distance the object travels. Accumulated cycle by cycle, allocation-free.
 
-/// The window of the moving mean the chatter is measured about [cycles at 5 ms: 50 ms].
-pub const CHATTER_WINDOW: usize = 10;
+/// The window of the centred moving mean the chatter is measured about: 11 samples at 5 ms
+/// span 50 ms, ±25 ms about the sample they judge (a trailing mean would count half a
+/// window's worth of a ramp as chatter: 0.3 N on push_box_10kg's preload).
+pub const CHATTER_WINDOW: usize = 11;
 
 /// The numbers of a play [N], [m], [1]; `None` where the play had no contact.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -13,8 +15,8 @@ pub struct FidelityNumbers {
     /// Measured over planned hand force, summed over the contact [1].
     pub force_ratio: Option<f64>,
     /// Per-hand standard deviation of the wrist force (as the controller reads it, averaged
-    /// over each period) about its own 50 ms moving mean during contact, the larger hand's
-    /// [N].
+    /// over each period) about its own centred 50 ms moving mean during contact, the larger
+    /// hand's [N].
     pub force_chatter_n: Option<f64>,
     /// RMS distance of the measured ZMP (foot sensors) from the plan's ZMP during contact [m].
     pub zmp_tracking_rms_m: Option<f64>,
@@ -24,7 +26,7 @@ pub struct FidelityNumbers {
     pub distance_ratio: Option<f64>,
 }
 
-/// A moving mean over [`CHATTER_WINDOW`] values.
+/// A centred moving mean over [`CHATTER_WINDOW`] values.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 struct Window {
     values: [f64; CHATTER_WINDOW],
@@ -33,11 +35,16 @@ struct Window {
 }
 
 impl Window {
+    /// Adds `x`; once full, the window's middle value's deviation from the window's mean.
     fn push(&mut self, x: f64) -> Option<f64> {
         self.values[self.next] = x;
         self.next = (self.next + 1) % CHATTER_WINDOW;
         self.n = (self.n + 1).min(CHATTER_WINDOW);
-        (self.n == CHATTER_WINDOW).then(|| self.values.iter().sum::<f64>() / CHATTER_WINDOW as f64)
+        (self.n == CHATTER_WINDOW).then(|| {
+            let mean = self.values.iter().sum::<f64>() / CHATTER_WINDOW as f64;
+            // The oldest value sits at `next`; the middle one half a window later.
+            self.values[(self.next + CHATTER_WINDOW / 2) % CHATTER_WINDOW] - mean
+        })
     }
 
     fn clear(&mut self) {
@@ -82,8 +89,8 @@ impl Fidelity {
                 self.windows[i].clear();
                 continue;
             }
-            if let Some(mean) = self.windows[i].push(f) {
-                self.chatter_sq[i] += (f - mean).powi(2);
+            if let Some(dev) = self.windows[i].push(f) {
+                self.chatter_sq[i] += dev.powi(2);
                 self.chatter_n[i] += 1;
             }
         }
@@ -147,8 +154,8 @@ mod tests {
         let n = f.numbers();
         assert!((n.force_ratio.unwrap() - 1.0).abs() < 1e-12);
         assert!(n.force_tracking_rms_n.unwrap() < 1e-12);
-        // A trailing mean lags a ramp by half its window: 4.5 cycles of 5 mN here.
-        assert!((n.force_chatter_n.unwrap() - 0.0225).abs() < 1e-9, "{n:?}");
+        // A ramp is no chatter about a centred mean.
+        assert!(n.force_chatter_n.unwrap() < 1e-12, "{n:?}");
         assert!((n.zmp_deviation_max_m.unwrap() - 0.01).abs() < 1e-12);
         assert_eq!(n.distance_ratio, Some(1.0));
         // ±2 N alternating about 5 N per hand: a chatter of about 2 N, a force ratio of 1.
@@ -158,7 +165,11 @@ mod tests {
             f.push([(true, 5.0 + s), (true, 5.0 - s)], 10.0, None, (0.05, 0.1));
         }
         let n = f.numbers();
-        assert!((n.force_chatter_n.unwrap() - 2.0).abs() < 0.05, "{n:?}");
+        // (2 + 2/11: the window's middle value has the minority sign of its 11.)
+        assert!(
+            (n.force_chatter_n.unwrap() - 2.0 * 12.0 / 11.0).abs() < 1e-9,
+            "{n:?}"
+        );
         assert!((n.force_ratio.unwrap() - 1.0).abs() < 1e-12);
         assert_eq!(n.zmp_tracking_rms_m, None);
         assert_eq!(n.distance_ratio, Some(0.5));

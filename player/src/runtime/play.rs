@@ -23,6 +23,9 @@ use crate::plant::{ObjectTruth, Plant, Truth};
 
 pub use wbc_compiler::format::summary::{PlaySummary, ZMP_EDGE_M};
 
+/// The object has come to rest once it moves less than this from then on [m].
+pub const SETTLED_M: f64 = 0.001;
+
 /// A compiled plan, read one sample at a time.
 pub struct StreamReferences<'a>(pub &'a mut ReferenceStream);
 
@@ -48,6 +51,9 @@ pub struct PlayStats {
     pub gzmp_margin_min: Option<f64>,
     /// The object's displacement at the end.
     pub displacement: f64,
+    /// From when the object stayed within [`SETTLED_M`] of where it ended (the displacement
+    /// there, the time).
+    pub settled: (f64, f64),
     /// Largest force of the working hands along the task direction.
     pub hand_force_peak: f64,
     /// Largest force through the measuring box's sensor.
@@ -128,6 +134,9 @@ impl<'a> PlayObserver<'a> {
     fn object(&mut self, o: &ObjectTruth, t: f64) {
         let s = &mut self.stats;
         s.displacement = o.displacement;
+        if (o.displacement - s.settled.0).abs() > SETTLED_M {
+            s.settled = (o.displacement, t);
+        }
         if let Some(angle) = o.door_angle_deg {
             s.door_angle = Some(s.door_angle.unwrap_or(0.0).max(angle));
             if angle >= 30.0 && s.door_30.is_none() {
@@ -295,6 +304,7 @@ pub fn summarize(
         aborted_at_s: run.abort.as_ref().map(|a| a.time_s),
         abort_reason: run.abort.as_ref().map(|a| a.reason.clone()),
         object_displacement_m: stats.displacement,
+        object_settled_at_s: (stats.settled.0 != 0.0).then_some(stats.settled.1),
         zmp_margin_min_m: stats.zmp_margin_min.map(|m| m.0),
         zmp_margin_min_at_s: stats.zmp_margin_min.map(|m| m.1),
         gzmp_margin_min_m: stats.gzmp_margin_min.filter(|m| m.is_finite()),

@@ -4,11 +4,10 @@
 //! The scene's box gets the hidden mass and friction; the probe sees only the robot's own
 //! sensors through the [`crate::plant::Plant`]: the wrist force/torque sensors (read at the
 //! physics rate and averaged over each control cycle), the joint encoders, the IMU's gyro and
-//! the foot force sensors. This module only prepares the scene: the probe's model differs
-//! from `wbc play`'s in its hands and friction solver, each for a measured reason (see
-//! [`probing_model`]), and the box stands a little beyond the planned contact.
+//! the foot force sensors. This module only prepares the scene: the same HRP-4 model as
+//! `wbc play`'s (palms that push, fingers that do not touch, the no-slip solver; see
+//! `models/hrp4.xml`), with the box a little beyond the planned contact.
 
-use mujoco_rs::prelude::{MjModel, MjtObjBase};
 use wbc_compiler::task::TaskSpec;
 use wbc_model::RobotModel;
 
@@ -39,45 +38,6 @@ pub struct ProbeSetup {
     pub friction: Option<f64>,
 }
 
-/// The probe's copy of the scene model. Three differences from `wbc play`'s, each measured:
-/// - the fingers do not collide: their servos (1.1–1.6 N m) fold under a push of a few
-///   newtons, so the wrist block takes the contact, as the thesis's hook does; and their servos
-///   are damped (kv 0.2 → 1.0 N m s/rad): underdamped, they shook the wrist sensors;
-/// - the wrist blocks are frictionless pads (condim 1, priority over the box): with friction,
-///   the hands' small vertical motions on the box face load and unload it on the floor, which
-///   changes its friction in step with the push and biased M by tens of per cent (−73 % for
-///   a 20 kg box);
-/// - the no-slip solver (10 iterations): without it MuJoCo's soft friction lets a box creep
-///   under less than μ N at the probe's slow speeds.
-pub fn probing_model(model: &mut MjModel) {
-    for name in ["R_HAND_J0", "R_HAND_J1", "L_HAND_J0", "L_HAND_J1"] {
-        if let Some(body) = model.name_to_id(MjtObjBase::mjOBJ_BODY, &format!("{name}_LINK")) {
-            for g in 0..model.ffi().ngeom as usize {
-                if model.geom_bodyid()[g] as usize == body {
-                    model.geom_contype_mut()[g] = 0;
-                    model.geom_conaffinity_mut()[g] = 0;
-                }
-            }
-        }
-        if let Some(a) = model.name_to_id(MjtObjBase::mjOBJ_ACTUATOR, name) {
-            model.actuator_biasprm_mut()[a][2] = -1.0;
-        }
-    }
-    for b in ["r_wrist", "l_wrist"] {
-        if let Some(body) = model.name_to_id(MjtObjBase::mjOBJ_BODY, b) {
-            for g in 0..model.ffi().ngeom as usize {
-                if model.geom_bodyid()[g] as usize == body {
-                    model.geom_priority_mut()[g] = 2;
-                    // SAFETY: condim is read by the collision pass of each step; changing it
-                    // before any data is made from the model sizes nothing.
-                    unsafe { model.geom_condim_mut()[g] = 1 };
-                }
-            }
-        }
-    }
-    model.opt_mut().noslip_iterations = 10;
-}
-
 /// Runs the probe. `progress` gets (simulated time, phase name) after every cycle.
 pub fn probe(
     setup: &ProbeSetup,
@@ -93,8 +53,7 @@ pub fn probe(
         .into());
     }
     // The scene with the hidden object, its face a little beyond the planned contact.
-    let mut loaded = super::load::load_bundled(setup.scene.asset())?;
-    probing_model(&mut loaded);
+    let loaded = super::load::load_bundled(setup.scene.asset())?;
     let mut sc =
         super::scene::prepare_loaded(loaded, spec, setup.scene, setup.object_mass, setup.friction)?;
     if let Some(SceneObject::Box(b)) = sc.object.as_mut() {

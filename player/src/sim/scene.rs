@@ -261,9 +261,15 @@ fn place_box(
         *v *= scale;
     }
     model.body_pos_mut()[body] = [centre.x, centre.y, centre.z];
-    model.geom_friction_mut()[geom][0] = mu;
-    if let Some(g) = model.name_to_id(MjtObjBase::mjOBJ_GEOM, "object_plate") {
-        model.geom_friction_mut()[g][0] = mu;
+    // Coulomb friction μ M g on the box's slides (Eq. 63: static = dynamic), as dry friction
+    // of its x and y joints: its floor contact carries only the normal force (condim 1 in the
+    // scene), and the frictionless palms push it horizontally, so its normal load is its
+    // weight. The floor contact's friction, taken at four corners, came in 1 ms impulses while
+    // it slid: 0.57 N of wrist force chatter on push_box_10kg against 0.16 N.
+    let g = -model.opt().gravity[2];
+    for j in [jx, jy] {
+        let dof = model.jnt_dofadr()[j] as usize;
+        model.dof_frictionloss_mut()[dof] = mu * m * g;
     }
     // MuJoCo keeps the inertia of "simple" dofs (the box's three slides) as a constant
     // computed when the model was compiled (dof_M0): without recomputing the constants, the
