@@ -108,20 +108,30 @@ fn push_box_10kg_moves_the_box_and_keeps_the_zmp_inside() {
     let margin = s.zmp_margin_min_m.expect("ZMP measured");
     assert!(margin > 0.0, "ZMP left the support polygon: {margin} m");
     assert_eq!(s.joint_limit_clamps, 0);
-    // The fidelity numbers (issue 15), where they stand today (0.97×, 0.73 N, 0.024 m, 0.81;
-    // 0.87× before the lead's correction): a regression guard until they meet the issue's bars.
+    // The fidelity bars of issue 15 (today 0.98×, 0.77 N RMS, 0.16 N, 0.0137 m, 0.97, 5.73 s).
     let ratio = s.force_ratio.expect("force ratio");
-    assert!((0.93..1.05).contains(&ratio), "force ratio {ratio}");
-    assert!(s.force_chatter_n.expect("chatter") < 1.0, "{}", show(s));
+    assert!((0.95..=1.05).contains(&ratio), "force ratio {ratio}");
+    let f_max = 0.3 * 10.0 * 9.80665;
     assert!(
-        s.zmp_deviation_max_m.expect("ZMP deviation") < 0.05,
+        s.force_tracking_rms_n.expect("force RMS") <= 0.1 * f_max,
+        "{}",
+        show(s)
+    );
+    assert!(s.force_chatter_n.expect("chatter") <= 0.5, "{}", show(s));
+    assert!(
+        s.zmp_deviation_max_m.expect("ZMP deviation") <= 0.015,
         "{}",
         show(s)
     );
     let d = s.distance_ratio.expect("distance ratio");
     assert!(
-        d > 0.7 && (d * 0.10 - s.object_displacement_m).abs() < 1e-9,
+        d >= 0.95 && (d * 0.10 - s.object_displacement_m).abs() < 1e-9,
         "{d}"
+    );
+    assert!(
+        s.object_settled_at_s.is_some_and(|t| t <= 6.0),
+        "{}",
+        show(s)
     );
     // Finished by 6 s: the box is at rest from then on.
     let log = log_of(&p);

@@ -150,8 +150,8 @@ fn probe_then_push(m: f64, mu: f64) {
         num(&r, "speedup")
     );
     assert!(
-        num(&s, "object_displacement_m") > 0.02,
-        "the fast motion moves the box, {what}: {s}"
+        num(&s, "distance_ratio") >= 0.9,
+        "the fast motion moves the box its distance, {what}: {s}"
     );
     for f in [learned, plan] {
         let _ = std::fs::remove_file(f);
