@@ -226,10 +226,29 @@ pub struct KickResult {
     pub diverged: bool,
 }
 
+/// The CoM feedback of the kick experiment, P_ref = m (ξ_com^ref + K (c_ref − c)) (Eq. 67 with a
+/// feedforward term).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KickFeedback {
+    /// K [1/s]. The thesis gives none for Eq. (67); `wbc play`'s controller uses 20.
+    pub gain_per_s: f64,
+    /// c_ref is the sample the cycle ends at (and ξ_com^ref the reference's step over the
+    /// cycle), instead of the one it starts from.
+    pub against_next: bool,
+}
+
+impl KickFeedback {
+    /// `wbc play`'s controller: K = 20 1/s against the cycle's first sample.
+    pub const PLAYER: Self = Self {
+        gain_per_s: 20.0,
+        against_next: false,
+    };
+}
+
 /// Runs the kick task (thesis §6.1, Table 4) kinematically with `method`: legs as IK joints,
 /// arms, chest and neck free; P_ref = m (ξ_com^ref + K (c_ref − c)) in x, y and
-/// P_z = m K (z_B,ref − z_B) (Eqs. 67–68 with a feedforward term), K = 20 1/s, L_ref = 0.
-pub fn kick_experiment(method: RmcMethod) -> KickResult {
+/// P_z = m K (z_B,ref − z_B) (Eqs. 67–68 with a feedforward term, `feedback`), L_ref = 0.
+pub fn kick_experiment(method: RmcMethod, feedback: KickFeedback) -> KickResult {
     let task = wbc_compiler::TaskSource::from_text(
         wbc_compiler::bundled::KICK,
         "kick.toml",
@@ -254,7 +273,7 @@ pub fn kick_experiment(method: RmcMethod) -> KickResult {
         Pose { pos, rot }
     });
     let z_base_ref = state.base_pos.z;
-    let (dt, k_fb) = (traj.dt, 20.0);
+    let (dt, k_fb, look) = (traj.dt, feedback.gain_per_s, feedback.against_next);
     let swing = match spec.kick.stance_foot {
         wbc_compiler::kick::Foot::Right => 1,
         wbc_compiler::kick::Foot::Left => 0,
@@ -269,8 +288,17 @@ pub fn kick_experiment(method: RmcMethod) -> KickResult {
     for k in 0..traj.samples.len() - 1 {
         let (now, next) = (&traj.samples[k], &traj.samples[k + 1]);
         let com = kin.com();
-        let c_ref = nalgebra::Vector3::from(now.com.pos);
-        let v_ref = nalgebra::Vector3::from(now.com.vel);
+        let (c_now, c_next) = (
+            nalgebra::Vector3::from(now.com.pos),
+            nalgebra::Vector3::from(next.com.pos),
+        );
+        // The feedback against the sample the cycle ends at, with the reference's own step
+        // as feedforward; or against the sample it starts from, with its velocity.
+        let (c_ref, v_ref) = if look {
+            (c_next, (c_next - c_now) / dt)
+        } else {
+            (c_now, nalgebra::Vector3::from(now.com.vel))
+        };
         let p = (v_ref + (c_ref - com) * k_fb) * model.mass;
         let targets = crate::rmc::Targets {
             com_velocity: v_ref,

@@ -241,10 +241,11 @@ fn jacobian_rmc_holds_still_and_translates_the_com() {
 
 #[test]
 fn the_kick_stays_on_its_references() {
-    use wbc_player::bench::{RmcMethod, kick_experiment};
+    use wbc_player::bench::{KickFeedback, RmcMethod, kick_experiment};
     use wbc_player::rmc::jacobian;
     // The thesis's method: the swing foot exact, the CoM within millimetres.
-    let r = kick_experiment(RmcMethod::Analytic(analytic::Options::default()));
+    let thesis = RmcMethod::Analytic(analytic::Options::default());
+    let r = kick_experiment(thesis, KickFeedback::PLAYER);
     assert!(!r.diverged && r.failures == 0, "{r:?}");
     let foot = r
         .swing_foot_max_err_m
@@ -258,13 +259,38 @@ fn the_kick_stays_on_its_references() {
         .fold(0.0f64, |a, b| a.max(*b));
     assert!(foot < 1e-9, "swing foot off by {foot} m");
     assert!(com < 5e-3, "CoM off by {com} m");
+    // Table 6: with a deadbeat CoM gain (K = 1 / dt) within 2× of the thesis's per interval,
+    // but for y at 1–2 s (its 4.0 µm), and 0.5 mm at worst.
+    let deadbeat = kick_experiment(
+        thesis,
+        KickFeedback {
+            gain_per_s: 200.0,
+            against_next: false,
+        },
+    );
+    let thesis_um = [[7.9, 142.7], [88.6, 4.0], [94.4, 6.2], [231.1, 57.2]];
+    for (k, (ours, theirs)) in deadbeat.com_max_err_m.iter().zip(thesis_um).enumerate() {
+        for axis in 0..2 {
+            let (o, t) = (ours[axis] * 1e6, theirs[axis]);
+            assert!(o <= 500.0, "interval {k}, axis {axis}: {o} µm");
+            if (k, axis) != (1, 1) {
+                assert!(
+                    o <= 2.0 * t,
+                    "interval {k}, axis {axis}: {o} µm vs the thesis's {t}"
+                );
+            }
+        }
+    }
     // The Jacobian RMC with the waist's rotation weighted down converges too.
-    let j = kick_experiment(RmcMethod::Jacobian(jacobian::Options {
-        max_iterations: 10,
-        gain: 1.0,
-        base_rotation_weight: 0.1,
-        ..Default::default()
-    }));
+    let j = kick_experiment(
+        RmcMethod::Jacobian(jacobian::Options {
+            max_iterations: 10,
+            gain: 1.0,
+            base_rotation_weight: 0.1,
+            ..Default::default()
+        }),
+        KickFeedback::PLAYER,
+    );
     assert!(!j.diverged && j.failures == 0, "{j:?}");
     let foot = j
         .swing_foot_max_err_m

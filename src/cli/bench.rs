@@ -244,6 +244,10 @@ struct RmcBench {
 #[derive(Debug, Serialize)]
 struct KickRow {
     method: String,
+    /// The CoM feedback's gain K [1/s].
+    com_gain_per_s: f64,
+    /// Whether it feeds back against the sample the cycle ends at.
+    com_against_next: bool,
     /// The Jacobian RMC at the thesis's K_p = 0.1: its iteration limit.
     #[serde(skip)]
     thesis_jacobian_iterations: Option<usize>,
@@ -300,15 +304,78 @@ fn kick_rows() -> Vec<KickRow> {
             ..Default::default()
         }),
     ));
-    methods
+    let player = bench::KickFeedback::PLAYER;
+    let mut runs: Vec<_> = methods
         .into_iter()
-        .map(|(method, thesis_jacobian_iterations, m)| KickRow {
-            method,
-            thesis_jacobian_iterations,
-            result: bench::kick_experiment(m),
-        })
+        .map(|(name, iterations, m)| (name, iterations, m, player))
+        .collect();
+    // Table 6's accuracy: the thesis gives no K for Eq. (67). A deadbeat K = 1 / dt corrects
+    // the whole CoM error of the RMC's own configuration in one cycle.
+    let analytic = bench::RmcMethod::Analytic(analytic::Options::default());
+    let deadbeat = bench::KickFeedback {
+        gain_per_s: 200.0,
+        against_next: false,
+    };
+    runs.insert(
+        1,
+        (
+            "analytic (thesis), CoM fed back against the cycle's end sample".into(),
+            None,
+            analytic,
+            bench::KickFeedback {
+                against_next: true,
+                ..player
+            },
+        ),
+    );
+    runs.insert(
+        2,
+        (
+            "analytic (thesis), K = 200 1/s (1 / dt)".into(),
+            None,
+            analytic,
+            deadbeat,
+        ),
+    );
+    runs.push((
+        "Jacobian, K_p = 0.1, max 10 iterations, w_ω 0.1, K = 200 1/s".into(),
+        None,
+        bench::RmcMethod::Jacobian(jacobian::Options {
+            max_iterations: 10,
+            gain: 0.1,
+            base_rotation_weight: 0.1,
+            ..Default::default()
+        }),
+        deadbeat,
+    ));
+    runs.into_iter()
+        .map(
+            |(method, thesis_jacobian_iterations, m, feedback)| KickRow {
+                method,
+                com_gain_per_s: feedback.gain_per_s,
+                com_against_next: feedback.against_next,
+                thesis_jacobian_iterations,
+                result: bench::kick_experiment(m, feedback),
+            },
+        )
         .collect()
 }
+
+/// What limits Table 6's CoM accuracy, from the rows above (issue 16).
+const TABLE_6_READING: &str = "\
+Table 6, the CoM error of the thesis's method. The thesis gives no gain for Eq. (67). With
+`wbc play`'s K = 20 1/s the feedback corrects a tenth of the error per 5 ms cycle, and the
+momentum the closed-form step 2 leaves out (the limbs' IK velocities taken as given, about
+20 % of a CoM translation) stays as an error of order v / K: up to 2.6 mm while the foot kicks.
+Feeding back against the sample the cycle ends at (with the reference's own step as
+feedforward) instead of the one it starts from changes nothing after 1 s and makes the shift
+onto the stance foot worse in y (0.5 mm): the one-sample lag is not what limits it. The gain is:
+with K = 1 / dt = 200 1/s (deadbeat on the RMC's own CoM, which is kinematic, not measured,
+so nothing noisy is amplified) the errors fall tenfold, to within 2× of the thesis's in seven
+of the eight intervals and 0.26 mm at worst (y at 1–2 s: 9.8 µm against its 4.0 µm).
+`wbc play`'s controller keeps K = 20 (`ControllerOptions::com_gain`): against MuJoCo K = 200
+moved push_box_10kg's ZMP from its plan's by 12.9 mm at most instead of 13.7 mm.
+";
 
 /// The thesis's Tables 5 and 6 (max errors per 1-s interval) and its Fig. 13 remark.
 const THESIS_KICK: &str = "\
@@ -350,11 +417,11 @@ fn kick_markdown(rows: &[KickRow]) -> String {
     );
     w!(
         o,
-        "K (c_ref − c)), P_z = m K (z_B,ref − z_B), K = 20 1/s, L_ref = 0 (Eqs. 67–69). Errors: the"
+        "K (c_ref − c)), P_z = m K (z_B,ref − z_B), K = 20 1/s unless the row says, L_ref = 0 (Eqs. 67–69),"
     );
     w!(
         o,
-        "swing sole and the CoM against their references after each cycle, max per 1-s interval."
+        "c_ref the sample the cycle starts from unless the row says. Errors: the swing sole and the CoM\nagainst the references of the sample the cycle ends at, max per 1-s interval."
     );
     w!(o);
     w!(
@@ -434,6 +501,8 @@ fn kick_markdown(rows: &[KickRow]) -> String {
         "methods is exact: closed-form IK puts it on its reference every cycle. The dynamic result (ZMP"
     );
     w!(o, "deflection in MuJoCo, RMC vs IK only) needs `wbc play`.");
+    w!(o);
+    o.push_str(TABLE_6_READING);
     w!(o);
     o.push_str(THESIS_KICK);
     o
