@@ -9,7 +9,7 @@ OUT=target/experiments
 FIG=docs/results/experiments
 mkdir -p "$OUT" "$FIG"
 
-PLOTS=" push_box_10kg pull_fridge_door push_box_20kg_vs_20 push_box_20kg_vs_inf push_box_10kg_vs_30_no_limit push_box_10kg_vs_30_limit push_force_sensor_10kg "
+PLOTS=" push_box_10kg pull_fridge_door pull_fridge_door_conventional pull_fridge_door_3kgf pull_fridge_door_3kgf_conventional push_box_20kg_vs_20 push_box_20kg_vs_inf push_box_10kg_vs_30_no_limit push_box_10kg_vs_30_limit push_force_sensor_10kg "
 
 run() { # name task play-args...
   local name=$1 task=$2; shift 2
@@ -31,9 +31,16 @@ done
 sed -e 's/^\[phases\]/[limiter]\nhorizon_s = 1.0\n\n[phases]/' \
     -e "s|^model = .*|model = \"$PWD/models/hrp4.xml\"|" tasks/push_box_10kg.toml > "$OUT/push_box_10kg_t1.toml"
 "$W" compile "$OUT/push_box_10kg_t1.toml" -o "$OUT/push_box_10kg_t1.mcap" > /dev/null 2>&1
+# The fridge with a latch twice the thesis's (3 kgf), planned for it.
+sed -e 's/^force_n = .*/force_n = 29.42/' \
+    -e "s|^model = .*|model = \"$PWD/models/hrp4.xml\"|" tasks/pull_fridge_door.toml > "$OUT/pull_fridge_door_3kgf.toml"
+"$W" compile "$OUT/pull_fridge_door_3kgf.toml" -o "$OUT/pull_fridge_door_3kgf.mcap" > /dev/null 2>&1
 
 run push_box_10kg push_box_10kg
 run pull_fridge_door pull_fridge_door
+run pull_fridge_door_conventional pull_fridge_door --conventional
+run pull_fridge_door_3kgf pull_fridge_door_3kgf --latch-force 29.42
+run pull_fridge_door_3kgf_conventional pull_fridge_door_3kgf --latch-force 29.42 --conventional
 for m in 10 20 30 inf; do run "push_box_20kg_vs_${m}" push_box_20kg --object-mass "$m"; done
 run push_box_10kg_vs_30_no_limit push_box_10kg_t1 --object-mass 30 --no-speed-limit --play-to-end
 run push_box_10kg_vs_30_limit push_box_10kg_t1 --object-mass 30 --play-to-end

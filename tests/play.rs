@@ -199,6 +199,71 @@ fn pull_fridge_door_opens_the_latch_and_the_door() {
     let _ = std::fs::remove_file(file);
 }
 
+/// Thesis §6.2.2, Figs. 21–22, the comparison: the conventional method (`--conventional`: hands
+/// and feet as planned, the CoM held over the feet) against the proposed one. In the thesis the
+/// conventional motion did not open the door. Here it does, with the thesis's 1.5 kgf latch and
+/// with twice that (planned for it): a hook on an ideal ball joint and position-servoed arms
+/// pull whatever the balance. What the lean buys is balance: the proposed plan keeps the ZMP
+/// near the feet's centre, the conventional one lets the pull take it towards the toes.
+#[test]
+fn the_fridge_against_the_conventional_method() {
+    let text = std::fs::read_to_string(repo("tasks/pull_fridge_door.toml"))
+        .unwrap()
+        .replace("force_n = 14.71", "force_n = 29.42")
+        .replace(
+            "model = \"../models/hrp4.xml\"",
+            &format!("model = {:?}", repo("models/hrp4.xml")),
+        );
+    let task = scratch("fridge_3kgf.toml");
+    std::fs::write(&task, text).unwrap();
+    let out = scratch("fridge_3kgf.mcap");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let nominal = compile("pull_fridge_door", &[]);
+    for (file, latch, gap) in [(&nominal, None, 0.005), (&out, Some(29.42), 0.03)] {
+        let play = |conventional| {
+            run(
+                file,
+                PlayConfig {
+                    conventional,
+                    latch_force_n: latch,
+                    ..cfg(None, true, false)
+                },
+            )
+            .summary
+        };
+        let (proposed, conventional) = (play(false), play(true));
+        for s in [&proposed, &conventional] {
+            assert!(!s.fell, "{}", show(s));
+            assert!(
+                s.door_open_30deg_at_s.is_some_and(|t| t <= 12.0),
+                "{}",
+                show(s)
+            );
+        }
+        assert!(conventional.conventional && !proposed.conventional);
+        let (p, c) = (
+            proposed.zmp_margin_min_m.unwrap(),
+            conventional.zmp_margin_min_m.unwrap(),
+        );
+        assert!(p - c > gap, "latch {latch:?}: ZMP margins {p} vs {c} m");
+        assert!(
+            conventional.zmp_deviation_max_m.unwrap() > proposed.zmp_deviation_max_m.unwrap(),
+            "{} | {}",
+            show(&proposed),
+            show(&conventional)
+        );
+    }
+    for f in [task, out, nominal] {
+        let _ = std::fs::remove_file(f);
+    }
+}
+
 /// Thesis §6.3.1, Figs. 23–24: the 20 kg plan against 10, 20, 30 kg and a fixed box, with the
 /// speed limit: no fall, and the box the plan expects gives the largest ZMP margin.
 #[test]

@@ -233,6 +233,7 @@ fn summary() -> PlaySummary {
         object_mass_kg: None,
         friction: Some(0.25),
         speed_limit: true,
+        conventional: false,
         fell: true,
         fall_reason: Some("body 'r_wrist' touched the floor".into()),
         fall_time_s: Some(3.5),

@@ -56,6 +56,14 @@ pub struct PlayArgs {
     /// does; a fall is then likely).
     #[arg(long)]
     pub play_to_end: bool,
+    /// The thesis's conventional method (§6.2.2, Figs. 21–22): the hands and feet follow the
+    /// plan, the CoM does not lean for the force (held over the feet)
+    #[arg(long)]
+    pub conventional: bool,
+    /// The fridge door's actual latch force [N], in [0, 500] [default: the thesis's 1.5 kgf,
+    /// 14.7 N]; the plan keeps its own prior (`object.force_n`)
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub latch_force: Option<f64>,
     /// Write every cycle to this MCAP file (atomically, at the end).
     #[arg(long)]
     pub log: Option<PathBuf>,
@@ -115,6 +123,8 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         },
         log: args.log.is_some(),
         play_to_end: args.play_to_end,
+        conventional: args.conventional,
+        latch_force_n: args.latch_force,
         record: if args.record.is_some() || args.pictures.storyboard.is_some() {
             Some(args.pictures.options(args.record.clone()))
         } else {
@@ -202,6 +212,12 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
         "speed limit         {}",
         if s.speed_limit { "on (Eq. 70)" } else { "off" }
     );
+    if s.conventional {
+        w!(
+            o,
+            "CoM                 held over the feet (the conventional method, thesis §6.2.2)"
+        );
+    }
     if let (Some(r), Some(t)) = (&s.abort_reason, s.aborted_at_s) {
         w!(
             o,

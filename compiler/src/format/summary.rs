@@ -23,6 +23,10 @@ pub struct PlaySummary {
     pub friction: Option<f64>,
     /// Whether the hand-speed limit of Eq. (70) was on.
     pub speed_limit: bool,
+    /// The thesis's conventional method: the CoM held over the feet instead of leaning for
+    /// the force (`wbc play --conventional`).
+    #[serde(default)]
+    pub conventional: bool,
     /// A body other than the feet touched the floor, or the waist came below 0.5 m.
     pub fell: bool,
     /// Why, when it fell.

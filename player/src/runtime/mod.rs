@@ -11,11 +11,13 @@
 //! - [`fall`]: when the robot has fallen.
 //! - [`fidelity`]: how faithfully a play delivers its plan's force, ZMP and distance.
 //! - [`clamp`]: joint targets within range.
+//! - [`conventional`]: the thesis's conventional method, the CoM held over the feet.
 //! - [`guard`]: when the plan must be abandoned; [`recovery`]: standing up again after it.
 //! - [`play`]: `wbc play`'s references, statistics and log.
 
 pub mod balance;
 pub mod clamp;
+pub mod conventional;
 pub mod fall;
 pub mod fidelity;
 pub mod guard;

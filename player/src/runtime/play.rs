@@ -266,6 +266,8 @@ pub struct PlayContext {
     pub friction: Option<f64>,
     /// Whether Eq. (70) limited the hands.
     pub speed_limit: bool,
+    /// The CoM held over the feet (the thesis's conventional method).
+    pub conventional: bool,
     /// Control period [s].
     pub dt_s: f64,
     /// Physics time step [s].
@@ -298,6 +300,7 @@ pub fn summarize(
         object_mass_kg: ctx.object_mass_kg,
         friction: ctx.friction,
         speed_limit: ctx.speed_limit,
+        conventional: ctx.conventional,
         fell: run.fall.is_some(),
         fall_reason: run.fall.as_ref().map(|f| f.reason.clone()),
         fall_time_s: run.fall.as_ref().map(|f| f.time_s),

@@ -45,6 +45,8 @@ pub struct Door {
     pub opening: f64,
     /// Whether the hook holds the handle.
     pub hooked: bool,
+    /// The latch's holding force [N] ([`LATCH_FORCE_N`] unless `wbc play --latch-force`).
+    pub latch_n: f64,
 }
 
 /// What a scene holds besides the robot.
@@ -74,7 +76,7 @@ impl SceneObject {
         if let Self::Door(d) = self {
             let gap = (d.opening * data.qpos()[d.qpos_adr]).max(0.0) * d.hinge_radius;
             data.qfrc_applied_mut()[d.dof_adr] =
-                -d.opening * LATCH_FORCE_N * (-gap / LATCH_DECAY_M).exp() * d.hinge_radius;
+                -d.opening * d.latch_n * (-gap / LATCH_DECAY_M).exp() * d.hinge_radius;
         }
     }
 

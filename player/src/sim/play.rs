@@ -17,6 +17,7 @@ use super::plant::MujocoPlant;
 use super::scene::MAX_OBJECT_MASS_KG;
 pub use super::scene::{ObjectMass, Scene};
 use crate::control::{ControlError, Controller, ControllerOptions};
+use crate::runtime::conventional::FixedCom;
 use crate::runtime::guard::GuardOptions;
 use crate::runtime::play::{PlayContext, PlayLogger, PlayObserver, StreamReferences, summarize};
 pub use crate::runtime::play::{PlaySummary, ZMP_EDGE_M};
@@ -42,6 +43,11 @@ pub struct PlayConfig {
     /// Follow the plan to its end even when the robot cannot (no guard, no recovery): to
     /// watch what an infeasible plan does, as the thesis's experiments do.
     pub play_to_end: bool,
+    /// The thesis's conventional method (§6.2.2): the CoM does not lean for the force, it is
+    /// held over the ZMP reference ([`crate::runtime::conventional`]).
+    pub conventional: bool,
+    /// The fridge door's actual latch force [N]; `None`: the thesis's 1.5 kgf.
+    pub latch_force_n: Option<f64>,
 }
 
 /// A played plan: its summary and, when asked for, the log's bytes (an MCAP file).
@@ -100,6 +106,15 @@ pub fn play(
     let scene = cfg.scene.unwrap_or_else(|| Scene::for_task(&spec));
     // The scene, its object placed where the task plans the contact.
     let mut setup = super::scene::prepare(&spec, scene, cfg.object_mass, cfg.friction)?;
+    match (setup.object.as_mut(), cfg.latch_force_n) {
+        (Some(super::objects::SceneObject::Door(d)), Some(f)) => d.latch_n = f,
+        (_, Some(_)) => {
+            return Err(PlayError::Incompatible(
+                "--latch-force is for the fridge scene".into(),
+            ));
+        }
+        _ => {}
+    }
     let from_left = setup.camera_from_left(&spec);
     let (object_mass, friction) = (setup.object_mass, setup.friction);
     if let Some(r) = &cfg.record {
@@ -126,6 +141,7 @@ pub fn play(
             .filter(|_| matches!(scene, Scene::PushBox | Scene::ForceSensor)),
         friction,
         speed_limit: cfg.controller.speed_limit,
+        conventional: cfg.conventional,
         dt_s: stream.dt(),
         physics_dt_s: plant.physics_dt(),
     };
@@ -173,8 +189,19 @@ pub fn play(
         guard: (!cfg.play_to_end).then(GuardOptions::default),
         sign: spec.kind.sign(),
     };
-    let mut refs = StreamReferences(stream);
-    let run = runtime::run(&mut plant, &mut controller, &mut refs, &mut observer, &opts)?;
+    let mut stream_refs = StreamReferences(stream);
+    let run = if cfg.conventional {
+        let mut refs = FixedCom::new(&mut stream_refs, spec.phases.approach_s);
+        runtime::run(&mut plant, &mut controller, &mut refs, &mut observer, &opts)?
+    } else {
+        runtime::run(
+            &mut plant,
+            &mut controller,
+            &mut stream_refs,
+            &mut observer,
+            &opts,
+        )?
+    };
     let record = plant.finish_recording()?;
     let elapsed = wall.elapsed().as_secs_f64() - record.as_ref().map_or(0.0, |r| r.wall_s);
     let summary = summarize(&ctx, &run, &observer.stats, &robot_model.joints, elapsed);
@@ -210,6 +237,9 @@ fn check_model(plan: &PlanMetadata) -> Result<(), PlayError> {
 }
 
 /// The object's mass and friction within their ranges.
+/// The largest latch force `--latch-force` takes [N].
+const MAX_LATCH_FORCE_N: f64 = 500.0;
+
 fn check_config(cfg: &PlayConfig) -> Result<(), SimError> {
     if let Some(ObjectMass::Kg(m)) = cfg.object_mass
         && !(m > 0.0 && m <= MAX_OBJECT_MASS_KG)
@@ -227,6 +257,15 @@ fn check_config(cfg: &PlayConfig) -> Result<(), SimError> {
             field: "--friction",
             value: format!("{mu}"),
             allowed: "[0, 2]",
+        });
+    }
+    if let Some(f) = cfg.latch_force_n
+        && !(0.0..=MAX_LATCH_FORCE_N).contains(&f)
+    {
+        return Err(SimError::OutOfRange {
+            field: "--latch-force",
+            value: format!("{f} N"),
+            allowed: "[0, 500] N",
         });
     }
     Ok(())

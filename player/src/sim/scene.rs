@@ -335,6 +335,7 @@ fn place_door(model: &mut MjModel, spec: &TaskSpec) -> Result<Door, PlayError> {
         hinge_radius,
         opening,
         hooked: false,
+        latch_n: super::objects::LATCH_FORCE_N,
     })
 }
 
