@@ -580,3 +580,44 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     assert!(stderr(&o).contains("push or pull"), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_latch_that_lets_go_of_more_than_the_feet_allow_is_refused() {
+    // 5 kgf at the fridge's handle: the CoM leans 0.136 m for it, and when the latch gives way
+    // the force is gone at once; the ZMP would jump past the heels (0.110 m).
+    let d = scratch("latch");
+    let text = std::fs::read_to_string(repo("tasks/pull_fridge_door.toml"))
+        .unwrap()
+        .replace("force_n = 14.71", "force_n = 49.03")
+        .replace(
+            "model = \"../models/hrp4.xml\"",
+            &format!("model = {:?}", repo("models/hrp4.xml")),
+        );
+    let task = d.join("latch.toml");
+    std::fs::write(&task, text).unwrap();
+    let out = d.join("latch.mcap");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the object gives way")
+            && stderr(&o).contains("0.136 m backward")
+            && stderr(&o).contains("0.110 m away"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!out.exists());
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--allow-infeasible",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -437,7 +437,8 @@ fn plan_within(
         Err(
             e @ (PlanError::InfeasibleLean { .. }
             | PlanError::ForceSensitive { .. }
-            | PlanError::ZmpOutside { .. }),
+            | PlanError::ZmpOutside { .. }
+            | PlanError::BreakawayDrop { .. }),
         ) if allow_infeasible => {
             let mut t = plan::plan(
                 spec,

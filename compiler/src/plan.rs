@@ -65,6 +65,29 @@ pub enum PlanError {
         /// `ahead` or `behind`.
         direction: &'static str,
     },
+    /// An object that gives way at more than its sliding force (a latch) drops the force at
+    /// once while the CoM still leans for it.
+    #[error(
+        "at t = {t_s:.3} s the object gives way: the hands' force falls from {force_n:.1} N to {after_n:.1} N at once while the CoM \
+         still leans {lean_m:.3} m for it, and the ZMP jumps {shift_m:.3} m {direction}, past the feet's edge {room_m:.3} m away; \
+         lower the breakaway force or the hands"
+    )]
+    BreakawayDrop {
+        /// When [s].
+        t_s: f64,
+        /// The planned force at the breakaway [N].
+        force_n: f64,
+        /// The force right after it (the sliding force) [N].
+        after_n: f64,
+        /// The lean for the force then [m].
+        lean_m: f64,
+        /// The ZMP's jump [m].
+        shift_m: f64,
+        /// `forward` or `backward`.
+        direction: &'static str,
+        /// The room the feet give that way [m].
+        room_m: f64,
+    },
     /// The plan's own ZMP leaves the support polygon (preview control is unconstrained).
     #[error(
         "the planned ZMP leaves the support polygon by {depth_m:.3} m at t = {t_s:.3} s: the plan itself tips the robot over; \
@@ -634,6 +657,31 @@ pub fn check_force_range(
     let (k_lo, k_hi) = FORCE_FRACTION_RANGE;
     // The largest lean with both ends inside: (1 − k_lo) lean ≤ room ahead of the lean's
     // direction, (k_hi − 1) lean ≤ room behind it.
+    // A latch (breakaway force above the sliding force) lets go at once: the force falls to
+    // the sliding force while the CoM still leans for the breakaway force.
+    let (f_break, f_slide) = (spec.object.breakaway_force(), spec.object.sliding_force());
+    let breakaway_s = spec.phases.approach_s + spec.object.t_max_s;
+    if f_break > f_slide * (1.0 + 1e-9)
+        && let Some(s) = samples
+            .iter()
+            .filter(|s| s.t <= breakaway_s + 1e-9)
+            .max_by(|a, b| a.force.planned.abs().total_cmp(&b.force.planned.abs()))
+    {
+        let lean = z_h * s.force.planned / (mass * G);
+        let shift = (1.0 - f_slide / f_break) * lean;
+        let room = if shift > 0.0 { front } else { back };
+        if shift.abs() > room.max(0.0) + 1e-12 {
+            return Err(PlanError::BreakawayDrop {
+                t_s: s.t,
+                force_n: s.force.planned.abs(),
+                after_n: f_slide,
+                lean_m: lean.abs(),
+                shift_m: shift.abs(),
+                direction: if shift > 0.0 { "forward" } else { "backward" },
+                room_m: room.max(0.0),
+            });
+        }
+    }
     for s in samples {
         let lean = z_h * s.force.planned / (mass * G);
         for k in [k_lo, k_hi] {

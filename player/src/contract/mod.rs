@@ -65,6 +65,9 @@ pub struct DryRun {
     /// Per joint (model order): the largest static torque, gravity plus the planned hand
     /// force ([`effort`]).
     pub effort: Vec<JointEffort>,
+    /// Which arms work on the object (right, left): an idle arm that cannot hold its pose is
+    /// a warning, not a reason to refuse.
+    pub idle_arms: [bool; 2],
     /// The share of the task's distance the hands cover under the hand-speed limiter of
     /// Eq. (70) (its goal x_hand^ref less their last shortfall, over the distance) [1];
     /// `None` with the limiter off or for a door.
@@ -90,6 +93,9 @@ impl DryRun {
                 .fold(None, |w: Option<(f64, f64)>, x| {
                     Some(w.map_or(x, |w| if x.0 > w.0 { x } else { w }))
                 });
+            if !leg && self.idle_arms[l - 2] {
+                continue;
+            }
             match (leg, worst, t.before_breakaway) {
                 (true, Some((d, at)), _) if d > LEG_REACH_TOLERANCE_M => {
                     return Err(Infeasible {
@@ -147,9 +153,29 @@ impl DryRun {
                 ),
             });
         }
+        let idle = self.limbs[2..]
+            .iter()
+            .zip(&LIMBS[2..])
+            .zip(self.idle_arms)
+            .filter(|(_, idle)| *idle)
+            .filter_map(|((t, name), _)| {
+                let (d, at) = [t.before_breakaway, t.after_breakaway]
+                    .into_iter()
+                    .flatten()
+                    .max_by(|a, b| a.0.total_cmp(&b.0))?;
+                (d > ARM_REACH_TOLERANCE_M).then(|| {
+                    format!(
+                        "{name} (idle): its hand cannot hold its pose, up to {:.0} mm out of reach at {at:.3} s",
+                        d * 1e3
+                    )
+                })
+            });
         let warnings = self.limbs[2..]
             .iter()
             .zip(&LIMBS[2..])
+            .zip(self.idle_arms)
+            .filter(|(_, idle)| !*idle)
+            .map(|(limb, _)| limb)
             .filter_map(|(t, name)| {
                 let (d, at) = t.after_breakaway?;
                 (d > ARM_REACH_TOLERANCE_M).then(|| {
@@ -169,6 +195,7 @@ impl DryRun {
                     r * 100.0
                 )
             }))
+            .chain(idle)
             .collect();
         Ok(Verified { warnings })
     }
@@ -327,7 +354,10 @@ pub fn dry_run(
     let mut watch = Watch {
         breakaway_s: plan.breakaway_s,
         distance_m: spec.phases.distance_m,
-        out: DryRun::default(),
+        out: DryRun {
+            idle_arms: active.map(|a| !a),
+            ..DryRun::default()
+        },
     };
     let mut samples = Samples {
         samples: plan.samples,
@@ -422,6 +452,18 @@ mod tests {
         assert!(
             e.starts_with("right leg at 3.900 s") && e.contains("20 mm"),
             "{e}"
+        );
+        // An idle arm out of reach (the fridge's left, the torso leaning away) only warns.
+        let mut idle = DryRun {
+            idle_arms: [false, true],
+            ..DryRun::default()
+        };
+        idle.limbs[3].before_breakaway = Some((0.036, 6.58));
+        let v = idle.verdict().unwrap();
+        assert!(
+            v.warnings[0].starts_with("left arm (idle)") && v.warnings[0].contains("36 mm"),
+            "{:?}",
+            v.warnings
         );
         let mut short = DryRun::default();
         short.limbs[2].after_breakaway = Some((0.05, 6.0));
