@@ -171,6 +171,7 @@ pub fn rmc_inputs(
         momentum: crate::rmc::MomentumTarget::from_com_velocity(model.mass, v),
         feet: [pose("r_sole"), pose("l_sole")],
         hands: [pose("r_hand"), pose("l_hand")],
+        limb_velocity: None,
     };
     (model, rmc, start, targets)
 }
@@ -226,6 +227,18 @@ pub struct KickResult {
     pub diverged: bool,
 }
 
+/// A planned foot's pose.
+fn foot_pose(f: &wbc_compiler::kick::FootRef) -> Pose {
+    Pose {
+        pos: nalgebra::Vector3::from(f.pos),
+        rot: *nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            f.quat[0], f.quat[1], f.quat[2], f.quat[3],
+        ))
+        .to_rotation_matrix()
+        .matrix(),
+    }
+}
+
 /// The CoM feedback of the kick experiment, P_ref = m (ξ_com^ref + K (c_ref − c)) (Eq. 67 with a
 /// feedforward term).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -235,6 +248,10 @@ pub struct KickFeedback {
     /// c_ref is the sample the cycle ends at (and ξ_com^ref the reference's step over the
     /// cycle), instead of the one it starts from.
     pub against_next: bool,
+    /// The feet's reference twists over the cycle (ξ_IK^ref of Algorithm 1) go to the
+    /// Jacobian RMC as feedforward; without, its iterations close each cycle's step by the
+    /// gain alone.
+    pub limb_feedforward: bool,
 }
 
 impl KickFeedback {
@@ -242,6 +259,7 @@ impl KickFeedback {
     pub const PLAYER: Self = Self {
         gain_per_s: 20.0,
         against_next: false,
+        limb_feedforward: true,
     };
 }
 
@@ -310,15 +328,23 @@ pub fn kick_experiment(method: RmcMethod, feedback: KickFeedback) -> KickResult 
                 ),
                 l: nalgebra::Vector3::zeros(),
             },
-            feet: next.feet.map(|f| Pose {
-                pos: nalgebra::Vector3::from(f.pos),
-                rot: *nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-                    f.quat[0], f.quat[1], f.quat[2], f.quat[3],
-                ))
-                .to_rotation_matrix()
-                .matrix(),
-            }),
+            feet: next.feet.map(|f| foot_pose(&f)),
             hands,
+            limb_velocity: feedback.limb_feedforward.then(|| {
+                let foot = |i: usize| {
+                    crate::rmc::twist_between(
+                        &foot_pose(&now.feet[i]),
+                        &foot_pose(&next.feet[i]),
+                        dt,
+                    )
+                };
+                [
+                    foot(0),
+                    foot(1),
+                    nalgebra::Vector6::zeros(),
+                    nalgebra::Vector6::zeros(),
+                ]
+            }),
         };
         let t0 = Instant::now();
         let ok = match method {

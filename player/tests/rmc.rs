@@ -27,6 +27,7 @@ fn holding(model: &RobotModel, state: &RobotState) -> Targets {
         momentum: MomentumTarget::from_com_velocity(model.mass, Vector3::zeros()),
         feet: [pose("r_sole"), pose("l_sole")],
         hands: [pose("r_hand"), pose("l_hand")],
+        limb_velocity: None,
     }
 }
 
@@ -265,7 +266,7 @@ fn the_kick_stays_on_its_references() {
         thesis,
         KickFeedback {
             gain_per_s: 200.0,
-            against_next: false,
+            ..KickFeedback::PLAYER
         },
     );
     let thesis_um = [[7.9, 142.7], [88.6, 4.0], [94.4, 6.2], [231.1, 57.2]];
@@ -298,4 +299,30 @@ fn the_kick_stays_on_its_references() {
         .flatten()
         .fold(0.0f64, |a, b| a.max(*b));
     assert!(foot < 1e-6, "Jacobian RMC swing foot off by {foot} m");
+    // Table 5: the thesis's K_p = 0.1 and 10 iterations keep the swing foot within
+    // micrometres when ξ_IK^ref is fed forward (Algorithm 1), within millimetres without.
+    let table5 = |limb_feedforward| {
+        let r = kick_experiment(
+            RmcMethod::Jacobian(jacobian::Options {
+                max_iterations: 10,
+                gain: 0.1,
+                base_rotation_weight: 0.1,
+                ..Default::default()
+            }),
+            KickFeedback {
+                limb_feedforward,
+                ..KickFeedback::PLAYER
+            },
+        );
+        r.swing_foot_max_err_m
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, b| a.max(*b))
+    };
+    let (with, without) = (table5(true), table5(false));
+    assert!(with < 20e-6, "with ξ_IK^ref: {with} m");
+    assert!(
+        without > 100.0 * with,
+        "without: {without} m, with: {with} m"
+    );
 }

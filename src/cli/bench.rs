@@ -314,7 +314,7 @@ fn kick_rows() -> Vec<KickRow> {
     let analytic = bench::RmcMethod::Analytic(analytic::Options::default());
     let deadbeat = bench::KickFeedback {
         gain_per_s: 200.0,
-        against_next: false,
+        ..player
     };
     runs.insert(
         1,
@@ -337,6 +337,20 @@ fn kick_rows() -> Vec<KickRow> {
             deadbeat,
         ),
     );
+    runs.push((
+        "Jacobian, K_p = 0.1, max 10 iterations, w_ω 0.1, without ξ_IK^ref".into(),
+        None,
+        bench::RmcMethod::Jacobian(jacobian::Options {
+            max_iterations: 10,
+            gain: 0.1,
+            base_rotation_weight: 0.1,
+            ..Default::default()
+        }),
+        bench::KickFeedback {
+            limb_feedforward: false,
+            ..player
+        },
+    ));
     runs.push((
         "Jacobian, K_p = 0.1, max 10 iterations, w_ω 0.1, K = 200 1/s".into(),
         None,
@@ -361,7 +375,7 @@ fn kick_rows() -> Vec<KickRow> {
         .collect()
 }
 
-/// What limits Table 6's CoM accuracy, from the rows above (issue 16).
+/// What limits Table 6's CoM accuracy and Table 5's baseline, from the rows above (issue 16).
 const TABLE_6_READING: &str = "\
 Table 6, the CoM error of the thesis's method. The thesis gives no gain for Eq. (67). With
 `wbc play`'s K = 20 1/s the feedback corrects a tenth of the error per 5 ms cycle, and the
@@ -375,6 +389,15 @@ so nothing noisy is amplified) the errors fall tenfold, to within 2× of the the
 of the eight intervals and 0.26 mm at worst (y at 1–2 s: 9.8 µm against its 4.0 µm).
 `wbc play`'s controller keeps K = 20 (`ControllerOptions::com_gain`): against MuJoCo K = 200
 moved push_box_10kg's ZMP from its plan's by 12.9 mm at most instead of 13.7 mm.
+
+Table 5, the Jacobian RMC's baseline. Algorithm 1 feeds the limbs' reference velocities
+ξ_IK^ref forward and closes the error with K_p; without ξ_IK^ref (the row so named) each cycle's
+whole step goes through K_p = 0.1, ten iterations close 65 % of it, and the swing foot lags by
+up to 1.6 mm while it kicks. With it the lag is the linearisation's alone: 10 iterations keep
+the swing foot within 2.1 µm in x and 9.7 µm in z (the thesis: 0.8 and 1.7 µm at worst), 50
+within 20 nm and 95 nm (the thesis: 0.8 and 0.3 µm).
+The thesis's \"100 iterations oscillate\" does not appear: the minimum-norm solve here is
+damped (λ 1e-9) and the base's rotation weighted (w_ω 0.1).
 ";
 
 /// The thesis's Tables 5 and 6 (max errors per 1-s interval) and its Fig. 13 remark.

@@ -427,6 +427,7 @@ impl Controller {
             },
             feet: self.feet,
             hands,
+            limb_velocity: None,
         };
         report.rmc = analytic::step(
             &self.model,

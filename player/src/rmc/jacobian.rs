@@ -150,7 +150,11 @@ pub fn step(
             worst = worst
                 .max(e.fixed_rows::<3>(0).norm())
                 .max(e.fixed_rows::<3>(3).norm());
-            work.xi_ref[i] = e * (opts.gain / dt);
+            // Algorithm 1: ξ_IK^ref fed forward, K_p closing the error left beyond it.
+            work.xi_ref[i] = match targets.limb_velocity.filter(|_| it == 0) {
+                Some(v) => v[i] + (e - v[i] * dt) * (opts.gain / dt),
+                None => e * (opts.gain / dt),
+            };
             point_jacobian(
                 model,
                 &work.kin,

@@ -132,6 +132,11 @@ pub struct Targets {
     pub feet: [Pose; 2],
     /// Right, left hand poses (used when the arms are IK joints).
     pub hands: [Pose; 2],
+    /// ξ_IK^ref of Algorithm 1: the limbs' reference twists over the cycle (right leg, left
+    /// leg, right arm, left arm) [m/s, rad/s], fed forward by the Jacobian RMC's first
+    /// iteration; `None`: the limbs close their errors by the gain alone. The analytic RMC
+    /// puts the limbs on their targets and needs none.
+    pub limb_velocity: Option<[Vector6<f64>; 4]>,
 }
 
 /// What one cycle did.
