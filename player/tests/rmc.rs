@@ -242,17 +242,28 @@ fn jacobian_rmc_holds_still_and_translates_the_com() {
 
 #[test]
 fn the_kick_stays_on_its_references() {
-    use wbc_player::bench::{KickFeedback, RmcMethod, kick_experiment};
+    use wbc_player::bench::{KickFeedback, KickResult, RmcMethod, kick_experiment};
     use wbc_player::rmc::jacobian;
+    let worst = |e: &[[f64; 3]; 4]| e.iter().flatten().fold(0.0f64, |a, b| a.max(*b));
+    let jacobian_run = |gain: f64, limb_feedforward: bool| -> KickResult {
+        kick_experiment(
+            RmcMethod::Jacobian(jacobian::Options {
+                max_iterations: 10,
+                gain,
+                base_rotation_weight: 0.1,
+                ..Default::default()
+            }),
+            KickFeedback {
+                limb_feedforward,
+                ..KickFeedback::PLAYER
+            },
+        )
+    };
     // The thesis's method: the swing foot exact, the CoM within millimetres.
     let thesis = RmcMethod::Analytic(analytic::Options::default());
     let r = kick_experiment(thesis, KickFeedback::PLAYER);
     assert!(!r.diverged && r.failures == 0, "{r:?}");
-    let foot = r
-        .swing_foot_max_err_m
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, b| a.max(*b));
+    let foot = worst(&r.swing_foot_max_err_m);
     let com = r
         .com_max_err_m
         .iter()
@@ -283,43 +294,14 @@ fn the_kick_stays_on_its_references() {
         }
     }
     // The Jacobian RMC with the waist's rotation weighted down converges too.
-    let j = kick_experiment(
-        RmcMethod::Jacobian(jacobian::Options {
-            max_iterations: 10,
-            gain: 1.0,
-            base_rotation_weight: 0.1,
-            ..Default::default()
-        }),
-        KickFeedback::PLAYER,
-    );
+    let j = jacobian_run(1.0, true);
     assert!(!j.diverged && j.failures == 0, "{j:?}");
-    let foot = j
-        .swing_foot_max_err_m
-        .iter()
-        .flatten()
-        .fold(0.0f64, |a, b| a.max(*b));
+    let foot = worst(&j.swing_foot_max_err_m);
     assert!(foot < 1e-6, "Jacobian RMC swing foot off by {foot} m");
     // Table 5: the thesis's K_p = 0.1 and 10 iterations keep the swing foot within
     // micrometres when ξ_IK^ref is fed forward (Algorithm 1), within millimetres without.
-    let table5 = |limb_feedforward| {
-        let r = kick_experiment(
-            RmcMethod::Jacobian(jacobian::Options {
-                max_iterations: 10,
-                gain: 0.1,
-                base_rotation_weight: 0.1,
-                ..Default::default()
-            }),
-            KickFeedback {
-                limb_feedforward,
-                ..KickFeedback::PLAYER
-            },
-        );
-        r.swing_foot_max_err_m
-            .iter()
-            .flatten()
-            .fold(0.0f64, |a, b| a.max(*b))
-    };
-    let (with, without) = (table5(true), table5(false));
+    let with = worst(&jacobian_run(0.1, true).swing_foot_max_err_m);
+    let without = worst(&jacobian_run(0.1, false).swing_foot_max_err_m);
     assert!(with < 20e-6, "with ξ_IK^ref: {with} m");
     assert!(
         without > 100.0 * with,

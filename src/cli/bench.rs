@@ -254,6 +254,17 @@ struct KickRow {
     result: bench::KickResult,
 }
 
+/// The Jacobian RMC at the thesis's K_p = 0.1 with at most `n` iterations, the base's
+/// rotation weighted 0.1.
+fn jacobian_thesis(n: usize) -> bench::RmcMethod {
+    bench::RmcMethod::Jacobian(wbc_player::rmc::jacobian::Options {
+        max_iterations: n,
+        gain: 0.1,
+        base_rotation_weight: 0.1,
+        ..Default::default()
+    })
+}
+
 fn kick_rows() -> Vec<KickRow> {
     use wbc_player::rmc::{analytic, jacobian};
     let mut methods: Vec<(String, Option<usize>, bench::RmcMethod)> = vec![
@@ -286,12 +297,7 @@ fn kick_rows() -> Vec<KickRow> {
         methods.push((
             format!("Jacobian, K_p = 0.1, max {n} iterations, w_ω 0.1"),
             Some(n),
-            bench::RmcMethod::Jacobian(jacobian::Options {
-                max_iterations: n,
-                gain: 0.1,
-                base_rotation_weight: 0.1,
-                ..Default::default()
-            }),
+            jacobian_thesis(n),
         ));
     }
     methods.push((
@@ -340,12 +346,7 @@ fn kick_rows() -> Vec<KickRow> {
     runs.push((
         "Jacobian, K_p = 0.1, max 10 iterations, w_ω 0.1, without ξ_IK^ref".into(),
         None,
-        bench::RmcMethod::Jacobian(jacobian::Options {
-            max_iterations: 10,
-            gain: 0.1,
-            base_rotation_weight: 0.1,
-            ..Default::default()
-        }),
+        jacobian_thesis(10),
         bench::KickFeedback {
             limb_feedforward: false,
             ..player
@@ -354,12 +355,7 @@ fn kick_rows() -> Vec<KickRow> {
     runs.push((
         "Jacobian, K_p = 0.1, max 10 iterations, w_ω 0.1, K = 200 1/s".into(),
         None,
-        bench::RmcMethod::Jacobian(jacobian::Options {
-            max_iterations: 10,
-            gain: 0.1,
-            base_rotation_weight: 0.1,
-            ..Default::default()
-        }),
+        jacobian_thesis(10),
         deadbeat,
     ));
     runs.into_iter()
