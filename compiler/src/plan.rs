@@ -710,6 +710,88 @@ pub fn check_force_range(
     Ok(())
 }
 
+/// What the CoM's preview (or QP) plan is made from, for [`PreviewSetup::com`].
+struct PreviewSetup<'a> {
+    spec: &'a TaskSpec,
+    robot: &'a RobotDescription,
+    opts: &'a PlanOptions,
+    model: &'a CartTable,
+    gains: &'a PreviewGains,
+    polygon: &'a ConvexPolygon,
+    zmp_ref: Vector2<f64>,
+    steps: usize,
+    n_preview: usize,
+}
+
+impl PreviewSetup<'_> {
+    /// The force reference (with the preview's look-ahead) and the CoM's x states of the
+    /// timeline `tl`.
+    fn com(&self, tl: &Timeline) -> Result<(Vec<f64>, Vec<Vector3<f64>>), PlanError> {
+        let (spec, dt, m) = (self.spec, self.spec.dt_s, self.robot.mass_kg);
+        let z_h = spec.hands.height_m;
+        let force_ref: Vec<f64> = (0..self.steps + self.n_preview)
+            .map(|k| force_reference(spec, tl, k as f64 * dt))
+            .collect();
+        let y_ref: Vec<f64> = force_ref
+            .iter()
+            .map(|f| self.zmp_ref.x + z_h * f / (m * G))
+            .collect();
+        let xs = com_x(
+            &ComProblem {
+                spec,
+                model: self.model,
+                gains: self.gains,
+                polygon: self.polygon,
+                zmp_ref: self.zmp_ref,
+                com0: self.robot.initial_com,
+                force_ref: &force_ref,
+                y_ref: &y_ref,
+                steps: self.steps,
+                mass: m,
+            },
+            self.opts,
+        )?;
+        Ok((force_ref, xs))
+    }
+
+    /// [`Self::com`], with the timeline's cruise corrected so that the object comes to rest
+    /// at the task's distance. The object moves under the force the CoM balances (Eq. 64),
+    /// which lags the reference: its rest point misses the distance by the lag's share of the
+    /// release slide (7 mm on push_box_10kg). One Newton step on the cruise brings it within
+    /// 0.1 mm.
+    fn reaching_the_distance(
+        &self,
+        tl: &mut Timeline,
+    ) -> Result<(Vec<f64>, Vec<Vector3<f64>>), PlanError> {
+        let spec = self.spec;
+        let (dt, sign) = (spec.dt_s, spec.kind.sign());
+        let force_of = balanced_force(self.robot.mass_kg, spec.hands.height_m);
+        let planned = self.com(tl)?;
+        if tl.cruise_m == spec.phases.distance_m {
+            return Ok(planned);
+        }
+        let forces = planned.1.iter().enumerate().map(|(k, x)| {
+            (k as f64 * dt >= tl.contact).then(|| force_of((self.model.c * x)[0] - self.zmp_ref.x))
+        });
+        let miss = object_rest(spec, tl, forces) - sign * spec.phases.distance_m;
+        if miss.abs() <= 1e-4 {
+            return Ok(planned);
+        }
+        // Newton's step, the slope d(rest)/d(cruise) from the reference's dynamics.
+        let slope = (rest_after_cruise(spec, tl.cruise_m + 1e-4)
+            - rest_after_cruise(spec, tl.cruise_m))
+            / 1e-4;
+        tl.cruise_m -= sign * miss / slope;
+        self.com(tl)
+    }
+}
+
+/// Eq. (64): the hand force a CoM output y − ZMP_ref [m] balances, for a robot of `mass` [kg]
+/// with the hands `z_hand` [m] high [N].
+fn balanced_force(mass: f64, z_hand: f64) -> impl Fn(f64) -> f64 {
+    move |dy| mass * G / z_hand * dy
+}
+
 /// Plans the task. Deterministic: the same inputs give bit-identical samples.
 pub fn plan(
     spec: &TaskSpec,
@@ -728,54 +810,18 @@ pub fn plan(
     let model = CartTable::new(dt, z_c, G);
     let n_preview = (spec.preview.horizon_s / dt).round() as usize;
     let gains = PreviewGains::new(&model, spec.preview.q, spec.preview.r, n_preview, dt)?;
-    let com_plan = |tl: &Timeline| -> Result<_, PlanError> {
-        let force_ref: Vec<f64> = (0..steps + n_preview)
-            .map(|k| force_reference(spec, tl, k as f64 * dt))
-            .collect();
-        let y_ref: Vec<f64> = force_ref
-            .iter()
-            .map(|f| zmp_ref.x + z_h * f / (m * G))
-            .collect();
-        let xs = com_x(
-            &ComProblem {
-                spec,
-                model: &model,
-                gains: &gains,
-                polygon: &polygon,
-                zmp_ref,
-                com0: robot.initial_com,
-                force_ref: &force_ref,
-                y_ref: &y_ref,
-                steps,
-                mass: m,
-            },
-            opts,
-        )?;
-        Ok((force_ref, xs))
+    let preview = PreviewSetup {
+        spec,
+        robot,
+        opts,
+        model: &model,
+        gains: &gains,
+        polygon: &polygon,
+        zmp_ref,
+        steps,
+        n_preview,
     };
-    let (mut force_ref, mut xs) = com_plan(&tl)?;
-    // The object moves under the force the CoM balances (Eq. 64), which lags the reference:
-    // its rest point misses the distance by the lag's share of the release slide (7 mm on
-    // push_box_10kg). One Newton step on the cruise brings it within 0.1 mm.
-    if tl.cruise_m != spec.phases.distance_m {
-        let f_planned = |k: usize, x: &Vector3<f64>| {
-            let in_contact = k as f64 * dt >= tl.contact;
-            in_contact.then(|| m * G / z_h * ((model.c * x)[0] - zmp_ref.x))
-        };
-        let miss = object_rest(
-            spec,
-            &tl,
-            xs.iter().enumerate().map(|(k, x)| f_planned(k, x)),
-        ) - sign * spec.phases.distance_m;
-        if miss.abs() > 1e-4 {
-            // Newton's step, the slope d(rest)/d(cruise) from the reference's dynamics.
-            let slope = (rest_after_cruise(spec, tl.cruise_m + 1e-4)
-                - rest_after_cruise(spec, tl.cruise_m))
-                / 1e-4;
-            tl.cruise_m -= sign * miss / slope;
-            (force_ref, xs) = com_plan(&tl)?;
-        }
-    }
+    let (force_ref, xs) = preview.reaching_the_distance(&mut tl)?;
     let com0 = robot.initial_com;
     let approach = spec.phases.approach_s;
     let hand_plan = HandPlan::new(spec, robot, zmp_ref);
@@ -799,7 +845,7 @@ pub fn plan(
         let f_ref = force_ref[k];
         // Eq. (64): the force the CoM motion balances with the ZMP at its reference.
         let f_planned = if in_contact {
-            m * G / z_h * (y_out - zmp_ref.x)
+            balanced_force(m, z_h)(y_out - zmp_ref.x)
         } else {
             0.0
         };
