@@ -103,7 +103,7 @@ impl<'a> ProbeReferences<'a> {
     /// What the robot measures now, at time `t`.
     fn measure(&mut self, plant: &dyn Plant, controller: &mut Controller) -> Measurement {
         plant.encoders(&mut self.encoders);
-        controller.set_base_rotation_estimate(Some(plant.base_attitude()));
+        // (`runtime::run` has given the controller the IMU's attitude for this cycle.)
         let odo = controller.measure(&self.encoders);
         let f = plant.wrist_forces_mean();
         let force_x = self.active.iter().map(|&i| f[i].x).sum::<f64>();

@@ -172,6 +172,8 @@ pub fn run(
     let mut polygon = ConvexPolygon::default();
     loop {
         plant.encoders(&mut encoders);
+        // The IMU's attitude for the leg odometry (Eq. 70's x_hand, the probe's measurements).
+        controller.set_base_rotation_estimate(Some(plant.base_attitude()));
         let next = match recovery.as_mut() {
             Some(r) => r.next(plant, controller)?,
             None => references.next(plant, controller)?,
@@ -182,7 +184,6 @@ pub fn run(
         let t0 = Instant::now();
         let f = plant.wrist_forces_mean();
         controller.set_wrist_forces([f[0].x, f[1].x]);
-        controller.set_base_rotation_estimate(Some(plant.base_attitude()));
         let report = controller.step(&now, &next, &encoders, dt)?;
         let controller_us = t0.elapsed().as_secs_f64() * 1e6;
         stats.controller_us.push(controller_us);
