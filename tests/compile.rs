@@ -43,14 +43,12 @@ fn same_task_compiles_to_the_same_bytes_and_diff_agrees() {
     );
 
     // The same task with the box 1 % heavier is a different plan.
-    let text = std::fs::read_to_string(repo("tasks/push_box_10kg.toml")).unwrap();
-    let heavier = text.replace("mass_kg = 10.0", "mass_kg = 10.1").replace(
-        "model = \"../models/hrp4.xml\"",
-        &format!("model = {:?}", repo("models/hrp4.xml")),
-    );
-    assert_ne!(heavier, text);
     let task = d.join("heavier.toml");
-    std::fs::write(&task, heavier).unwrap();
+    common::task_variant(
+        "push_box_10kg",
+        &[("mass_kg = 10.0", "mass_kg = 10.1")],
+        &task,
+    );
     let c = d.join("c.mcap");
     let o = wbc(&["compile", task.to_str().unwrap(), "-o", c.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -132,14 +130,8 @@ fn the_file_carries_the_task_and_is_readable() {
 
 /// A task file with one line changed, in a scratch folder (model path made absolute).
 fn variant(d: &Path, name: &str, from: &str, to: &str) -> PathBuf {
-    let text = std::fs::read_to_string(repo("tasks/push_box_10kg.toml")).unwrap();
-    assert!(text.contains(from), "{from}");
-    let text = text.replace(from, to).replace(
-        "model = \"../models/hrp4.xml\"",
-        &format!("model = {:?}", repo("models/hrp4.xml")),
-    );
     let p = d.join(format!("{name}.toml"));
-    std::fs::write(&p, text).unwrap();
+    common::task_variant("push_box_10kg", &[(from, to)], &p);
     p
 }
 
@@ -586,15 +578,12 @@ fn a_latch_that_lets_go_of_more_than_the_feet_allow_is_refused() {
     // 5 kgf at the fridge's handle: the CoM leans 0.136 m for it, and when the latch gives way
     // the force is gone at once; the ZMP would jump past the heels (0.110 m).
     let d = scratch("latch");
-    let text = std::fs::read_to_string(repo("tasks/pull_fridge_door.toml"))
-        .unwrap()
-        .replace("force_n = 14.71", "force_n = 49.03")
-        .replace(
-            "model = \"../models/hrp4.xml\"",
-            &format!("model = {:?}", repo("models/hrp4.xml")),
-        );
     let task = d.join("latch.toml");
-    std::fs::write(&task, text).unwrap();
+    common::task_variant(
+        "pull_fridge_door",
+        &[("force_n = 14.71", "force_n = 49.03")],
+        &task,
+    );
     let out = d.join("latch.mcap");
     let o = wbc(&[
         "compile",

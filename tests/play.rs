@@ -46,15 +46,12 @@ fn compile(task: &str, extra: &[&str]) -> PathBuf {
 /// A bundled task compiled with the thesis's limiter horizon t = 1 s (§6.3.2) instead of the
 /// default (the move's time over 8).
 fn compile_thesis_limiter(task: &str) -> PathBuf {
-    let text = std::fs::read_to_string(repo(&format!("tasks/{task}.toml")))
-        .unwrap()
-        .replace("[phases]", "[limiter]\nhorizon_s = 1.0\n\n[phases]")
-        .replace(
-            "model = \"../models/hrp4.xml\"",
-            &format!("model = {:?}", repo("models/hrp4.xml")),
-        );
     let task_file = scratch(&format!("{task}_t1.toml"));
-    std::fs::write(&task_file, text).unwrap();
+    common::task_variant(
+        task,
+        &[("[phases]", "[limiter]\nhorizon_s = 1.0\n\n[phases]")],
+        &task_file,
+    );
     let out = scratch(&format!("{task}_t1.mcap"));
     let o = wbc(&[
         "compile",
@@ -207,15 +204,12 @@ fn pull_fridge_door_opens_the_latch_and_the_door() {
 /// near the feet's centre, the conventional one lets the pull take it towards the toes.
 #[test]
 fn the_fridge_against_the_conventional_method() {
-    let text = std::fs::read_to_string(repo("tasks/pull_fridge_door.toml"))
-        .unwrap()
-        .replace("force_n = 14.71", "force_n = 29.42")
-        .replace(
-            "model = \"../models/hrp4.xml\"",
-            &format!("model = {:?}", repo("models/hrp4.xml")),
-        );
     let task = scratch("fridge_3kgf.toml");
-    std::fs::write(&task, text).unwrap();
+    common::task_variant(
+        "pull_fridge_door",
+        &[("force_n = 14.71", "force_n = 29.42")],
+        &task,
+    );
     let out = scratch("fridge_3kgf.mcap");
     let o = wbc(&[
         "compile",

@@ -41,3 +41,19 @@ pub fn scratch_dir(prefix: &str, name: &str) -> PathBuf {
 pub fn scratch(prefix: &str, name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("wbc-{prefix}-{}-{name}", std::process::id()))
 }
+
+/// A bundled task `tasks/{task}.toml` with each (from, to) edit made, written to `out`, its
+/// model path made absolute (so that it compiles from anywhere). Panics when an edit's text is
+/// not in the task.
+pub fn task_variant(task: &str, edits: &[(&str, &str)], out: &Path) {
+    let mut text = std::fs::read_to_string(repo_path(&format!("tasks/{task}.toml"))).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{task}: no '{from}'");
+        text = text.replace(from, to);
+    }
+    let text = text.replace(
+        "model = \"../models/hrp4.xml\"",
+        &format!("model = {:?}", repo("models/hrp4.xml")),
+    );
+    std::fs::write(out, text).expect("the task variant is written");
+}
