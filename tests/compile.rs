@@ -439,7 +439,7 @@ fn kick_moves_the_com_onto_the_stance_foot_and_swings_the_other() {
     let kick = KickFile::read(&out).unwrap();
     let com = &kick.com;
     let [right, left] = &kick.feet;
-    assert_eq!(com.len(), 901);
+    assert_eq!(com.len(), 1101);
     // The stance (right) foot never moves; the CoM ends above it by 1 s.
     let r0 = &right[0].1;
     for (_, r) in right {

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::robot::RobotDescription;
 use crate::task::{G, TaskError, check};
+pub use crate::trajectory::FootRef;
 use crate::trajectory::{ComRef, Phase};
 
 /// Which foot stands.
@@ -128,21 +129,6 @@ impl KickSpec {
         }
         Ok(spec)
     }
-}
-
-/// A foot's reference (`/foot/right`, `/foot/left`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
-pub struct FootRef {
-    /// Sole frame position [m].
-    pub pos: [f64; 3],
-    /// Orientation (w, x, y, z).
-    pub quat: [f64; 4],
-    /// Velocity [m/s].
-    pub vel: [f64; 3],
-    /// Acceleration [m/s²].
-    pub acc: [f64; 3],
-    /// Whether the foot is on the ground.
-    pub support: bool,
 }
 
 /// The cart-table ZMP of the CoM reference (`/zmp` of a kick file).

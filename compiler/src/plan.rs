@@ -882,6 +882,7 @@ pub fn plan(
                 moving: obj.moving,
                 hinge_angle,
             },
+            feet: None,
         });
         obj.advance(spec, a, dt);
     }

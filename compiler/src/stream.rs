@@ -44,6 +44,13 @@ pub enum StreamError {
         /// What is wrong.
         message: String,
     },
+    /// A kick plan: not a stream of push or pull samples (`wbc play` reads it whole, as a
+    /// [`crate::format::KickFile`]).
+    #[error("{path}: a kick plan (task_kind 'kick'), not a push or pull plan")]
+    Kick {
+        /// The file.
+        path: String,
+    },
     /// A sample that is missing, late, or out of order.
     #[error("{path}: {message} at t = {t_s:.4} s")]
     Sample {
@@ -102,6 +109,7 @@ impl Slots {
             force: self.force?,
             hands: [self.hands[0]?, self.hands[1]?],
             object: self.object?,
+            feet: None,
         })
     }
 }
@@ -398,9 +406,9 @@ fn read_header(
     let plan = PlanMetadata::from_record(&metadata)
         .map_err(|e| records.not_a_plan(format!("metadata record {PLAN_METADATA}: {e}")))?;
     if plan.task_kind == PlanKind::Kick {
-        return Err(
-            records.not_a_plan("task_kind 'kick': `wbc play` plays push and pull plans".into())
-        );
+        return Err(StreamError::Kick {
+            path: records.path.clone(),
+        });
     }
     let dt = plan.dt_s;
     if !(dt > 0.0 && dt.is_finite() && plan.duration_s.is_finite()) {

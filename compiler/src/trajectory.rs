@@ -16,7 +16,7 @@ pub struct ComRef {
 }
 
 /// Planned ZMP (`/zmp`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 pub struct ZmpRef {
     /// The ZMP the plan produces when the hands exert the reference force [m].
     pub planned: [f64; 2],
@@ -27,7 +27,7 @@ pub struct ZmpRef {
 }
 
 /// Hand force along x, on the object (`/force`): push > 0, pull < 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 pub struct ForceRef {
     /// The force profile [N] (Eq. 66 ramp, then μ M g + M a while the object moves).
     pub reference: f64,
@@ -52,8 +52,23 @@ pub struct HandRef {
     pub contact: bool,
 }
 
-/// The object's planned state (`/object`).
+/// A foot's reference (`/foot/right`, `/foot/left`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct FootRef {
+    /// Sole frame position [m].
+    pub pos: [f64; 3],
+    /// Orientation (w, x, y, z).
+    pub quat: [f64; 4],
+    /// Velocity [m/s].
+    pub vel: [f64; 3],
+    /// Acceleration [m/s²].
+    pub acc: [f64; 3],
+    /// Whether the foot is on the ground.
+    pub support: bool,
+}
+
+/// The object's planned state (`/object`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 pub struct ObjectRef {
     /// Displacement of the contact point along x since the start [m] (the straight part).
     pub displacement: f64,
@@ -82,6 +97,9 @@ pub struct Sample {
     pub hands: [HandRef; 2],
     /// Object.
     pub object: ObjectRef,
+    /// Right, left foot, when the plan moves them (a kick); `None`: both stay where they
+    /// start (a push or pull plan).
+    pub feet: Option<[FootRef; 2]>,
 }
 
 /// A phase of the motion (`/phase`, one message at each phase's start).

@@ -13,7 +13,7 @@ use wbc_compiler::format::{
     FileChannel, FormatError, KickChannel, KickFile, LogChannel, PlanChannel, PlanFile, PlanKind,
     PlanMetadata, PlayLog, PlayLogWriter, PlayMetadata, PlaySummary, WbcFile, Writer, kick,
 };
-use wbc_compiler::stream::ReferenceStream;
+use wbc_compiler::stream::{ReferenceStream, StreamError};
 use wbc_compiler::task::TaskSpec;
 use wbc_compiler::{CompileOptions, TaskSource, compile};
 
@@ -115,6 +115,8 @@ fn channel_schemas_are_generated_from_their_messages() {
             LogChannel::Com => keys(&log::LogCom::default()),
             LogChannel::Zmp => keys(&log::LogZmp::default()),
             LogChannel::Hands => keys(&log::LogHands::default()),
+            LogChannel::Feet => keys(&log::LogFeet::default()),
+            LogChannel::Base => keys(&log::LogBase::default()),
             LogChannel::Object => keys(&log::LogObject::default()),
             LogChannel::Gzmp => keys(&log::LogGzmp::default()),
             LogChannel::State => keys(&log::LogState::default()),
@@ -221,8 +223,8 @@ fn a_kick_reads_back_as_written() {
     assert!(matches!(WbcFile::read(&path).unwrap(), WbcFile::Kick(_)));
     let e = PlanFile::read(&path).unwrap_err().to_string();
     assert!(e.contains("kick"), "{e}");
-    let e = ReferenceStream::open(&path).err().unwrap().to_string();
-    assert!(e.contains("plays push and pull plans"), "{e}");
+    let e = ReferenceStream::open(&path).err().unwrap();
+    assert!(matches!(e, StreamError::Kick { .. }), "{e}");
     let _ = std::fs::remove_file(path);
 }
 
@@ -272,6 +274,8 @@ fn summary() -> PlaySummary {
         zmp_tracking_rms_m: Some(0.01),
         zmp_deviation_max_m: Some(0.043),
         distance_ratio: Some(0.79),
+        method: Some("rmc".into()),
+        kick: None,
     }
 }
 
@@ -298,6 +302,7 @@ fn a_play_log_reads_back_as_written() {
         measured: Some([0.5, -0.25]),
         margin: None,
         support_n: 370.5,
+        planned: Some([0.25, 0.0]),
     };
     let state = log::LogState {
         qpos: vec![0.0, 0.25, 1.5],
@@ -321,12 +326,41 @@ fn a_play_log_reads_back_as_written() {
     let raw = wbc_compiler::mcap_io::read_bytes(&bytes, "log").unwrap();
     assert_eq!(
         raw.messages("/play/zmp")[0].1,
-        serde_json::json!({"measured": [0.5, -0.25], "margin": null, "support_n": 370.5})
+        serde_json::json!({
+            "measured": [0.5, -0.25], "margin": null, "support_n": 370.5, "planned": [0.25, 0.0]
+        })
     );
     assert_eq!(
         raw.metadata["wbc.play.summary"]["fall_reason"],
         "body 'r_wrist' touched the floor"
     );
+}
+
+/// A kick's summary keeps its `kick_*` keys flat in the record and reads back whole; a push's
+/// has none and reads back without.
+#[test]
+fn a_kick_summary_reads_back_with_its_outcome() {
+    let kick = PlaySummary {
+        method: Some("ik-only".into()),
+        kick: Some(wbc_compiler::format::KickOutcome {
+            kick_end_s: 4.0,
+            kick_zmp_deflection_after_m: [0.0625, 0.03125],
+            kick_zmp_deflection_single_support_m: [0.125, 0.0625],
+            kick_zmp_off_plan_max_m: [0.05, 0.025],
+            kick_swing_foot_error_max_m: 0.0125,
+            kick_com_error_max_m: 0.02,
+            kick_waist_yaw_max_deg: 1.5,
+            kick_waist_tilt_max_deg: 0.75,
+        }),
+        ..summary()
+    };
+    for s in [kick, summary()] {
+        let record = wbc_compiler::format::metadata::to_metadata(&s).unwrap();
+        assert_eq!(record.contains_key("kick_end_s"), s.kick.is_some());
+        assert!(!record.contains_key("kick"));
+        let back: PlaySummary = wbc_compiler::format::metadata::from_metadata(&record).unwrap();
+        assert_eq!(back, s);
+    }
 }
 
 #[test]
@@ -366,7 +400,9 @@ fn files_written_before_format_2_still_read() {
         l.timing.len(),
     ];
     assert_eq!(counts, [4; 8]);
-    assert_eq!(l.channels.len(), LogChannel::ALL.len());
+    // All but /play/feet and /play/base, which came later; they read as empty.
+    assert_eq!(l.channels.len(), LogChannel::ALL.len() - 2);
+    assert!(l.feet.is_empty() && l.base.is_empty());
     assert_eq!(l.joints[3].0, 0.02);
     assert_eq!(l.joints[0].1.target.len(), l.joints[0].1.measured.len());
     assert!(matches!(

@@ -54,6 +54,8 @@ pub struct Truth<'a> {
     pub com: Vector3<f64>,
     /// The hand sites (right, left) [m].
     pub hands: [Vector3<f64>; 2],
+    /// The sole sites (right, left) [m].
+    pub feet: [Vector3<f64>; 2],
     /// A body other than the feet that touches the floor, by name.
     pub other_body_on_floor: Option<&'a str>,
     /// The scene's object.

@@ -5,9 +5,10 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use wbc_compiler::format;
-use wbc_compiler::stream::ReferenceStream;
-use wbc_player::control::{ControllerOptions, HandVelocity};
-use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, play};
+use wbc_compiler::stream::{ReferenceStream, StreamError};
+use wbc_player::control::{ControllerOptions, HandVelocity, Method};
+use wbc_player::sim::kick::{KickConfig, play_kick};
+use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Played, play};
 
 use super::args::{self, SceneArg};
 use super::{Outcome, emit, emit_json};
@@ -21,11 +22,36 @@ pub enum HandVelocityArg {
     Measured,
 }
 
+/// `--method`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// The thesis's RMC with closed-form IK: the momentum solve moves the base and the free
+    /// joints (arms, chest and neck in a kick).
+    Rmc,
+    /// Inverse kinematics only (thesis Fig. 11b): the base follows the CoM reference, the
+    /// limbs by IK, nothing answers the momentum.
+    IkOnly,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Rmc => Method::Rmc,
+            MethodArg::IkOnly => Method::IkOnly,
+        }
+    }
+}
+
 /// `wbc play` arguments.
 #[derive(clap::Args)]
 pub struct PlayArgs {
-    /// A push or pull plan written by `wbc compile`.
+    /// A plan written by `wbc compile`: a push or a pull (on its scene), or a kick (on the
+    /// floor).
     pub file: PathBuf,
+    /// How the whole body follows the references: `rmc` (the thesis's method) or `ik-only`
+    /// (the thesis's comparison for the kick, Figs. 11–12).
+    #[arg(long, value_enum, default_value_t = MethodArg::Rmc)]
+    pub method: MethodArg,
     /// Scene [default: push_box for a push, fridge for a pull].
     #[arg(long, value_enum)]
     pub scene: Option<SceneArg>,
@@ -104,7 +130,11 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             parent.display()
         );
     }
-    let mut stream = ReferenceStream::open(&args.file)?;
+    let mut stream = match ReferenceStream::open(&args.file) {
+        Ok(s) => s,
+        Err(StreamError::Kick { .. }) => return run_kick(&args),
+        Err(e) => return Err(e.into()),
+    };
     let cfg = PlayConfig {
         scene: args.scene.map(Into::into),
         object_mass: args.object_mass,
@@ -119,6 +149,7 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             force_gain: args
                 .force_gain
                 .unwrap_or(ControllerOptions::default().force_gain),
+            method: args.method.into(),
             ..ControllerOptions::default()
         },
         log: args.log.is_some(),
@@ -131,8 +162,68 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             None
         },
     };
-    let bar = (!args.json && std::io::stderr().is_terminal()).then(|| {
-        let b = indicatif::ProgressBar::new((stream.duration() * 1000.0).round() as u64);
+    let bar = progress_bar(stream.duration(), args.json);
+    let played = play(&mut stream, &cfg, &mut |t, total| bar.show(t, total))?;
+    report(&args, &played, text)
+}
+
+/// A kick (thesis §6.1.1): on the floor scene, by `--method`; the push and pull options do
+/// not apply.
+fn run_kick(args: &PlayArgs) -> Result<Outcome> {
+    let not_for_kicks = [
+        ("--scene", args.scene.is_some_and(|s| s != SceneArg::Floor)),
+        ("--object-mass", args.object_mass.is_some()),
+        ("--friction", args.friction.is_some()),
+        ("--no-speed-limit", args.no_speed_limit),
+        ("--no-force-lead", args.no_force_lead),
+        (
+            "--hand-velocity",
+            args.hand_velocity != HandVelocityArg::Commanded,
+        ),
+        ("--force-gain", args.force_gain.is_some()),
+        ("--conventional", args.conventional),
+        ("--latch-force", args.latch_force.is_some()),
+    ];
+    if let Some((flag, _)) = not_for_kicks.iter().find(|(_, given)| *given) {
+        bail!(
+            "{flag} is for push and pull plans; {} is a kick, played on the floor scene              (choose the method with --method rmc or --method ik-only)",
+            args.file.display()
+        );
+    }
+    let kick = format::KickFile::read(&args.file)?;
+    let mut cfg = KickConfig::thesis(args.method.into());
+    cfg.log = args.log.is_some();
+    if args.record.is_some() || args.pictures.storyboard.is_some() {
+        cfg.record = Some(args.pictures.options(args.record.clone()));
+    }
+    let bar = progress_bar(kick.metadata.duration_s, args.json);
+    let played = play_kick(&kick, &cfg, &mut |t, total| bar.show(t, total))?;
+    report(args, &played, kick_text)
+}
+
+/// The progress bar on a terminal (none with `--json`).
+struct Progress(Option<indicatif::ProgressBar>);
+
+impl Progress {
+    fn show(&self, t: f64, total: f64) {
+        if let Some(b) = &self.0 {
+            b.set_position((t * 1000.0).round() as u64);
+            b.set_message(format!("{t:.2} / {total:.2} s"));
+        }
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        if let Some(b) = &self.0 {
+            b.finish_and_clear();
+        }
+    }
+}
+
+fn progress_bar(duration_s: f64, json: bool) -> Progress {
+    Progress((!json && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new((duration_s * 1000.0).round() as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template(
                 "{spinner} playing [{bar:40}] {msg} ({elapsed} wall)",
@@ -141,16 +232,16 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             .progress_chars("=> "),
         );
         b
-    });
-    let played = play(&mut stream, &cfg, &mut |t, total| {
-        if let Some(b) = &bar {
-            b.set_position((t * 1000.0).round() as u64);
-            b.set_message(format!("{t:.2} / {total:.2} s"));
-        }
-    })?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    }))
+}
+
+/// Writes the log, prints the summary (as `text` puts it, or JSON) and the recording's
+/// outputs; the exit status.
+fn report(
+    args: &PlayArgs,
+    played: &Played,
+    text: fn(&PlaySummary, Option<&PathBuf>) -> String,
+) -> Result<Outcome> {
     if let (Some(path), Some(bytes)) = (&args.log, &played.log) {
         format::write_atomic(path, bytes)?;
     }
@@ -189,6 +280,65 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
     } else {
         Outcome::Success
     })
+}
+
+/// The summary of a kick: what Fig. 12 compares, then the loop's own numbers.
+fn kick_text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
+    let mut o = String::new();
+    w!(o, "task                {} on scene {}", s.task, s.scene);
+    w!(
+        o,
+        "method              {}",
+        match s.method.as_deref() {
+            Some("ik-only") => "IK only (base with the CoM reference, no momentum solve)",
+            _ => "RMC (thesis Eqs. 10–13, L = 0: arms, chest and neck free)",
+        }
+    );
+    match (&s.fall_reason, s.fall_time_s) {
+        (Some(r), Some(t)) => w!(o, "fell                yes, at {t:.3} s: {r}"),
+        _ => w!(o, "fell                no"),
+    }
+    if let Some(k) = &s.kick {
+        let [x, y] = k.kick_zmp_deflection_after_m;
+        w!(
+            o,
+            "ZMP after the kick  {x:.4} m in x, {y:.4} m in y (range from {:.2} s to the end; thesis Fig. 12 RMC 0.08 / 0.04 m, IK only 0.15 / 0.07 m)",
+            k.kick_end_s
+        );
+        let [x, y] = k.kick_zmp_deflection_single_support_m;
+        w!(o, "ZMP on one foot     {x:.4} m in x, {y:.4} m in y (range)");
+        let [x, y] = k.kick_zmp_off_plan_max_m;
+        w!(o, "ZMP vs plan         {x:.4} m in x, {y:.4} m in y at most, on one foot");
+        w!(
+            o,
+            "swing foot          {:.4} m from its reference at most",
+            k.kick_swing_foot_error_max_m
+        );
+        w!(
+            o,
+            "CoM                 {:.4} m from its reference at most (horizontal)",
+            k.kick_com_error_max_m
+        );
+        w!(
+            o,
+            "waist               yaw {:.2} deg, tilt {:.2} deg at most (IMU)",
+            k.kick_waist_yaw_max_deg,
+            k.kick_waist_tilt_max_deg
+        );
+    }
+    w!(
+        o,
+        "ZMP margin min      {} at {}",
+        opt(s.zmp_margin_min_m, "m", 4),
+        opt(s.zmp_margin_min_at_s, "s", 2)
+    );
+    w!(
+        o,
+        "ZMP at the edge     {:.2} s (within 2 mm: the stance foot rolling on its edge)",
+        s.zmp_at_edge_s
+    );
+    loop_text(&mut o, s, log);
+    o
 }
 
 fn opt(v: Option<f64>, unit: &str, digits: usize) -> String {
@@ -286,6 +436,12 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
         s.hand_acc_peak_mps2,
         s.speed_limited_cycles
     );
+    loop_text(&mut o, s, log);
+    o
+}
+
+/// What the loop itself measured: clamps, time, speed; and where the log went.
+fn loop_text(o: &mut String, s: &PlaySummary, log: Option<&PathBuf>) {
     w!(
         o,
         "joint clamps        {} before sending{}; {} in the RMC; {} cycles out of reach",
@@ -317,5 +473,4 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
     if let Some(l) = log {
         w!(o, "log                 {}", l.display());
     }
-    o
 }

@@ -45,6 +45,30 @@ pub struct LogZmp {
     pub margin: Option<f64>,
     /// Vertical force on the feet [N].
     pub support_n: f64,
+    /// The plan's ZMP (x, y) [m] (absent in older logs).
+    #[serde(default)]
+    pub planned: Option<[f64; 2]>,
+}
+
+/// The soles, (right, left) (`/play/feet`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct LogFeet {
+    /// The controller's targets: where they stand, or the plan's (a kick) [m].
+    pub target: [[f64; 3]; 2],
+    /// Positions in the simulation [m].
+    pub actual: [[f64; 3]; 2],
+    /// Whether the plan has each foot on the floor.
+    pub support: [bool; 2],
+}
+
+/// The floating base's attitude as roll, pitch, yaw (Z-Y-X Euler angles) [rad]
+/// (`/play/base`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct LogBase {
+    /// The controller's reference configuration [rad].
+    pub controller_rpy: [f64; 3],
+    /// The IMU's estimate [rad].
+    pub imu_rpy: [f64; 3],
 }
 
 /// The hands, (right, left) (`/play/hands`).
@@ -123,6 +147,10 @@ file_channels! {
         Zmp => ZMP: LogZmp, "/play/zmp", "wbc.PlayZmp";
         /// The hands.
         Hands => HANDS: LogHands, "/play/hands", "wbc.PlayHands";
+        /// The soles.
+        Feet => FEET: LogFeet, "/play/feet", "wbc.PlayFeet";
+        /// The base's attitude.
+        Base => BASE: LogBase, "/play/base", "wbc.PlayBase";
         /// The object.
         Object => OBJECT: LogObject, "/play/object", "wbc.PlayObject";
         /// The generalized ZMP.
@@ -278,6 +306,10 @@ pub struct PlayLog {
     pub zmp: Vec<(f64, LogZmp)>,
     /// `/play/hands`.
     pub hands: Vec<(f64, LogHands)>,
+    /// `/play/feet`.
+    pub feet: Vec<(f64, LogFeet)>,
+    /// `/play/base`.
+    pub base: Vec<(f64, LogBase)>,
     /// `/play/object`.
     pub object: Vec<(f64, LogObject)>,
     /// `/play/gzmp`.
@@ -316,6 +348,8 @@ impl PlayLog {
             com: raw.decode(COM)?,
             zmp: raw.decode(ZMP)?,
             hands: raw.decode(HANDS)?,
+            feet: raw.decode(FEET)?,
+            base: raw.decode(BASE)?,
             object: raw.decode(OBJECT)?,
             gzmp: raw.decode(GZMP)?,
             state: raw.decode(STATE)?,

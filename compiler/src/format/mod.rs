@@ -36,7 +36,7 @@ pub use log::{LogChannel, PlayLog, PlayLogWriter, PlayMetadata};
 pub use metadata::{MetadataError, from_metadata, to_metadata};
 pub use plan::{PlanChannel, PlanFile, PlanKind, PlanMetadata};
 pub use reader::ChannelInfo;
-pub use summary::PlaySummary;
+pub use summary::{KickOutcome, PlaySummary};
 pub use writer::Writer;
 
 /// Name of a compiled file's metadata record (plans and kicks).

@@ -340,6 +340,7 @@ impl PlanFile {
                 force: self.force[k].1,
                 hands: [self.hands[0][k].1, self.hands[1][k].1],
                 object: self.object[k].1,
+                feet: None,
             })
             .collect()
     }

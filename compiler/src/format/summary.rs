@@ -122,4 +122,35 @@ pub struct PlaySummary {
     /// How far the object moved over the task's distance [1] (`null` along a door's arc).
     #[serde(default)]
     pub distance_ratio: Option<f64>,
+    /// How the whole body followed the references: `rmc` (the thesis's method) or `ik-only`
+    /// (`wbc play --method`; absent in older logs).
+    #[serde(default)]
+    pub method: Option<String>,
+    /// A kick's outcome (thesis §6.1.1, Fig. 12); absent for pushes and pulls.
+    #[serde(default, flatten)]
+    pub kick: Option<KickOutcome>,
+}
+
+/// What a kick played in MuJoCo did (the `kick_*` keys of the summary). Lengths in metres,
+/// angles in degrees.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KickOutcome {
+    /// The kick's end, where Fig. 12's "after 4 s" starts [s].
+    pub kick_end_s: f64,
+    /// The measured ZMP's deflection after the kick: its range (largest − smallest) per axis
+    /// (x, y) from the kick's end to the play's end [m].
+    pub kick_zmp_deflection_after_m: [f64; 2],
+    /// The same over the whole time on one foot [m].
+    pub kick_zmp_deflection_single_support_m: [f64; 2],
+    /// Largest distance of the measured ZMP from the plan's (the cart-table ZMP of the CoM
+    /// reference) per axis, on one foot [m].
+    pub kick_zmp_off_plan_max_m: [f64; 2],
+    /// Largest distance of the simulated swing sole from its reference [m].
+    pub kick_swing_foot_error_max_m: f64,
+    /// Largest horizontal distance of the simulated CoM from its reference [m].
+    pub kick_com_error_max_m: f64,
+    /// Largest yaw of the base (IMU) from its start [deg].
+    pub kick_waist_yaw_max_deg: f64,
+    /// Largest tilt of the base (IMU) from upright [deg].
+    pub kick_waist_tilt_max_deg: f64,
 }

@@ -7,10 +7,10 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use wbc_compiler::task::{ActiveHands, TaskKind, TaskSpec};
-use wbc_compiler::trajectory::{HandRef, Sample};
+use wbc_compiler::trajectory::{FootRef, HandRef, Sample};
 
 use super::hand::{self, AxisCommand, HandLimits};
-use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic};
+use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic, ik_only};
 use wbc_model::ik::{IkError, Pose};
 use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
 use wbc_model::{RobotModel, RobotState};
@@ -36,8 +36,22 @@ pub struct ControllerOptions {
     /// F / K_hand, K_hand the hand's servo stiffness (see [`Controller::set_hand_compliance`]).
     /// A position-controlled arm pushes only as hard as its command is ahead of the contact.
     pub force_lead: bool,
+    /// How the whole body follows the references.
+    pub method: Method,
     /// Options of the RMC.
     pub rmc: analytic::Options,
+}
+
+/// How the whole body follows the references each cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The thesis's RMC with closed-form IK ([`analytic`]): the momentum solve moves the base
+    /// and the free joints.
+    #[default]
+    Rmc,
+    /// Inverse kinematics only ([`ik_only`], the thesis's comparison of Fig. 11b): the base
+    /// moves as the CoM should, the limbs by IK, nothing answers the momentum.
+    IkOnly,
 }
 
 impl Default for ControllerOptions {
@@ -49,6 +63,7 @@ impl Default for ControllerOptions {
             force_gain: FORCE_GAIN,
             com_gain: 20.0,
             force_lead: true,
+            method: Method::Rmc,
             // The free joints (chest, neck) take most of the angular momentum: with the base's
             // rotation weighted 1, a limb at a joint limit feeds the base's rotation back into
             // itself and the solve diverges (measured with pull_fridge_door).
@@ -91,6 +106,12 @@ pub struct CycleReport {
     pub com: Vector3<f64>,
     /// The CoM of the encoder configuration on the controller's base [m].
     pub com_measured: Vector3<f64>,
+    /// The soles' targets (right, left) [m].
+    pub feet: [Vector3<f64>; 2],
+    /// Which feet the references have on the floor.
+    pub support: [bool; 2],
+    /// The reference configuration's base attitude after the cycle.
+    pub base_rot: Matrix3<f64>,
 }
 
 /// The encoders' kinematics ([`Controller::measure`]) [m].
@@ -101,7 +122,7 @@ pub struct Measured {
     /// CoM on the controller's base.
     pub com: Vector3<f64>,
     /// Hands by leg odometry: the encoders' kinematics placed so that the soles are where they
-    /// were put, averaged over the two feet. Unlike `hands`, this does not take the
+    /// were put, averaged over the feet on the floor. Unlike `hands`, this does not take the
     /// controller's base as the robot's: it sees the legs' servo deflections too.
     pub hands_from_feet: [Vector3<f64>; 2],
     /// CoM by the same leg odometry.
@@ -134,7 +155,10 @@ pub struct Controller {
     state: RobotState,
     measured: RobotState,
     kin: KinematicsData,
+    /// The soles' targets: where they were put, or the plan's (a kick).
     feet: [Pose; 2],
+    /// Which feet stand on the floor (the leg odometry's anchors).
+    support: [bool; 2],
     sole_sites: [usize; 2],
     base_rot_estimate: Option<Matrix3<f64>>,
     hand_sites: [usize; 2],
@@ -158,6 +182,8 @@ pub struct Controller {
     /// Per arm: its target was out of reach in the last cycle (its force deficit is then not
     /// the lead's to correct).
     arm_out_of_reach: [bool; 2],
+    /// The last cycle's joint angles (the IK-only step's buffer).
+    q0: Vec<f64>,
 }
 
 /// The force lead's correction gain [m/(N s)] (`ControllerOptions::force_gain`): on
@@ -171,14 +197,23 @@ const LEAD_CORRECTION_MAX_M: f64 = 0.01;
 /// The time constant of the measured hand velocity's low-pass [s].
 const HAND_VELOCITY_TAU_S: f64 = 0.02;
 
-fn pose_of(h: &HandRef) -> Pose {
+/// A planned foot's pose.
+pub fn foot_pose(f: &FootRef) -> Pose {
+    quat_pose(f.pos, f.quat)
+}
+
+fn quat_pose(pos: [f64; 3], quat: [f64; 4]) -> Pose {
     let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-        h.quat[0], h.quat[1], h.quat[2], h.quat[3],
+        quat[0], quat[1], quat[2], quat[3],
     ));
     Pose {
-        pos: Vector3::from(h.pos),
+        pos: Vector3::from(pos),
         rot: *q.to_rotation_matrix().matrix(),
     }
+}
+
+fn pose_of(h: &HandRef) -> Pose {
+    quat_pose(h.pos, h.quat)
 }
 
 impl Controller {
@@ -192,22 +227,6 @@ impl Controller {
         hand_goal_x: Option<f64>,
         opts: ControllerOptions,
     ) -> Result<Self, ControlError> {
-        let rmc = RmcModel::new(&model, true).map_err(|e| ControlError::Setup(e.to_string()))?;
-        let work = analytic::Workspace::new(&model, &rmc);
-        let mut kin = KinematicsData::new(&model);
-        forward_kinematics(&model, &start, &mut kin);
-        let site = |n: &str| {
-            model
-                .site_id(n)
-                .ok_or_else(|| ControlError::Setup(format!("the model has no site '{n}'")))
-        };
-        let pose = |s: usize| {
-            let (pos, rot) = site_pose(&model, &kin, s);
-            Pose { pos, rot }
-        };
-        let sole_sites = [site("r_sole")?, site("l_sole")?];
-        let feet = sole_sites.map(pose);
-        let hand_sites = [site("r_hand")?, site("l_hand")?];
         let active = match spec.hands.active {
             ActiveHands::Both => [true, true],
             ActiveHands::Right => [true, false],
@@ -224,16 +243,62 @@ impl Controller {
             direction,
             horizon_s: opts.speed_limit.then_some(spec.limiter_horizon_s()),
         };
+        Self::build(model, start, (active, limit), true, opts)
+    }
+
+    /// A controller for a kick (thesis §6.1): the feet follow the plan's, the arms are free
+    /// joints of the momentum solve (θ̇_free = [arms; chest; neck]), no hand works.
+    pub fn for_kick(
+        model: RobotModel,
+        start: RobotState,
+        opts: ControllerOptions,
+    ) -> Result<Self, ControlError> {
+        let idle = HandLimits {
+            x_goal: 0.0,
+            direction: 1.0,
+            horizon_s: None,
+        };
+        Self::build(model, start, ([false, false], idle), false, opts)
+    }
+
+    /// `hands`: which hands work on the object and their limits; `arms_ik`: the arms are IK
+    /// joints (hand targets) or free.
+    fn build(
+        model: RobotModel,
+        start: RobotState,
+        (active, limit): ([bool; 2], HandLimits),
+        arms_ik: bool,
+        opts: ControllerOptions,
+    ) -> Result<Self, ControlError> {
+        let rmc =
+            RmcModel::new(&model, arms_ik).map_err(|e| ControlError::Setup(e.to_string()))?;
+        let work = analytic::Workspace::new(&model, &rmc);
+        let mut kin = KinematicsData::new(&model);
+        forward_kinematics(&model, &start, &mut kin);
+        let site = |n: &str| {
+            model
+                .site_id(n)
+                .ok_or_else(|| ControlError::Setup(format!("the model has no site '{n}'")))
+        };
+        let pose = |s: usize| {
+            let (pos, rot) = site_pose(&model, &kin, s);
+            Pose { pos, rot }
+        };
+        let sole_sites = [site("r_sole")?, site("l_sole")?];
+        let feet = sole_sites.map(pose);
+        let hand_sites = [site("r_hand")?, site("l_hand")?];
         let z_base_ref = start.base_pos.z;
         let mass = model.mass;
         Ok(Self {
             measured: start.clone(),
+            q0: start.q.clone(),
             state: start,
             rmc,
             work,
             opts,
             kin,
             feet,
+            support: [true, true],
             sole_sites,
             base_rot_estimate: None,
             hand_sites,
@@ -286,7 +351,14 @@ impl Controller {
         for i in 0..2 {
             m.hands[i] = site_pose(&self.model, &self.kin, self.hand_sites[i]).0;
         }
+        // The soles on the floor anchor it (both, while neither is: a robot in the air).
+        let airborne = !self.support.iter().any(|s| *s);
+        let anchored = self.support.map(|s| s || airborne);
+        let anchors = anchored.iter().filter(|a| **a).count() as f64;
         for (f, foot) in self.feet.iter().enumerate() {
+            if !anchored[f] {
+                continue;
+            }
             let (p, r) = site_pose(&self.model, &self.kin, self.sole_sites[f]);
             // The rigid motion that puts this sole back where it was put; with an attitude
             // estimate, only its translation (the soles give a little on the floor, and a
@@ -297,9 +369,9 @@ impl Controller {
             };
             let pc = foot.pos - rc * p;
             for i in 0..2 {
-                m.hands_from_feet[i] += 0.5 * (rc * m.hands[i] + pc);
+                m.hands_from_feet[i] += (rc * m.hands[i] + pc) / anchors;
             }
-            m.com_from_feet += 0.5 * (rc * m.com + pc);
+            m.com_from_feet += (rc * m.com + pc) / anchors;
         }
         m
     }
@@ -411,7 +483,30 @@ impl Controller {
         }
         report.hand_axis = self.axis;
 
-        // Eqs. (67)–(68): CoM feedback on the compiled velocity, base height held.
+        report.rmc = self.resolve(now, next, com, hands, dt)?;
+        report.feet = self.feet.map(|f| f.pos);
+        report.support = self.support;
+        report.base_rot = self.state.base_rot;
+        self.arm_out_of_reach = [2, 3].map(|l| report.rmc.out_of_reach_m[l] > 0.0);
+        Ok(report)
+    }
+
+    /// The whole body for the cycle from `now` to `next`: the momentum targets of
+    /// Eqs. (67)–(69) (CoM feedback on the compiled velocity, base height held, L = 0), the
+    /// feet where they stand or where the plan moves them, the hands at `hands`; by the
+    /// [`Method`] of the options.
+    fn resolve(
+        &mut self,
+        now: &Sample,
+        next: &Sample,
+        com: Vector3<f64>,
+        hands: [Pose; 2],
+        dt: f64,
+    ) -> Result<StepReport, ControlError> {
+        if let Some(feet) = &next.feet {
+            self.feet = feet.map(|f| foot_pose(&f));
+            self.support = feet.map(|f| f.support);
+        }
         let c_ref = Vector3::from(now.com.pos);
         let v_ref = Vector3::from(now.com.vel);
         let p = (v_ref + (c_ref - com) * self.opts.com_gain) * self.mass;
@@ -429,17 +524,20 @@ impl Controller {
             hands,
             limb_velocity: None,
         };
-        report.rmc = analytic::step(
-            &self.model,
-            &self.rmc,
-            &mut self.work,
-            &mut self.state,
-            &targets,
-            dt,
-            &self.opts.rmc,
-        )
-        .map_err(|source| ControlError::Rmc { t_s: now.t, source })?;
-        self.arm_out_of_reach = [2, 3].map(|l| report.rmc.out_of_reach_m[l] > 0.0);
-        Ok(report)
+        let (model, rmc, state) = (&self.model, &self.rmc, &mut self.state);
+        match self.opts.method {
+            Method::Rmc => {
+                analytic::step(model, rmc, &mut self.work, state, &targets, dt, &self.opts.rmc)
+            }
+            Method::IkOnly => {
+                // The base moves as the CoM should, its feedback included: ξ_B = P_ref / m.
+                let base = Targets {
+                    com_velocity: targets.momentum.p / self.mass,
+                    ..targets
+                };
+                ik_only::step(model, rmc, &mut self.q0, state, &base, dt)
+            }
+        }
+        .map_err(|source| ControlError::Rmc { t_s: now.t, source })
     }
 }

@@ -6,4 +6,4 @@
 pub mod controller;
 pub mod hand;
 
-pub use controller::{ControlError, Controller, ControllerOptions, CycleReport, HandVelocity};
+pub use controller::{Method, foot_pose, ControlError, Controller, ControllerOptions, CycleReport, HandVelocity};

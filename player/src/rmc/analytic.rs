@@ -95,7 +95,7 @@ impl Default for Options {
 
 /// Closed-form IK of every IK limb for the base at `base` (world), writing the joint angles
 /// into `state.q`. The arms' base link (torso) is placed from the current free joints.
-fn solve_limbs(
+pub(super) fn solve_limbs(
     model: &RobotModel,
     rmc: &RmcModel,
     state: &mut RobotState,

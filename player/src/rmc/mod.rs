@@ -3,6 +3,8 @@
 //!
 //! - [`analytic`]: the thesis's method (Eqs. 10–13): closed-form limb IK, one momentum solve
 //!   for the base and the free joints, closed-form IK again. No iteration.
+//! - [`ik_only`]: the thesis's comparison for the kick: the limbs by IK, the base with the CoM
+//!   reference, no momentum solve.
 //! - [`jacobian`]: the original method (Kajita et al. 2003; Algorithm 1, Eqs. 5–9): the limbs
 //!   by their Jacobians, iterated within the cycle.
 //!
@@ -11,6 +13,7 @@
 //! which the momentum solve moves. Joints in neither set hold still.
 
 pub mod analytic;
+pub mod ik_only;
 pub mod jacobian;
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};

@@ -14,6 +14,7 @@
 //! - [`conventional`]: the thesis's conventional method, the CoM held over the feet.
 //! - [`guard`]: when the plan must be abandoned; [`recovery`]: standing up again after it.
 //! - [`play`]: `wbc play`'s references, statistics and log.
+//! - [`kick`]: the same for a kick (thesis §6.1.1).
 
 pub mod balance;
 pub mod clamp;
@@ -21,6 +22,7 @@ pub mod conventional;
 pub mod fall;
 pub mod fidelity;
 pub mod guard;
+pub mod kick;
 pub mod play;
 pub mod recovery;
 
@@ -49,6 +51,9 @@ pub enum RunError {
     /// Writing the log.
     #[error("log: {0}")]
     Log(String),
+    /// References that cannot be played as they are.
+    #[error("the references: {0}")]
+    Reference(String),
     /// References with no sample at all.
     #[error("the reference has no samples")]
     Empty,

@@ -6,7 +6,8 @@ use wbc_compiler::balance::ConvexPolygon;
 use wbc_compiler::balance::GzmpAnalysis;
 use wbc_compiler::format::FormatError;
 use wbc_compiler::format::log::{
-    self, LogCom, LogGzmp, LogHands, LogJoints, LogObject, LogState, LogTiming, LogZmp,
+    self, LogBase, LogCom, LogFeet, LogGzmp, LogHands, LogJoints, LogObject, LogState, LogTiming,
+    LogZmp,
     PlayLogWriter, PlayMetadata,
 };
 use wbc_compiler::stream::ReferenceStream;
@@ -240,6 +241,7 @@ impl Observer for PlayObserver<'_> {
                 cycle: c,
                 truth: &truth,
                 zmp: &zmp,
+                imu: &plant.base_attitude(),
                 force: &force,
                 acc_x,
                 gzmp: gzmp.as_ref(),
@@ -272,6 +274,8 @@ pub struct PlayContext {
     pub dt_s: f64,
     /// Physics time step [s].
     pub physics_dt_s: f64,
+    /// How the whole body followed the references.
+    pub method: crate::control::Method,
 }
 
 /// The summary of a run of `run` periods that observed `stats`, on `joints` (model order),
@@ -344,19 +348,37 @@ pub fn summarize(
         zmp_tracking_rms_m: fidelity.zmp_tracking_rms_m,
         zmp_deviation_max_m: fidelity.zmp_deviation_max_m,
         distance_ratio: fidelity.distance_ratio,
+        method: Some(method_name(ctx.method).to_string()),
+        kick: None,
+    }
+}
+
+/// `rmc` or `ik-only`, as `wbc play --method` spells it.
+pub fn method_name(m: crate::control::Method) -> &'static str {
+    match m {
+        crate::control::Method::Rmc => "rmc",
+        crate::control::Method::IkOnly => "ik-only",
     }
 }
 
 /// One cycle on every channel of the log.
-struct CycleLog<'a> {
-    cycle: &'a Cycle<'a>,
-    truth: &'a Truth<'a>,
-    zmp: &'a ZmpReading,
-    force: &'a [Vector3<f64>; 2],
-    acc_x: [f64; 2],
-    gzmp: Option<&'a GzmpAnalysis>,
-    gzmp_hands: usize,
-    object: &'a ObjectTruth,
+pub(super) struct CycleLog<'a> {
+    pub cycle: &'a Cycle<'a>,
+    pub truth: &'a Truth<'a>,
+    pub zmp: &'a ZmpReading,
+    /// The base's attitude, as the IMU estimates it.
+    pub imu: &'a nalgebra::Matrix3<f64>,
+    pub force: &'a [Vector3<f64>; 2],
+    pub acc_x: [f64; 2],
+    pub gzmp: Option<&'a GzmpAnalysis>,
+    pub gzmp_hands: usize,
+    pub object: &'a ObjectTruth,
+}
+
+/// Roll, pitch, yaw (Z-Y-X Euler angles) of `r` [rad].
+pub(super) fn rpy(r: &nalgebra::Matrix3<f64>) -> [f64; 3] {
+    let (roll, pitch, yaw) = nalgebra::Rotation3::from_matrix_unchecked(*r).euler_angles();
+    [roll, pitch, yaw]
 }
 
 fn arr(v: &Vector3<f64>) -> [f64; 3] {
@@ -387,7 +409,7 @@ impl PlayLogger {
             .map_err(|e| RunError::Log(e.to_string()))
     }
 
-    fn cycle(&mut self, c: &CycleLog) -> Result<(), FormatError> {
+    pub(super) fn cycle(&mut self, c: &CycleLog) -> Result<(), FormatError> {
         let (cy, rep) = (c.cycle, c.cycle.report);
         let t = cy.next.t;
         let w = &mut self.writer;
@@ -410,6 +432,7 @@ impl PlayLogger {
                 measured: c.zmp.zmp.map(|z| [z.x, z.y]),
                 margin: c.zmp.margin.filter(|m| m.is_finite()),
                 support_n: c.zmp.support_n,
+                planned: Some(cy.next.zmp.planned),
             },
         )?;
         w.write(
@@ -423,6 +446,23 @@ impl PlayLogger {
                 cmd_acc_x: rep.hand_axis.map(|a| a.a),
                 acc_x: c.acc_x,
                 limited: rep.hand_axis.map(|a| a.limited),
+            },
+        )?;
+        w.write(
+            log::FEET,
+            t,
+            &LogFeet {
+                target: rep.feet.map(|p| arr(&p)),
+                actual: c.truth.feet.map(|p| arr(&p)),
+                support: rep.support,
+            },
+        )?;
+        w.write(
+            log::BASE,
+            t,
+            &LogBase {
+                controller_rpy: rpy(&rep.base_rot),
+                imu_rpy: rpy(c.imu),
             },
         )?;
         w.write(

@@ -8,6 +8,7 @@
 //! - [`objects`]: the scenes' objects and their behaviour (box, door latch and hook).
 //! - [`scene`]: which scene, and where its object goes.
 //! - [`play`]: `wbc play` against a scene: the scene set up, then the play loop.
+//! - [`kick`]: `wbc play` of a kick on the floor scene, by RMC or IK only.
 //! - [`probe`]: `wbc probe` against a scene (the probe's model changes, then the loop).
 //! - [`imu`]: the base attitude from the gyro.
 //! - [`render`], [`record`]: pictures of runs.
@@ -15,6 +16,7 @@
 
 pub mod imu;
 pub mod info;
+pub mod kick;
 pub mod load;
 pub mod measure;
 pub mod objects;

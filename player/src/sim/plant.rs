@@ -57,6 +57,7 @@ pub struct MujocoPlant {
     joints: JointMap,
     wrist: WristSensors,
     hand_sites: [Option<usize>; 2],
+    sole_sites: [Option<usize>; 2],
     attitude: Attitude,
     object: Option<SceneObject>,
     period: f64,
@@ -91,6 +92,7 @@ impl MujocoPlant {
         let joints = JointMap::resolve(&model, robot)?;
         let wrist = WristSensors::resolve(&model);
         let hand_sites = ["r_hand", "l_hand"].map(|n| model.name_to_id(MjtObjBase::mjOBJ_SITE, n));
+        let sole_sites = ["r_sole", "l_sole"].map(|n| model.name_to_id(MjtObjBase::mjOBJ_SITE, n));
         let key_id = key_id(&model, key)?;
         let mut data = MjData::new(Box::new(model));
         reset(&mut data, key_id, key, setup.object.as_ref())?;
@@ -104,6 +106,7 @@ impl MujocoPlant {
             joints,
             wrist,
             hand_sites,
+            sole_sites,
             attitude,
             object: setup.object,
             period,
@@ -283,6 +286,9 @@ impl Plant for MujocoPlant {
             hands: self
                 .hand_sites
                 .map(|h| h.map_or(Vector3::zeros(), |h| self.data.site_xpos()[h].into())),
+            feet: self
+                .sole_sites
+                .map(|f| f.map_or(Vector3::zeros(), |f| self.data.site_xpos()[f].into())),
             other_body_on_floor: other
                 .map(|b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).unwrap_or("?")),
             object: self.object.as_ref().map(|o| o.observe(&self.data)),

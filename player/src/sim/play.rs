@@ -144,6 +144,7 @@ pub fn play(
         conventional: cfg.conventional,
         dt_s: stream.dt(),
         physics_dt_s: plant.physics_dt(),
+        method: cfg.controller.method,
     };
     let log = if cfg.log {
         let played = PlayMetadata {
@@ -218,7 +219,7 @@ pub fn play(
 }
 
 /// The plan must be for the robot this build simulates.
-fn check_model(plan: &PlanMetadata) -> Result<(), PlayError> {
+pub(super) fn check_model(plan: &PlanMetadata) -> Result<(), PlayError> {
     let hrp4_sha = sha256_hex(assets::HRP4.text.as_bytes());
     if plan.model_sha256 == hrp4_sha {
         return Ok(());

@@ -283,13 +283,14 @@ pub fn png_bytes(img: &Image, small: bool) -> Result<Vec<u8>, RenderError> {
 
 /// Default storyboard times for a plan with `phases` (name, start, end) [s]: the start, the
 /// contact, the start of the motion (and of a door's arc), and the end of the release — for
-/// push_box_10kg the thesis's 0, 2, 4, 6 s.
+/// push_box_10kg the thesis's 0, 2, 4, 6 s; for a kick its start, raise, swing back, kick and end.
 pub fn default_times(phases: &[(String, f64, f64)], duration: f64) -> Vec<f64> {
     let mut t = vec![0.0];
     for (name, start, end) in phases {
         match name.as_str() {
-            "preload" | "move" | "arc" => t.push(*start),
+            "preload" | "move" | "arc" | "raise" | "back" => t.push(*start),
             "release" => t.push(*end),
+            "kick" => t.extend([*start, *end]),
             _ => {}
         }
     }

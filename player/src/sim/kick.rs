@@ -1,0 +1,172 @@
+//! `wbc play` of a kick against MuJoCo (thesis §6.1.1, Figs. 11–12): HRP-4 on the floor scene,
+//! the plan's CoM and feet through the play loop, by the RMC or by IK only.
+
+use std::time::Instant;
+
+use nalgebra::UnitQuaternion;
+use wbc_compiler::format::KickFile;
+use wbc_compiler::format::log::{PlayMetadata, PlaySettings, PlayedMass};
+use wbc_compiler::trajectory::HandRef;
+use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use wbc_model::{RobotModel, RobotState};
+
+use super::plant::MujocoPlant;
+use super::play::{PlayError, Played, check_model};
+use super::scene::{Scene, SceneSetup};
+use crate::control::{Controller, ControllerOptions};
+use crate::rmc::analytic;
+use crate::runtime::balance::MIN_SUPPORT_SHARE;
+use crate::runtime::kick::{KickObserver, KickReferences};
+use crate::runtime::play::{PlayContext, PlayLogger, summarize};
+use crate::runtime::{self, RunOptions};
+
+/// How to play a kick.
+#[derive(Debug, Clone, Default)]
+pub struct KickConfig {
+    /// The controller's settings; its `method` chooses RMC or IK only.
+    pub controller: ControllerOptions,
+    /// Keep a log of every cycle.
+    pub log: bool,
+    /// Render the run; `None`: no rendering at all.
+    pub record: Option<super::record::RecordOptions>,
+}
+
+impl KickConfig {
+    /// The thesis's kick by `method`: the RMC as the kinematic bench runs it (the plain
+    /// pseudo-inverse, the base's rotation weighted as the free joints', `wbc bench rmc`).
+    pub fn thesis(method: crate::control::Method) -> Self {
+        Self {
+            controller: ControllerOptions {
+                method,
+                speed_limit: false,
+                rmc: analytic::Options {
+                    base_rotation_weight: std::env::var("WBC_EXP_W").ok().and_then(|v| v.parse().ok()).unwrap_or(1.0),
+                    ..analytic::Options::default()
+                },
+                com_gain: std::env::var("WBC_EXP_K").ok().and_then(|v| v.parse().ok()).unwrap_or(20.0),
+                ..ControllerOptions::default()
+            },
+            log: false,
+            record: None,
+        }
+    }
+}
+
+/// Plays `kick` on the floor scene. `progress` is called after every cycle with (simulated
+/// time, duration) [s].
+pub fn play_kick(
+    kick: &KickFile,
+    cfg: &KickConfig,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<Played, PlayError> {
+    let plan = &kick.metadata;
+    check_model(plan)?;
+    let spec = wbc_compiler::kick::KickSpec::from_toml(&plan.task_source, &plan.task_name)
+        .map_err(|e| PlayError::Incompatible(format!("the kick's task: {e}")))?;
+    let key = spec.initial_key;
+    let mut model = super::load::load_bundled(Scene::Floor.asset())?;
+    if let Some(r) = &cfg.record {
+        super::render::prepare_model(&mut model, &r.picture)?;
+    }
+    let setup = SceneSetup {
+        scene: Scene::Floor,
+        model,
+        object: None,
+        object_mass: None,
+        friction: None,
+    };
+    let robot = RobotModel::hrp4();
+    let mut plant = MujocoPlant::new(setup, &robot, &key, plan.dt_s)?;
+    let k = robot
+        .keyframe(&key)
+        .ok_or_else(|| PlayError::Incompatible(format!("no key frame '{key}'")))?;
+    let start = RobotState::from_qpos(&robot, &k.qpos)
+        .ok_or_else(|| PlayError::Incompatible("key frame size".into()))?;
+    let mut references = KickReferences::new(kick, held_hands(&robot, &start))?;
+    let mut controller = Controller::for_kick(robot.clone(), start, cfg.controller)?;
+    let ctx = PlayContext {
+        task: plan.task_name.clone(),
+        scene: Scene::Floor.name().to_string(),
+        object_mass_kg: None,
+        friction: None,
+        speed_limit: false,
+        conventional: false,
+        dt_s: plan.dt_s,
+        physics_dt_s: plant.physics_dt(),
+        method: cfg.controller.method,
+    };
+    let log = if cfg.log {
+        PlayLogger::new(&PlayMetadata {
+            plan: plan.clone(),
+            play: PlaySettings {
+                scene: ctx.scene.clone(),
+                speed_limit: false,
+                object_mass_kg: PlayedMass::Kg(0.0),
+                friction: 0.0,
+                physics_dt_s: ctx.physics_dt_s,
+            },
+        })
+        .map(Some)?
+    } else {
+        None
+    };
+    let duration = plan.duration_s;
+    if let Some(r) = &cfg.record {
+        let phases: Vec<(String, f64, f64)> = plan
+            .phases
+            .iter()
+            .map(|p| (p.name.clone(), p.start, p.end))
+            .collect();
+        plant.record(r, super::render::default_times(&phases, duration))?;
+    }
+    let kick_end_s = plan
+        .phases
+        .iter()
+        .find(|p| p.name == "kick")
+        .map_or(duration, |p| p.end);
+    let min_support = MIN_SUPPORT_SHARE * robot.mass * wbc_model::G;
+    let mut observer = KickObserver::new((kick_end_s, duration), min_support, log, progress);
+    let wall = Instant::now();
+    let run = runtime::run(
+        &mut plant,
+        &mut controller,
+        &mut references,
+        &mut observer,
+        &RunOptions::default(),
+    )?;
+    let record = plant.finish_recording()?;
+    let elapsed = wall.elapsed().as_secs_f64() - record.as_ref().map_or(0.0, |r| r.wall_s);
+    let mut summary = summarize(&ctx, &run, &observer.stats.zmp(), &robot.joints, elapsed);
+    summary.kick = Some(observer.stats.outcome(kick_end_s));
+    let log = observer
+        .take_log()
+        .map(|l| l.finish(&summary))
+        .transpose()?;
+    Ok(Played {
+        summary,
+        log,
+        record,
+    })
+}
+
+/// The hands held where the key frame puts them: no hand works in a kick.
+fn held_hands(robot: &RobotModel, start: &RobotState) -> [HandRef; 2] {
+    let mut kin = KinematicsData::new(robot);
+    forward_kinematics(robot, start, &mut kin);
+    ["r_hand", "l_hand"].map(|n| {
+        let (pos, rot) = robot
+            .site_id(n)
+            .map_or((nalgebra::Vector3::zeros(), nalgebra::Matrix3::identity()), |s| {
+                site_pose(robot, &kin, s)
+            });
+        let q = UnitQuaternion::from_matrix(&rot);
+        HandRef {
+            pos: [pos.x, pos.y, pos.z],
+            quat: [q.w, q.i, q.j, q.k],
+            vel: [0.0; 3],
+            acc: [0.0; 3],
+            active: false,
+            contact: false,
+        }
+    })
+}
