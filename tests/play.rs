@@ -505,9 +505,6 @@ fn corrupt_truncated_and_foreign_files_are_refused() {
     )
     .unwrap();
     play_fails(&[&huge.display().to_string()], "length exceeds limit");
-    // A kick plan (no hands, no object).
-    let kick = compile("kick", &[]);
-    play_fails(&[&kick.display().to_string()], "plays push and pull plans");
     // Another robot model: the same task against a modified copy of the model.
     let dir = scratch("foreign");
     std::fs::create_dir_all(&dir).unwrap();
@@ -555,7 +552,7 @@ fn corrupt_truncated_and_foreign_files_are_refused() {
         &[&odd.display().to_string()],
         "multiple of the physics step",
     );
-    for f in [&cut, &junk, &kick, &file] {
+    for f in [&cut, &junk, &file] {
         let _ = std::fs::remove_file(f);
     }
     let _ = std::fs::remove_dir_all(dir);

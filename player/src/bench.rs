@@ -7,6 +7,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use crate::control::foot_pose;
 use wbc_model::ik::{Pose, arm, leg, numeric};
 use wbc_model::kinematics::{KinematicsData, Momentum, forward_kinematics, momentum_matrices};
 use wbc_model::workloads::Problem;
@@ -227,18 +228,6 @@ pub struct KickResult {
     pub diverged: bool,
 }
 
-/// A planned foot's pose.
-fn foot_pose(f: &wbc_compiler::kick::FootRef) -> Pose {
-    Pose {
-        pos: nalgebra::Vector3::from(f.pos),
-        rot: *nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-            f.quat[0], f.quat[1], f.quat[2], f.quat[3],
-        ))
-        .to_rotation_matrix()
-        .matrix(),
-    }
-}
-
 /// The CoM feedback of the kick experiment, P_ref = m (ξ_com^ref + K (c_ref − c)) (Eq. 67 with a
 /// feedforward term).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -303,8 +292,17 @@ pub fn kick_experiment(method: RmcMethod, feedback: KickFeedback) -> KickResult 
     let mut foot_err = [[0.0f64; 3]; 4];
     let mut com_err = [[0.0f64; 2]; 4];
     let mut failures = 0;
+    // Tables 5–6 cover the four 1-s intervals up to the kick's end (not the hold after it).
+    let end = traj
+        .phases
+        .iter()
+        .find(|p| p.name == "kick")
+        .map_or(f64::INFINITY, |p| p.end);
     for k in 0..traj.samples.len() - 1 {
         let (now, next) = (&traj.samples[k], &traj.samples[k + 1]);
+        if next.t > end + 1e-9 {
+            break;
+        }
         let com = kin.com();
         let (c_now, c_next) = (
             nalgebra::Vector3::from(now.com.pos),

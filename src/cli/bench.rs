@@ -432,7 +432,7 @@ fn kick_markdown(rows: &[KickRow]) -> String {
     );
     w!(
         o,
-        "hold to 4.5 s). Legs are IK joints; arms, chest and neck are free. P_ref = m (ξ_com^ref +"
+        "then held, the hold not counted). Legs are IK joints; arms, chest and neck are free. P_ref = m (ξ_com^ref +"
     );
     w!(
         o,
@@ -517,9 +517,17 @@ fn kick_markdown(rows: &[KickRow]) -> String {
     );
     w!(
         o,
-        "methods is exact: closed-form IK puts it on its reference every cycle. The dynamic result (ZMP"
+        "methods is exact: closed-form IK puts it on its reference every cycle."
     );
-    w!(o, "deflection in MuJoCo, RMC vs IK only) needs `wbc play`.");
+    w!(o);
+    w!(
+        o,
+        "The dynamic result, the kick played in MuJoCo by the RMC and by IK only (thesis Figs. 11–12,"
+    );
+    w!(
+        o,
+        "its ZMP deflection after the kick): [kick-play.md](kick-play.md), `wbc play --method`."
+    );
     w!(o);
     o.push_str(TABLE_6_READING);
     w!(o);

@@ -191,7 +191,7 @@ fn run_kick(args: &PlayArgs) -> Result<Outcome> {
         );
     }
     let kick = format::KickFile::read(&args.file)?;
-    let mut cfg = KickConfig::thesis(args.method.into());
+    let mut cfg = KickConfig::new(args.method.into());
     cfg.log = args.log.is_some();
     if args.record.is_some() || args.pictures.storyboard.is_some() {
         cfg.record = Some(args.pictures.options(args.record.clone()));
@@ -306,9 +306,15 @@ fn kick_text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
             k.kick_end_s
         );
         let [x, y] = k.kick_zmp_deflection_single_support_m;
-        w!(o, "ZMP on one foot     {x:.4} m in x, {y:.4} m in y (range)");
+        w!(
+            o,
+            "ZMP on one foot     {x:.4} m in x, {y:.4} m in y (range)"
+        );
         let [x, y] = k.kick_zmp_off_plan_max_m;
-        w!(o, "ZMP vs plan         {x:.4} m in x, {y:.4} m in y at most, on one foot");
+        w!(
+            o,
+            "ZMP vs plan         {x:.4} m in x, {y:.4} m in y at most, on one foot"
+        );
         w!(
             o,
             "swing foot          {:.4} m from its reference at most",
@@ -362,6 +368,12 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
         "speed limit         {}",
         if s.speed_limit { "on (Eq. 70)" } else { "off" }
     );
+    if s.method.as_deref() == Some("ik-only") {
+        w!(
+            o,
+            "method              IK only (the base with the CoM reference, no momentum solve)"
+        );
+    }
     if s.conventional {
         w!(
             o,

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use plotters::prelude::*;
-use wbc_compiler::format::{self, KickFile, PlanFile, PlayLog, WbcFile};
+use wbc_compiler::format::{self, KickFile, PlanFile, PlanKind, PlayLog, WbcFile};
 
 use super::{Outcome, args};
 
@@ -36,6 +36,25 @@ const PURPLE: RGBColor = RGBColor(148, 103, 189);
 
 /// One curve: label, colour, (t [s], value) points.
 type Curve = (&'static str, RGBColor, Vec<(f64, f64)>);
+
+/// One panel: title, the y axis's label with its unit, the curves.
+type Panel = (String, &'static str, Vec<Curve>);
+
+/// A push's or pull's three panels: CoM and ZMP, force, hands (task `name`).
+fn push_panels(
+    name: &str,
+    (com, force, hands): (Vec<Curve>, Vec<Curve>, Vec<Curve>),
+) -> [Panel; 3] {
+    [
+        (format!("{name}: CoM and ZMP along x"), "x [m]", com),
+        (
+            "hand force on the object along x (push > 0)".into(),
+            "F [N]",
+            force,
+        ),
+        ("hands along x".into(), "x [m]", hands),
+    ]
+}
 
 /// (t, f(message)) of every message that has the value.
 fn series<M>(messages: &[(f64, M)], f: impl Fn(&M) -> Option<f64>) -> Vec<(f64, f64)> {
@@ -147,24 +166,95 @@ fn plan_curves(plan: &PlanFile) -> (Vec<Curve>, Vec<Curve>, Vec<Curve>) {
     )
 }
 
-/// The curves of a kick: its CoM and cart-table ZMP.
-fn kick_curves(kick: &KickFile) -> (Vec<Curve>, Vec<Curve>, Vec<Curve>) {
-    (
+/// The panels of a kick: its CoM and cart-table ZMP along x and y, the swinging foot.
+fn kick_panels(name: &str, kick: &KickFile) -> [Panel; 3] {
+    let swing = usize::from(kick.feet[0].iter().all(|(_, f)| f.support));
+    let axis = |i: usize| {
         vec![
             (
-                "CoM x (reference)",
+                "CoM (reference)",
                 BLUE,
-                series(&kick.com, |c| Some(c.pos[0])),
+                series(&kick.com, |c| Some(c.pos[i])),
             ),
             (
-                "ZMP x (planned)",
+                "ZMP (planned, cart-table)",
                 ORANGE,
-                series(&kick.zmp, |z| Some(z.planned[0])),
+                series(&kick.zmp, |z| Some(z.planned[i])),
             ),
-        ],
-        Vec::new(),
-        Vec::new(),
-    )
+        ]
+    };
+    [
+        (format!("{name}: CoM and ZMP along x"), "x [m]", axis(0)),
+        ("CoM and ZMP along y".into(), "y [m]", axis(1)),
+        (
+            "swing foot".into(),
+            "[m]",
+            vec![
+                ("x", RED, series(&kick.feet[swing], |f| Some(f.pos[0]))),
+                ("z", GREEN, series(&kick.feet[swing], |f| Some(f.pos[2]))),
+            ],
+        ),
+    ]
+}
+
+/// The panels of a played kick: the ZMP from the foot sensors against the plan's along x
+/// and y (thesis Fig. 12), the swinging foot against its reference.
+fn kicked_panels(name: &str, log: &PlayLog) -> [Panel; 3] {
+    let swing = usize::from(log.feet.iter().all(|(_, f)| f.support[0]));
+    let axis = |i: usize| {
+        vec![
+            (
+                "ZMP (foot sensors)",
+                GREEN,
+                series(&log.zmp, |z| z.measured.map(|m| m[i])),
+            ),
+            (
+                "ZMP (planned)",
+                ORANGE,
+                series(&log.zmp, |z| z.planned.map(|m| m[i])),
+            ),
+            (
+                "CoM (simulated)",
+                BLUE,
+                series(&log.com, |c| Some(c.actual[i])),
+            ),
+        ]
+    };
+    let method = log
+        .summary
+        .as_ref()
+        .and_then(|s| s.method.as_deref())
+        .unwrap_or("rmc");
+    [
+        (format!("{name} ({method}): ZMP along x"), "x [m]", axis(0)),
+        ("ZMP along y".into(), "y [m]", axis(1)),
+        (
+            "swing foot".into(),
+            "[m]",
+            vec![
+                (
+                    "x (reference)",
+                    RED,
+                    series(&log.feet, |f| Some(f.target[swing][0])),
+                ),
+                (
+                    "x (simulated)",
+                    ORANGE,
+                    series(&log.feet, |f| Some(f.actual[swing][0])),
+                ),
+                (
+                    "z (reference)",
+                    BLUE,
+                    series(&log.feet, |f| Some(f.target[swing][2])),
+                ),
+                (
+                    "z (simulated)",
+                    PURPLE,
+                    series(&log.feet, |f| Some(f.actual[swing][2])),
+                ),
+            ],
+        ),
+    ]
 }
 
 fn panel(
@@ -228,17 +318,13 @@ pub fn run(args: PlotArgs) -> Result<Outcome> {
         return floor(&args, &plan);
     }
     let name = file.plan().task_name.clone();
-    let (com, force, hands) = match &file {
-        WbcFile::Plan(p) => plan_curves(p),
-        WbcFile::Kick(k) => kick_curves(k),
-        WbcFile::Log(l) => played_curves(l),
+    let panels = match &file {
+        WbcFile::Plan(p) => push_panels(&name, plan_curves(p)),
+        WbcFile::Kick(k) => kick_panels(&name, k),
+        WbcFile::Log(l) if l.metadata.plan.task_kind == PlanKind::Kick => kicked_panels(&name, l),
+        WbcFile::Log(l) => push_panels(&name, played_curves(l)),
     };
-    if com
-        .iter()
-        .chain(&force)
-        .chain(&hands)
-        .all(|c| c.2.is_empty())
-    {
+    if panels.iter().flat_map(|p| &p.2).all(|c| c.2.is_empty()) {
         bail!(
             "{}: no /com, /zmp, /force or /hand channel to plot",
             args.file.display()
@@ -250,19 +336,9 @@ pub fn run(args: PlotArgs) -> Result<Outcome> {
         root.fill(&WHITE)
             .map_err(|x| anyhow::anyhow!("drawing: {x}"))?;
         let rows = root.split_evenly((3, 1));
-        panel(
-            &rows[0],
-            &format!("{name}: CoM and ZMP along x"),
-            "x [m]",
-            &com,
-        )?;
-        panel(
-            &rows[1],
-            "hand force on the object along x (push > 0)",
-            "F [N]",
-            &force,
-        )?;
-        panel(&rows[2], "hands along x", "x [m]", &hands)?;
+        for (row, (title, unit, curves)) in rows.iter().zip(&panels) {
+            panel(row, title, unit, curves)?;
+        }
         root.present()
             .map_err(|x| anyhow::anyhow!("drawing: {x}"))?;
     }

@@ -270,8 +270,7 @@ impl Controller {
         arms_ik: bool,
         opts: ControllerOptions,
     ) -> Result<Self, ControlError> {
-        let rmc =
-            RmcModel::new(&model, arms_ik).map_err(|e| ControlError::Setup(e.to_string()))?;
+        let rmc = RmcModel::new(&model, arms_ik).map_err(|e| ControlError::Setup(e.to_string()))?;
         let work = analytic::Workspace::new(&model, &rmc);
         let mut kin = KinematicsData::new(&model);
         forward_kinematics(&model, &start, &mut kin);
@@ -526,9 +525,15 @@ impl Controller {
         };
         let (model, rmc, state) = (&self.model, &self.rmc, &mut self.state);
         match self.opts.method {
-            Method::Rmc => {
-                analytic::step(model, rmc, &mut self.work, state, &targets, dt, &self.opts.rmc)
-            }
+            Method::Rmc => analytic::step(
+                model,
+                rmc,
+                &mut self.work,
+                state,
+                &targets,
+                dt,
+                &self.opts.rmc,
+            ),
             Method::IkOnly => {
                 // The base moves as the CoM should, its feedback included: ξ_B = P_ref / m.
                 let base = Targets {

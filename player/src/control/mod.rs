@@ -6,4 +6,6 @@
 pub mod controller;
 pub mod hand;
 
-pub use controller::{Method, foot_pose, ControlError, Controller, ControllerOptions, CycleReport, HandVelocity};
+pub use controller::{
+    ControlError, Controller, ControllerOptions, CycleReport, HandVelocity, Method, foot_pose,
+};

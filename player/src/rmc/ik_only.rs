@@ -26,7 +26,10 @@ pub fn step(
     state.base_pos = p0 + targets.com_velocity * dt;
     super::analytic::solve_limbs(model, rmc, state, targets, dt, &mut report)?;
     super::finish_cycle(model, state, q0, (p0, r0), dt, &mut report.clamped)?;
-    report.base_twist.fixed_rows_mut::<3>(0).copy_from(&targets.com_velocity);
+    report
+        .base_twist
+        .fixed_rows_mut::<3>(0)
+        .copy_from(&targets.com_velocity);
     Ok(report)
 }
 

@@ -206,19 +206,16 @@ impl Observer for KickObserver<'_> {
                 s.zmp_margin_min = Some((m, t));
             }
         }
-        let one_foot = c
-            .next
-            .feet
-            .is_some_and(|f| f.iter().any(|f| !f.support));
+        let one_foot = c.next.feet.is_some_and(|f| f.iter().any(|f| !f.support));
         if let Some(p) = zmp.zmp {
-            let p = [p.x, p.y];
-            for i in 0..2 {
+            for (i, p) in [p.x, p.y].into_iter().enumerate() {
                 if t >= self.kick_end_s - 1e-9 {
-                    s.zmp_after[i].push(p[i]);
+                    s.zmp_after[i].push(p);
                 }
                 if one_foot {
-                    s.zmp_single[i].push(p[i]);
-                    s.zmp_off_plan[i] = s.zmp_off_plan[i].max((p[i] - c.next.zmp.planned[i]).abs());
+                    s.zmp_single[i].push(p);
+                    let off = (p - c.next.zmp.planned[i]).abs();
+                    s.zmp_off_plan[i] = s.zmp_off_plan[i].max(off);
                 }
             }
         }

@@ -7,8 +7,7 @@ use wbc_compiler::balance::GzmpAnalysis;
 use wbc_compiler::format::FormatError;
 use wbc_compiler::format::log::{
     self, LogBase, LogCom, LogFeet, LogGzmp, LogHands, LogJoints, LogObject, LogState, LogTiming,
-    LogZmp,
-    PlayLogWriter, PlayMetadata,
+    LogZmp, PlayLogWriter, PlayMetadata,
 };
 use wbc_compiler::stream::ReferenceStream;
 use wbc_compiler::task::TaskSpec;

@@ -14,7 +14,6 @@ use super::plant::MujocoPlant;
 use super::play::{PlayError, Played, check_model};
 use super::scene::{Scene, SceneSetup};
 use crate::control::{Controller, ControllerOptions};
-use crate::rmc::analytic;
 use crate::runtime::balance::MIN_SUPPORT_SHARE;
 use crate::runtime::kick::{KickObserver, KickReferences};
 use crate::runtime::play::{PlayContext, PlayLogger, summarize};
@@ -32,18 +31,13 @@ pub struct KickConfig {
 }
 
 impl KickConfig {
-    /// The thesis's kick by `method`: the RMC as the kinematic bench runs it (the plain
-    /// pseudo-inverse, the base's rotation weighted as the free joints', `wbc bench rmc`).
-    pub fn thesis(method: crate::control::Method) -> Self {
+    /// A kick by `method`, with `wbc play`'s controller (the RMC's options as for a push; the
+    /// hand-speed limit has no hand to limit).
+    pub fn new(method: crate::control::Method) -> Self {
         Self {
             controller: ControllerOptions {
                 method,
                 speed_limit: false,
-                rmc: analytic::Options {
-                    base_rotation_weight: std::env::var("WBC_EXP_W").ok().and_then(|v| v.parse().ok()).unwrap_or(1.0),
-                    ..analytic::Options::default()
-                },
-                com_gain: std::env::var("WBC_EXP_K").ok().and_then(|v| v.parse().ok()).unwrap_or(20.0),
                 ..ControllerOptions::default()
             },
             log: false,
@@ -111,6 +105,9 @@ pub fn play_kick(
         None
     };
     let duration = plan.duration_s;
+    // The wall clock from before the first frame is rendered: all rendering is then
+    // subtracted from the time it measures.
+    let wall = Instant::now();
     if let Some(r) = &cfg.record {
         let phases: Vec<(String, f64, f64)> = plan
             .phases
@@ -126,7 +123,6 @@ pub fn play_kick(
         .map_or(duration, |p| p.end);
     let min_support = MIN_SUPPORT_SHARE * robot.mass * wbc_model::G;
     let mut observer = KickObserver::new((kick_end_s, duration), min_support, log, progress);
-    let wall = Instant::now();
     let run = runtime::run(
         &mut plant,
         &mut controller,
@@ -154,11 +150,10 @@ fn held_hands(robot: &RobotModel, start: &RobotState) -> [HandRef; 2] {
     let mut kin = KinematicsData::new(robot);
     forward_kinematics(robot, start, &mut kin);
     ["r_hand", "l_hand"].map(|n| {
-        let (pos, rot) = robot
-            .site_id(n)
-            .map_or((nalgebra::Vector3::zeros(), nalgebra::Matrix3::identity()), |s| {
-                site_pose(robot, &kin, s)
-            });
+        let (pos, rot) = robot.site_id(n).map_or(
+            (nalgebra::Vector3::zeros(), nalgebra::Matrix3::identity()),
+            |s| site_pose(robot, &kin, s),
+        );
         let q = UnitQuaternion::from_matrix(&rot);
         HandRef {
             pos: [pos.x, pos.y, pos.z],

@@ -164,6 +164,9 @@ pub fn play(
     } else {
         None
     };
+    // The wall clock from before the first frame is rendered: all rendering is then
+    // subtracted from the time it measures.
+    let wall = Instant::now();
     // The recorder first: a missing EGL device or a bad output fails before anything runs.
     if let Some(r) = &cfg.record {
         let phases: Vec<(String, f64, f64)> = stream
@@ -183,7 +186,6 @@ pub fn play(
         log,
         progress,
     );
-    let wall = Instant::now();
     let opts = RunOptions {
         stop_on_fall: false,
         grasp_on_contact: spec.kind == TaskKind::Pull,
