@@ -129,12 +129,28 @@ fn wbc_play_plays_a_kick_and_refuses_push_options() {
         v["kick_zmp_deflection_after_m"].as_array().unwrap().len(),
         2
     );
-    let o = wbc(&["play", f]);
+    let log = scratch("cli-kick.log.mcap");
+    let o = wbc(&["play", f, "--log", log.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
         text.contains("ZMP after the kick") && text.contains(" m in y"),
         "{text}"
     );
+    // Its log re-renders on the floor scene (no re-simulation).
+    let board = scratch("cli-kick-board.png");
+    let o = wbc(&[
+        "render",
+        log.to_str().unwrap(),
+        "--storyboard",
+        board.to_str().unwrap(),
+        "--size",
+        "64x48",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::metadata(&board).unwrap().len() > 0);
+    for p in [&log, &board] {
+        let _ = std::fs::remove_file(p);
+    }
     for bad in [
         &["--object-mass", "5"][..],
         &["--conventional"],

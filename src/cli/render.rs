@@ -4,8 +4,9 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use wbc_compiler::format::PlayLog;
 use wbc_compiler::format::log::PlayedMass;
+use wbc_compiler::format::{PlanKind, PlayLog};
+use wbc_compiler::kick::KickSpec;
 use wbc_player::sim::record::{RecordOptions, Recorder};
 use wbc_player::sim::render::{PictureOptions, default_times, prepare_model};
 use wbc_player::sim::scene::{self, ObjectMass, Scene};
@@ -82,22 +83,27 @@ pub fn run(args: RenderArgs) -> Result<Outcome> {
         );
     }
     let meta = &log.metadata;
-    let spec = meta
-        .plan
-        .spec()
-        .with_context(|| format!("{}: the log's plan", args.log.display()))?;
-    let scene = Scene::from_name(&meta.play.scene)?;
-    let mass = match meta.play.object_mass_kg {
-        PlayedMass::Fixed => ObjectMass::Fixed,
-        PlayedMass::Kg(m) => ObjectMass::Kg(m),
+    let context = || format!("{}: the log's plan", args.log.display());
+    let (mut setup, initial_key) = if meta.plan.task_kind == PlanKind::Kick {
+        let spec = KickSpec::from_toml(&meta.plan.task_source, &meta.plan.task_name)
+            .with_context(context)?;
+        (scene::prepare_floor()?, spec.initial_key)
+    } else {
+        let spec = meta.plan.spec().with_context(context)?;
+        let scene = Scene::from_name(&meta.play.scene)?;
+        let mass = match meta.play.object_mass_kg {
+            PlayedMass::Fixed => ObjectMass::Fixed,
+            PlayedMass::Kg(m) => ObjectMass::Kg(m),
+        };
+        let setup = scene::prepare(spec, scene, Some(mass), None)?;
+        opts.picture.from_left = setup.camera_from_left(spec);
+        (setup, spec.initial_key.clone())
     };
-    let mut setup = scene::prepare(spec, scene, Some(mass), None)?;
-    opts.picture.from_left = setup.camera_from_left(spec);
     prepare_model(&mut setup.model, &opts.picture)?;
     let model = &setup.model;
     let mut data = model.make_data();
-    let key = scene::key_id(model, &spec.initial_key)?;
-    scene::reset(&mut data, key, &spec.initial_key, setup.object.as_ref())?;
+    let key = scene::key_id(model, &initial_key)?;
+    scene::reset(&mut data, key, &initial_key, setup.object.as_ref())?;
     let phases: Vec<(String, f64, f64)> = meta
         .plan
         .phases

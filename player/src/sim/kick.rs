@@ -12,7 +12,7 @@ use wbc_model::{RobotModel, RobotState};
 
 use super::plant::MujocoPlant;
 use super::play::{PlayError, Played, check_model};
-use super::scene::{Scene, SceneSetup};
+use super::scene::Scene;
 use crate::control::{Controller, ControllerOptions};
 use crate::runtime::balance::MIN_SUPPORT_SHARE;
 use crate::runtime::kick::{KickObserver, KickReferences};
@@ -58,17 +58,10 @@ pub fn play_kick(
     let spec = wbc_compiler::kick::KickSpec::from_toml(&plan.task_source, &plan.task_name)
         .map_err(|e| PlayError::Incompatible(format!("the kick's task: {e}")))?;
     let key = spec.initial_key;
-    let mut model = super::load::load_bundled(Scene::Floor.asset())?;
+    let mut setup = super::scene::prepare_floor()?;
     if let Some(r) = &cfg.record {
-        super::render::prepare_model(&mut model, &r.picture)?;
+        super::render::prepare_model(&mut setup.model, &r.picture)?;
     }
-    let setup = SceneSetup {
-        scene: Scene::Floor,
-        model,
-        object: None,
-        object_mass: None,
-        friction: None,
-    };
     let robot = RobotModel::hrp4();
     let mut plant = MujocoPlant::new(setup, &robot, &key, plan.dt_s)?;
     let k = robot

@@ -185,6 +185,17 @@ pub fn prepare(
     prepare_loaded(model, spec, scene, object_mass_arg, friction_arg)
 }
 
+/// The bare floor, for a motion with no object (a kick).
+pub fn prepare_floor() -> Result<SceneSetup, SimError> {
+    Ok(SceneSetup {
+        scene: Scene::Floor,
+        model: super::load::load_bundled(Scene::Floor.asset())?,
+        object: None,
+        object_mass: None,
+        friction: None,
+    })
+}
+
 /// [`prepare`] on a model already loaded from `scene` (and perhaps adjusted, as the probe's is).
 pub fn prepare_loaded(
     mut model: MjModel,
