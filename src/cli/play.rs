@@ -332,6 +332,13 @@ fn kick_text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
             k.kick_waist_tilt_max_deg
         );
     }
+    zmp_text(&mut o, s, "the stance foot rolling on its edge");
+    loop_text(&mut o, s, log);
+    o
+}
+
+/// The ZMP's smallest margin and its time at the edge (`edge`: what that means here).
+fn zmp_text(o: &mut String, s: &PlaySummary, edge: &str) {
     w!(
         o,
         "ZMP margin min      {} at {}",
@@ -340,11 +347,9 @@ fn kick_text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
     );
     w!(
         o,
-        "ZMP at the edge     {:.2} s (within 2 mm: the stance foot rolling on its edge)",
+        "ZMP at the edge     {:.2} s (within 2 mm: {edge})",
         s.zmp_at_edge_s
     );
-    loop_text(&mut o, s, log);
-    o
 }
 
 fn opt(v: Option<f64>, unit: &str, digits: usize) -> String {
@@ -412,17 +417,7 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
             opt(s.sensor_force_reached_at_s, "s", 2)
         );
     }
-    w!(
-        o,
-        "ZMP margin min      {} at {}",
-        opt(s.zmp_margin_min_m, "m", 4),
-        opt(s.zmp_margin_min_at_s, "s", 2)
-    );
-    w!(
-        o,
-        "ZMP at the edge     {:.2} s (within 2 mm: a foot rolling on its toe or heel)",
-        s.zmp_at_edge_s
-    );
+    zmp_text(&mut o, s, "a foot rolling on its toe or heel");
     w!(o, "hand force peak     {:.1} N", s.hand_force_peak_n);
     if let (Some(ratio), Some(rms), Some(chatter)) =
         (s.force_ratio, s.force_tracking_rms_n, s.force_chatter_n)

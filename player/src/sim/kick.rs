@@ -11,7 +11,7 @@ use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
 use wbc_model::{RobotModel, RobotState};
 
 use super::plant::MujocoPlant;
-use super::play::{PlayError, Played, check_model};
+use super::play::{PlayError, PlaySummary, Played, check_model, finish};
 use super::scene::Scene;
 use crate::control::{Controller, ControllerOptions};
 use crate::runtime::balance::MIN_SUPPORT_SHARE;
@@ -123,18 +123,13 @@ pub fn play_kick(
         &mut observer,
         &RunOptions::default(),
     )?;
-    let record = plant.finish_recording()?;
-    let elapsed = wall.elapsed().as_secs_f64() - record.as_ref().map_or(0.0, |r| r.wall_s);
-    let mut summary = summarize(&ctx, &run, &observer.stats.zmp(), &robot.joints, elapsed);
-    summary.kick = Some(observer.stats.outcome(kick_end_s));
-    let log = observer
-        .take_log()
-        .map(|l| l.finish(&summary))
-        .transpose()?;
-    Ok(Played {
-        summary,
-        log,
-        record,
+    let log = observer.take_log();
+    finish(&mut plant, wall, log, |wall_s| {
+        let stats = &observer.stats;
+        PlaySummary {
+            kick: Some(stats.outcome(kick_end_s)),
+            ..summarize(&ctx, &run, &stats.zmp(), &robot.joints, wall_s)
+        }
     })
 }
 

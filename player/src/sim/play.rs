@@ -205,14 +205,25 @@ pub fn play(
             &opts,
         )?
     };
+    let log = observer.take_log();
+    finish(&mut plant, wall, log, |wall_s| {
+        summarize(&ctx, &run, &observer.stats, &robot_model.joints, wall_s)
+    })
+}
+
+/// The end of a play: the recording written, the summary made from the wall-clock time the
+/// play took less its rendering [s], and put into the log as its last metadata record
+/// (`wbc inspect` shows it).
+pub(super) fn finish(
+    plant: &mut MujocoPlant,
+    wall: Instant,
+    log: Option<PlayLogger>,
+    summary: impl FnOnce(f64) -> PlaySummary,
+) -> Result<Played, PlayError> {
     let record = plant.finish_recording()?;
     let elapsed = wall.elapsed().as_secs_f64() - record.as_ref().map_or(0.0, |r| r.wall_s);
-    let summary = summarize(&ctx, &run, &observer.stats, &robot_model.joints, elapsed);
-    // The summary, as a last metadata record (`wbc inspect` shows it).
-    let log = observer
-        .take_log()
-        .map(|l| l.finish(&summary))
-        .transpose()?;
+    let summary = summary(elapsed);
+    let log = log.map(|l| l.finish(&summary)).transpose()?;
     Ok(Played {
         summary,
         log,
