@@ -1,17 +1,23 @@
 #!/usr/bin/env bash
-# Plays the thesis's kick (§6.1.1, Figs. 11–12) against MuJoCo by the RMC and by IK only, for
-# the thesis's timing (tasks/kick.toml) and with a 2 s shift (tasks/kick_slow_shift.toml):
-# plots and storyboards into docs/results/kick-play/, summaries into target/kick-play/*.json.
-# docs/results/kick-play.md quotes these numbers. Run from the repository root after
-# `make build`.
+# Plays the thesis's kick (§6.1.1, Figs. 11–12) against MuJoCo by the RMC and by IK only:
+# the bundled tasks/kick.toml (the CoM's shift planned by preview control) and the same with
+# a minimum-jerk CoM shift (`shift = "min_jerk"`). Plots and storyboards into
+# docs/results/kick-play/, summaries into target/kick-play/*.json. docs/results/kick-play.md
+# quotes these numbers. Run from the repository root after `make build`.
 set -euo pipefail
 W=./target/release/wbc
 OUT=target/kick-play
 FIG=docs/results/kick-play
 mkdir -p "$OUT" "$FIG"
 
-for task in kick kick_slow_shift; do
-  "$W" compile "tasks/$task.toml" -o "$OUT/$task.mcap" > /dev/null
+"$W" compile tasks/kick.toml -o "$OUT/kick.mcap" > /dev/null
+sed -e 's/^shift_s = \(.*\)/shift_s = \1\nshift = "min_jerk"/' \
+    -e 's/^name = "kick"/name = "kick_min_jerk"/' \
+    -e "s|^kind = \"kick\"|kind = \"kick\"\nmodel = \"$PWD/models/hrp4.xml\"|" \
+    tasks/kick.toml > "$OUT/kick_min_jerk.toml"
+"$W" compile "$OUT/kick_min_jerk.toml" -o "$OUT/kick_min_jerk.mcap" > /dev/null
+
+for task in kick kick_min_jerk; do
   for method in rmc ik-only; do
     name="${task}_${method}"
     "$W" play "$OUT/$task.mcap" --method "$method" --log "$OUT/$name.log.mcap" --json \

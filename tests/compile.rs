@@ -447,11 +447,25 @@ fn kick_moves_the_com_onto_the_stance_foot_and_swings_the_other() {
         assert!(r.support);
     }
     let at = |t: f64| com.iter().position(|(s, _)| *s >= t - 1e-9).unwrap();
-    // (Above the centre of the right sole's box, 0.01 m outward of the sole frame.)
-    let dy = com[at(1.0)].1.pos[1] - r0.pos[1];
+    // The ZMP reaches the centre of the right sole's box (0.01 m outward of the sole frame) by
+    // 1 s and runs at most 3 mm past it (a minimum-jerk CoM's runs 31 mm past); the CoM
+    // follows within 1 mm by 1.5 s.
+    let centre = r0.pos[1] - 0.01;
+    let zmp = &kick.zmp;
+    assert!((zmp[at(1.0)].1.planned[1] - centre).abs() < 3e-3);
+    let past = zmp
+        .iter()
+        .map(|(_, z)| centre - z.planned[1])
+        .fold(0.0, f64::max);
+    assert!(past < 3e-3, "the ZMP runs {past} m past the sole's centre");
+    for (_, c) in &com[at(1.5)..] {
+        assert!((c.pos[1] - centre).abs() < 1e-3, "CoM y {} m", c.pos[1]);
+    }
+    // It never leaves the support polygon of the two feet while the CoM shifts.
     assert!(
-        (dy + 0.01).abs() < 1e-9,
-        "CoM y {dy} m from the right sole frame"
+        zmp[..at(1.0)]
+            .iter()
+            .all(|(_, z)| z.planned[1].abs() < 0.12)
     );
     // The left foot: raised by 2 s, behind by 3 s, kicked forward by 4 s.
     let (l0, l2, l3, l4) = (

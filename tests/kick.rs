@@ -5,7 +5,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{repo, stderr, wbc};
+use common::{stderr, wbc};
 
 use wbc_compiler::format::{KickFile, KickOutcome, PlayLog};
 use wbc_player::control::Method;
@@ -16,16 +16,20 @@ fn scratch(name: &str) -> PathBuf {
     common::scratch("kick", name)
 }
 
-/// Compiles `tasks/{task}.toml` with the real `wbc compile`.
-fn compile(task: &str) -> PathBuf {
-    let out = scratch(&format!("{task}.mcap"));
+/// Compiles `tasks/kick.toml` with the real `wbc compile`, with the `edits` made to it, into
+/// a file named after `name`.
+fn compile(name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let task = scratch(&format!("{name}.toml"));
+    common::task_variant("kick", edits, &task);
+    let out = scratch(&format!("{name}.mcap"));
     let o = wbc(&[
         "compile",
-        &repo(&format!("tasks/{task}.toml")),
+        task.to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "compile {task}: {}", stderr(&o));
+    assert!(o.status.success(), "compile {name}: {}", stderr(&o));
+    let _ = std::fs::remove_file(task);
     out
 }
 
@@ -47,12 +51,12 @@ fn show(s: &PlaySummary) -> String {
     format!("{:?} {:?}", s.method, s.kick)
 }
 
-/// The kick with the CoM shifted over 2 s: neither method falls, the stance foot stays flat,
-/// and after the kick the ZMP swings less with the RMC than with IK only, in x and in y
-/// (thesis Fig. 12: 0.08 / 0.04 m against 0.15 / 0.07 m).
+/// The bundled kick (Table 4's timing): neither method falls, the stance foot stays flat, and
+/// after the kick the ZMP swings less with the RMC than with IK only, in x and in y (thesis
+/// Fig. 12: 0.08 / 0.04 m against 0.15 / 0.07 m).
 #[test]
 fn the_rmc_kick_moves_the_zmp_less_than_ik_only() {
-    let file = compile("kick_slow_shift");
+    let file = compile("kick", &[]);
     let kick = KickFile::read(&file).unwrap();
     let (rmc, log) = play(&kick, Method::Rmc, true);
     let (ik, _) = play(&kick, Method::IkOnly, false);
@@ -73,7 +77,7 @@ fn the_rmc_kick_moves_the_zmp_less_than_ik_only() {
         a[0] < 0.5 * b[0] && a[1] < b[1],
         "ZMP after the kick: RMC {a:?} m, IK only {b:?} m"
     );
-    assert_eq!(outcome(&rmc).kick_end_s, 5.0);
+    assert_eq!(outcome(&rmc).kick_end_s, 4.0);
     // The log: the left foot leaves the floor and comes back to its reference's height, the
     // ZMP beside the plan's, the base's attitude.
     let log = log.expect("logged");
@@ -91,18 +95,22 @@ fn the_rmc_kick_moves_the_zmp_less_than_ik_only() {
     let _ = std::fs::remove_file(file);
 }
 
-/// The thesis's own timing (Table 4, the CoM shifted in 1 s): neither method falls and the
-/// RMC moves the ZMP less along the kick (x). The shift ends with the stance foot on its
-/// outer edge for about a second with either method, and the sideways rocking that follows
-/// is the same for both, so y is not compared (docs/results/kick-play.md).
+/// With the CoM itself shifted by minimum jerk, its ZMP runs 3 cm past the sole's centre as it
+/// stops, and the stance foot rolls on its outer edge for most of a second with either method
+/// (docs/results/kick-play.md): that is why the shift is planned by preview control. Neither
+/// falls, and the RMC still moves the ZMP less along the kick (x).
 #[test]
-fn the_thesis_kick_plays_with_either_method() {
-    let file = compile("kick");
+fn a_minimum_jerk_shift_rolls_the_stance_foot() {
+    let file = compile(
+        "kick_min_jerk",
+        &[("shift_s = 1.0", "shift_s = 1.0\nshift = \"min_jerk\"")],
+    );
     let kick = KickFile::read(&file).unwrap();
     let (rmc, _) = play(&kick, Method::Rmc, false);
     let (ik, _) = play(&kick, Method::IkOnly, false);
     for s in [&rmc, &ik] {
         assert!(!s.fell, "{:?}: {:?}", s.method, s.fall_reason);
+        assert!(s.zmp_at_edge_s > 0.5, "{}: {} s", show(s), s.zmp_at_edge_s);
     }
     let (a, b) = (
         outcome(&rmc).kick_zmp_deflection_after_m,
@@ -118,7 +126,7 @@ fn the_thesis_kick_plays_with_either_method() {
 /// `wbc play` takes a kick plan and `--method`; the push and pull options are refused by name.
 #[test]
 fn wbc_play_plays_a_kick_and_refuses_push_options() {
-    let file = compile("kick");
+    let file = compile("cli-kick", &[]);
     let f = file.to_str().unwrap();
     let o = wbc(&["play", f, "--method", "ik-only", "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -304,7 +304,10 @@ pub fn compile_with(
         let spec = KickSpec::from_toml(&task.text, &task.origin)?;
         let (robot, note) = Robot::for_task(&spec.model, &task.dir)?;
         let desc = robot.describe(&spec.initial_key)?;
-        let traj = kick::plan(&spec, &desc);
+        let traj = kick::plan(&spec, &desc).map_err(|error| CompileError::Plan {
+            task: spec.name.clone(),
+            error,
+        })?;
         return Ok(Compiled {
             source: task.text.clone(),
             robot: desc,

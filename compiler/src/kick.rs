@@ -1,11 +1,20 @@
 //! The kicking motion of the thesis's RMC experiment (§6.1, Table 4): 0–1 s the CoM moves
 //! onto the stance foot, 1–2 s the swing foot rises, 2–3 s it moves behind, 3–4 s it kicks.
 //! References for the CoM and both feet, for the RMC benches and the player.
+//!
+//! The shift onto the stance foot is planned by preview control of the cart-table ZMP
+//! (Eqs. 59–62, without a hand force), as the pushes' CoM is: the ZMP moves onto the stance
+//! sole's centre by minimum jerk over `shift_s`, the CoM's ZMP at most 2.3 mm past it. A
+//! minimum-jerk CoM instead (`shift = "min_jerk"`) runs its ZMP 3.1 cm past the sole's centre
+//! as it stops, and in MuJoCo the stance foot then rolls on its outer edge
+//! (docs/results/kick-play.md).
 
 use nalgebra::{Vector2, Vector3};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use crate::plan::PlanError;
+use crate::preview::{CartTable, PreviewGains};
 use crate::robot::RobotDescription;
 use crate::task::{G, TaskError, check};
 pub use crate::trajectory::FootRef;
@@ -42,6 +51,19 @@ pub struct KickSpec {
     pub kick: KickMotion,
 }
 
+/// How the CoM moves onto the stance foot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shift {
+    /// The cart-table ZMP moves onto the stance sole's centre by minimum jerk over `shift_s`,
+    /// the CoM follows by preview control (it arrives a few tenths of a second later).
+    #[default]
+    Preview,
+    /// The CoM itself moves there by minimum jerk over `shift_s`; its ZMP overshoots the
+    /// sole's centre as it stops.
+    MinJerk,
+}
+
 /// The phases of the kick (Table 4), distances from the swing foot's initial position.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -50,6 +72,9 @@ pub struct KickMotion {
     pub stance_foot: Foot,
     /// CoM onto the stance foot [s], in [0.1, 10].
     pub shift_s: f64,
+    /// How: `preview` (default) or `min_jerk`.
+    #[serde(default)]
+    pub shift: Shift,
     /// Swing foot raised vertically by this much [m], in (0, 0.3].
     pub raise_m: f64,
     /// Duration [s], in [0.1, 10].
@@ -175,10 +200,50 @@ fn blend(t: f64, d: f64) -> (f64, f64, f64) {
     )
 }
 
-/// Plans the kick: the CoM moves (minimum jerk) above the stance sole's outline centre, at its
-/// initial height; the swing foot goes up, back, then forward, each leg of the path minimum
+/// The preview servo's weight on the change of jerk for the shift [s⁶/m²] (its output weight
+/// Q is 1). The plan starts at rest with its ZMP reference already moving, and the pushes'
+/// R = 1e-6 answers with a 0.5 m ZMP spike in the first 10 ms; 1e-2 swings the ZMP 6 cm
+/// towards the swing foot over 60 ms instead, and in MuJoCo kept the stance foot flat with the
+/// largest ZMP margin (2.4 cm; 1e-4: 1.8 cm, 1e-1: 1.5 cm, 1: the foot rolled).
+pub const SHIFT_PREVIEW_R: f64 = 1e-2;
+
+/// The preview horizon of the shift [s].
+const SHIFT_PREVIEW_HORIZON_S: f64 = 1.6;
+
+/// The CoM's horizontal position, velocity and acceleration over the shift from `from` to
+/// `to` (x, y) [m], one per sample of `dt` [s], `steps` samples: its ZMP moves by minimum jerk
+/// over `shift_s` [s], the CoM at height `z` [m] follows by preview control.
+fn preview_shift(
+    (from, to): (Vector2<f64>, Vector2<f64>),
+    z: f64,
+    (dt, shift_s): (f64, f64),
+    steps: usize,
+) -> Result<[Vec<Vector3<f64>>; 2], PlanError> {
+    let model = CartTable::new(dt, z, G);
+    let n = (SHIFT_PREVIEW_HORIZON_S / dt).round() as usize;
+    let gains = PreviewGains::new(&model, 1.0, SHIFT_PREVIEW_R, n, dt)?;
+    let mut out = [Vec::new(), Vec::new()];
+    for (axis, states) in out.iter_mut().enumerate() {
+        let (a, b) = (from[axis], to[axis]);
+        let zmp_ref: Vec<f64> = (0..steps + n + 1)
+            .map(|k| a + (b - a) * blend(k as f64 * dt, shift_s).0)
+            .collect();
+        crate::preview::run(
+            &model,
+            &gains,
+            Vector3::new(a, 0.0, 0.0),
+            &zmp_ref,
+            steps,
+            states,
+        );
+    }
+    Ok(out)
+}
+
+/// Plans the kick: the CoM moves above the stance sole's outline centre at its initial height
+/// (by [`Shift`]); the swing foot goes up, back, then forward, each leg of the path minimum
 /// jerk; the stance foot stays.
-pub fn plan(spec: &KickSpec, robot: &RobotDescription) -> KickTrajectory {
+pub fn plan(spec: &KickSpec, robot: &RobotDescription) -> Result<KickTrajectory, PlanError> {
     let k = &spec.kick;
     let dt = spec.dt_s;
     let (stance, swing) = match k.stance_foot {
@@ -213,12 +278,22 @@ pub fn plan(spec: &KickSpec, robot: &RobotDescription) -> KickTrajectory {
         ),
     ];
     let steps = (end / dt).round() as usize + 1;
+    let previewed = match k.shift {
+        Shift::Preview => Some(preview_shift((com0.xy(), target), com0.z, (dt, t1), steps)?),
+        Shift::MinJerk => None,
+    };
     let mut samples = Vec::with_capacity(steps);
     for n in 0..steps {
         let t = n as f64 * dt;
         let (b, db, ddb) = blend(t, t1);
         let d = Vector3::new(target.x - com0.x, target.y - com0.y, 0.0);
-        let (c, v, a) = (com0 + d * b, d * db, d * ddb);
+        let (mut c, mut v, mut a) = (com0 + d * b, d * db, d * ddb);
+        if let Some(states) = &previewed {
+            for (axis, s) in states.iter().enumerate() {
+                let x = s[n];
+                (c[axis], v[axis], a[axis]) = (x[0], x[1], x[2]);
+            }
+        }
         let mut feet = [0, 1].map(|i| FootRef {
             pos: [feet0[i].x, feet0[i].y, feet0[i].z],
             quat: [1.0, 0.0, 0.0, 0.0],
@@ -271,9 +346,9 @@ pub fn plan(spec: &KickSpec, robot: &RobotDescription) -> KickTrajectory {
     if end > t4 {
         phases.push(phase("hold", t4, end));
     }
-    KickTrajectory {
+    Ok(KickTrajectory {
         dt,
         samples,
         phases,
-    }
+    })
 }

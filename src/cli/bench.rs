@@ -378,11 +378,14 @@ Table 6, the CoM error of the thesis's method. The thesis gives no gain for Eq. 
 momentum the closed-form step 2 leaves out (the limbs' IK velocities taken as given, about
 20 % of a CoM translation) stays as an error of order v / K: up to 2.6 mm while the foot kicks.
 Feeding back against the sample the cycle ends at (with the reference's own step as
-feedforward) instead of the one it starts from changes nothing after 1 s and makes the shift
-onto the stance foot worse in y (0.5 mm): the one-sample lag is not what limits it. The gain is:
+feedforward) instead of the one it starts from changes nothing after 2 s; it halves the error in
+y while the CoM shifts onto the stance foot (0.99 → 0.41 mm at 0–1 s), where the reference
+moves fastest, and leaves x, where the kick's error is, as it was: the one-sample lag is not
+what limits it. The gain is:
 with K = 1 / dt = 200 1/s (deadbeat on the RMC's own CoM, which is kinematic, not measured,
 so nothing noisy is amplified) the errors fall tenfold, to within 2× of the thesis's in seven
-of the eight intervals and 0.26 mm at worst (y at 1–2 s: 9.8 µm against its 4.0 µm).
+of the eight intervals and 0.26 mm at worst (y at 1–2 s: 19.2 µm against its 4.0 µm, the CoM
+still settling onto the stance foot after the shift's preview control).
 `wbc play`'s controller keeps K = 20 (`ControllerOptions::com_gain`): against MuJoCo K = 200
 moved push_box_10kg's ZMP from its plan's by 12.9 mm at most instead of 13.7 mm.
 
