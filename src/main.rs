@@ -44,6 +44,9 @@ enum Command {
     /// Learn an unknown box's force, mass and friction with a slow force-feedback push
     /// (MuJoCo), and write a task file for the fast motion; exit 1 when nothing was learned.
     Probe(cli::probe::ProbeArgs),
+    /// Play plans against what differs from their prior knowledge (mass, friction, limiter…),
+    /// in parallel or in shards: a table and heat maps. `wbc sweep merge` joins shards.
+    Sweep(cli::sweep::SweepArgs),
     /// Plot CoM, ZMP, hand force and hands over time as SVG.
     Plot(cli::plot::PlotArgs),
     /// Inspect robot models.
@@ -74,6 +77,7 @@ fn main() -> ExitCode {
         Command::Check(c) => cli::check::run(c),
         Command::Model(c) => cli::model::run(c),
         Command::Sim(c) => cli::sim::run(c),
+        Command::Sweep(c) => cli::sweep::run(c),
     };
     match result {
         Ok(outcome) => outcome.into(),

@@ -8,26 +8,7 @@ mod common;
 use common::{scratch_dir, wbc};
 use serde_json::Value;
 use wbc_model::workloads::Rng;
-
-/// The ranges of the contract: mass, friction, hand height, contact, distance, move and ramp
-/// times, CoM height.
-fn task(rng: &mut Rng, i: usize) -> String {
-    format!(
-        "name = \"random_{i}\"\nkind = \"push\"\n\
-         [com]\nheight_m = {zc:.4}\n\
-         [hands]\nheight_m = {zh:.4}\ncontact_x_m = {cx:.4}\n\
-         [object]\nmass_kg = {m:.3}\nfriction = {mu:.4}\nt_max_s = {tmax:.3}\n\
-         [phases]\napproach_s = 2.0\nmove_s = {mv:.3}\ndistance_m = {d:.4}\nrelease_s = 0.4\nhold_s = 1.0\n",
-        m = rng.range(3.0, 30.0),
-        mu = rng.range(0.15, 0.6),
-        zh = rng.range(0.95, 1.30),
-        cx = rng.range(0.36, 0.44),
-        d = rng.range(0.05, 0.15),
-        mv = rng.range(1.0, 2.5),
-        tmax = rng.range(1.5, 3.0),
-        zc = rng.range(0.72, 0.78),
-    )
-}
+use wbc_player::sweep::random_push_task;
 
 fn mass_of(toml: &str) -> f64 {
     toml.lines()
@@ -42,7 +23,7 @@ fn accepted_random_plans_play_without_falling() {
     let mut rng = Rng(0xC0_47_2A_C7);
     let (mut accepted, mut played) = (0, 0);
     for i in 0..24 {
-        let toml = task(&mut rng, i);
+        let toml = random_push_task(&mut rng, i);
         let path = d.join(format!("random_{i}.toml"));
         std::fs::write(&path, &toml).unwrap();
         let plan = d.join(format!("random_{i}.mcap"));

@@ -347,10 +347,7 @@ pub(crate) fn check(
 }
 
 /// Deserialises TOML, with the line and column of any error.
-pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
-    text: &str,
-    path: &str,
-) -> Result<T, TaskError> {
+pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, path: &str) -> Result<T, TaskError> {
     toml::from_str(text).map_err(|e| {
         let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
         TaskError::Syntax {

@@ -9,6 +9,8 @@
 //! - [`sim`] (feature `mujoco`, on by default): the MuJoCo adapter. It is the only module that
 //!   touches mujoco-rs; everything else in this crate is pure Rust so that it can run on a
 //!   real robot.
+//! - [`sweep`] (feature `mujoco`): `wbc sweep`, plans played against what differs from their
+//!   prior knowledge, in parallel and in shards.
 
 pub mod bench;
 pub mod contract;
@@ -19,3 +21,5 @@ pub mod rmc;
 pub mod runtime;
 #[cfg(feature = "mujoco")]
 pub mod sim;
+#[cfg(feature = "mujoco")]
+pub mod sweep;

@@ -23,6 +23,8 @@ pub mod plot;
 pub mod probe;
 pub mod render;
 pub mod sim;
+pub mod sweep;
+pub mod sweep_map;
 
 use std::process::ExitCode;
 

@@ -1,0 +1,174 @@
+//! `wbc sweep` against the real MuJoCo: a small map, the same table serial, parallel and in
+//! shards; bad specs refused before anything is written.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{repo, scratch_dir, stderr, wbc};
+use serde_json::Value;
+
+/// A sweep of push_box_10kg against its own box and a fixed one, written beside `dir`.
+fn small_spec(dir: &Path) -> PathBuf {
+    let spec = dir.join("small.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"small\"\ntasks = [{:?}]\n[axes]\nmass_ratio = [1.0, \"inf\"]\n\
+             [[mark]]\nlabel = \"as planned\"\naxes = {{ mass_ratio = [1.0] }}\n",
+            repo("tasks/push_box_10kg.toml")
+        ),
+    )
+    .unwrap();
+    spec
+}
+
+fn sweep(args: &[&str]) -> Value {
+    let mut all = vec!["sweep"];
+    all.extend(args);
+    all.push("--json");
+    let o = wbc(&all);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn one_table_serial_parallel_and_sharded() {
+    let d = scratch_dir("sweep", "small");
+    let spec = small_spec(&d);
+    let s = spec.to_str().unwrap();
+    let (serial, parallel, parts) = (d.join("serial"), d.join("parallel"), d.join("parts"));
+    let summary = sweep(&[s, "-o", serial.to_str().unwrap(), "--jobs", "1"]);
+    assert_eq!(summary["cells"], 2);
+    sweep(&[s, "-o", parallel.to_str().unwrap(), "--jobs", "2"]);
+    for k in ["1/2", "2/2"] {
+        let part = sweep(&[s, "-o", parts.to_str().unwrap(), "--shard", k]);
+        assert_eq!(part["ran"], 1);
+    }
+    let merged = d.join("merged");
+    let o = wbc(&[
+        "sweep",
+        "merge",
+        merged.to_str().unwrap(),
+        parts.join("shard-2-of-2.json").to_str().unwrap(),
+        parts.join("shard-1-of-2.json").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "results.json",
+        "results.csv",
+        "outcome.svg",
+        "zmp_margin.svg",
+    ] {
+        let want = read(&serial.join(f));
+        assert_eq!(
+            read(&parallel.join(f)),
+            want,
+            "{f}: --jobs 2 against --jobs 1"
+        );
+        assert_eq!(
+            read(&merged.join(f)),
+            want,
+            "{f}: merged shards against one run"
+        );
+    }
+    // The rows: push_box_10kg plays against its own box without falling and moves it; the
+    // fixed box does not move.
+    let r: Value = serde_json::from_str(&read(&serial.join("results.json"))).unwrap();
+    let rows = r["rows"].as_array().unwrap();
+    assert_eq!(rows[0]["object_mass_kg"], 10.0);
+    assert_eq!(rows[0]["fell"], false);
+    assert_eq!(rows[0]["accepted"], true);
+    assert!(
+        rows[0]["distance_ratio"].as_f64().unwrap() > 0.9,
+        "{}",
+        rows[0]
+    );
+    assert!(rows[1]["object_mass_kg"].is_null(), "fixed: {}", rows[1]);
+    assert!(rows[1]["object_displacement_m"].as_f64().unwrap() < 0.005);
+    assert_eq!(r["map"]["marks"][0][1], serde_json::json!([0]));
+    let csv = read(&serial.join("results.csv"));
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.starts_with("index,task,plan,"));
+    assert!(serial.join("plans/plan-0000.mcap").exists());
+    // A merge with a shard missing, or given twice, is refused.
+    let one = parts.join("shard-1-of-2.json");
+    let o = wbc(&[
+        "sweep",
+        "merge",
+        d.join("m2").to_str().unwrap(),
+        one.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("shard 2/2 is missing"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn bad_sweeps_are_refused_and_write_nothing() {
+    let d = scratch_dir("sweep", "bad");
+    let task = repo("tasks/push_box_10kg.toml");
+    for (body, expect) in [
+        (
+            format!("name = \"x\"\ntasks = [{task:?}]\n[axes]\nmass = [1.0]\n"),
+            "unknown field `mass`",
+        ),
+        (
+            format!("name = \"x\"\ntasks = [{task:?}]\n[axes]\nmass_ratio = []\n"),
+            "axes.mass_ratio = []",
+        ),
+        (
+            format!(
+                "name = \"x\"\ntasks = [{task:?}]\n[axes]\nfriction = {{ from = 0.1, to = 0.5, steps = 0 }}\n"
+            ),
+            "axes.friction = steps = 0",
+        ),
+        (
+            format!("name = \"x\"\ntasks = [{task:?}]\n[axes]\nmass_ratio = [-1]\n"),
+            "(0, 100]",
+        ),
+        (
+            "name = \"x\"\ntasks = [\"nowhere.toml\"]\n".to_string(),
+            "cannot read",
+        ),
+        ("name = \"x\"\n".to_string(), "at least one task file"),
+        (
+            format!("name = \"x\"\ntasks = [{task:?}]\n[map]\nx = \"colour\"\n"),
+            "map.x",
+        ),
+    ] {
+        let spec = d.join("bad.toml");
+        std::fs::write(&spec, &body).unwrap();
+        let out = d.join("out");
+        let o = wbc(&["sweep", spec.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{body}");
+        assert!(
+            stderr(&o).contains(expect),
+            "{body}: wanted '{expect}' in {}",
+            stderr(&o)
+        );
+        assert!(!out.exists(), "{body}: the output folder was made");
+    }
+    let spec = small_spec(&d);
+    let out = d.join("out");
+    let o = wbc(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--shard",
+        "3/2",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--shard 3/2"), "{}", stderr(&o));
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
