@@ -168,6 +168,30 @@ fn bench_ik_json_reports_the_documented_fields() {
     assert_eq!(v["analytic_failures"], 0);
 }
 
+/// `wbc bench play` puts the play beside MuJoCo alone on the same scene, and says where a
+/// cycle's time went (the numbers are the machine's; only their presence is checked).
+#[test]
+fn bench_play_json_reports_mujoco_alone_and_the_cycle() {
+    let o = wbc(&["bench", "play", "--runs", "1", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "realtime_factor_median",
+        "mujoco_realtime_factor_median",
+        "plant_realtime_factor_median",
+        "ratio_to_mujoco",
+    ] {
+        assert!(v[k].as_f64().is_some_and(|x| x > 0.0), "{k}: {v}");
+    }
+    for k in ["sense", "control", "command", "physics", "observe"] {
+        assert!(
+            v["cycle_us"][k].as_f64().is_some_and(|x| x >= 0.0),
+            "cycle_us.{k}: {v}"
+        );
+    }
+    assert_eq!(v["fell"], false);
+}
+
 #[test]
 fn bench_ik_rejects_zero_targets() {
     let o = wbc(&["bench", "ik", "--targets", "0"]);

@@ -140,6 +140,17 @@ struct PlayBench {
     controller_us_p50: f64,
     controller_us_p99: f64,
     controller_us_max: f64,
+    /// Median realtime factor of MuJoCo alone on the same scene for the same time (the
+    /// servo targets held at the key frame, bare `mj_step`), run alternately with the plays.
+    mujoco_realtime_factor_median: f64,
+    /// The same through the plant's step (servo ramp, wrist sensors' mean, gyro).
+    plant_realtime_factor_median: f64,
+    /// The play's over MuJoCo's alone (1: the loop costs nothing).
+    ratio_to_mujoco: f64,
+    /// Medians over the runs of where a play's cycle went [µs per cycle]: reading sensors and
+    /// references, the controller, clamping/sending/fall test/guard, the physics, the
+    /// observers (statistics, progress).
+    cycle_us: BTreeMap<&'static str, f64>,
     /// Whether any run fell (it should not).
     fell: bool,
 }
@@ -153,15 +164,36 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
     let bytes = wbc_compiler::bundled::push_box_10kg(0.005).to_bytes()?;
     let path = std::env::temp_dir().join(format!("wbc-bench-play-{}.mcap", std::process::id()));
     wbc_compiler::format::write_atomic(&path, &bytes)?;
-    let mut out = Vec::new();
+    let (mut out, mut bare, mut plant) = (Vec::new(), Vec::new(), Vec::new());
+    let mut parts: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
+    // Alternately, so that the machine's drift falls on all three alike.
     for _ in 0..runs {
         let r = (|| -> Result<_> {
+            let rtf = |(sim, wall): (f64, f64)| sim / wall.max(1e-9);
+            let stream = wbc_compiler::stream::ReferenceStream::open(&path)?;
+            let b = rtf(wbc_player::sim::bare::step_scene(&stream, false)?);
+            let p = rtf(wbc_player::sim::bare::step_scene(&stream, true)?);
             let mut stream = wbc_compiler::stream::ReferenceStream::open(&path)?;
             let cfg = wbc_player::sim::play::PlayConfig::default();
-            Ok(wbc_player::sim::play::play(&mut stream, &cfg, &mut |_, _| {})?.summary)
+            let played = wbc_player::sim::play::play(&mut stream, &cfg, &mut |_, _| {})?;
+            Ok((played.summary, played.times, b, p))
         })();
         match r {
-            Ok(s) => out.push(s),
+            Ok((s, t, b, p)) => {
+                let per = |x: f64| x * 1e6 / s.cycles.max(1) as f64;
+                for (k, v) in [
+                    ("sense", t.sense_s),
+                    ("control", t.control_s),
+                    ("command", t.command_s),
+                    ("physics", t.physics_s),
+                    ("observe", t.observe_s),
+                ] {
+                    parts.entry(k).or_default().push(per(v));
+                }
+                out.push(s);
+                bare.push(b);
+                plant.push(p);
+            }
             Err(e) => {
                 let _ = std::fs::remove_file(&path);
                 return Err(e);
@@ -169,6 +201,7 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
         }
     }
     let _ = std::fs::remove_file(&path);
+    let (bare, plant) = (median(bare), median(plant));
     let col = |f: fn(&wbc_player::sim::play::PlaySummary) -> f64| out.iter().map(f).collect();
     Ok(PlayBench {
         runs,
@@ -181,6 +214,10 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
         controller_us_p50: median(col(|s| s.controller_us_p50)),
         controller_us_p99: median(col(|s| s.controller_us_p99)),
         controller_us_max: median(col(|s| s.controller_us_max)),
+        mujoco_realtime_factor_median: bare,
+        plant_realtime_factor_median: plant,
+        ratio_to_mujoco: median(col(|s| s.realtime_factor)) / bare.max(1e-9),
+        cycle_us: parts.into_iter().map(|(k, v)| (k, median(v))).collect(),
         fell: out.iter().any(|s| s.fell),
     })
 }
@@ -761,6 +798,23 @@ fn play_text(r: &PlayBench) -> String {
         "  realtime factor      {:.1}× (slowest run {:.1}×)",
         r.realtime_factor_median,
         r.realtime_factor_min
+    );
+    w!(
+        o,
+        "  MuJoCo alone         {:.1}× (the same scene and time, targets held; through the plant's step {:.1}×)",
+        r.mujoco_realtime_factor_median,
+        r.plant_realtime_factor_median
+    );
+    w!(o, "  play / MuJoCo alone  {:.2}", r.ratio_to_mujoco);
+    let part = |k: &str| r.cycle_us.get(k).copied().unwrap_or(0.0);
+    w!(
+        o,
+        "  per cycle            physics {:.1} µs, controller {:.1} µs, sensors and references {:.1} µs, commands, fall test and guard {:.1} µs, statistics {:.1} µs",
+        part("physics"),
+        part("control"),
+        part("sense"),
+        part("command"),
+        part("observe")
     );
     w!(
         o,

@@ -148,6 +148,23 @@ pub struct RunStats {
     pub controller_us: Vec<f64>,
     /// The hands' compliance along x used for the force lead (right, left) [m/N].
     pub hand_compliance: [f64; 2],
+    /// Where the loop's wall-clock time went.
+    pub times: LoopTimes,
+}
+
+/// Where a run's wall-clock time went [s], for `wbc bench play`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LoopTimes {
+    /// Reading the sensors and the references, before the controller.
+    pub sense_s: f64,
+    /// The controller's cycles.
+    pub control_s: f64,
+    /// Clamping and sending the targets, the fall test and the guard.
+    pub command_s: f64,
+    /// The plant's steps (the physics).
+    pub physics_s: f64,
+    /// The observers (statistics, the log, progress).
+    pub observe_s: f64,
 }
 
 /// Runs `controller` on `plant` with `references` until they end (or the robot falls, with
@@ -175,6 +192,13 @@ pub fn run(
     let mass = controller.model().mass;
     let min_support = balance::MIN_SUPPORT_SHARE * mass * wbc_model::G;
     let mut polygon = ConvexPolygon::default();
+    let mut clock = Instant::now();
+    // The time since the last lap, added to `slot`.
+    let mut lap = |slot: &mut f64| {
+        let now = Instant::now();
+        *slot += (now - clock).as_secs_f64();
+        clock = now;
+    };
     loop {
         plant.encoders(&mut encoders);
         // The IMU's attitude for the leg odometry (Eq. 70's x_hand, the probe's measurements).
@@ -186,11 +210,13 @@ pub fn run(
         let Some(next) = next else {
             break;
         };
-        let t0 = Instant::now();
         let f = plant.wrist_forces_mean();
         controller.set_wrist_forces([f[0].x, f[1].x]);
+        lap(&mut stats.times.sense_s);
+        let t0 = Instant::now();
         let report = controller.step(&now, &next, &encoders, dt)?;
         let controller_us = t0.elapsed().as_secs_f64() * 1e6;
+        lap(&mut stats.times.control_s);
         stats.controller_us.push(controller_us);
         stats.joint_limit_clamps += clamp::clamp_targets(
             &controller.model().joints,
@@ -209,7 +235,9 @@ pub fn run(
             stats.hand_compliance = plant.hand_compliance_x();
             controller.set_hand_compliance(stats.hand_compliance);
         }
+        lap(&mut stats.times.command_s);
         plant.step()?;
+        lap(&mut stats.times.physics_s);
         stats.cycles += 1;
         if stats.fall.is_none()
             && let Some(truth) = plant.truth()
@@ -252,7 +280,9 @@ pub fn run(
         if recovery.is_none() {
             references.after_cycle(plant, &cycle);
         }
+        lap(&mut stats.times.command_s);
         observer.cycle(plant, &cycle, stats.fall.as_ref())?;
+        lap(&mut stats.times.observe_s);
         if opts.stop_on_fall && stats.fall.is_some() {
             break;
         }

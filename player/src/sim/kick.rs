@@ -124,7 +124,7 @@ pub fn play_kick(
         &RunOptions::default(),
     )?;
     let log = observer.take_log();
-    finish(&mut plant, wall, log, |wall_s| {
+    finish(&mut plant, wall, (log, run.times), |wall_s| {
         let stats = &observer.stats;
         PlaySummary {
             kick: Some(stats.outcome(kick_end_s)),

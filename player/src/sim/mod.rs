@@ -11,9 +11,11 @@
 //! - [`kick`]: `wbc play` of a kick on the floor scene, by RMC or IK only.
 //! - [`probe`]: `wbc probe` against a scene (the probe's model changes, then the loop).
 //! - [`imu`]: the base attitude from the gyro.
+//! - [`bare`]: MuJoCo alone on a play's scene, the baseline of `wbc bench play`.
 //! - [`render`], [`record`]: pictures of runs.
 //! - [`stand`]: HRP-4 holding a key-frame posture (`wbc sim stand`).
 
+pub mod bare;
 pub mod imu;
 pub mod info;
 pub mod kick;

@@ -142,6 +142,15 @@ impl MujocoPlant {
         Ok(())
     }
 
+    /// One control period of MuJoCo alone: its physics steps with the servo targets as they
+    /// are, nothing read or computed around them (the baseline of `wbc bench play`).
+    pub fn step_physics_only(&mut self) {
+        for _ in 0..self.substeps {
+            self.data.step();
+        }
+        self.cycles += 1;
+    }
+
     /// Ends the recording, if any: writes its outputs.
     pub fn finish_recording(&mut self) -> Result<Option<RecordReport>, RenderError> {
         self.recorder.take().map(Recorder::finish).transpose()

@@ -58,6 +58,8 @@ pub struct Played {
     pub record: Option<super::record::RecordReport>,
     /// The log.
     pub log: Option<Vec<u8>>,
+    /// Where the loop's wall-clock time went.
+    pub times: crate::runtime::LoopTimes,
 }
 
 /// Why `play` stopped.
@@ -206,7 +208,7 @@ pub fn play(
         )?
     };
     let log = observer.take_log();
-    finish(&mut plant, wall, log, |wall_s| {
+    finish(&mut plant, wall, (log, run.times), |wall_s| {
         summarize(&ctx, &run, &observer.stats, &robot_model.joints, wall_s)
     })
 }
@@ -217,7 +219,7 @@ pub fn play(
 pub(super) fn finish(
     plant: &mut MujocoPlant,
     wall: Instant,
-    log: Option<PlayLogger>,
+    (log, times): (Option<PlayLogger>, crate::runtime::LoopTimes),
     summary: impl FnOnce(f64) -> PlaySummary,
 ) -> Result<Played, PlayError> {
     let record = plant.finish_recording()?;
@@ -228,6 +230,7 @@ pub(super) fn finish(
         summary,
         log,
         record,
+        times,
     })
 }
 

@@ -1,0 +1,39 @@
+//! MuJoCo alone, as the baseline of `wbc bench play`: a plan's scene, set up as `wbc play`
+//! sets it up (the box where the task plans it, HRP-4 at its key frame), stepped for the plan's
+//! duration with the servo targets held at the key frame. What the play costs on top of this
+//! is the loop's: sensors, controller, statistics.
+
+use std::time::Instant;
+
+use wbc_compiler::stream::ReferenceStream;
+use wbc_model::RobotModel;
+
+use super::plant::MujocoPlant;
+use super::play::PlayError;
+use super::scene::{Scene, prepare};
+use crate::plant::Plant;
+
+/// How fast the scene of the plan in `stream` steps on its own: (simulated, wall-clock) time
+/// [s], the plan's duration at its control period. `plant_calls`: step through
+/// [`Plant::step`] (with the plant's own per-step work: the servo ramp, the wrist sensors'
+/// mean, the gyro) instead of MuJoCo's bare `mj_step`.
+pub fn step_scene(stream: &ReferenceStream, plant_calls: bool) -> Result<(f64, f64), PlayError> {
+    let spec = stream
+        .plan()
+        .spec()
+        .map_err(|e| PlayError::Incompatible(e.to_string()))?
+        .clone();
+    let setup = prepare(&spec, Scene::for_task(&spec), None, None)?;
+    let robot = RobotModel::hrp4();
+    let mut plant = MujocoPlant::new(setup, &robot, &spec.initial_key, stream.dt())?;
+    let cycles = (stream.duration() / stream.dt()).round() as u64;
+    let t0 = Instant::now();
+    for _ in 0..cycles {
+        if plant_calls {
+            plant.step().map_err(crate::runtime::RunError::from)?;
+        } else {
+            plant.step_physics_only();
+        }
+    }
+    Ok((cycles as f64 * stream.dt(), t0.elapsed().as_secs_f64()))
+}
