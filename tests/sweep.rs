@@ -172,3 +172,17 @@ fn bad_sweeps_are_refused_and_write_nothing() {
     assert!(!out.exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `wbc bench sweep` times one sweep on one thread and on every core and checks that the
+/// tables agree (the speed-up itself is the machine's; only its presence is checked).
+#[test]
+fn bench_sweep_reports_the_speed_up_and_identical_tables() {
+    let o = wbc(&["bench", "sweep", "--runs", "1", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["identical"], true, "{v}");
+    assert_eq!(v["plays"], 16);
+    for k in ["serial_s_median", "parallel_s_median", "speedup"] {
+        assert!(v[k].as_f64().is_some_and(|x| x > 0.0), "{k}: {v}");
+    }
+}

@@ -50,6 +50,17 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// `wbc sweep` of push_box_10kg against eight box masses with the limiter on and off (16
+    /// plays) on one thread and on every core, alternately: median wall-clock times and their
+    /// ratio, and whether the tables were identical.
+    Sweep {
+        /// Runs of each, in [1, 100]; the medians are reported.
+        #[arg(long, default_value_t = 3, value_parser = args::count("--runs", 1usize, 100))]
+        runs: usize,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Closed-form arm and leg IK, whole-body FK + momentum matrices, and the iterative IK
     /// baseline at 10/50/100 iterations (HRP-4's right limbs; medians per call).
     Ik {
@@ -220,6 +231,78 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
         cycle_us: parts.into_iter().map(|(k, v)| (k, median(v))).collect(),
         fell: out.iter().any(|s| s.fell),
     })
+}
+
+/// `wbc bench sweep` results.
+#[derive(Debug, Serialize)]
+struct SweepBench {
+    runs: usize,
+    /// Plays per sweep.
+    plays: usize,
+    /// Threads of the parallel runs (the machine's cores).
+    jobs: usize,
+    /// Median wall-clock time of a sweep on one thread [s].
+    serial_s_median: f64,
+    /// On `jobs` threads [s].
+    parallel_s_median: f64,
+    /// The one over the other.
+    speedup: f64,
+    /// Whether every run's table was the same.
+    identical: bool,
+}
+
+fn sweep_bench(runs: usize) -> Result<SweepBench> {
+    use wbc_player::sweep::{self, SweepOptions, SweepSpec};
+    let dir = std::env::temp_dir().join(format!("wbc-bench-sweep-{}", std::process::id()));
+    let spec = SweepSpec::from_text(
+        "name = \"bench\"\ntasks = [\"push_box_10kg.toml\"]\n[axes]\n\
+         mass_ratio = [0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, \"inf\"]\nspeed_limit = [true, false]\n",
+        "bench sweep",
+        &write_bundled_task(&dir)?,
+    )?;
+    let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let (mut serial, mut parallel, mut tables) = (Vec::new(), Vec::new(), Vec::new());
+    let result = (|| -> Result<()> {
+        for _ in 0..runs {
+            for (j, times) in [(1, &mut serial), (jobs, &mut parallel)] {
+                let t0 = std::time::Instant::now();
+                let r = sweep::run(
+                    &spec,
+                    &dir,
+                    SweepOptions {
+                        jobs: j,
+                        shard: None,
+                    },
+                    &|_, _| {},
+                )?;
+                times.push(t0.elapsed().as_secs_f64());
+                tables.push(r.to_json()?);
+            }
+        }
+        Ok(())
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    result?;
+    let (serial_s, parallel_s) = (median(serial), median(parallel));
+    Ok(SweepBench {
+        runs,
+        plays: 16,
+        jobs,
+        serial_s_median: serial_s,
+        parallel_s_median: parallel_s,
+        speedup: serial_s / parallel_s.max(1e-9),
+        identical: tables.windows(2).all(|w| w[0] == w[1]),
+    })
+}
+
+/// Writes the bundled push_box_10kg task into `dir`; the folder.
+fn write_bundled_task(dir: &std::path::Path) -> Result<std::path::PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    std::fs::write(
+        dir.join("push_box_10kg.toml"),
+        wbc_compiler::bundled::PUSH_BOX_10KG,
+    )?;
+    Ok(dir.to_path_buf())
 }
 
 fn compile_bench(rounds: usize) -> CompileBench {
@@ -658,6 +741,43 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
                 emit(&compile_text(&r))?
             }
             Ok(Outcome::Success)
+        }
+        BenchCommand::Sweep { runs, json } => {
+            let r = sweep_bench(runs)?;
+            if json {
+                emit_json(&r)?
+            } else {
+                let mut o = String::new();
+                w!(
+                    o,
+                    "wbc sweep of push_box_10kg, {} plays, medians of {} runs each",
+                    r.plays,
+                    r.runs
+                );
+                w!(o, "  1 thread            {:.2} s", r.serial_s_median);
+                w!(
+                    o,
+                    "  {} threads           {:.2} s",
+                    r.jobs,
+                    r.parallel_s_median
+                );
+                w!(o, "  speed-up            {:.2}×", r.speedup);
+                w!(
+                    o,
+                    "  tables              {}",
+                    if r.identical {
+                        "identical"
+                    } else {
+                        "DIFFERENT"
+                    }
+                );
+                emit(&o)?
+            }
+            Ok(if r.identical {
+                Outcome::Success
+            } else {
+                Outcome::CheckFailed
+            })
         }
         BenchCommand::Play { runs, json } => {
             let r = play_bench(runs)?;

@@ -84,14 +84,14 @@ fn with_value(text: &str, table: &str, key: &str, value: f64) -> Result<String, 
 pub fn enumerate(spec: &SweepSpec) -> Result<(Vec<PlanVariant>, Vec<Cell>), SweepError> {
     let tasks: Vec<(String, String, PathBuf)> = match &spec.tasks {
         Tasks::Files(f) => f.clone(),
-        Tasks::Random(r) => {
+        Tasks::Random(r, dir) => {
             let mut rng = Rng(r.seed);
             (0..r.count)
                 .map(|i| {
                     (
                         format!("random_{i}"),
                         random_push_task(&mut rng, i),
-                        PathBuf::from("."),
+                        dir.clone(),
                     )
                 })
                 .collect()

@@ -189,8 +189,9 @@ impl Axis {
 pub enum Tasks {
     /// Task files: (name, TOML text, the folder its model path is relative to).
     Files(Vec<(String, String, PathBuf)>),
-    /// Seeded random push tasks.
-    Random(RandomSpec),
+    /// Seeded random push tasks, their `model` path relative to the spec's folder (as a task
+    /// file's is to its own).
+    Random(RandomSpec, PathBuf),
 }
 
 /// A validated sweep.
@@ -253,14 +254,14 @@ impl SweepSpec {
                         "[1, 10000]",
                     ));
                 }
-                Tasks::Random(r.clone())
+                Tasks::Random(r.clone(), dir.to_path_buf())
             }
             (None, false) => Tasks::Files(read_tasks(&file.tasks, dir)?),
         };
         let axes = resolve_axes(&file.axes, "axes")?;
         let n_tasks = match &tasks {
             Tasks::Files(f) => f.len(),
-            Tasks::Random(r) => r.count,
+            Tasks::Random(r, _) => r.count,
         };
         let cells = axes.iter().map(Axis::len).product::<usize>() * n_tasks;
         if cells > MAX_CELLS {
