@@ -180,6 +180,8 @@ fn bench_play_json_reports_mujoco_alone_and_the_cycle() {
         "mujoco_realtime_factor_median",
         "plant_realtime_factor_median",
         "ratio_to_mujoco",
+        "replay_realtime_factor_median",
+        "ratio_to_replay",
     ] {
         assert!(v[k].as_f64().is_some_and(|x| x > 0.0), "{k}: {v}");
     }

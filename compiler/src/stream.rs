@@ -8,7 +8,7 @@
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::{Read, Seek, SeekFrom};
+use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
 use mcap::records::Record;
@@ -122,7 +122,9 @@ fn sample_channels() -> impl Iterator<Item = PlanChannel> {
 /// The file, record by record.
 struct Records {
     path: String,
-    file: File,
+    /// Read 64 KiB at a time: a sample's dozen small records would be a dozen system calls
+    /// each period otherwise (12 per 5 ms cycle, measured with strace).
+    file: BufReader<File>,
     reader: LinearReader,
 }
 
@@ -229,7 +231,7 @@ impl ReferenceStream {
         file.seek(SeekFrom::Start(0)).map_err(io)?;
         let mut records = Records {
             path: shown,
-            file,
+            file: BufReader::with_capacity(1 << 16, file),
             // No record is longer than the file: a corrupt length must not be allocated.
             reader: LinearReader::new_with_options(
                 LinearReaderOptions::default()

@@ -156,6 +156,11 @@ struct PlayBench {
     mujoco_realtime_factor_median: f64,
     /// The same through the plant's step (servo ramp, wrist sensors' mean, gyro).
     plant_realtime_factor_median: f64,
+    /// MuJoCo replaying the play's own servo targets through the plant: the same run and the
+    /// same contacts (the hands on the box), nothing else computed.
+    replay_realtime_factor_median: f64,
+    /// The play's over the replay's (what the loop costs on top of the same physics).
+    ratio_to_replay: f64,
     /// The play's over MuJoCo's alone (1: the loop costs nothing).
     ratio_to_mujoco: f64,
     /// Medians over the runs of where a play's cycle went [µs per cycle]: reading sensors and
@@ -175,7 +180,8 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
     let bytes = wbc_compiler::bundled::push_box_10kg(0.005).to_bytes()?;
     let path = std::env::temp_dir().join(format!("wbc-bench-play-{}.mcap", std::process::id()));
     wbc_compiler::format::write_atomic(&path, &bytes)?;
-    let (mut out, mut bare, mut plant) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut out, mut bare, mut plant, mut replay) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut parts: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
     // Alternately, so that the machine's drift falls on all three alike.
     for _ in 0..runs {
@@ -187,10 +193,23 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
             let mut stream = wbc_compiler::stream::ReferenceStream::open(&path)?;
             let cfg = wbc_player::sim::play::PlayConfig::default();
             let played = wbc_player::sim::play::play(&mut stream, &cfg, &mut |_, _| {})?;
-            Ok((played.summary, played.times, b, p))
+            // The same play logged, for its targets, then replayed.
+            let mut stream = wbc_compiler::stream::ReferenceStream::open(&path)?;
+            let logged = wbc_player::sim::play::PlayConfig {
+                log: true,
+                ..wbc_player::sim::play::PlayConfig::default()
+            };
+            let bytes = wbc_player::sim::play::play(&mut stream, &logged, &mut |_, _| {})?
+                .log
+                .unwrap_or_default();
+            let log = wbc_compiler::format::PlayLog::from_bytes(&bytes, "bench log")?;
+            let targets: Vec<Vec<f64>> = log.joints.into_iter().map(|(_, j)| j.target).collect();
+            let rp = rtf(wbc_player::sim::bare::replay(&stream, &targets)?);
+            Ok((played.summary, played.times, b, p, rp))
         })();
         match r {
-            Ok((s, t, b, p)) => {
+            Ok((s, t, b, p, rp)) => {
+                replay.push(rp);
                 let per = |x: f64| x * 1e6 / s.cycles.max(1) as f64;
                 for (k, v) in [
                     ("sense", t.sense_s),
@@ -212,7 +231,7 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
         }
     }
     let _ = std::fs::remove_file(&path);
-    let (bare, plant) = (median(bare), median(plant));
+    let (bare, plant, replay) = (median(bare), median(plant), median(replay));
     let col = |f: fn(&wbc_player::sim::play::PlaySummary) -> f64| out.iter().map(f).collect();
     Ok(PlayBench {
         runs,
@@ -228,6 +247,8 @@ fn play_bench(runs: usize) -> Result<PlayBench> {
         mujoco_realtime_factor_median: bare,
         plant_realtime_factor_median: plant,
         ratio_to_mujoco: median(col(|s| s.realtime_factor)) / bare.max(1e-9),
+        replay_realtime_factor_median: replay,
+        ratio_to_replay: median(col(|s| s.realtime_factor)) / replay.max(1e-9),
         cycle_us: parts.into_iter().map(|(k, v)| (k, median(v))).collect(),
         fell: out.iter().any(|s| s.fell),
     })
@@ -926,6 +947,12 @@ fn play_text(r: &PlayBench) -> String {
         r.plant_realtime_factor_median
     );
     w!(o, "  play / MuJoCo alone  {:.2}", r.ratio_to_mujoco);
+    w!(
+        o,
+        "  MuJoCo replaying     {:.1}× (the play's own targets: the same run and contacts); play / replay {:.2}",
+        r.replay_realtime_factor_median,
+        r.ratio_to_replay
+    );
     let part = |k: &str| r.cycle_us.get(k).copied().unwrap_or(0.0);
     w!(
         o,

@@ -37,3 +37,30 @@ pub fn step_scene(stream: &ReferenceStream, plant_calls: bool) -> Result<(f64, f
     }
     Ok((cycles as f64 * stream.dt(), t0.elapsed().as_secs_f64()))
 }
+
+/// How fast MuJoCo replays a play of the plan in `stream`: the servo targets `targets` it
+/// sent, one per control period, sent again through the plant with nothing else computed
+/// (the same run and the same contacts, the controller and the statistics left out):
+/// (simulated, wall-clock) time [s]. The box meets the play's mass and friction by default.
+pub fn replay(stream: &ReferenceStream, targets: &[Vec<f64>]) -> Result<(f64, f64), PlayError> {
+    let spec = stream
+        .plan()
+        .spec()
+        .map_err(|e| PlayError::Incompatible(e.to_string()))?
+        .clone();
+    let setup = prepare(&spec, Scene::for_task(&spec), None, None)?;
+    let robot = RobotModel::hrp4();
+    let mut plant = MujocoPlant::new(setup, &robot, &spec.initial_key, stream.dt())?;
+    let t0 = Instant::now();
+    for q in targets {
+        plant.send(&crate::plant::Command {
+            q,
+            grasp: [false; 2],
+        });
+        plant.step().map_err(crate::runtime::RunError::from)?;
+    }
+    Ok((
+        targets.len() as f64 * stream.dt(),
+        t0.elapsed().as_secs_f64(),
+    ))
+}
