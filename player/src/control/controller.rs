@@ -184,6 +184,9 @@ pub struct Controller {
     arm_out_of_reach: [bool; 2],
     /// The last cycle's joint angles (the IK-only step's buffer).
     q0: Vec<f64>,
+    /// Whether the RMC workspace's kinematics are those of the reference configuration (the
+    /// analytic step ends with them): the next cycle then need not compute them again.
+    work_kin_current: bool,
 }
 
 /// The force lead's correction gain [m/(N s)] (`ControllerOptions::force_gain`): on
@@ -312,6 +315,7 @@ impl Controller {
             wrist_force: [0.0; 2],
             lead_correction: [0.0; 2],
             arm_out_of_reach: [false; 2],
+            work_kin_current: false,
             model,
         })
     }
@@ -399,8 +403,13 @@ impl Controller {
         let m = self.measure(encoders);
         report.hand_measured = m.hands;
         report.com_measured = m.com;
-        forward_kinematics(&self.model, &self.state, &mut self.kin);
-        let com = self.kin.com();
+        // The reference configuration's CoM: the last analytic step's kinematics are of it.
+        let com = if self.work_kin_current {
+            self.work.kinematics().com()
+        } else {
+            forward_kinematics(&self.model, &self.state, &mut self.kin);
+            self.kin.com()
+        };
         report.com = com;
 
         // Hands: compiled poses, except the push axis of a hand working on the object.
@@ -524,7 +533,8 @@ impl Controller {
             limb_velocity: None,
         };
         let (model, rmc, state) = (&self.model, &self.rmc, &mut self.state);
-        match self.opts.method {
+        self.work_kin_current = false;
+        let report = match self.opts.method {
             Method::Rmc => analytic::step(
                 model,
                 rmc,
@@ -543,6 +553,8 @@ impl Controller {
                 ik_only::step(model, rmc, &mut self.q0, state, &base, dt)
             }
         }
-        .map_err(|source| ControlError::Rmc { t_s: now.t, source })
+        .map_err(|source| ControlError::Rmc { t_s: now.t, source })?;
+        self.work_kin_current = self.opts.method == Method::Rmc;
+        Ok(report)
     }
 }
