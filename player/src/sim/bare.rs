@@ -18,14 +18,7 @@ use crate::plant::Plant;
 /// [`Plant::step`] (with the plant's own per-step work: the servo ramp, the wrist sensors'
 /// mean, the gyro) instead of MuJoCo's bare `mj_step`.
 pub fn step_scene(stream: &ReferenceStream, plant_calls: bool) -> Result<(f64, f64), PlayError> {
-    let spec = stream
-        .plan()
-        .spec()
-        .map_err(|e| PlayError::Incompatible(e.to_string()))?
-        .clone();
-    let setup = prepare(&spec, Scene::for_task(&spec), None, None)?;
-    let robot = RobotModel::hrp4();
-    let mut plant = MujocoPlant::new(setup, &robot, &spec.initial_key, stream.dt())?;
+    let mut plant = scene_plant(stream)?;
     let cycles = (stream.duration() / stream.dt()).round() as u64;
     let t0 = Instant::now();
     for _ in 0..cycles {
@@ -43,14 +36,7 @@ pub fn step_scene(stream: &ReferenceStream, plant_calls: bool) -> Result<(f64, f
 /// (the same run and the same contacts, the controller and the statistics left out):
 /// (simulated, wall-clock) time [s]. The box meets the play's mass and friction by default.
 pub fn replay(stream: &ReferenceStream, targets: &[Vec<f64>]) -> Result<(f64, f64), PlayError> {
-    let spec = stream
-        .plan()
-        .spec()
-        .map_err(|e| PlayError::Incompatible(e.to_string()))?
-        .clone();
-    let setup = prepare(&spec, Scene::for_task(&spec), None, None)?;
-    let robot = RobotModel::hrp4();
-    let mut plant = MujocoPlant::new(setup, &robot, &spec.initial_key, stream.dt())?;
+    let mut plant = scene_plant(stream)?;
     let t0 = Instant::now();
     for q in targets {
         plant.send(&crate::plant::Command {
@@ -63,4 +49,20 @@ pub fn replay(stream: &ReferenceStream, targets: &[Vec<f64>]) -> Result<(f64, f6
         targets.len() as f64 * stream.dt(),
         t0.elapsed().as_secs_f64(),
     ))
+}
+
+/// The scene of the plan in `stream` as `wbc play` sets it up (the task's box, HRP-4 at its
+/// key frame), stepped by the plan's control period.
+fn scene_plant(stream: &ReferenceStream) -> Result<MujocoPlant, PlayError> {
+    let spec = stream
+        .plan()
+        .spec()
+        .map_err(|e| PlayError::Incompatible(e.to_string()))?;
+    let setup = prepare(spec, Scene::for_task(spec), None, None)?;
+    Ok(MujocoPlant::new(
+        setup,
+        &RobotModel::hrp4(),
+        &spec.initial_key,
+        stream.dt(),
+    )?)
 }
