@@ -381,6 +381,107 @@ impl ReferenceStream {
     }
 }
 
+/// How many samples [`ReferenceStream::read_ahead`] decodes ahead of its reader at most
+/// (1.28 s of a 5 ms plan; about 0.2 MB).
+pub const READ_AHEAD_SAMPLES: usize = 256;
+/// The samples handed over at once: the reader wakes the decoding thread once per batch,
+/// not once per sample.
+const READ_AHEAD_BATCH: usize = 32;
+
+type Decoded = Result<Option<Sample>, StreamError>;
+
+impl ReferenceStream {
+    /// Runs `f` with this stream's samples decoded on a second thread, up to
+    /// [`READ_AHEAD_SAMPLES`] ahead: a control loop that reads them through [`ReadAhead`]
+    /// never waits on the file or on its decoding (the MCAP records and their JSON, ~40 000
+    /// instructions a sample), as a robot's real-time thread never does I/O. The samples and
+    /// errors are those of [`Self::next_sample`], in the same order; when `f` returns, the
+    /// thread stops (having read up to [`READ_AHEAD_SAMPLES`] past what `f` took).
+    pub fn read_ahead<R>(&mut self, f: impl FnOnce(&mut ReadAhead) -> R) -> Result<R, StreamError> {
+        let path = self.records.path.clone();
+        let batches = READ_AHEAD_SAMPLES / READ_AHEAD_BATCH;
+        std::thread::scope(|scope| {
+            let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Decoded>>(batches);
+            // The emptied batches go back, so that neither side allocates once both run.
+            let (back_tx, back_rx) = std::sync::mpsc::sync_channel::<Vec<Decoded>>(batches + 2);
+            let this = &mut *self;
+            std::thread::Builder::new()
+                .name("wbc-read-ahead".into())
+                .spawn_scoped(scope, move || {
+                    let mut more = true;
+                    while more {
+                        let mut batch = back_rx
+                            .try_recv()
+                            .unwrap_or_else(|_| Vec::with_capacity(READ_AHEAD_BATCH));
+                        while more && batch.len() < READ_AHEAD_BATCH {
+                            let next = this.next_sample();
+                            more = matches!(next, Ok(Some(_)));
+                            batch.push(next);
+                        }
+                        // A send fails once the reader is gone: nothing more to read for.
+                        if tx.send(batch).is_err() {
+                            break;
+                        }
+                    }
+                })
+                .map_err(|e| StreamError::Io {
+                    path: path.clone(),
+                    message: format!("cannot start the thread that reads ahead: {e}"),
+                })?;
+            let mut ahead = ReadAhead {
+                rx,
+                back: back_tx,
+                batch: Vec::new(),
+                at: 0,
+                done: false,
+                path,
+            };
+            let out = f(&mut ahead);
+            // The receiver goes before the scope joins the thread, which may wait to send.
+            drop(ahead);
+            Ok(out)
+        })
+    }
+}
+
+/// The samples of a [`ReferenceStream`] decoded ahead (see [`ReferenceStream::read_ahead`]).
+pub struct ReadAhead {
+    rx: std::sync::mpsc::Receiver<Vec<Decoded>>,
+    back: std::sync::mpsc::SyncSender<Vec<Decoded>>,
+    batch: Vec<Decoded>,
+    at: usize,
+    done: bool,
+    path: String,
+}
+
+impl ReadAhead {
+    /// The next sample, as [`ReferenceStream::next_sample`] gives it.
+    pub fn next_sample(&mut self) -> Result<Option<Sample>, StreamError> {
+        while !self.done {
+            if let Some(slot) = self.batch.get_mut(self.at) {
+                self.at += 1;
+                let next = std::mem::replace(slot, Ok(None));
+                self.done = !matches!(next, Ok(Some(_)));
+                return next;
+            }
+            self.batch.clear();
+            let _ = self.back.try_send(std::mem::take(&mut self.batch));
+            self.at = 0;
+            match self.rx.recv() {
+                Ok(batch) => self.batch = batch,
+                Err(_) => {
+                    self.done = true;
+                    return Err(StreamError::Io {
+                        path: self.path.clone(),
+                        message: "the thread that reads ahead stopped".into(),
+                    });
+                }
+            }
+        }
+        Ok(None)
+    }
+}
+
 /// Reads up to the `wbc.compile` record (declaring the channels before it in `topics`) and
 /// checks that it is a push or pull plan with a positive dt.
 fn read_header(

@@ -364,6 +364,31 @@ fn a_kick_summary_reads_back_with_its_outcome() {
 }
 
 #[test]
+fn a_reader_that_stops_early_stops_the_read_ahead() {
+    let path = scratch("read-ahead.mcap");
+    std::fs::write(&path, compiled("push_box_10kg").to_bytes().unwrap()).unwrap();
+    let mut stream = ReferenceStream::open(&path).unwrap();
+    let expected = stream.expected_samples();
+    assert!(expected > 1000);
+    // One sample of 1401 taken: the thread, blocked on a full channel, must end with it.
+    let first = stream.read_ahead(|r| r.next_sample()).unwrap().unwrap();
+    assert_eq!(first.map(|s| s.t), Some(0.0));
+    let mut all = ReferenceStream::open(&path).unwrap();
+    let n = all
+        .read_ahead(|r| {
+            let mut n = 0;
+            while r.next_sample().unwrap().is_some() {
+                n += 1;
+            }
+            // Past the end it stays at the end.
+            assert!(r.next_sample().unwrap().is_none());
+            n
+        })
+        .unwrap();
+    assert_eq!(n, expected);
+}
+
+#[test]
 fn files_written_before_format_2_still_read() {
     let plan = PlanFile::read(&fixture("plan-v1.mcap")).unwrap();
     assert_eq!(plan.metadata.format_version, 1);

@@ -12,8 +12,9 @@ use std::path::{Path, PathBuf};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 use wbc_compiler::format::{PlanFile, WbcFile};
-use wbc_compiler::stream::ReferenceStream;
+use wbc_compiler::stream::{ReferenceStream, StreamError};
 use wbc_compiler::task::TaskSpec;
+use wbc_compiler::trajectory::Sample;
 use wbc_compiler::{CompileOptions, TaskSource, compile};
 
 fn repo(p: &str) -> PathBuf {
@@ -135,6 +136,26 @@ fn read_all(bytes: &[u8], path: &Path) {
                 Ok(None) | Err(_) => break,
             }
         }
+    }
+    // Read ahead on a second thread: the same samples and the same error, in the same order.
+    if let (Ok(mut a), Ok(mut b)) = (ReferenceStream::open(path), ReferenceStream::open(path)) {
+        let drain = |next: &mut dyn FnMut() -> Result<Option<Sample>, StreamError>| {
+            let mut out = Vec::new();
+            while out.len() < 10_000 {
+                match next() {
+                    Ok(Some(x)) => out.push(format!("{x:?}")),
+                    Ok(None) => break,
+                    Err(e) => {
+                        out.push(e.to_string());
+                        break;
+                    }
+                }
+            }
+            out
+        };
+        let direct = drain(&mut || a.next_sample());
+        let ahead = b.read_ahead(|r| drain(&mut || r.next_sample())).unwrap();
+        assert_eq!(direct, ahead);
     }
     let _ = PlanFile::from_bytes(bytes, "fuzz");
     let _ = WbcFile::read(path);

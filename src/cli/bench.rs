@@ -152,7 +152,7 @@ struct PlayBench {
     controller_us_p99: f64,
     controller_us_max: f64,
     /// Median realtime factor of MuJoCo alone on the same scene for the same time (the
-    /// servo targets held at the key frame, bare `mj_step`), run alternately with the plays.
+    /// servo targets held at the key frame, bare `mj_step`), interleaved with the plays.
     mujoco_realtime_factor_median: f64,
     /// The same through the plant's step (servo ramp, wrist sensors' mean, gyro).
     plant_realtime_factor_median: f64,
@@ -176,81 +176,127 @@ fn median(mut v: Vec<f64>) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
+/// How many control periods a play and its baselines take turns by (about 10 ms of wall
+/// clock each): long enough that a turn's cache refill costs nothing, short enough that the
+/// machine's drift falls on all of them alike.
+const INTERLEAVE_CYCLES: usize = 20;
+
 fn play_bench(runs: usize) -> Result<PlayBench> {
+    use wbc_player::sim::play::{PlayConfig, play};
     let bytes = wbc_compiler::bundled::push_box_10kg(0.005).to_bytes()?;
     let path = std::env::temp_dir().join(format!("wbc-bench-play-{}.mcap", std::process::id()));
     wbc_compiler::format::write_atomic(&path, &bytes)?;
-    let (mut out, mut bare, mut plant, mut replay) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut parts: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
-    // Alternately, so that the machine's drift falls on all three alike.
-    for _ in 0..runs {
-        let r = (|| -> Result<_> {
-            let rtf = |(sim, wall): (f64, f64)| sim / wall.max(1e-9);
-            let stream = wbc_compiler::stream::ReferenceStream::open(&path)?;
-            let b = rtf(wbc_player::sim::bare::step_scene(&stream, false)?);
-            let p = rtf(wbc_player::sim::bare::step_scene(&stream, true)?);
-            let mut stream = wbc_compiler::stream::ReferenceStream::open(&path)?;
-            let cfg = wbc_player::sim::play::PlayConfig::default();
-            let played = wbc_player::sim::play::play(&mut stream, &cfg, &mut |_, _| {})?;
-            // The same play logged, for its targets, then replayed.
-            let mut stream = wbc_compiler::stream::ReferenceStream::open(&path)?;
-            let logged = wbc_player::sim::play::PlayConfig {
-                log: true,
-                ..wbc_player::sim::play::PlayConfig::default()
-            };
-            let bytes = wbc_player::sim::play::play(&mut stream, &logged, &mut |_, _| {})?
-                .log
-                .unwrap_or_default();
-            let log = wbc_compiler::format::PlayLog::from_bytes(&bytes, "bench log")?;
-            let targets: Vec<Vec<f64>> = log.joints.into_iter().map(|(_, j)| j.target).collect();
-            let rp = rtf(wbc_player::sim::bare::replay(&stream, &targets)?);
-            Ok((played.summary, played.times, b, p, rp))
-        })();
-        match r {
-            Ok((s, t, b, p, rp)) => {
-                replay.push(rp);
-                let per = |x: f64| x * 1e6 / s.cycles.max(1) as f64;
-                for (k, v) in [
-                    ("sense", t.sense_s),
-                    ("control", t.control_s),
-                    ("command", t.command_s),
-                    ("physics", t.physics_s),
-                    ("observe", t.observe_s),
-                ] {
-                    parts.entry(k).or_default().push(per(v));
-                }
-                out.push(s);
-                bare.push(b);
-                plant.push(p);
-            }
-            Err(e) => {
-                let _ = std::fs::remove_file(&path);
-                return Err(e);
-            }
-        }
-    }
+    let open = || wbc_compiler::stream::ReferenceStream::open(&path);
+    let r = (|| -> Result<_> {
+        // The play logged once, for the servo targets the replay sends again.
+        let logged = PlayConfig {
+            log: true,
+            ..PlayConfig::default()
+        };
+        let bytes = play(&mut open()?, &logged, &mut |_, _| {})?
+            .log
+            .unwrap_or_default();
+        let log = wbc_compiler::format::PlayLog::from_bytes(&bytes, "bench log")?;
+        let targets: Vec<Vec<f64>> = log.joints.into_iter().map(|(_, j)| j.target).collect();
+        (0..runs)
+            .map(|_| interleaved_play(&mut open()?, &targets))
+            .collect::<Result<Vec<_>>>()
+    })();
     let _ = std::fs::remove_file(&path);
-    let (bare, plant, replay) = (median(bare), median(plant), median(replay));
-    let col = |f: fn(&wbc_player::sim::play::PlaySummary) -> f64| out.iter().map(f).collect();
+    let runs_out = r?;
+    let col = |f: &dyn Fn(&InterleavedRun) -> f64| median(runs_out.iter().map(f).collect());
+    let play_rtf = col(&|r| r.play_rtf);
+    let [bare, plant, replay] = [0, 1, 2].map(|i| col(&|r| r.baseline_rtf[i]));
+    let mut cycle_us = BTreeMap::new();
+    for k in ["sense", "control", "command", "physics", "observe"] {
+        cycle_us.insert(k, col(&|r| r.cycle_us[k]));
+    }
+    let summary = |f: fn(&wbc_player::sim::play::PlaySummary) -> f64| {
+        median(runs_out.iter().map(|r| f(&r.summary)).collect())
+    };
     Ok(PlayBench {
         runs,
-        duration_s: out.first().map_or(0.0, |s| s.duration_s),
-        realtime_factor_median: median(col(|s| s.realtime_factor)),
-        realtime_factor_min: out
+        duration_s: runs_out.first().map_or(0.0, |r| r.summary.duration_s),
+        realtime_factor_median: play_rtf,
+        realtime_factor_min: runs_out
             .iter()
-            .map(|s| s.realtime_factor)
+            .map(|r| r.play_rtf)
             .fold(f64::INFINITY, f64::min),
-        controller_us_p50: median(col(|s| s.controller_us_p50)),
-        controller_us_p99: median(col(|s| s.controller_us_p99)),
-        controller_us_max: median(col(|s| s.controller_us_max)),
+        controller_us_p50: summary(|s| s.controller_us_p50),
+        controller_us_p99: summary(|s| s.controller_us_p99),
+        controller_us_max: summary(|s| s.controller_us_max),
         mujoco_realtime_factor_median: bare,
         plant_realtime_factor_median: plant,
-        ratio_to_mujoco: median(col(|s| s.realtime_factor)) / bare.max(1e-9),
+        ratio_to_mujoco: col(&|r| r.play_rtf / r.baseline_rtf[0]),
         replay_realtime_factor_median: replay,
-        ratio_to_replay: median(col(|s| s.realtime_factor)) / replay.max(1e-9),
-        cycle_us: parts.into_iter().map(|(k, v)| (k, median(v))).collect(),
-        fell: out.iter().any(|s| s.fell),
+        ratio_to_replay: col(&|r| r.play_rtf / r.baseline_rtf[2]),
+        cycle_us,
+        fell: runs_out.iter().any(|r| r.summary.fell),
+    })
+}
+
+/// One play and its three baselines (held at the key frame by `mj_step`, the same through
+/// the plant, the replay of `targets`), taking turns every [`INTERLEAVE_CYCLES`].
+struct InterleavedRun {
+    summary: wbc_player::sim::play::PlaySummary,
+    /// The play's realtime factor, the baselines' turns taken out of its wall clock.
+    play_rtf: f64,
+    baseline_rtf: [f64; 3],
+    cycle_us: BTreeMap<&'static str, f64>,
+}
+
+fn interleaved_play(
+    stream: &mut wbc_compiler::stream::ReferenceStream,
+    targets: &[Vec<f64>],
+) -> Result<InterleavedRun> {
+    use wbc_player::sim::bare::{Baseline, BaselineKind};
+    let baselines = [
+        BaselineKind::Held,
+        BaselineKind::HeldPlant,
+        BaselineKind::Replay(targets.to_vec()),
+    ]
+    .map(|k| Baseline::new(stream, k));
+    if let Some(e) = baselines.iter().find_map(|b| b.as_ref().err()) {
+        anyhow::bail!("{e}");
+    }
+    let mut baselines = baselines.map(|b| b.expect("checked above"));
+    let (mut cycles, mut turns_s) = (0usize, 0.0);
+    let mut err = None;
+    let cfg = wbc_player::sim::play::PlayConfig::default();
+    let played = wbc_player::sim::play::play(stream, &cfg, &mut |_, _| {
+        cycles += 1;
+        if cycles % INTERLEAVE_CYCLES == 0 {
+            let t0 = std::time::Instant::now();
+            for b in &mut baselines {
+                if let Err(e) = b.step(INTERLEAVE_CYCLES) {
+                    err.get_or_insert(e);
+                }
+            }
+            turns_s += t0.elapsed().as_secs_f64();
+        }
+    })?;
+    if let Some(e) = err {
+        return Err(e.into());
+    }
+    for b in &mut baselines {
+        b.step(cycles % INTERLEAVE_CYCLES)?;
+    }
+    let s = played.summary;
+    let play_wall = (s.duration_s / s.realtime_factor.max(1e-9) - turns_s).max(1e-9);
+    let t = played.times;
+    let per = |x: f64| x * 1e6 / s.cycles.max(1) as f64;
+    let cycle_us = BTreeMap::from([
+        ("sense", per(t.sense_s)),
+        ("control", per(t.control_s)),
+        ("command", per(t.command_s)),
+        ("physics", per(t.physics_s)),
+        ("observe", per((t.observe_s - turns_s).max(0.0))),
+    ]);
+    Ok(InterleavedRun {
+        play_rtf: s.duration_s / play_wall,
+        baseline_rtf: baselines.map(|b| b.realtime_factor()),
+        summary: s,
+        cycle_us,
     })
 }
 

@@ -13,7 +13,7 @@ mod momentum;
 
 use nalgebra::{Dyn, Matrix3, OMatrix, U3, U6, Vector3};
 
-pub use fk::{forward_kinematics, link_pose, site_pose};
+pub use fk::{forward_kinematics, frames_and_com, link_pose, site_pose};
 pub use jacobian::{link_jacobian, point_jacobian};
 pub use momentum::{Momentum, momentum_matrices};
 

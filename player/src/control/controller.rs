@@ -12,7 +12,7 @@ use wbc_compiler::trajectory::{FootRef, HandRef, Sample};
 use super::hand::{self, AxisCommand, HandLimits};
 use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic, ik_only};
 use wbc_model::ik::{IkError, Pose};
-use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
+use wbc_model::kinematics::{KinematicsData, forward_kinematics, frames_and_com, site_pose};
 use wbc_model::{RobotModel, RobotState};
 
 /// Settings of the controller.
@@ -346,7 +346,7 @@ impl Controller {
         self.measured.base_pos = self.state.base_pos;
         self.measured.base_rot = self.state.base_rot;
         self.measured.q.copy_from_slice(encoders);
-        forward_kinematics(&self.model, &self.measured, &mut self.kin);
+        frames_and_com(&self.model, &self.measured, &mut self.kin);
         let mut m = Measured {
             com: self.kin.com(),
             ..Measured::default()
@@ -407,7 +407,7 @@ impl Controller {
         let com = if self.work_kin_current {
             self.work.kinematics().com()
         } else {
-            forward_kinematics(&self.model, &self.state, &mut self.kin);
+            frames_and_com(&self.model, &self.state, &mut self.kin);
             self.kin.com()
         };
         report.com = com;

@@ -19,6 +19,10 @@ use wbc_model::{RobotModel, RobotState};
 #[derive(Debug, Clone)]
 pub struct Workspace {
     kin: KinematicsData,
+    /// The state `kin` holds the full kinematics of (inertias included) when `kin_valid`: a
+    /// step that starts where the last one ended reuses them.
+    kin_state: RobotState,
+    kin_valid: bool,
     mom: Momentum,
     /// A of Eq. (13), 6 × (6 + n_free).
     a: Matrix6xN,
@@ -33,6 +37,8 @@ impl Workspace {
     pub fn new(model: &RobotModel, rmc: &RmcModel) -> Self {
         Self {
             kin: KinematicsData::new(model),
+            kin_state: RobotState::zero(model),
+            kin_valid: false,
             mom: Momentum::new(model),
             a: Matrix6xN::zeros(6 + rmc.free.len()),
             q0: vec![0.0; model.nq()],
@@ -223,7 +229,10 @@ pub fn step(
     let mut report = StepReport::default();
     work.q0.copy_from_slice(&state.q);
     let (p0, r0) = (state.base_pos, state.base_rot);
-    forward_kinematics(model, state, &mut work.kin);
+    if !(work.kin_valid && work.kin_state == *state) {
+        forward_kinematics(model, state, &mut work.kin);
+    }
+    work.kin_valid = false;
     momentum_matrices(model, &work.kin, &mut work.mom);
 
     // A (Eq. 13) at the state the cycle started from.
@@ -299,6 +308,11 @@ pub fn step(
     }
     super::finish_cycle(model, state, &work.q0, (p0, r0), dt, &mut report.clamped)?;
     report.base_twist = twist;
+    // The kinematics of the state produced: the caller's CoM, and the next step's start.
     forward_kinematics(model, state, &mut work.kin);
+    let k = &mut work.kin_state;
+    (k.base_pos, k.base_rot) = (state.base_pos, state.base_rot);
+    k.q.copy_from_slice(&state.q);
+    work.kin_valid = true;
     Ok(report)
 }

@@ -9,7 +9,7 @@ use wbc_compiler::format::log::{
     self, LogBase, LogCom, LogFeet, LogGzmp, LogHands, LogJoints, LogObject, LogState, LogTiming,
     LogZmp, PlayLogWriter, PlayMetadata,
 };
-use wbc_compiler::stream::ReferenceStream;
+use wbc_compiler::stream::ReadAhead;
 use wbc_compiler::task::TaskSpec;
 use wbc_compiler::trajectory::Sample;
 
@@ -26,8 +26,8 @@ pub use wbc_compiler::format::summary::{PlaySummary, ZMP_EDGE_M};
 /// The object has come to rest once it moves less than this from then on [m].
 pub const SETTLED_M: f64 = 0.001;
 
-/// A compiled plan, read one sample at a time.
-pub struct StreamReferences<'a>(pub &'a mut ReferenceStream);
+/// A compiled plan, read one sample at a time (decoded ahead on a second thread).
+pub struct StreamReferences<'a>(pub &'a mut ReadAhead);
 
 impl References for StreamReferences<'_> {
     fn first(&mut self) -> Result<Option<Sample>, RunError> {

@@ -1,7 +1,11 @@
-//! MuJoCo alone, as the baseline of `wbc bench play`: a plan's scene, set up as `wbc play`
-//! sets it up (the box where the task plans it, HRP-4 at its key frame), stepped for the plan's
-//! duration with the servo targets held at the key frame. What the play costs on top of this
-//! is the loop's: sensors, controller, statistics.
+//! MuJoCo alone, as the baselines of `wbc bench play`: a plan's scene, set up as `wbc play`
+//! sets it up (the box where the task plans it, HRP-4 at its key frame), stepped one control
+//! period at a time with nothing computed around the physics. What the play costs on top of
+//! this is the loop's: sensors, controller, statistics.
+//!
+//! A [`Baseline`] steps when its caller says so, so that a bench can interleave it with a
+//! play in blocks of a few milliseconds: both then run in the same seconds of a machine whose
+//! speed drifts by ±30 % from one second to the next, and their ratio is that of their work.
 
 use std::time::Instant;
 
@@ -11,44 +15,80 @@ use wbc_model::RobotModel;
 use super::plant::MujocoPlant;
 use super::play::PlayError;
 use super::scene::{Scene, prepare};
-use crate::plant::Plant;
+use crate::plant::{Command, Plant};
 
-/// How fast the scene of the plan in `stream` steps on its own: (simulated, wall-clock) time
-/// [s], the plan's duration at its control period. `plant_calls`: step through
-/// [`Plant::step`] (with the plant's own per-step work: the servo ramp, the wrist sensors'
-/// mean, the gyro) instead of MuJoCo's bare `mj_step`.
-pub fn step_scene(stream: &ReferenceStream, plant_calls: bool) -> Result<(f64, f64), PlayError> {
-    let mut plant = scene_plant(stream)?;
-    let cycles = (stream.duration() / stream.dt()).round() as u64;
-    let t0 = Instant::now();
-    for _ in 0..cycles {
-        if plant_calls {
-            plant.step().map_err(crate::runtime::RunError::from)?;
-        } else {
-            plant.step_physics_only();
-        }
-    }
-    Ok((cycles as f64 * stream.dt(), t0.elapsed().as_secs_f64()))
+/// What a baseline steps.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BaselineKind {
+    /// MuJoCo's bare `mj_step`, the servo targets held at the key frame.
+    Held,
+    /// The same through [`Plant::step`] (with the plant's own per-step work: the servo ramp,
+    /// the wrist sensors' mean, the gyro).
+    HeldPlant,
+    /// A play's servo targets, one per control period, sent again through the plant (the
+    /// same run and the same contacts: the hands on the box).
+    Replay(Vec<Vec<f64>>),
 }
 
-/// How fast MuJoCo replays a play of the plan in `stream`: the servo targets `targets` it
-/// sent, one per control period, sent again through the plant with nothing else computed
-/// (the same run and the same contacts, the controller and the statistics left out):
-/// (simulated, wall-clock) time [s]. The box meets the play's mass and friction by default.
-pub fn replay(stream: &ReferenceStream, targets: &[Vec<f64>]) -> Result<(f64, f64), PlayError> {
-    let mut plant = scene_plant(stream)?;
-    let t0 = Instant::now();
-    for q in targets {
-        plant.send(&crate::plant::Command {
-            q,
-            grasp: [false; 2],
-        });
-        plant.step().map_err(crate::runtime::RunError::from)?;
+/// One baseline of a plan's scene and the wall-clock time its steps took.
+pub struct Baseline {
+    plant: MujocoPlant,
+    kind: BaselineKind,
+    cycles: usize,
+    wall_s: f64,
+}
+
+impl Baseline {
+    /// The scene of the plan in `stream` at its key frame, stepped by its control period.
+    pub fn new(stream: &ReferenceStream, kind: BaselineKind) -> Result<Self, PlayError> {
+        Ok(Self {
+            plant: scene_plant(stream)?,
+            kind,
+            cycles: 0,
+            wall_s: 0.0,
+        })
     }
-    Ok((
-        targets.len() as f64 * stream.dt(),
-        t0.elapsed().as_secs_f64(),
-    ))
+
+    /// Steps `n` control periods (fewer when a replay runs out of targets), timed.
+    pub fn step(&mut self, n: usize) -> Result<(), PlayError> {
+        let t0 = Instant::now();
+        for _ in 0..n {
+            match &self.kind {
+                BaselineKind::Held => self.plant.step_physics_only(),
+                BaselineKind::HeldPlant => {
+                    self.plant.step().map_err(crate::runtime::RunError::from)?
+                }
+                BaselineKind::Replay(targets) => {
+                    let Some(q) = targets.get(self.cycles) else {
+                        break;
+                    };
+                    self.plant.send(&Command {
+                        q,
+                        grasp: [false; 2],
+                    });
+                    self.plant.step().map_err(crate::runtime::RunError::from)?;
+                }
+            }
+            self.cycles += 1;
+        }
+        self.wall_s += t0.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// The time simulated so far [s].
+    pub fn sim_s(&self) -> f64 {
+        self.plant.time()
+    }
+
+    /// The wall-clock time the steps took so far [s].
+    pub fn wall_s(&self) -> f64 {
+        self.wall_s
+    }
+
+    /// Simulated over wall-clock time.
+    pub fn realtime_factor(&self) -> f64 {
+        self.sim_s() / self.wall_s.max(1e-9)
+    }
 }
 
 /// The scene of the plan in `stream` as `wbc play` sets it up (the task's box, HRP-4 at its

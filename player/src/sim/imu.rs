@@ -7,7 +7,7 @@
 
 use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
 use mujoco_rs::wrappers::mj_model::traits::ModelType;
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::SimError;
 
@@ -15,8 +15,9 @@ use super::SimError;
 #[derive(Debug, Clone, Copy)]
 pub struct Attitude {
     gyro_adr: usize,
-    /// The IMU site's orientation in the world, as estimated.
-    r_site: Matrix3<f64>,
+    /// The IMU site's orientation in the world, as estimated (a unit quaternion, renormalised
+    /// at each step: rounding does not accumulate).
+    q_site: UnitQuaternion<f64>,
     /// The site's orientation in the base frame (fixed: the IMU is bolted to the base).
     site_in_base: Matrix3<f64>,
 }
@@ -41,7 +42,7 @@ impl Attitude {
         let r_base = Matrix3::from_row_slice(&data.xmat()[base]);
         Ok(Self {
             gyro_adr: model.sensor_adr()[sensor] as usize,
-            r_site,
+            q_site: UnitQuaternion::from_matrix(&r_site),
             site_in_base: r_base.transpose() * r_site,
         })
     }
@@ -52,14 +53,13 @@ impl Attitude {
         let w = Vector3::new(s[self.gyro_adr], s[self.gyro_adr + 1], s[self.gyro_adr + 2]);
         if w.iter().all(|x| x.is_finite()) {
             // The gyro reads in the site frame: R ← R exp([ω]× dt).
-            self.r_site *= Rotation3::from_scaled_axis(w * dt).into_inner();
+            self.q_site *= UnitQuaternion::from_scaled_axis(w * dt);
+            self.q_site.renormalize_fast();
         }
     }
 
     /// The base's estimated orientation in the world.
     pub fn base_rot(&self) -> Matrix3<f64> {
-        // Re-orthonormalised, so that rounding does not accumulate.
-        let r = self.r_site * self.site_in_base.transpose();
-        Rotation3::from_matrix(&r).into_inner()
+        self.q_site.to_rotation_matrix().into_inner() * self.site_in_base.transpose()
     }
 }

@@ -194,19 +194,22 @@ pub fn play(
         guard: (!cfg.play_to_end).then(GuardOptions::default),
         sign: spec.kind.sign(),
     };
-    let mut stream_refs = StreamReferences(stream);
-    let run = if cfg.conventional {
-        let mut refs = FixedCom::new(&mut stream_refs, spec.phases.approach_s);
-        runtime::run(&mut plant, &mut controller, &mut refs, &mut observer, &opts)?
-    } else {
-        runtime::run(
-            &mut plant,
-            &mut controller,
-            &mut stream_refs,
-            &mut observer,
-            &opts,
-        )?
-    };
+    // The samples decoded on a second thread: the loop never waits on the file.
+    let run = stream.read_ahead(|ahead| {
+        let mut stream_refs = StreamReferences(ahead);
+        if cfg.conventional {
+            let mut refs = FixedCom::new(&mut stream_refs, spec.phases.approach_s);
+            runtime::run(&mut plant, &mut controller, &mut refs, &mut observer, &opts)
+        } else {
+            runtime::run(
+                &mut plant,
+                &mut controller,
+                &mut stream_refs,
+                &mut observer,
+                &opts,
+            )
+        }
+    })??;
     let log = observer.take_log();
     finish(&mut plant, wall, (log, run.times), |wall_s| {
         summarize(&ctx, &run, &observer.stats, &robot_model.joints, wall_s)
