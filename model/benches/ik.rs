@@ -12,7 +12,8 @@ use wbc_model::workloads;
 fn kinematics(c: &mut Criterion) {
     let model = RobotModel::hrp4();
     let (ga, gl) = workloads::hrp4_limbs(&model);
-    let arms = workloads::arm_problems(&ga, 256, 0.05, 1);
+    let arms = workloads::arm_problems(&ga, 256, 0.1, 1);
+    let mid: [f64; 7] = std::array::from_fn(|i| 0.5 * (ga.lower[i] + ga.upper[i]));
     let legs = workloads::leg_problems(&gl, 256, 0.05, 2);
     let states = workloads::states(&model, 256, 3);
 
@@ -25,6 +26,19 @@ fn kinematics(c: &mut Criterion) {
                 &ga,
                 &p.target,
                 &p.start,
+                arm::PsiPreference::Current,
+            ))
+            .ok()
+        })
+    });
+    c.bench_function("arm IK, closed form, cold (range midpoints)", |b| {
+        b.iter(|| {
+            let p = &arms[i % arms.len()];
+            i += 1;
+            black_box(arm::solve(
+                &ga,
+                &p.target,
+                &mid,
                 arm::PsiPreference::Current,
             ))
             .ok()

@@ -81,6 +81,43 @@ pub fn arm_problems(
     )
 }
 
+/// The arm's stress cases (issue 20): configurations with a joint within 1e-9 rad of a limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ArmStress {
+    /// One joint (in turn each of the seven) within 1e-9 rad inside its lower or upper limit.
+    NearLimit,
+    /// The elbow within 1e-9 rad of straight.
+    StraightElbow,
+}
+
+/// Seeded arm problems of a stress category, started from the joint-range midpoints (a cold
+/// start).
+pub fn arm_stress_problems(
+    g: &arm::ArmGeometry,
+    n: usize,
+    stress: ArmStress,
+    seed: u64,
+) -> Vec<Problem<7>> {
+    let mut rng = Rng(seed);
+    let start: [f64; 7] = std::array::from_fn(|i| 0.5 * (g.lower[i] + g.upper[i]));
+    (0..n)
+        .map(|k| {
+            let mut q: [f64; 7] = std::array::from_fn(|i| rng.range(g.lower[i], g.upper[i]));
+            let d = rng.range(0.0, 1e-9);
+            match stress {
+                ArmStress::StraightElbow => q[3] = (-d).clamp(g.lower[3], g.upper[3]),
+                ArmStress::NearLimit if k % 2 == 0 => q[k / 2 % 7] = g.lower[k / 2 % 7] + d,
+                ArmStress::NearLimit => q[k / 2 % 7] = g.upper[k / 2 % 7] - d,
+            }
+            Problem {
+                target: arm::forward(g, &q),
+                q_true: q,
+                start,
+            }
+        })
+        .collect()
+}
+
 /// Seeded leg problems for `g`.
 pub fn leg_problems(
     g: &leg::LegGeometry,

@@ -87,8 +87,9 @@ struct IkBench {
     leg_analytic_ns: f64,
     /// Whole-body FK, CoM, subtree inertias and the momentum matrices of Eq. (1), median [ns].
     fk_momentum_ns: f64,
-    /// The same four workloads in full (median, mean, 99th percentile); `arm_far` starts the
-    /// arm from the zero posture, far from the solution, so the ψ-interval search runs more.
+    /// The workloads in full (median, mean, 99th percentile): `arm` starts within 0.1 rad of
+    /// the solution (warm), `arm_cold` from the joint-range midpoints, `arm_far` from the zero
+    /// posture, far from the solution, so the feasible-ψ sets are needed more often.
     timings: BTreeMap<&'static str, Timing>,
     /// Iterative IK with the thesis's gain K_p = 0.1, by iteration count [ns].
     numeric_ns: BTreeMap<usize, f64>,
@@ -104,6 +105,11 @@ struct IkBench {
     roundtrip_max_err_rad: f64,
     /// Targets the closed-form solvers failed on.
     analytic_failures: usize,
+    /// The arm's stress categories from a cold start (a joint within 1e-9 rad of a limit, the
+    /// elbow within 1e-9 rad of straight): the share solved to 1e-9 m and 1e-9 rad.
+    arm_stress_solved: BTreeMap<&'static str, f64>,
+    /// How far past a limit a joint may come out and be clamped onto it [rad].
+    limit_tolerance_rad: f64,
     /// The fastest iterative configuration that reaches the closed form's accuracy (1e-9 m and
     /// 1e-9 rad) on at least 95 % of the targets, if any.
     numeric_same_accuracy: Option<String>,
@@ -1025,15 +1031,27 @@ fn play_text(r: &PlayBench) -> String {
 fn ik(targets: usize, rounds: usize) -> IkBench {
     let model = RobotModel::hrp4();
     let (ga, gl) = wbc_model::workloads::hrp4_limbs(&model);
-    let arms = wbc_model::workloads::arm_problems(&ga, targets, 0.05, 1);
+    let arms = wbc_model::workloads::arm_problems(&ga, targets, 0.1, 1);
     let legs = wbc_model::workloads::leg_problems(&gl, targets, 0.05, 2);
     let states = wbc_model::workloads::states(&model, targets, 3);
 
+    // Warm: the start within 0.1 rad of the solution in every joint (a control cycle).
     let arm_t = bench::time_calls(&arms, rounds, |p| {
         black_box(arm::solve(
             &ga,
             &p.target,
             &p.start,
+            arm::PsiPreference::Current,
+        ))
+        .ok();
+    });
+    // Cold: from the joint-range midpoints.
+    let mid: [f64; 7] = std::array::from_fn(|i| 0.5 * (ga.lower[i] + ga.upper[i]));
+    let arm_cold = bench::time_calls(&arms, rounds, |p| {
+        black_box(arm::solve(
+            &ga,
+            &p.target,
+            &mid,
             arm::PsiPreference::Current,
         ))
         .ok();
@@ -1052,6 +1070,26 @@ fn ik(targets: usize, rounds: usize) -> IkBench {
         black_box(leg::solve(&gl, &p.target)).ok();
     });
     let fk_t = bench::fk_momentum(&model, &states, rounds);
+    let stress = [
+        ("near_limit", wbc_model::workloads::ArmStress::NearLimit),
+        (
+            "straight_elbow",
+            wbc_model::workloads::ArmStress::StraightElbow,
+        ),
+    ]
+    .map(|(name, kind)| {
+        let problems = wbc_model::workloads::arm_stress_problems(&ga, targets, kind, 7);
+        let solved = problems
+            .iter()
+            .filter(|p| {
+                arm::solve(&ga, &p.target, &p.start, arm::PsiPreference::Current).is_ok_and(|s| {
+                    let (dp, dr) = arm::forward(&ga, &s.q).error_to(&p.target);
+                    dp < 1e-9 && dr < 1e-9
+                })
+            })
+            .count();
+        (name, solved as f64 / problems.len().max(1) as f64)
+    });
     let (roundtrip_max_err_m, roundtrip_max_err_rad, analytic_failures) =
         bench::analytic_roundtrip(&ga, &arms, &gl, &legs);
 
@@ -1094,6 +1132,7 @@ fn ik(targets: usize, rounds: usize) -> IkBench {
         fk_momentum_ns: fk_t.median_ns,
         timings: [
             ("arm", arm_t),
+            ("arm_cold", arm_cold),
             ("arm_far", arm_far),
             ("leg", leg_t),
             ("fk_momentum", fk_t),
@@ -1116,6 +1155,8 @@ fn ik(targets: usize, rounds: usize) -> IkBench {
         roundtrip_max_err_m,
         roundtrip_max_err_rad,
         analytic_failures,
+        arm_stress_solved: stress.into_iter().collect(),
+        limit_tolerance_rad: arm::LIMIT_TOLERANCE_RAD,
     }
 }
 
@@ -1136,8 +1177,9 @@ fn text(r: &IkBench) -> String {
         "p99 [ns]"
     );
     let rows = [
-        ("arm", "arm IK, closed form"),
-        ("arm_far", "arm IK, closed form, from far"),
+        ("arm", "arm IK, warm (within 0.1 rad)"),
+        ("arm_cold", "arm IK, cold (range midpoints)"),
+        ("arm_far", "arm IK, from the zero posture"),
         ("leg", "leg IK, closed form"),
         ("fk_momentum", "FK + CoM + momentum matrices"),
     ];
@@ -1158,6 +1200,14 @@ fn text(r: &IkBench) -> String {
         r.roundtrip_max_err_m,
         r.roundtrip_max_err_rad,
         r.analytic_failures
+    );
+    let share = |k: &str| 100.0 * r.arm_stress_solved.get(k).copied().unwrap_or(0.0);
+    w!(
+        o,
+        "arm stress, cold: {:.1} % with a joint within 1e-9 rad of a limit, {:.1} % with the elbow within 1e-9 rad of straight (limit tolerance {:.0e} rad)",
+        share("near_limit"),
+        share("straight_elbow"),
+        r.limit_tolerance_rad
     );
     w!(o);
     w!(

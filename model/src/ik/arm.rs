@@ -24,6 +24,7 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Vector3};
 
 use super::numeric::Limb;
+use super::psi_set::{JointTrig, Nearest, PsiSet, Sinusoid, asin_joint, atan2_joint};
 use super::{
     GeometryError, IkError, Pose, Side, chain, geometry_error, rot_x, rot_y, rot_z, site_in_link,
     wrap,
@@ -41,6 +42,16 @@ pub const JOINTS: [&str; 7] = [
     "WRIST_P",
     "WRIST_R",
 ];
+
+/// How far past a limit a joint may come out of the closed form and still count as within
+/// it (then clamped onto it) [rad]: a target reached with a joint exactly at its limit comes
+/// out 1e-16 rad beyond it by rounding. The hand moves by at most this times the arm's
+/// length (< 1e-9 m).
+pub const LIMIT_TOLERANCE_RAD: f64 = 1e-9;
+
+/// How far beyond the arm's reach a wrist target may lie and still be reached (pulled onto
+/// the reach) [m]: a straight elbow's target comes out 1e-16 m beyond it by rounding.
+pub const REACH_TOLERANCE_M: f64 = 1e-9;
 
 /// One arm's geometry, read from the model.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +74,8 @@ pub struct ArmGeometry {
     pub lower: [f64; 7],
     /// Upper joint limits [rad].
     pub upper: [f64; 7],
+    /// The limits' sines and cosines for the feasible-ψ sets (remade when the limits change).
+    trig: [JointTrig; 7],
 }
 
 impl ArmGeometry {
@@ -109,11 +122,31 @@ impl ArmGeometry {
             hand,
             lower: joints.map(|j| model.joints[j].lower),
             upper: joints.map(|j| model.joints[j].upper),
+            trig: joints.map(|j| JointTrig::new(model.joints[j].lower, model.joints[j].upper)),
         })
     }
 
+    /// Within the limits, up to [`LIMIT_TOLERANCE_RAD`].
     fn within(&self, q: &[f64; 7]) -> bool {
-        (0..7).all(|i| q[i] >= self.lower[i] && q[i] <= self.upper[i])
+        (0..7).all(|i| {
+            q[i] >= self.lower[i] - LIMIT_TOLERANCE_RAD
+                && q[i] <= self.upper[i] + LIMIT_TOLERANCE_RAD
+        })
+    }
+
+    /// The limits' trigonometry, as made from `lower` and `upper` (fields a caller may have
+    /// changed since).
+    fn limit_trig(&self) -> [JointTrig; 7] {
+        if (0..7).all(|i| self.trig[i].limits == (self.lower[i], self.upper[i])) {
+            self.trig
+        } else {
+            std::array::from_fn(|i| JointTrig::new(self.lower[i], self.upper[i]))
+        }
+    }
+
+    /// `q` clamped into the limits (a joint [`Self::within`] moves by at most the tolerance).
+    fn clamped(&self, q: &[f64; 7]) -> [f64; 7] {
+        std::array::from_fn(|i| q[i].clamp(self.lower[i], self.upper[i]))
     }
 
     /// Largest limit violation of `q` [rad] (≤ 0 when within the limits).
@@ -279,6 +312,45 @@ impl Family {
         out
     }
 
+    /// Eq. (37): R_47(ψ) = A_w sinψ + B_w cosψ + C_w.
+    fn wrist_coefficients(&self) -> [Matrix3<f64>; 3] {
+        [self.a_s, self.b_s, self.c_s].map(|m| self.r4t * m.transpose() * self.r7)
+    }
+
+    /// The ψ at which each shoulder branch, and each wrist branch, is within its joints'
+    /// limits (Eqs. 33–35 and 39–41 as atan2 and asin of sinusoids in ψ; see `psi_set`).
+    fn feasible_sets(&self, trig: &[JointTrig; 7]) -> ([PsiSet; 2], [PsiSet; 2]) {
+        let shoulder = [self.a_s, self.b_s, self.c_s];
+        let wrist = self.wrist_coefficients();
+        let at = |m: &[Matrix3<f64>; 3], e: (usize, usize)| Sinusoid {
+            alpha: m[0][e],
+            beta: m[1][e],
+            gamma: m[2][e],
+        };
+        let neg = |s: Sinusoid| Sinusoid {
+            alpha: -s.alpha,
+            beta: -s.beta,
+            gamma: -s.gamma,
+        };
+        let spherical = |m: &[Matrix3<f64>; 3], j: [usize; 3], e: [(usize, usize); 5]| {
+            // θa = atan2(e0, e1), θb = asin(−e2), θc = atan2(e3, e4).
+            let a = atan2_joint(at(m, e[0]), at(m, e[1]), &trig[j[0]]);
+            let b = asin_joint(neg(at(m, e[2])), &trig[j[1]]);
+            let c = atan2_joint(at(m, e[3]), at(m, e[4]), &trig[j[2]]);
+            [0, 1].map(|k| a[k].intersect(&b[k]).intersect(&c[k]))
+        };
+        (
+            // Eqs. (33)–(35): θ1 = atan2(R₀₂, R₂₂), θ2 = asin(−R₁₂), θ3 = atan2(R₁₀, R₁₁).
+            spherical(
+                &shoulder,
+                [0, 1, 2],
+                [(0, 2), (2, 2), (1, 2), (1, 0), (1, 1)],
+            ),
+            // Eqs. (39)–(41): θ5 = atan2(W₁₀, W₀₀), θ6 = asin(−W₂₀), θ7 = atan2(W₂₁, W₂₂).
+            spherical(&wrist, [4, 5, 6], [(1, 0), (0, 0), (2, 0), (2, 1), (2, 2)]),
+        )
+    }
+
     /// Every ψ at which some shoulder or wrist joint meets one of its limits (the same ψ for
     /// both branches of a joint), sorted, with −π and π.
     fn limit_crossings(&self, g: &ArmGeometry, out: &mut [f64; 2 + 6 * 2 * 2]) -> usize {
@@ -295,11 +367,7 @@ impl Family {
         // (joint index, matrix set, numerator entry, denominator entry) for atan2 joints;
         // (joint index, matrix set, entry) for the asin joints θ2 = asin(−R₁₂), θ6 = asin(−W₂₀).
         // Eq. (37): the wrist's coefficient matrices.
-        let (a_w, b_w, c_w) = (
-            self.r4t * self.a_s.transpose() * self.r7,
-            self.r4t * self.b_s.transpose() * self.r7,
-            self.r4t * self.c_s.transpose() * self.r7,
-        );
+        let [a_w, b_w, c_w] = self.wrist_coefficients();
         let sets = [(&self.a_s, &self.b_s, &self.c_s), (&a_w, &b_w, &c_w)];
         let tan_joints = [
             (0, 0, (0, 2), (2, 2)),
@@ -399,8 +467,10 @@ fn families(
     let t4 = c4.acos(); // Eq. (17), both signs
     for (k, sign) in [-1.0, 1.0].into_iter().enumerate() {
         let theta4 = sign * t4;
-        out[k] = (theta4 >= g.lower[3] && theta4 <= g.upper[3] && !(k == 1 && t4 == 0.0))
-            .then(|| Family::new(x_sw, r7, g, theta4));
+        let within = theta4 >= g.lower[3] - LIMIT_TOLERANCE_RAD
+            && theta4 <= g.upper[3] + LIMIT_TOLERANCE_RAD;
+        out[k] = (within && !(k == 1 && t4 == 0.0))
+            .then(|| Family::new(x_sw, r7, g, theta4.clamp(g.lower[3], g.upper[3])));
     }
 }
 
@@ -420,14 +490,17 @@ pub fn solve(
     if !target.is_finite() || current.iter().any(|x| !x.is_finite()) {
         return Err(IkError::NonFinite);
     }
-    let (x_sw, r7) = wrist_of(g, target);
+    let (mut x_sw, r7) = wrist_of(g, target);
     let l = x_sw.norm();
     let (far, near) = reach(g);
-    if l > far {
+    if l > far + REACH_TOLERANCE_M {
         return Err(IkError::OutOfReach { beyond_m: l - far });
     }
-    if l < near {
+    if l < near - REACH_TOLERANCE_M {
         return Err(IkError::OutOfReach { beyond_m: near - l });
+    }
+    if (l > far || l < near) && l > 0.0 {
+        x_sw *= l.clamp(near, far) / l;
     }
     solve_reachable(g, &x_sw, &r7, current, prefer).map_err(|(joint, angle)| IkError::JointLimits {
         joint: g.joints[joint],
@@ -570,12 +643,13 @@ fn solve_reachable(
         let psi = pref(f);
         for q in f.angles(psi).iter().flatten() {
             if g.within(q) {
-                let d = distance(q, current);
+                let q = g.clamped(q);
+                let d = distance(&q, current);
                 if best.is_none_or(|(bd, _)| d < bd) {
                     best = Some((
                         d,
                         ArmSolution {
-                            q: *q,
+                            q,
                             psi: wrap(psi - f.psi0),
                         },
                     ));
@@ -592,73 +666,64 @@ fn solve_reachable(
     if let Some((_, s)) = best {
         return Ok(s);
     }
-    // Feasible ψ intervals: split the circle at every limit crossing; a piece is feasible for a
-    // branch when its midpoint is. Pieces are visited nearest-first from the preferred ψ, and
-    // the search stops once no nearer feasible ψ can remain.
-    let mut crossings = [0.0; 2 + 6 * 2 * 2];
-    let mut order = [(0.0, 0usize); 1 + 6 * 2 * 2];
-    let mut best: Option<(f64, f64, ArmSolution)> = None; // (|Δψ|, joint distance, solution)
-    for f in fams.iter().flatten() {
+    // No branch at the preferred ψ: the feasible ψ of every branch in closed form, and the
+    // branches' feasible ψ nearest the preferred one, nearest first.
+    let mut cands = [None; 8];
+    let trig = g.limit_trig();
+    for (fi, f) in fams.iter().enumerate() {
+        let Some(f) = f else { continue };
         let psi_pref = pref(f);
-        let n = f.limit_crossings(g, &mut crossings);
-        let pieces = n - 1;
-        for (k, w) in crossings[..n].windows(2).enumerate() {
-            let d = if in_arc(psi_pref, w[0], w[1]) {
-                0.0
-            } else {
-                arc_distance(psi_pref, w[0]).min(arc_distance(psi_pref, w[1]))
-            };
-            order[k] = (d, k);
-        }
-        order[..pieces].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        for &(d, k) in &order[..pieces] {
-            if best.is_some_and(|(dp, _, _)| d > dp + 1e-12) {
-                break;
-            }
-            let (lo, hi) = (crossings[k], crossings[k + 1]);
-            if hi - lo < 1e-9 {
-                continue;
-            }
-            let mid = 0.5 * (lo + hi);
-            let mid_angles = f.angles(mid);
-            // The ψ in this piece nearest the preferred one, kept off the ends, where a joint
-            // sits exactly on its limit.
-            let margin = (1e-7f64).min(0.25 * (hi - lo));
-            let psi = if in_arc(psi_pref, lo, hi) {
-                psi_pref
-            } else if arc_distance(psi_pref, lo) <= arc_distance(psi_pref, hi) {
-                lo + margin
-            } else {
-                hi - margin
-            };
-            let at_psi = f.angles(psi);
-            for bs in 0..2 {
-                for bw in 0..2 {
-                    if !g.within(&mid_angles[bs][bw]) {
-                        continue;
-                    }
-                    let (psi, q) = if g.within(&at_psi[bs][bw]) {
-                        (psi, at_psi[bs][bw])
-                    } else {
-                        (mid, mid_angles[bs][bw])
-                    };
-                    let key = (arc_distance(psi_pref, psi), distance(&q, current));
-                    let better = best.is_none_or(|(dp, dq, _)| {
-                        key.0 < dp - 1e-12 || (key.0 <= dp + 1e-12 && key.1 < dq)
-                    });
-                    if better {
-                        let psi = wrap(psi - f.psi0);
-                        best = Some((key.0, key.1, ArmSolution { q, psi }));
-                    }
+        let (shoulder, wrist) = f.feasible_sets(&trig);
+        for (bs, sh) in shoulder.iter().enumerate().filter(|(_, s)| !s.is_empty()) {
+            for (bw, wr) in wrist.iter().enumerate() {
+                if let Some(n) = sh.intersect(wr).nearest(psi_pref) {
+                    cands[4 * fi + 2 * bs + bw] = Some((n, psi_pref));
                 }
             }
         }
     }
+    let mut order: [usize; 8] = std::array::from_fn(|i| i);
+    let dist = |i: usize| cands[i].map_or(f64::INFINITY, |(n, _): (Nearest, f64)| n.distance);
+    order.sort_unstable_by(|a, b| dist(*a).total_cmp(&dist(*b)));
+    let mut best: Option<(f64, f64, ArmSolution)> = None; // (|Δψ|, joint distance, solution)
+    for i in order {
+        let Some((n, psi_pref)) = cands[i] else { break };
+        if best.is_some_and(|(dp, _, _)| n.distance > dp + 1e-12) {
+            break;
+        }
+        let (f, bs, bw) = (
+            fams[i / 4].as_ref().expect("a candidate's family"),
+            (i / 2) % 2,
+            i % 2,
+        );
+        // At the nearest feasible ψ, or, should rounding put a joint past its tolerance there
+        // (a set's end where a joint's curve only touches its limit), just inside the interval.
+        let (lo, hi) = n.interval;
+        let inward = (1e-7f64).min(0.25 * (hi - lo));
+        let inside = if n.psi == lo {
+            lo + inward
+        } else if n.psi == hi {
+            hi - inward
+        } else {
+            0.5 * (lo + hi)
+        };
+        for psi in [n.psi, inside] {
+            let q = f.angles(psi)[bs][bw];
+            if !g.within(&q) {
+                continue;
+            }
+            let q = g.clamped(&q);
+            let key = (arc_distance(psi_pref, psi), distance(&q, current));
+            if best
+                .is_none_or(|(dp, dq, _)| key.0 < dp - 1e-12 || (key.0 <= dp + 1e-12 && key.1 < dq))
+            {
+                let psi = wrap(psi - f.psi0);
+                best = Some((key.0, key.1, ArmSolution { q, psi }));
+            }
+            break;
+        }
+    }
     best.map(|(_, _, s)| s).ok_or(worst_seen)
-}
-
-fn in_arc(p: f64, lo: f64, hi: f64) -> bool {
-    p >= lo && p <= hi
 }
 
 fn arc_distance(a: f64, b: f64) -> f64 {
@@ -728,4 +793,91 @@ pub fn arm_angle(g: &ArmGeometry, q: &[f64; 7]) -> f64 {
     let (x_sw, r7) = wrist_of(g, &target);
     let f = Family::new(&x_sw, &r7, g, q[3]);
     wrap(psi_nearest_elbow(g, &f, &x_sw, q) - f.psi0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::workloads;
+
+    fn geometry() -> ArmGeometry {
+        workloads::hrp4_limbs(&RobotModel::hrp4()).0
+    }
+
+    fn midpoints(g: &ArmGeometry) -> [f64; 7] {
+        std::array::from_fn(|i| 0.5 * (g.lower[i] + g.upper[i]))
+    }
+
+    /// Solved exactly, within the limits.
+    fn check(g: &ArmGeometry, target: &Pose, s: &ArmSolution) {
+        assert!(
+            (0..7).all(|i| s.q[i] >= g.lower[i] && s.q[i] <= g.upper[i]),
+            "{:?}",
+            s.q
+        );
+        let (dp, dr) = forward(g, &s.q).error_to(target);
+        assert!(dp < 1e-9 && dr < 1e-9, "{dp} m, {dr} rad");
+    }
+
+    /// The feasible ψ nearest the preferred one, by sampling the circle finely: no branch
+    /// of either family is within the limits nearer than the solver's ψ (less a grid step).
+    #[test]
+    fn a_cold_solve_takes_the_nearest_feasible_arm_angle() {
+        let g = geometry();
+        let start = midpoints(&g);
+        let steps = 20_000;
+        let step = TAU_ / steps as f64;
+        let mut searched = 0;
+        for p in workloads::arm_problems(&g, 300, 0.05, 11) {
+            let s = solve(&g, &p.target, &start, PsiPreference::Current).expect("reachable");
+            check(&g, &p.target, &s);
+            let (x_sw, r7) = wrist_of(&g, &p.target);
+            let mut fams = [None, None];
+            families(&g, &x_sw, &r7, &mut fams);
+            let mut nearest = f64::INFINITY;
+            let mut ours = f64::INFINITY;
+            for f in fams.iter().flatten() {
+                let pref = psi_nearest_elbow(&g, f, &x_sw, &start);
+                for k in 0..steps {
+                    let psi = -PI + k as f64 * step;
+                    if f.angles(psi).iter().flatten().any(|q| g.within(q)) {
+                        nearest = nearest.min(arc_distance(pref, psi));
+                    }
+                }
+                if (s.q[3] - f.theta4).abs() < 1e-12 {
+                    ours = ours.min(arc_distance(pref, wrap(s.psi + f.psi0)));
+                }
+            }
+            searched += usize::from(nearest > 0.0);
+            assert!(
+                ours <= nearest + 1e-9,
+                "ψ {ours} rad from the preferred, {nearest} sampled"
+            );
+        }
+        assert!(
+            searched > 100,
+            "only {searched} of 300 cold starts needed the search"
+        );
+    }
+
+    const TAU_: f64 = 2.0 * PI;
+
+    /// Targets made with a joint within 1e-9 rad of a limit (inside), and with the elbow
+    /// within 1e-9 rad of straight: every one solves, exactly, from a cold start and warm.
+    #[test]
+    fn the_stress_categories_solve() {
+        let g = geometry();
+        for stress in [
+            workloads::ArmStress::NearLimit,
+            workloads::ArmStress::StraightElbow,
+        ] {
+            for p in workloads::arm_stress_problems(&g, 700, stress, 5) {
+                for start in [p.start, p.q_true] {
+                    let s = solve(&g, &p.target, &start, PsiPreference::Current)
+                        .unwrap_or_else(|e| panic!("{stress:?} {:?}: {e}", p.q_true));
+                    check(&g, &p.target, &s);
+                }
+            }
+        }
+    }
 }

@@ -11,6 +11,7 @@
 pub mod arm;
 pub mod leg;
 pub mod numeric;
+mod psi_set;
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -240,6 +241,16 @@ pub(crate) fn rot_z(a: f64) -> Matrix3<f64> {
 /// Wraps an angle to (−π, π] [rad].
 pub(crate) fn wrap(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI { w + TAU } else { w }
+    // The angles here are sums and differences of a few angles: a turn or two off at most,
+    // where subtracting turns is exact enough and much cheaper than a floating remainder.
+    if a > -PI && a <= PI {
+        a
+    } else if a > PI && a <= 3.0 * PI {
+        a - TAU
+    } else if a <= -PI && a > -3.0 * PI {
+        a + TAU
+    } else {
+        let w = (a + PI).rem_euclid(TAU) - PI;
+        if w <= -PI { w + TAU } else { w }
+    }
 }

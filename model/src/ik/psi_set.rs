@@ -1,0 +1,443 @@
+//! Sets of arm angles ψ in closed form (Shimizu et al. 2008, thesis §3.2): each joint of the
+//! 7-DoF arm is, in ψ, an atan2 or an asin of sinusoids α sinψ + β cosψ + γ (Eqs. 30–41), so
+//! the ψ at which it meets a limit are roots of such a sinusoid, and the side of the root it
+//! is feasible on is the sinusoid's sign. A joint's feasible set is then an intersection (or a
+//! union) of at most two arcs, and an arm branch's is the intersection of its six joints' —
+//! found once, with no search over pieces.
+//!
+//! A [`PsiSet`] holds disjoint closed intervals of [−π, π], sorted; an arc through ±π is two
+//! intervals. Storage is inline: no allocation.
+
+use std::f64::consts::{PI, TAU};
+
+use super::wrap;
+
+/// The most intervals a set holds. A joint's set has at most 3 (two arcs, one through ±π),
+/// and the intersection of sets of a and b intervals has at most a + b − 1: a branch's six
+/// joints could in principle give 13, but a joint's feasible arcs on HRP-4 never cut the
+/// others' more than twice (`the_sets_of_random_targets_fit`). A set that would overflow
+/// keeps its first intervals and is marked `truncated`: the solver then checks every angle
+/// it takes from it, as it does anyway.
+const MAX_INTERVALS: usize = 8;
+
+/// A set of arm angles: disjoint closed intervals of [−π, π], sorted by their start [rad].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct PsiSet {
+    n: usize,
+    iv: [(f64, f64); MAX_INTERVALS],
+    /// Intervals were dropped for want of room.
+    pub truncated: bool,
+}
+
+impl PsiSet {
+    /// No angle.
+    pub(super) fn empty() -> Self {
+        Self {
+            n: 0,
+            iv: [(0.0, 0.0); MAX_INTERVALS],
+            truncated: false,
+        }
+    }
+
+    /// Every angle.
+    pub(super) fn full() -> Self {
+        let mut s = Self::empty();
+        s.push(-PI, PI);
+        s
+    }
+
+    #[inline]
+    fn push(&mut self, lo: f64, hi: f64) {
+        if self.n == MAX_INTERVALS {
+            self.truncated = true;
+            return;
+        }
+        self.iv[self.n] = (lo, hi);
+        self.n += 1;
+    }
+
+    /// The intervals.
+    pub(super) fn intervals(&self) -> &[(f64, f64)] {
+        &self.iv[..self.n]
+    }
+
+    pub(super) fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The arc from `from` counter-clockwise over `len` ∈ [0, 2π] [rad].
+    fn arc(from: f64, len: f64) -> Self {
+        if len >= TAU {
+            return Self::full();
+        }
+        let a = wrap(from);
+        let b = a + len;
+        let mut s = Self::empty();
+        if b <= PI {
+            s.push(a, b);
+        } else {
+            s.push(-PI, b - TAU);
+            s.push(a, PI);
+        }
+        s
+    }
+
+    /// ({ψ : α sinψ + β cosψ + γ ≥ 0}, {ψ : α sinψ + β cosψ + γ ≤ 0}).
+    pub(super) fn signs(alpha: f64, beta: f64, gamma: f64) -> (Self, Self) {
+        let r = (alpha * alpha + beta * beta).sqrt();
+        if r < 1e-12 {
+            return match gamma {
+                g if g > 0.0 => (Self::full(), Self::empty()),
+                g if g < 0.0 => (Self::empty(), Self::full()),
+                _ => (Self::full(), Self::full()),
+            };
+        }
+        let x = -gamma / r;
+        if x <= -1.0 {
+            return (Self::full(), Self::empty());
+        }
+        if x >= 1.0 {
+            return (Self::empty(), Self::full());
+        }
+        // α sinψ + β cosψ = r sin(ψ + φ), φ = atan2(β, α): sin(ψ + φ) ≥ x on
+        // ψ + φ ∈ [asin x, π − asin x], ≤ x on the rest of the circle.
+        let (phi, s) = (beta.atan2(alpha), x.asin());
+        (
+            Self::arc(s - phi, PI - 2.0 * s),
+            Self::arc(PI - s - phi, PI + 2.0 * s),
+        )
+    }
+
+    /// The angles in both sets.
+    #[inline]
+    pub(super) fn intersect(&self, other: &Self) -> Self {
+        let mut out = Self::empty();
+        out.truncated = self.truncated || other.truncated;
+        let (a, b) = (self.intervals(), other.intervals());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            let lo = a[i].0.max(b[j].0);
+            let hi = a[i].1.min(b[j].1);
+            if lo <= hi {
+                out.push(lo, hi);
+            }
+            if a[i].1 < b[j].1 { i += 1 } else { j += 1 }
+        }
+        out
+    }
+
+    /// The angles in either set.
+    pub(super) fn union(&self, other: &Self) -> Self {
+        let mut out = Self::empty();
+        out.truncated = self.truncated || other.truncated;
+        let (a, b) = (self.intervals(), other.intervals());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() || j < b.len() {
+            let next = if j == b.len() || (i < a.len() && a[i].0 <= b[j].0) {
+                i += 1;
+                a[i - 1]
+            } else {
+                j += 1;
+                b[j - 1]
+            };
+            match out.n {
+                n if n > 0 && next.0 <= out.iv[n - 1].1 => {
+                    out.iv[n - 1].1 = out.iv[n - 1].1.max(next.1);
+                }
+                _ => out.push(next.0, next.1),
+            }
+        }
+        out
+    }
+
+    /// The angle of the set nearest `psi` along the circle, its distance [rad] and the
+    /// interval it is in; `None` for the empty set.
+    pub(super) fn nearest(&self, psi: f64) -> Option<Nearest> {
+        let mut best: Option<Nearest> = None;
+        for &(lo, hi) in self.intervals() {
+            let (at, d) = if psi >= lo && psi <= hi {
+                (psi, 0.0)
+            } else {
+                let (dl, dh) = (wrap(psi - lo).abs(), wrap(psi - hi).abs());
+                if dl <= dh { (lo, dl) } else { (hi, dh) }
+            };
+            if best.is_none_or(|b| d < b.distance) {
+                best = Some(Nearest {
+                    psi: at,
+                    distance: d,
+                    interval: (lo, hi),
+                });
+            }
+        }
+        best
+    }
+}
+
+/// The angle of a [`PsiSet`] nearest a preferred one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Nearest {
+    /// The angle [rad].
+    pub psi: f64,
+    /// Its distance from the preferred one along the circle [rad].
+    pub distance: f64,
+    /// The interval it lies in [rad].
+    pub interval: (f64, f64),
+}
+
+/// A sinusoid α sinψ + β cosψ + γ of the arm angle: one entry of a matrix of Eq. (30) or
+/// Eq. (37).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Sinusoid {
+    pub alpha: f64,
+    pub beta: f64,
+    pub gamma: f64,
+}
+
+impl Sinusoid {
+    pub(super) fn scaled(self, k: f64) -> Self {
+        Self {
+            alpha: k * self.alpha,
+            beta: k * self.beta,
+            gamma: k * self.gamma,
+        }
+    }
+
+    fn minus(self, o: Self) -> Self {
+        Self {
+            alpha: self.alpha - o.alpha,
+            beta: self.beta - o.beta,
+            gamma: self.gamma - o.gamma,
+        }
+    }
+
+    fn plus_const(self, c: f64) -> Self {
+        Self {
+            gamma: self.gamma + c,
+            ..self
+        }
+    }
+
+    fn signs(self) -> (PsiSet, PsiSet) {
+        PsiSet::signs(self.alpha, self.beta, self.gamma)
+    }
+}
+
+/// The feasible arc [lo, hi] of a joint angle on the circle, clipped to (−π, π]: `None` when
+/// it is the whole circle.
+fn clipped(lo: f64, hi: f64) -> Option<(f64, f64)> {
+    let (lo, hi) = (lo.max(-PI), hi.min(PI));
+    (hi - lo < TAU && !(lo <= -PI && hi >= PI)).then_some((lo, hi))
+}
+
+/// The ψ at which θ = atan2(u(ψ), v(ψ)) (branch 0) and θ + π (branch 1) lie within
+/// [lo, hi] [rad] (shoulder pitch and yaw, wrist yaw and roll; Eqs. 33, 35, 39, 41).
+///
+/// With g_L = u cos L − v sin L = |(u, v)| sin(θ − L), θ ∈ [L, L + π] where g_L ≥ 0 and
+/// θ ∈ [L − π, L] where g_L ≤ 0. An arc [lo, hi] no longer than π is the intersection of
+/// the first for lo and the second for hi; a longer one their union. θ + π is in [lo, hi]
+/// where θ is in [lo − π, hi − π]: the same with the signs swapped.
+pub(super) fn atan2_joint(u: Sinusoid, v: Sinusoid, limits: &JointTrig) -> [PsiSet; 2] {
+    let Some(((lo, (s_lo, c_lo)), (hi, (s_hi, c_hi)))) = limits.arc else {
+        return [PsiSet::full(); 2];
+    };
+    let g = |s: f64, c: f64| u.scaled(c).minus(v.scaled(s));
+    let (above_lo, below_lo) = g(s_lo, c_lo).signs();
+    let (above_hi, below_hi) = g(s_hi, c_hi).signs();
+    if hi - lo <= PI {
+        [above_lo.intersect(&below_hi), below_lo.intersect(&above_hi)]
+    } else {
+        [above_lo.union(&below_hi), below_lo.union(&above_hi)]
+    }
+}
+
+/// A limit [rad] with its (sine, cosine).
+type Limit = (f64, (f64, f64));
+
+/// A joint's limits and their sines and cosines, computed once per geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct JointTrig {
+    /// The limits it was made from [rad].
+    pub limits: (f64, f64),
+    /// The feasible arc [lo, hi] clipped to [−π, π], each end with (sin, cos); `None`: the
+    /// whole circle.
+    arc: Option<(Limit, Limit)>,
+    /// For an asin joint: the bounds on x = sin θ of branch 0, and of branch 1's (up to two)
+    /// pieces; `None`: no ψ.
+    asin: [Option<(f64, f64)>; 3],
+}
+
+impl JointTrig {
+    /// The limits [lo, hi] [rad].
+    pub(super) fn new(lo: f64, hi: f64) -> Self {
+        let limits = (lo, hi);
+        let Some((lo, hi)) = clipped(lo, hi) else {
+            return Self {
+                limits,
+                arc: None,
+                asin: [Some((-1.0, 1.0)), Some((-1.0, 1.0)), None],
+            };
+        };
+        let h = PI / 2.0;
+        let (a, b) = (lo.max(-h), hi.min(h));
+        // On [−π/2, π/2] the sine increases: θ ∈ [a, b] ⇔ x ∈ [sin a, sin b]. The angle arc
+        // [lo, hi] within [π/2, 3π/2] (its part in [π/2, π], and its part in [−π, −π/2] taken
+        // once round), where the sine decreases: π − θ ∈ [p, q] ⇔ x ∈ [sin q, sin p].
+        let pieces = [
+            (lo.max(h), hi.min(PI)),
+            (lo.max(-PI) + TAU, hi.min(-h) + TAU),
+        ];
+        let piece = |(p, q): (f64, f64)| (p <= q).then(|| (q.sin(), p.sin()));
+        Self {
+            limits,
+            arc: Some(((lo, lo.sin_cos()), (hi, hi.sin_cos()))),
+            asin: [
+                (a <= b).then(|| (a.sin(), b.sin())),
+                piece(pieces[0]),
+                piece(pieces[1]),
+            ],
+        }
+    }
+}
+
+/// The ψ at which θ = asin(x(ψ)) (branch 0, in [−π/2, π/2]) and π − θ (branch 1, in
+/// [π/2, 3π/2] as an angle) lie within [lo, hi] [rad] (shoulder roll, wrist pitch; Eqs. 34,
+/// 40). On [−π/2, π/2] the sine increases, so θ ∈ [a, b] ⇔ x ∈ [sin a, sin b]; on
+/// [π/2, 3π/2] it decreases, so π − θ ∈ [a, b] ⇔ x ∈ [sin b, sin a].
+pub(super) fn asin_joint(x: Sinusoid, limits: &JointTrig) -> [PsiSet; 2] {
+    // x ∈ [x_lo, x_hi] (a bound at ±1 constrains nothing).
+    let between = |(x_lo, x_hi): (f64, f64)| {
+        let mut s = PsiSet::full();
+        if x_lo > -1.0 {
+            s = s.intersect(&x.plus_const(-x_lo).signs().0);
+        }
+        if x_hi < 1.0 {
+            s = s.intersect(&x.plus_const(-x_hi).signs().1);
+        }
+        s
+    };
+    let [b0, p1, p2] = limits.asin;
+    let branch0 = b0.map_or(PsiSet::empty(), between);
+    let branch1 = match (p1, p2) {
+        (Some(a), Some(b)) => between(a).union(&between(b)),
+        (Some(a), None) | (None, Some(a)) => between(a),
+        (None, None) => PsiSet::empty(),
+    };
+    [branch0, branch1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Samples the circle: the set says ψ is in it exactly where `inside` does, away from
+    /// the boundaries.
+    fn agrees(set: &PsiSet, inside: impl Fn(f64) -> Option<bool>) {
+        for k in 0..3600 {
+            let psi = -PI + (k as f64 + 0.5) * TAU / 3600.0;
+            if let Some(want) = inside(psi) {
+                let got = set.intervals().iter().any(|&(a, b)| psi >= a && psi <= b);
+                assert_eq!(got, want, "ψ = {psi}: {set:?}");
+            }
+        }
+    }
+
+    fn value(s: Sinusoid, psi: f64) -> f64 {
+        s.alpha * psi.sin() + s.beta * psi.cos() + s.gamma
+    }
+
+    /// Away from a boundary (where rounding decides), whether `t` is in [lo, hi].
+    fn in_limits(t: f64, lo: f64, hi: f64) -> Option<bool> {
+        let d = (wrap(t - lo).abs()).min(wrap(t - hi).abs());
+        (d > 1e-6).then_some(t >= lo && t <= hi)
+    }
+
+    const SINUSOIDS: [Sinusoid; 4] = [
+        Sinusoid {
+            alpha: 0.7,
+            beta: -0.2,
+            gamma: 0.1,
+        },
+        Sinusoid {
+            alpha: -0.1,
+            beta: 0.5,
+            gamma: -0.45,
+        },
+        Sinusoid {
+            alpha: 0.3,
+            beta: 0.3,
+            gamma: 0.6,
+        },
+        Sinusoid {
+            alpha: 0.05,
+            beta: -0.4,
+            gamma: 0.2,
+        },
+    ];
+
+    #[test]
+    fn a_sinusoid_is_nonnegative_on_its_set() {
+        for s in SINUSOIDS {
+            let (pos, neg) = s.signs();
+            agrees(&pos, |psi| {
+                let v = value(s, psi);
+                (v.abs() > 1e-9).then_some(v >= 0.0)
+            });
+            agrees(&neg, |psi| {
+                let v = value(s, psi);
+                (v.abs() > 1e-9).then_some(v <= 0.0)
+            });
+        }
+    }
+
+    #[test]
+    fn intersections_and_unions_agree_with_their_parts() {
+        for (s, t) in SINUSOIDS.iter().zip(SINUSOIDS.iter().rev()) {
+            let (a, b) = (s.signs().0, t.signs().0);
+            let clear = |psi: f64| value(*s, psi).abs() > 1e-9 && value(*t, psi).abs() > 1e-9;
+            agrees(&a.intersect(&b), |psi| {
+                clear(psi).then(|| value(*s, psi) >= 0.0 && value(*t, psi) >= 0.0)
+            });
+            agrees(&a.union(&b), |psi| {
+                clear(psi).then(|| value(*s, psi) >= 0.0 || value(*t, psi) >= 0.0)
+            });
+        }
+    }
+
+    #[test]
+    fn joint_sets_match_the_joint_angles() {
+        let limits = [
+            (-0.5, 1.2),
+            (-2.9, 2.9),
+            (-3.5, 0.4),
+            (0.3, 2.8),
+            (-1.0, -0.2),
+        ];
+        for (u, v) in SINUSOIDS.iter().zip(SINUSOIDS.iter().skip(1)) {
+            for (lo, hi) in limits {
+                let [b0, b1] = atan2_joint(*u, *v, &JointTrig::new(lo, hi));
+                let theta = |psi: f64| value(*u, psi).atan2(value(*v, psi));
+                agrees(&b0, |psi| in_limits(theta(psi), lo, hi));
+                agrees(&b1, |psi| in_limits(wrap(theta(psi) + PI), lo, hi));
+            }
+        }
+        for x in SINUSOIDS {
+            for (lo, hi) in limits {
+                let [b0, b1] = asin_joint(x, &JointTrig::new(lo, hi));
+                let theta = |psi: f64| value(x, psi).clamp(-1.0, 1.0).asin();
+                agrees(&b0, |psi| in_limits(theta(psi), lo, hi));
+                agrees(&b1, |psi| in_limits(wrap(PI - theta(psi)), lo, hi));
+            }
+        }
+    }
+
+    #[test]
+    fn nearest_goes_round_the_circle() {
+        let s = PsiSet::arc(3.0, 0.5); // [3.0, π] ∪ [−π, 3.5 − 2π]
+        assert_eq!(s.intervals().len(), 2);
+        let n = s.nearest(-2.5).unwrap();
+        assert!((n.psi - (3.5 - TAU)).abs() < 1e-15);
+        assert!((n.distance - (-2.5 - (3.5 - TAU))).abs() < 1e-12);
+        assert_eq!(s.nearest(3.1).unwrap().distance, 0.0);
+        assert!(PsiSet::empty().nearest(0.0).is_none());
+    }
+}
