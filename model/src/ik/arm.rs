@@ -454,6 +454,21 @@ fn distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
+/// The elbow angles of the two families (Eq. 17, both signs) that are within the elbow's
+/// limits (up to the tolerance, then clamped onto them).
+fn elbow_angles(g: &ArmGeometry, x_sw: &Vector3<f64>) -> [Option<f64>; 2] {
+    let l = x_sw.norm();
+    let c4 =
+        ((l * l - g.d_se * g.d_se - g.d_ew * g.d_ew) / (2.0 * g.d_se * g.d_ew)).clamp(-1.0, 1.0);
+    let t4 = c4.acos(); // Eq. (17), both signs
+    std::array::from_fn(|k| {
+        let theta4 = if k == 0 { -t4 } else { t4 };
+        let within = theta4 >= g.lower[3] - LIMIT_TOLERANCE_RAD
+            && theta4 <= g.upper[3] + LIMIT_TOLERANCE_RAD;
+        (within && !(k == 1 && t4 == 0.0)).then(|| theta4.clamp(g.lower[3], g.upper[3]))
+    })
+}
+
 /// The candidate families (elbow signs) whose elbow angle is within its limits.
 fn families(
     g: &ArmGeometry,
@@ -461,16 +476,8 @@ fn families(
     r7: &Matrix3<f64>,
     out: &mut [Option<Family>; 2],
 ) {
-    let l = x_sw.norm();
-    let c4 =
-        ((l * l - g.d_se * g.d_se - g.d_ew * g.d_ew) / (2.0 * g.d_se * g.d_ew)).clamp(-1.0, 1.0);
-    let t4 = c4.acos(); // Eq. (17), both signs
-    for (k, sign) in [-1.0, 1.0].into_iter().enumerate() {
-        let theta4 = sign * t4;
-        let within = theta4 >= g.lower[3] - LIMIT_TOLERANCE_RAD
-            && theta4 <= g.upper[3] + LIMIT_TOLERANCE_RAD;
-        out[k] = (within && !(k == 1 && t4 == 0.0))
-            .then(|| Family::new(x_sw, r7, g, theta4.clamp(g.lower[3], g.upper[3])));
+    for (o, t4) in out.iter_mut().zip(elbow_angles(g, x_sw)) {
+        *o = t4.map(|t4| Family::new(x_sw, r7, g, t4));
     }
 }
 
@@ -629,18 +636,29 @@ fn solve_reachable(
     current: &[f64; 7],
     prefer: PsiPreference,
 ) -> Result<ArmSolution, (usize, f64)> {
-    let mut fams = [None, None];
-    families(g, x_sw, r7, &mut fams);
     let pref = |f: &Family| match prefer {
         PsiPreference::Current => psi_nearest_elbow(g, f, x_sw, current),
         PsiPreference::Value(p) => wrap(p + f.psi0),
     };
-    // Fast path: some branch is within the limits at the preferred ψ.
+    // Fast path: some branch is within the limits at the preferred ψ. The family whose elbow
+    // is nearer the current one first: every solution of the other is at least its elbow's
+    // difference away, so when the first has one nearer than that the other is not built.
+    let elbows = elbow_angles(g, x_sw);
+    let mut fams: [Option<Family>; 2] = [None, None];
+    let mut prefs = [0.0; 2];
     let mut best: Option<(f64, ArmSolution)> = None;
     let mut worst_seen = (3, g.lower[3] - 1.0);
     let mut least = f64::INFINITY;
-    for f in fams.iter().flatten() {
-        let psi = pref(f);
+    let gap = |k: usize| elbows[k].map_or(f64::INFINITY, |t4| (t4 - current[3]).powi(2));
+    let order = if gap(1) < gap(0) { [1, 0] } else { [0, 1] };
+    for k in order {
+        let Some(t4) = elbows[k] else { continue };
+        if best.is_some_and(|(bd, _)| bd <= gap(k)) {
+            continue;
+        }
+        let f = Family::new(x_sw, r7, g, t4);
+        let psi = pref(&f);
+        prefs[k] = psi;
         for q in f.angles(psi).iter().flatten() {
             if g.within(q) {
                 let q = g.clamped(q);
@@ -662,6 +680,7 @@ fn solve_reachable(
                 }
             }
         }
+        fams[k] = Some(f);
     }
     if let Some((_, s)) = best {
         return Ok(s);
@@ -672,7 +691,7 @@ fn solve_reachable(
     let trig = g.limit_trig();
     for (fi, f) in fams.iter().enumerate() {
         let Some(f) = f else { continue };
-        let psi_pref = pref(f);
+        let psi_pref = prefs[fi];
         let (shoulder, wrist) = f.feasible_sets(&trig);
         for (bs, sh) in shoulder.iter().enumerate().filter(|(_, s)| !s.is_empty()) {
             for (bw, wr) in wrist.iter().enumerate() {

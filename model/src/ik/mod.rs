@@ -9,6 +9,7 @@
 //! not have the assumed structure is refused with a [`GeometryError`].
 
 pub mod arm;
+mod atan;
 pub mod leg;
 pub mod numeric;
 mod psi_set;

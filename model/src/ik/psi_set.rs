@@ -101,7 +101,7 @@ impl PsiSet {
         }
         // α sinψ + β cosψ = r sin(ψ + φ), φ = atan2(β, α): sin(ψ + φ) ≥ x on
         // ψ + φ ∈ [asin x, π − asin x], ≤ x on the rest of the circle.
-        let (phi, s) = (beta.atan2(alpha), x.asin());
+        let (phi, s) = (super::atan::atan2(beta, alpha), super::atan::asin(x));
         (
             Self::arc(s - phi, PI - 2.0 * s),
             Self::arc(PI - s - phi, PI + 2.0 * s),
