@@ -19,7 +19,11 @@ fn planning(c: &mut Criterion) {
             Solver::Lq,
             "plan push_box_10kg, LQ preview, dt = 1 ms",
         ),
-        (0.005, Solver::Qp, "plan push_box_10kg, QP, dt = 5 ms"),
+        (
+            0.005,
+            Solver::Qp,
+            "plan push_box_10kg, QP (no bound binds: Riccati), dt = 5 ms",
+        ),
     ] {
         let (spec, desc, mut opts) = bundled::push_box_10kg_plan_inputs(dt);
         opts.solver = solver;
@@ -32,6 +36,19 @@ fn planning(c: &mut Criterion) {
         });
         group.finish();
     }
+    // The force 0.1 s after the start: the ZMP bound binds, and the interior-point method
+    // runs (the Riccati recursion's optimum leaves the polygon).
+    let (mut spec, desc, mut opts) = bundled::push_box_10kg_plan_inputs(0.005);
+    spec.phases.approach_s = 0.1;
+    spec.object.t_max_s = 0.1;
+    opts.solver = Solver::Qp;
+    let mut group = c.benchmark_group("compile");
+    group.sample_size(10);
+    group.bench_function(
+        "plan push_box_10kg, QP with a binding bound, dt = 5 ms",
+        |b| b.iter(|| black_box(plan::plan(&spec, &desc, &opts)).ok()),
+    );
+    group.finish();
 }
 
 criterion_group!(benches, planning);

@@ -127,8 +127,12 @@ struct CompileBench {
     lq_5ms_ms: f64,
     /// The same at dt = 1 ms [ms].
     lq_1ms_ms: f64,
-    /// `--solver qp` at dt = 5 ms [ms].
+    /// `--solver qp` at dt = 5 ms [ms] (no bound binds: the Riccati recursion).
     qp_5ms_ms: f64,
+    /// `--solver qp` at dt = 5 ms with the approach and the preload cut to 0.1 s, where the
+    /// ZMP bound binds (the interior-point method) [ms].
+    qp_binding_5ms_ms: f64,
+
     /// Samples planned at 5 ms and at 1 ms.
     samples: [usize; 2],
     /// Peak resident memory of this process [MB].
@@ -379,24 +383,36 @@ fn write_bundled_task(dir: &std::path::Path) -> Result<std::path::PathBuf> {
 }
 
 fn compile_bench(rounds: usize) -> CompileBench {
-    let time = |dt: f64, solver: wbc_compiler::plan::Solver| {
-        let (spec, desc, mut opts) = wbc_compiler::bundled::push_box_10kg_plan_inputs(dt);
-        opts.solver = solver;
-        let samples = wbc_compiler::plan::plan(&spec, &desc, &opts).map_or(0, |t| t.samples.len());
+    use wbc_compiler::plan::{PlanOptions, Solver};
+    let time_plan = |spec: &wbc_compiler::task::TaskSpec,
+                     desc: &wbc_compiler::robot::RobotDescription,
+                     opts: &PlanOptions| {
+        let samples = wbc_compiler::plan::plan(spec, desc, opts).map_or(0, |t| t.samples.len());
         let t = bench::time_calls(&[()], rounds, |_| {
-            black_box(wbc_compiler::plan::plan(&spec, &desc, &opts)).ok();
+            black_box(wbc_compiler::plan::plan(spec, desc, opts)).ok();
         });
         (t.median_ns * 1e-6, samples)
     };
-    use wbc_compiler::plan::Solver;
+    let time = |dt: f64, solver: Solver| {
+        let (spec, desc, mut opts) = wbc_compiler::bundled::push_box_10kg_plan_inputs(dt);
+        opts.solver = solver;
+        time_plan(&spec, &desc, &opts)
+    };
     let (lq_5ms_ms, n5) = time(0.005, Solver::Lq);
     let (lq_1ms_ms, n1) = time(0.001, Solver::Lq);
     let (qp_5ms_ms, _) = time(0.005, Solver::Qp);
+    // The force 0.1 s after the start: the CoM must brake hard, and the ZMP bound binds.
+    let (mut spec, desc, mut opts) = wbc_compiler::bundled::push_box_10kg_plan_inputs(0.005);
+    spec.phases.approach_s = 0.1;
+    spec.object.t_max_s = 0.1;
+    opts.solver = Solver::Qp;
+    let (qp_binding_5ms_ms, _) = time_plan(&spec, &desc, &opts);
     CompileBench {
         rounds,
         lq_5ms_ms,
         lq_1ms_ms,
         qp_5ms_ms,
+        qp_binding_5ms_ms,
         samples: [n5, n1],
         peak_memory_mb: peak_memory_mb(),
     }
@@ -967,7 +983,16 @@ fn compile_text(r: &CompileBench) -> String {
         r.lq_1ms_ms,
         r.samples[1]
     );
-    w!(o, "  QP, dt = 5 ms           {:>8.3} ms", r.qp_5ms_ms);
+    w!(
+        o,
+        "  QP, dt = 5 ms           {:>8.3} ms   (no bound binds: Riccati)",
+        r.qp_5ms_ms
+    );
+    w!(
+        o,
+        "  QP, dt = 5 ms, binding  {:>8.3} ms   (approach and preload 0.1 s: interior point)",
+        r.qp_binding_5ms_ms
+    );
     w!(
         o,
         "peak memory               {}",
