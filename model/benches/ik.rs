@@ -18,32 +18,25 @@ fn kinematics(c: &mut Criterion) {
     let states = workloads::states(&model, 256, 3);
 
     let mut i = 0;
-    c.bench_function("arm IK, closed form", |b| {
-        b.iter(|| {
-            let p = &arms[i % arms.len()];
-            i += 1;
-            black_box(arm::solve(
-                &ga,
-                &p.target,
-                &p.start,
-                arm::PsiPreference::Current,
-            ))
-            .ok()
-        })
-    });
-    c.bench_function("arm IK, closed form, cold (range midpoints)", |b| {
-        b.iter(|| {
-            let p = &arms[i % arms.len()];
-            i += 1;
-            black_box(arm::solve(
-                &ga,
-                &p.target,
-                &mid,
-                arm::PsiPreference::Current,
-            ))
-            .ok()
-        })
-    });
+    for (label, cold) in [
+        ("arm IK, closed form, warm (within 0.1 rad)", false),
+        ("arm IK, closed form, cold (range midpoints)", true),
+    ] {
+        c.bench_function(label, |b| {
+            b.iter(|| {
+                let p = &arms[i % arms.len()];
+                i += 1;
+                let start = if cold { &mid } else { &p.start };
+                black_box(arm::solve(
+                    &ga,
+                    &p.target,
+                    start,
+                    arm::PsiPreference::Current,
+                ))
+                .ok()
+            })
+        });
+    }
     c.bench_function("leg IK, closed form", |b| {
         b.iter(|| {
             let p = &legs[i % legs.len()];
