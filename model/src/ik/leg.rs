@@ -10,7 +10,9 @@
 //! in the leg's sagittal plane, and the hip's yaw-roll-pitch from the remaining rotation. That
 //! is exact, where the thesis's Eq. (43) takes hip yaw from the rotation vector.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
+
+use super::atan::{asin, atan2};
 
 use super::numeric::Limb;
 use super::{
@@ -134,15 +136,18 @@ pub fn solve_nearest(g: &LegGeometry, target: &Pose) -> Result<LegSolution, IkEr
         beyond = beyond.max(dy - rho2.sqrt());
     }
     let hz = -hz2.max(0.0).sqrt(); // the hip is above the ankle
-    // Ankle roll: (m_y, m_z) = R_x(−q6) (d_y, h_z).
-    let q6 = if rho2 > 0.0 {
-        (m.y * hz - m.z * dy).atan2(m.y * dy + m.z * hz)
+    // Ankle roll: (m_y, m_z) = R_x(−q6) (d_y, h_z). Its sine and cosine are kept for the hip
+    // below, as are the other angles' (the inlined atan2 of `super::atan`, within 4 ulp).
+    let (num6, den6) = (m.y * hz - m.z * dy, m.y * dy + m.z * hz);
+    let r6 = (num6 * num6 + den6 * den6).sqrt();
+    let (q6, (s6, c6)) = if rho2 > 0.0 && r6 > 0.0 {
+        (atan2(num6, den6), (num6 / r6, den6 / r6))
     } else {
-        0.0
+        (0.0, (0.0, 1.0))
     };
     let hx = m.x;
     // Knee by the triangle: |h_xz|² = d_z² + d_ka² + 2 d_z d_ka cos q4.
-    let l = hx.hypot(hz);
+    let l = (hx * hx + hz * hz).sqrt();
     let (reach_max, reach_min) = (dz + dka, (dz - dka).abs());
     if l > reach_max {
         beyond = beyond.max(l - reach_max);
@@ -151,17 +156,38 @@ pub fn solve_nearest(g: &LegGeometry, target: &Pose) -> Result<LegSolution, IkEr
     }
     let c4 = ((l * l - dz * dz - dka * dka) / (2.0 * dz * dka)).clamp(-1.0, 1.0);
     let mut q = [0.0; 6];
-    q[3] = c4.acos().clamp(g.lower[3], g.upper[3]);
+    let t4 = c4.acos();
+    q[3] = t4.clamp(g.lower[3], g.upper[3]);
     // Ankle pitch: h = R_y(q5)^T g_k with g_k = R_y(q4)^T (0, d_y, −d_z) + (0, 0, −d_ka).
-    let (s4, c4) = q[3].sin_cos();
+    let (s4, c4) = if q[3] == t4 {
+        (((1.0 - c4) * (1.0 + c4)).sqrt(), c4)
+    } else {
+        q[3].sin_cos()
+    };
     let (gx, gz) = (dz * s4, -dz * c4 - dka);
-    q[4] = wrap(hz.atan2(hx) - gz.atan2(gx));
+    q[4] = wrap(atan2(hz, hx) - atan2(gz, gx));
     q[5] = q6;
-    // Hip: R_z(q1) R_x(q2) R_y(q3) = R_ank R_x(q6)^T R_y(q4 + q5)^T.
-    let r_hip = r_ank * rot_x(-q[5]) * rot_y(-(q[3] + q[4]));
-    q[1] = r_hip[(2, 1)].clamp(-1.0, 1.0).asin();
-    q[0] = (-r_hip[(0, 1)]).atan2(r_hip[(1, 1)]);
-    q[2] = (-r_hip[(2, 0)]).atan2(r_hip[(2, 2)]);
+    // Hip: R_z(q1) R_x(q2) R_y(q3) = R_ank R_x(q6)^T R_y(q4 + q5)^T. The angle q4 + q5 is
+    // q4 + ∠h − ∠g_k: its cosine and sine by complex products of the three.
+    let (lg, lh) = ((gx * gx + gz * gz).sqrt(), l);
+    let (ch, sh) = if lh > 0.0 {
+        (hx / lh, hz / lh)
+    } else {
+        (1.0, 0.0)
+    };
+    let (cg, sg) = if lg > 0.0 {
+        (gx / lg, gz / lg)
+    } else {
+        (1.0, 0.0)
+    };
+    let (ca, sa) = (ch * cg + sh * sg, sh * cg - ch * sg); // ∠h − ∠g_k
+    let (c45, s45) = (c4 * ca - s4 * sa, s4 * ca + c4 * sa);
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, c6, s6, 0.0, -s6, c6); // R_x(−q6)
+    let ry = Matrix3::new(c45, 0.0, -s45, 0.0, 1.0, 0.0, s45, 0.0, c45); // R_y(−(q4 + q5))
+    let r_hip = r_ank * rx * ry;
+    q[1] = asin(r_hip[(2, 1)].clamp(-1.0, 1.0));
+    q[0] = atan2(-r_hip[(0, 1)], r_hip[(1, 1)]);
+    q[2] = atan2(-r_hip[(2, 0)], r_hip[(2, 2)]);
     let mut clamped = false;
     for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
         let c = qi.clamp(lo, hi);
