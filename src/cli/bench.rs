@@ -260,16 +260,14 @@ fn interleaved_play(
     targets: &[Vec<f64>],
 ) -> Result<InterleavedRun> {
     use wbc_player::sim::bare::{Baseline, BaselineKind};
-    let baselines = [
+    let mut baselines = [
         BaselineKind::Held,
         BaselineKind::HeldPlant,
         BaselineKind::Replay(targets.to_vec()),
     ]
-    .map(|k| Baseline::new(stream, k));
-    if let Some(e) = baselines.iter().find_map(|b| b.as_ref().err()) {
-        anyhow::bail!("{e}");
-    }
-    let mut baselines = baselines.map(|b| b.expect("checked above"));
+    .into_iter()
+    .map(|k| Baseline::new(stream, k))
+    .collect::<Result<Vec<_>, _>>()?;
     let (mut cycles, mut turns_s) = (0usize, 0.0);
     let mut err = None;
     let cfg = wbc_player::sim::play::PlayConfig::default();
@@ -291,6 +289,7 @@ fn interleaved_play(
     for b in &mut baselines {
         b.step(cycles % INTERLEAVE_CYCLES)?;
     }
+    let rtf = |i: usize| baselines[i].realtime_factor();
     let s = played.summary;
     let play_wall = (s.duration_s / s.realtime_factor.max(1e-9) - turns_s).max(1e-9);
     let t = played.times;
@@ -304,7 +303,7 @@ fn interleaved_play(
     ]);
     Ok(InterleavedRun {
         play_rtf: s.duration_s / play_wall,
-        baseline_rtf: baselines.map(|b| b.realtime_factor()),
+        baseline_rtf: [rtf(0), rtf(1), rtf(2)],
         summary: s,
         cycle_us,
     })

@@ -881,6 +881,31 @@ mod tests {
 
     const TAU_: f64 = 2.0 * PI;
 
+    /// No feasible-ψ set of 2000 random targets needs more intervals than a `PsiSet` holds.
+    #[test]
+    fn the_sets_of_random_targets_fit() {
+        let g = geometry();
+        let trig = g.limit_trig();
+        let mut most = 0;
+        for p in workloads::arm_problems(&g, 2000, 0.1, 13) {
+            let (x_sw, r7) = wrist_of(&g, &p.target);
+            let mut fams = [None, None];
+            families(&g, &x_sw, &r7, &mut fams);
+            for f in fams.iter().flatten() {
+                let (shoulder, wrist) = f.feasible_sets(&trig);
+                for (a, b) in shoulder
+                    .iter()
+                    .flat_map(|a| wrist.iter().map(move |b| (a, b)))
+                {
+                    let s = a.intersect(b);
+                    assert!(!(a.truncated || b.truncated || s.truncated));
+                    most = most.max(a.intervals().len().max(b.intervals().len()));
+                }
+            }
+        }
+        assert!(most >= 2, "the sets are never split: {most}");
+    }
+
     /// Targets made with a joint within 1e-9 rad of a limit (inside), and with the elbow
     /// within 1e-9 rad of straight: every one solves, exactly, from a cold start and warm.
     #[test]
