@@ -23,6 +23,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::atan;
 use super::numeric::Limb;
 use super::psi_set::{JointTrig, Nearest, PsiSet, Sinusoid, asin_joint, atan2_joint};
 use super::{
@@ -206,8 +207,6 @@ struct Family {
     /// (Eq. 36), whose coefficients A_w, B_w, C_w (Eq. 37) only the interval search needs.
     r4t: Matrix3<f64>,
     r7: Matrix3<f64>,
-    /// Internal ψ of the reference plane (θ3 = 0): public ψ = internal − psi0.
-    psi0: f64,
 }
 
 /// Shoulder-to-wrist vector and the wrist-roll link orientation for a hand target.
@@ -243,8 +242,8 @@ fn roots(alpha: f64, beta: f64, gamma: f64) -> Option<[f64; 2]> {
     if r < 1e-12 || gamma.abs() > r {
         return None;
     }
-    let phi = beta.atan2(alpha);
-    let s = (-gamma / r).asin();
+    let phi = atan::atan2(beta, alpha);
+    let s = atan::asin(-gamma / r);
     Some([wrap(s - phi), wrap(PI - s - phi)])
 }
 
@@ -255,20 +254,16 @@ impl Family {
         let v = Vector3::new(-g.d_ew * s4, 0.0, -g.d_se - g.d_ew * c4);
         let u = x_sw.normalize();
         let r0 = rotation_between(&v.normalize(), &u);
-        let k = skew(&u);
-        let a_s = k * r0;
-        let b_s = -(k * k) * r0;
-        let c_s = r0 - b_s; // u uᵀ R° = (I + [u]×²) R°
-        let r4t = rot_y(theta4).transpose();
-        // Reference plane: θ3 = atan2(R₁₀, R₁₁) = 0, i.e. R₁₀ = 0 with R₁₁ > 0.
-        let psi0 = roots(a_s[(1, 0)], b_s[(1, 0)], c_s[(1, 0)])
-            .and_then(|rs| {
-                rs.into_iter().find(|&p| {
-                    let (s, c) = p.sin_cos();
-                    a_s[(1, 1)] * s + b_s[(1, 1)] * c + c_s[(1, 1)] > 0.0
-                })
-            })
-            .unwrap_or(0.0);
+        // Eq. (30) with [u]×² = u uᵀ − I: A_s = [u]× R°, C_s = u (uᵀ R°), B_s = R° − C_s.
+        let c_s = u * (u.transpose() * r0);
+        let b_s = r0 - c_s;
+        let a_s = Matrix3::from_columns(&[
+            u.cross(&r0.column(0).into_owned()),
+            u.cross(&r0.column(1).into_owned()),
+            u.cross(&r0.column(2).into_owned()),
+        ]);
+        // R_y(θ4)ᵀ.
+        let r4t = Matrix3::new(c4, 0.0, -s4, 0.0, 1.0, 0.0, s4, 0.0, c4);
         Self {
             theta4,
             a_s,
@@ -276,8 +271,31 @@ impl Family {
             c_s,
             r4t,
             r7: *r7,
-            psi0,
         }
+    }
+
+    /// Internal ψ of the reference plane (θ3 = 0): public ψ = internal − psi0 [rad].
+    /// θ3 = atan2(R₁₀, R₁₁) = 0, i.e. R₁₀ = 0 with R₁₁ > 0.
+    fn psi0(&self) -> f64 {
+        let (a, b, c) = (&self.a_s, &self.b_s, &self.c_s);
+        // The roots of α sinψ + β cosψ + γ = 0 as (sinψ, cosψ) · r: with φ = atan2(β, α) and
+        // σ = asin(−γ/r), ψ = σ − φ or π − σ − φ (see `roots`), expanded so that the sign of
+        // R₁₁ there needs no trigonometric call.
+        let (alpha, beta, gamma) = (a[(1, 0)], b[(1, 0)], c[(1, 0)]);
+        let r = (alpha * alpha + beta * beta).sqrt();
+        if r < 1e-12 || gamma.abs() > r {
+            return 0.0;
+        }
+        let x = -gamma / r;
+        let cx = ((1.0 - x) * (1.0 + x)).sqrt();
+        let candidates = [
+            (x * alpha - cx * beta, cx * alpha + x * beta),
+            (x * alpha + cx * beta, x * beta - cx * alpha),
+        ];
+        candidates
+            .into_iter()
+            .find(|&(s, co)| a[(1, 1)] * s + b[(1, 1)] * co + c[(1, 1)] * r > 0.0)
+            .map_or(0.0, |(s, co)| atan::atan2(s, co))
     }
 
     /// All four branches' joint angles at internal ψ: [shoulder branch][wrist branch].
@@ -291,15 +309,15 @@ impl Family {
         // Eqs. (33)–(35), with θ2 by atan2 so that it stays exact near ±π/2.
         let (s02, s22, s12, s10, s11) = (sh(0, 2), sh(2, 2), sh(1, 2), sh(1, 0), sh(1, 1));
         let c2 = (s02 * s02 + s22 * s22).sqrt();
-        let t1 = s02.atan2(s22);
-        let t2 = (-s12).atan2(c2);
-        let t3 = s10.atan2(s11);
+        let t1 = atan::atan2(s02, s22);
+        let t2 = atan::atan2(-s12, c2);
+        let t3 = atan::atan2(s10, s11);
         // Eqs. (39)–(41).
         let (w00, w10, w20, w21, w22) = (wr(0, 0), wr(1, 0), wr(2, 0), wr(2, 1), wr(2, 2));
         let c6 = (w00 * w00 + w10 * w10).sqrt();
-        let t5 = w10.atan2(w00);
-        let t6 = (-w20).atan2(c6);
-        let t7 = w21.atan2(w22);
+        let t5 = atan::atan2(w10, w00);
+        let t6 = atan::atan2(-w20, c6);
+        let t7 = atan::atan2(w21, w22);
         // The other branch of each spherical joint: (θa + π, π − θb, θc + π).
         let shoulder = [[t1, t2, t3], [flip(t1), mirror(t2), flip(t3)]];
         let wrist = [[t5, t6, t7], [flip(t5), mirror(t6), flip(t7)]];
@@ -321,7 +339,6 @@ impl Family {
     /// limits (Eqs. 33–35 and 39–41 as atan2 and asin of sinusoids in ψ; see `psi_set`).
     fn feasible_sets(&self, trig: &[JointTrig; 7]) -> ([PsiSet; 2], [PsiSet; 2]) {
         let shoulder = [self.a_s, self.b_s, self.c_s];
-        let wrist = self.wrist_coefficients();
         let at = |m: &[Matrix3<f64>; 3], e: (usize, usize)| Sinusoid {
             alpha: m[0][e],
             beta: m[1][e],
@@ -333,22 +350,36 @@ impl Family {
             gamma: -s.gamma,
         };
         let spherical = |m: &[Matrix3<f64>; 3], j: [usize; 3], e: [(usize, usize); 5]| {
-            // θa = atan2(e0, e1), θb = asin(−e2), θc = atan2(e3, e4).
-            let a = atan2_joint(at(m, e[0]), at(m, e[1]), &trig[j[0]]);
-            let b = asin_joint(neg(at(m, e[2])), &trig[j[1]]);
-            let c = atan2_joint(at(m, e[3]), at(m, e[4]), &trig[j[2]]);
-            [0, 1].map(|k| a[k].intersect(&b[k]).intersect(&c[k]))
+            // θa = atan2(e0, e1), θb = asin(−e2), θc = atan2(e3, e4); the asin joint first,
+            // as its limits alone may rule a branch out (on HRP-4, every θb = π − asin).
+            let mut sets = asin_joint(neg(at(m, e[2])), &trig[j[1]]);
+            let alive = |sets: &[PsiSet; 2]| [!sets[0].is_empty(), !sets[1].is_empty()];
+            for (u, v, t) in [(e[0], e[1], j[0]), (e[3], e[4], j[2])] {
+                let a = atan2_joint(at(m, u), at(m, v), &trig[t], alive(&sets));
+                for (s, a) in sets.iter_mut().zip(&a) {
+                    if !s.is_empty() {
+                        *s = s.intersect(a);
+                    }
+                }
+            }
+            sets
         };
-        (
-            // Eqs. (33)–(35): θ1 = atan2(R₀₂, R₂₂), θ2 = asin(−R₁₂), θ3 = atan2(R₁₀, R₁₁).
-            spherical(
-                &shoulder,
-                [0, 1, 2],
-                [(0, 2), (2, 2), (1, 2), (1, 0), (1, 1)],
-            ),
-            // Eqs. (39)–(41): θ5 = atan2(W₁₀, W₀₀), θ6 = asin(−W₂₀), θ7 = atan2(W₂₁, W₂₂).
-            spherical(&wrist, [4, 5, 6], [(1, 0), (0, 0), (2, 0), (2, 1), (2, 2)]),
-        )
+        // Eqs. (33)–(35): θ1 = atan2(R₀₂, R₂₂), θ2 = asin(−R₁₂), θ3 = atan2(R₁₀, R₁₁).
+        let shoulder = spherical(
+            &shoulder,
+            [0, 1, 2],
+            [(0, 2), (2, 2), (1, 2), (1, 0), (1, 1)],
+        );
+        if shoulder.iter().all(PsiSet::is_empty) {
+            return (shoulder, [PsiSet::empty(); 2]);
+        }
+        // Eqs. (39)–(41): θ5 = atan2(W₁₀, W₀₀), θ6 = asin(−W₂₀), θ7 = atan2(W₂₁, W₂₂).
+        let wrist = spherical(
+            &self.wrist_coefficients(),
+            [4, 5, 6],
+            [(1, 0), (0, 0), (2, 0), (2, 1), (2, 2)],
+        );
+        (shoulder, wrist)
     }
 
     /// Every ψ at which some shoulder or wrist joint meets one of its limits (the same ψ for
@@ -447,7 +478,7 @@ fn psi_nearest_elbow(g: &ArmGeometry, f: &Family, x_sw: &Vector3<f64>, current: 
     let u = x_sw.normalize();
     let a = e0 - u * u.dot(&e0);
     let b = elbow - u * u.dot(&elbow);
-    u.dot(&a.cross(&b)).atan2(a.dot(&b))
+    atan::atan2(u.dot(&a.cross(&b)), a.dot(&b))
 }
 
 fn distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
@@ -605,6 +636,7 @@ pub fn solve_tracking(
     let mut best: Option<(f64, [f64; 7], f64)> = None;
     for f in fams.iter().flatten() {
         let psi = psi_nearest_elbow(g, f, &x_sw, current);
+        let public = wrap(psi - f.psi0());
         for q in f.angles(psi).iter().flatten() {
             let mut q = *q;
             for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
@@ -612,7 +644,7 @@ pub fn solve_tracking(
             }
             let d = distance(&q, current);
             if best.is_none_or(|(bd, _, _)| d < bd) {
-                best = Some((d, q, wrap(psi - f.psi0)));
+                best = Some((d, q, public));
             }
         }
     }
@@ -638,7 +670,7 @@ fn solve_reachable(
 ) -> Result<ArmSolution, (usize, f64)> {
     let pref = |f: &Family| match prefer {
         PsiPreference::Current => psi_nearest_elbow(g, f, x_sw, current),
-        PsiPreference::Value(p) => wrap(p + f.psi0),
+        PsiPreference::Value(p) => wrap(p + f.psi0()),
     };
     // Fast path: some branch is within the limits at the preferred ψ. The family whose elbow
     // is nearer the current one first: every solution of the other is at least its elbow's
@@ -647,8 +679,7 @@ fn solve_reachable(
     let mut fams: [Option<Family>; 2] = [None, None];
     let mut prefs = [0.0; 2];
     let mut best: Option<(f64, ArmSolution)> = None;
-    let mut worst_seen = (3, g.lower[3] - 1.0);
-    let mut least = f64::INFINITY;
+    let mut best_family = 0;
     let gap = |k: usize| elbows[k].map_or(f64::INFINITY, |t4| (t4 - current[3]).powi(2));
     let order = if gap(1) < gap(0) { [1, 0] } else { [0, 1] };
     for k in order {
@@ -656,34 +687,27 @@ fn solve_reachable(
         if best.is_some_and(|(bd, _)| bd <= gap(k)) {
             continue;
         }
-        let f = Family::new(x_sw, r7, g, t4);
-        let psi = pref(&f);
+        let f = fams[k].insert(Family::new(x_sw, r7, g, t4));
+        let psi = pref(f);
         prefs[k] = psi;
-        for q in f.angles(psi).iter().flatten() {
-            if g.within(q) {
-                let q = g.clamped(q);
-                let d = distance(&q, current);
-                if best.is_none_or(|(bd, _)| d < bd) {
-                    best = Some((
-                        d,
-                        ArmSolution {
-                            q,
-                            psi: wrap(psi - f.psi0),
-                        },
-                    ));
-                }
-            } else {
-                let (j, v) = g.violation(q);
-                if v < least {
-                    least = v;
-                    worst_seen = (j, q[j]);
-                }
+        for q in f.angles(psi).iter().flatten().filter(|q| g.within(q)) {
+            let q = g.clamped(q);
+            let d = distance(&q, current);
+            if best.is_none_or(|(bd, _)| d < bd) {
+                // ψ internal until the end (see below).
+                best = Some((d, ArmSolution { q, psi }));
+                best_family = k;
             }
         }
-        fams[k] = Some(f);
     }
     if let Some((_, s)) = best {
-        return Ok(s);
+        let f = fams[best_family]
+            .as_ref()
+            .expect("the best solution's family");
+        return Ok(ArmSolution {
+            psi: wrap(s.psi - f.psi0()),
+            ..s
+        });
     }
     // No branch at the preferred ψ: the feasible ψ of every branch in closed form, and the
     // branches' feasible ψ nearest the preferred one, nearest first.
@@ -736,13 +760,31 @@ fn solve_reachable(
             if best
                 .is_none_or(|(dp, dq, _)| key.0 < dp - 1e-12 || (key.0 <= dp + 1e-12 && key.1 < dq))
             {
-                let psi = wrap(psi - f.psi0);
+                let psi = wrap(psi - f.psi0());
                 best = Some((key.0, key.1, ArmSolution { q, psi }));
             }
             break;
         }
     }
-    best.map(|(_, _, s)| s).ok_or(worst_seen)
+    best.map(|(_, _, s)| s)
+        .ok_or_else(|| least_violation(g, &fams, &prefs))
+}
+
+/// The least bad violation among the branches at the preferred ψ: (joint, angle [rad]).
+fn least_violation(g: &ArmGeometry, fams: &[Option<Family>; 2], prefs: &[f64; 2]) -> (usize, f64) {
+    let mut worst = (3, g.lower[3] - 1.0);
+    let mut least = f64::INFINITY;
+    for (f, psi) in fams.iter().zip(prefs) {
+        let Some(f) = f else { continue };
+        for q in f.angles(*psi).iter().flatten() {
+            let (j, v) = g.violation(q);
+            if v < least {
+                least = v;
+                worst = (j, q[j]);
+            }
+        }
+    }
+    worst
 }
 
 fn arc_distance(a: f64, b: f64) -> f64 {
@@ -781,12 +823,13 @@ fn least_violating(
     let mut best = (f64::INFINITY, [0.0; 7], 0.0);
     for f in fams.iter().flatten() {
         let n = f.limit_crossings(g, &mut crossings);
+        let psi0 = f.psi0();
         let mut consider = |psi: f64| {
             for q in f.angles(psi).iter().flatten() {
                 let v = g.violation(q).1;
                 let key = v + 1e-6 * distance(q, current).sqrt();
                 if key < best.0 {
-                    best = (key, *q, wrap(psi - f.psi0));
+                    best = (key, *q, wrap(psi - psi0));
                 }
             }
         };
@@ -811,7 +854,7 @@ pub fn arm_angle(g: &ArmGeometry, q: &[f64; 7]) -> f64 {
     let target = forward(g, q);
     let (x_sw, r7) = wrist_of(g, &target);
     let f = Family::new(&x_sw, &r7, g, q[3]);
-    wrap(psi_nearest_elbow(g, &f, &x_sw, q) - f.psi0)
+    wrap(psi_nearest_elbow(g, &f, &x_sw, q) - f.psi0())
 }
 
 #[cfg(test)]
@@ -864,7 +907,7 @@ mod tests {
                     }
                 }
                 if (s.q[3] - f.theta4).abs() < 1e-12 {
-                    ours = ours.min(arc_distance(pref, wrap(s.psi + f.psi0)));
+                    ours = ours.min(arc_distance(pref, wrap(s.psi + f.psi0())));
                 }
             }
             searched += usize::from(nearest > 0.0);

@@ -5,12 +5,16 @@
 //! union) of at most two arcs, and an arm branch's is the intersection of its six joints' —
 //! found once, with no search over pieces.
 //!
-//! A [`PsiSet`] holds disjoint closed intervals of [−π, π], sorted; an arc through ±π is two
-//! intervals. Storage is inline: no allocation.
+//! A [`PsiSet`] holds disjoint closed intervals of the circle, sorted; an arc through ±π is
+//! two intervals. Storage is inline: no allocation. The intervals are kept in a *slope
+//! angle* (a pseudo-angle, see [`slope`]): a monotone function of ψ found from (sin ψ, cos ψ)
+//! with one division, so that a sinusoid's roots, which come as sines and cosines, are
+//! ordered without an atan2 or an asin each. Only the ends a solver takes are turned back
+//! into angles ([`PsiSet::nearest`]).
 
 use std::f64::consts::{PI, TAU};
 
-use super::wrap;
+use super::{atan, wrap};
 
 /// The most intervals a set holds. A joint's set has at most 3 (two arcs, one through ±π),
 /// and the intersection of sets of a and b intervals has at most a + b − 1: a branch's six
@@ -18,7 +22,7 @@ use super::wrap;
 /// others' more than twice (`the_sets_of_random_targets_fit`). A set that would overflow
 /// keeps its first intervals and is marked `truncated`: the solver then checks every angle
 /// it takes from it, as it does anyway.
-const MAX_INTERVALS: usize = 8;
+const MAX_INTERVALS: usize = 6;
 
 /// A set of arm angles: disjoint closed intervals of [−π, π], sorted by their start [rad].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,7 +46,7 @@ impl PsiSet {
     /// Every angle.
     pub(super) fn full() -> Self {
         let mut s = Self::empty();
-        s.push(-PI, PI);
+        s.push(-2.0, 2.0);
         s
     }
 
@@ -56,7 +60,7 @@ impl PsiSet {
         self.n += 1;
     }
 
-    /// The intervals.
+    /// The intervals, in slope angle ([`slope`]; −2 and 2 are −π and π).
     pub(super) fn intervals(&self) -> &[(f64, f64)] {
         &self.iv[..self.n]
     }
@@ -65,19 +69,30 @@ impl PsiSet {
         self.n == 0
     }
 
-    /// The arc from `from` counter-clockwise over `len` ∈ [0, 2π] [rad].
-    fn arc(from: f64, len: f64) -> Self {
-        if len >= TAU {
-            return Self::full();
-        }
-        let a = wrap(from);
-        let b = a + len;
+    /// Whether the set holds the angle `psi` [rad].
+    #[cfg(test)]
+    pub(super) fn contains(&self, psi: f64) -> bool {
+        let (s, c) = psi.sin_cos();
+        let p = slope(s, c);
+        self.intervals().iter().any(|&(a, b)| p >= a && p <= b)
+    }
+
+    /// The arc counter-clockwise from slope angle `p1` to `p2`, `short` when it is less than
+    /// half a turn (a slope angle of exactly 2). A short arc has p2 − p1 in [0, 2) whole or
+    /// in [−4, −2) split at ±π, a long one (2, 4] or (−2, 0): only an arc of nearly no length
+    /// or of nearly a whole turn, whose ends rounding may swap, lands elsewhere (near 0).
+    fn arc(p1: f64, p2: f64, short: bool) -> Self {
+        let d = p2 - p1;
         let mut s = Self::empty();
-        if b <= PI {
-            s.push(a, b);
+        if short && d > -1.0 {
+            s.push(p1.min(p2), p1.max(p2));
+        } else if !short && d > 1.0 {
+            s.push(p1, p2);
+        } else if !short && d >= 0.0 {
+            return Self::full();
         } else {
-            s.push(-PI, b - TAU);
-            s.push(a, PI);
+            s.push(-2.0, p2);
+            s.push(p1, 2.0);
         }
         s
     }
@@ -100,11 +115,16 @@ impl PsiSet {
             return (Self::empty(), Self::full());
         }
         // α sinψ + β cosψ = r sin(ψ + φ), φ = atan2(β, α): sin(ψ + φ) ≥ x on
-        // ψ + φ ∈ [asin x, π − asin x], ≤ x on the rest of the circle.
-        let (phi, s) = (super::atan::atan2(beta, alpha), super::atan::asin(x));
+        // ψ + φ ∈ [σ, π − σ], σ = asin x, ≤ x on the rest of the circle. The ends as
+        // r (sin, cos): with sin σ = x, cos σ = √(1 − x²), r cos φ = α, r sin φ = β,
+        // σ − φ and π − σ − φ expand to products, and the slope angle needs no more.
+        let cx = ((1.0 - x) * (1.0 + x)).sqrt();
+        let start = slope(x * alpha - cx * beta, cx * alpha + x * beta);
+        let end = slope(x * alpha + cx * beta, x * beta - cx * alpha);
+        // The arc from σ − φ is π − 2σ long: short when x > 0.
         (
-            Self::arc(s - phi, PI - 2.0 * s),
-            Self::arc(PI - s - phi, PI + 2.0 * s),
+            Self::arc(start, end, x > 0.0),
+            Self::arc(end, start, x < 0.0),
         )
     }
 
@@ -150,26 +170,64 @@ impl PsiSet {
         out
     }
 
-    /// The angle of the set nearest `psi` along the circle, its distance [rad] and the
-    /// interval it is in; `None` for the empty set.
+    /// The angle of the set nearest `psi` [rad] along the circle, its distance [rad] and the
+    /// interval it is in [rad]; `None` for the empty set.
     pub(super) fn nearest(&self, psi: f64) -> Option<Nearest> {
-        let mut best: Option<Nearest> = None;
-        for &(lo, hi) in self.intervals() {
-            let (at, d) = if psi >= lo && psi <= hi {
-                (psi, 0.0)
-            } else {
-                let (dl, dh) = (wrap(psi - lo).abs(), wrap(psi - hi).abs());
-                if dl <= dh { (lo, dl) } else { (hi, dh) }
-            };
-            if best.is_none_or(|b| d < b.distance) {
-                best = Some(Nearest {
-                    psi: at,
-                    distance: d,
-                    interval: (lo, hi),
-                });
-            }
+        let iv = self.intervals();
+        let (s, c) = psi.sin_cos();
+        let p = slope(s, c);
+        if let Some(&(lo, hi)) = iv.iter().find(|&&(lo, hi)| p >= lo && p <= hi) {
+            return Some(Nearest {
+                psi,
+                distance: 0.0,
+                interval: (angle(lo), angle(hi)),
+            });
         }
-        best
+        // The slope angle is monotone in ψ, so the nearest ends on either side of `p` are
+        // the nearest in ψ on either side: the last end below it and the first start above
+        // it (round the circle if there is none).
+        let below = iv
+            .iter()
+            .rposition(|&(_, hi)| hi < p)
+            .unwrap_or(iv.len().checked_sub(1)?);
+        let above = iv.iter().position(|&(lo, _)| lo > p).unwrap_or(0);
+        let (b, a) = (angle(iv[below].1), angle(iv[above].0));
+        let (db, da) = (wrap(psi - b).abs(), wrap(a - psi).abs());
+        Some(if db <= da {
+            Nearest {
+                psi: b,
+                distance: db,
+                interval: (angle(iv[below].0), b),
+            }
+        } else {
+            Nearest {
+                psi: a,
+                distance: da,
+                interval: (a, angle(iv[above].1)),
+            }
+        })
+    }
+}
+
+/// The slope angle of the direction (cos ψ, sin ψ) · r, r > 0: 1 − cos/(|sin| + |cos|) for
+/// sin ≥ 0, cos/(|sin| + |cos|) − 1 below, a monotone map of ψ ∈ (−π, π] onto (−2, 2] that
+/// takes a quarter turn to 1 and half a turn to exactly 2.
+#[inline]
+pub(super) fn slope(s: f64, c: f64) -> f64 {
+    let q = c / (s.abs() + c.abs());
+    if s >= 0.0 { 1.0 - q } else { q - 1.0 }
+}
+
+/// The angle [rad] of a slope angle ([`slope`]'s inverse).
+#[inline]
+pub(super) fn angle(p: f64) -> f64 {
+    // With q = cos/(|sin| + |cos|), |sin|/(|sin| + |cos|) = 1 − |q|.
+    if p >= 0.0 {
+        let q = 1.0 - p;
+        atan::atan2(1.0 - q.abs(), q)
+    } else {
+        let q = p + 1.0;
+        -atan::atan2(1.0 - q.abs(), q)
     }
 }
 
@@ -236,18 +294,39 @@ fn clipped(lo: f64, hi: f64) -> Option<(f64, f64)> {
 /// θ ∈ [L − π, L] where g_L ≤ 0. An arc [lo, hi] no longer than π is the intersection of
 /// the first for lo and the second for hi; a longer one their union. θ + π is in [lo, hi]
 /// where θ is in [lo − π, hi − π]: the same with the signs swapped.
-pub(super) fn atan2_joint(u: Sinusoid, v: Sinusoid, limits: &JointTrig) -> [PsiSet; 2] {
+///
+/// Only the `wanted` branches are found (the others come back empty): a branch another of
+/// its joints already rules out needs no set.
+pub(super) fn atan2_joint(
+    u: Sinusoid,
+    v: Sinusoid,
+    limits: &JointTrig,
+    wanted: [bool; 2],
+) -> [PsiSet; 2] {
+    if wanted == [false; 2] {
+        return [PsiSet::empty(); 2];
+    }
     let Some(((lo, (s_lo, c_lo)), (hi, (s_hi, c_hi)))) = limits.arc else {
         return [PsiSet::full(); 2];
     };
     let g = |s: f64, c: f64| u.scaled(c).minus(v.scaled(s));
     let (above_lo, below_lo) = g(s_lo, c_lo).signs();
     let (above_hi, below_hi) = g(s_hi, c_hi).signs();
-    if hi - lo <= PI {
-        [above_lo.intersect(&below_hi), below_lo.intersect(&above_hi)]
-    } else {
-        [above_lo.union(&below_hi), below_lo.union(&above_hi)]
+    let combine = |a: &PsiSet, b: &PsiSet| {
+        if hi - lo <= PI {
+            a.intersect(b)
+        } else {
+            a.union(b)
+        }
+    };
+    let mut out = [PsiSet::empty(); 2];
+    if wanted[0] {
+        out[0] = combine(&above_lo, &below_hi);
     }
+    if wanted[1] {
+        out[1] = combine(&below_lo, &above_hi);
+    }
+    out
 }
 
 /// A limit [rad] with its (sine, cosine).
@@ -335,8 +414,7 @@ mod tests {
         for k in 0..3600 {
             let psi = -PI + (k as f64 + 0.5) * TAU / 3600.0;
             if let Some(want) = inside(psi) {
-                let got = set.intervals().iter().any(|&(a, b)| psi >= a && psi <= b);
-                assert_eq!(got, want, "ψ = {psi}: {set:?}");
+                assert_eq!(set.contains(psi), want, "ψ = {psi}: {set:?}");
             }
         }
     }
@@ -414,7 +492,7 @@ mod tests {
         ];
         for (u, v) in SINUSOIDS.iter().zip(SINUSOIDS.iter().skip(1)) {
             for (lo, hi) in limits {
-                let [b0, b1] = atan2_joint(*u, *v, &JointTrig::new(lo, hi));
+                let [b0, b1] = atan2_joint(*u, *v, &JointTrig::new(lo, hi), [true; 2]);
                 let theta = |psi: f64| value(*u, psi).atan2(value(*v, psi));
                 agrees(&b0, |psi| in_limits(theta(psi), lo, hi));
                 agrees(&b1, |psi| in_limits(wrap(theta(psi) + PI), lo, hi));
@@ -430,14 +508,64 @@ mod tests {
         }
     }
 
+    /// The set of angles from `from` counter-clockwise over `len` [rad].
+    fn arc_of(from: f64, len: f64) -> PsiSet {
+        let ((s1, c1), (s2, c2)) = (from.sin_cos(), (from + len).sin_cos());
+        PsiSet::arc(slope(s1, c1), slope(s2, c2), len < PI)
+    }
+
     #[test]
     fn nearest_goes_round_the_circle() {
-        let s = PsiSet::arc(3.0, 0.5); // [3.0, π] ∪ [−π, 3.5 − 2π]
+        let s = arc_of(3.0, 0.5); // [3.0, π] ∪ [−π, 3.5 − 2π]
         assert_eq!(s.intervals().len(), 2);
         let n = s.nearest(-2.5).unwrap();
         assert!((n.psi - (3.5 - TAU)).abs() < 1e-15);
         assert!((n.distance - (-2.5 - (3.5 - TAU))).abs() < 1e-12);
         assert_eq!(s.nearest(3.1).unwrap().distance, 0.0);
         assert!(PsiSet::empty().nearest(0.0).is_none());
+        let n = arc_of(-1.0, 0.5).nearest(1.0).unwrap();
+        assert!((n.psi - (-0.5)).abs() < 1e-15 && (n.interval.0 - (-1.0)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_slope_angle_is_monotone_and_inverts() {
+        let mut last = -2.0;
+        for k in 1..=4000 {
+            let psi = -PI + k as f64 * TAU / 4000.0;
+            let (s, c) = psi.sin_cos();
+            let p = slope(3.0 * s, 3.0 * c);
+            assert!(p > last, "ψ = {psi}: {p} after {last}");
+            assert!((angle(p) - psi).abs() < 1e-14, "ψ = {psi}: {}", angle(p));
+            last = p;
+        }
+        assert_eq!(
+            (slope(0.0, 1.0), slope(1.0, 0.0), slope(0.0, -1.0)),
+            (0.0, 1.0, 2.0)
+        );
+    }
+
+    /// Arcs of nearly no length and of nearly a whole turn, at any place round the circle.
+    #[test]
+    fn arcs_at_the_extremes_keep_their_length() {
+        for k in 0..360 {
+            let from = -PI + k as f64 * TAU / 360.0;
+            for len in [
+                1e-13,
+                1e-9,
+                PI - 1e-12,
+                PI,
+                PI + 1e-12,
+                TAU - 1e-9,
+                TAU - 1e-13,
+            ] {
+                let a = arc_of(from, len);
+                let covered: f64 = a
+                    .intervals()
+                    .iter()
+                    .map(|&(lo, hi)| angle(hi) - angle(lo))
+                    .sum();
+                assert!((covered - len).abs() < 1e-9, "{from} + {len}: {a:?}");
+            }
+        }
     }
 }
