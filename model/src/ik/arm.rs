@@ -23,11 +23,11 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::atan;
+use super::trig;
 use super::numeric::Limb;
 use super::psi_set::{JointTrig, Nearest, PsiSet, Sinusoid, asin_joint, atan2_joint};
 use super::{
-    GeometryError, IkError, Pose, Side, chain, geometry_error, rot_x, rot_y, rot_z, site_in_link,
+    GeometryError, IkError, Pose, Side, all_finite, chain, geometry_error, rot_x, rot_y, rot_z, site_in_link,
     wrap,
 };
 use crate::RobotModel;
@@ -242,14 +242,14 @@ fn roots(alpha: f64, beta: f64, gamma: f64) -> Option<[f64; 2]> {
     if r < 1e-12 || gamma.abs() > r {
         return None;
     }
-    let phi = atan::atan2(beta, alpha);
-    let s = atan::asin(-gamma / r);
+    let phi = trig::atan2(beta, alpha);
+    let s = trig::asin(-gamma / r);
     Some([wrap(s - phi), wrap(PI - s - phi)])
 }
 
 impl Family {
     fn new(x_sw: &Vector3<f64>, r7: &Matrix3<f64>, g: &ArmGeometry, theta4: f64) -> Self {
-        let (s4, c4) = theta4.sin_cos();
+        let (s4, c4) = trig::sin_cos(theta4);
         // Shoulder-to-wrist in the shoulder-yaw frame (Eq. 15): (0,0,−d_se) + R_y(θ4)(0,0,−d_ew).
         let v = Vector3::new(-g.d_ew * s4, 0.0, -g.d_se - g.d_ew * c4);
         let u = x_sw.normalize();
@@ -295,12 +295,12 @@ impl Family {
         candidates
             .into_iter()
             .find(|&(s, co)| a[(1, 1)] * s + b[(1, 1)] * co + c[(1, 1)] * r > 0.0)
-            .map_or(0.0, |(s, co)| atan::atan2(s, co))
+            .map_or(0.0, |(s, co)| trig::atan2(s, co))
     }
 
     /// All four branches' joint angles at internal ψ: [shoulder branch][wrist branch].
     fn angles(&self, psi: f64) -> [[[f64; 7]; 2]; 2] {
-        let (s, c) = psi.sin_cos();
+        let (s, c) = trig::sin_cos(psi);
         // Eq. (30), then Eq. (36) directly (A_w sinψ + B_w cosψ + C_w, evaluated).
         let r03 = self.a_s * s + self.b_s * c + self.c_s;
         let w = self.r4t * r03.transpose() * self.r7;
@@ -309,15 +309,15 @@ impl Family {
         // Eqs. (33)–(35), with θ2 by atan2 so that it stays exact near ±π/2.
         let (s02, s22, s12, s10, s11) = (sh(0, 2), sh(2, 2), sh(1, 2), sh(1, 0), sh(1, 1));
         let c2 = (s02 * s02 + s22 * s22).sqrt();
-        let t1 = atan::atan2(s02, s22);
-        let t2 = atan::atan2(-s12, c2);
-        let t3 = atan::atan2(s10, s11);
+        let t1 = trig::atan2(s02, s22);
+        let t2 = trig::atan2(-s12, c2);
+        let t3 = trig::atan2(s10, s11);
         // Eqs. (39)–(41).
         let (w00, w10, w20, w21, w22) = (wr(0, 0), wr(1, 0), wr(2, 0), wr(2, 1), wr(2, 2));
         let c6 = (w00 * w00 + w10 * w10).sqrt();
-        let t5 = atan::atan2(w10, w00);
-        let t6 = atan::atan2(-w20, c6);
-        let t7 = atan::atan2(w21, w22);
+        let t5 = trig::atan2(w10, w00);
+        let t6 = trig::atan2(-w20, c6);
+        let t7 = trig::atan2(w21, w22);
         // The other branch of each spherical joint: (θa + π, π − θb, θc + π).
         let shoulder = [[t1, t2, t3], [flip(t1), mirror(t2), flip(t3)]];
         let wrist = [[t5, t6, t7], [flip(t5), mirror(t6), flip(t7)]];
@@ -332,7 +332,13 @@ impl Family {
 
     /// Eq. (37): R_47(ψ) = A_w sinψ + B_w cosψ + C_w.
     fn wrist_coefficients(&self) -> [Matrix3<f64>; 3] {
-        [self.a_s, self.b_s, self.c_s].map(|m| self.r4t * m.transpose() * self.r7)
+        // R_y(θ4)ᵀ mixes rows 0 and 2 only.
+        let (c4, s4) = (self.r4t[(0, 0)], self.r4t[(2, 0)]);
+        [self.a_s, self.b_s, self.c_s].map(|m| {
+            let n = m.tr_mul(&self.r7);
+            let (r0, r1, r2) = (n.row(0), n.row(1), n.row(2));
+            Matrix3::from_rows(&[c4 * r0 - s4 * r2, r1.into_owned(), s4 * r0 + c4 * r2])
+        })
     }
 
     /// The ψ at which each shoulder branch, and each wrist branch, is within its joints'
@@ -471,14 +477,14 @@ pub struct ArmSolution {
 /// Internal ψ at which the elbow comes nearest to the elbow of `current`.
 fn psi_nearest_elbow(g: &ArmGeometry, f: &Family, x_sw: &Vector3<f64>, current: &[f64; 7]) -> f64 {
     // R_y(θ1) R_x(θ2) R_z(θ3) (0, 0, −d_se) = −d_se (sin θ1 cos θ2, −sin θ2, cos θ1 cos θ2).
-    let ((s1, c1), (s2, c2)) = (current[0].sin_cos(), current[1].sin_cos());
+    let ((s1, c1), (s2, c2)) = (trig::sin_cos(current[0]), trig::sin_cos(current[1]));
     let elbow = -g.d_se * Vector3::new(s1 * c2, -s2, c1 * c2);
     // The elbow at internal ψ = 0, and the swing axis.
     let e0 = f.c_s * Vector3::new(0.0, 0.0, -g.d_se) + f.b_s * Vector3::new(0.0, 0.0, -g.d_se);
     let u = x_sw.normalize();
     let a = e0 - u * u.dot(&e0);
     let b = elbow - u * u.dot(&elbow);
-    atan::atan2(u.dot(&a.cross(&b)), a.dot(&b))
+    trig::atan2(u.dot(&a.cross(&b)), a.dot(&b))
 }
 
 fn distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
@@ -525,7 +531,7 @@ pub fn solve(
     current: &[f64; 7],
     prefer: PsiPreference,
 ) -> Result<ArmSolution, IkError> {
-    if !target.is_finite() || current.iter().any(|x| !x.is_finite()) {
+    if !target.is_finite() || !all_finite(current) {
         return Err(IkError::NonFinite);
     }
     let (mut x_sw, r7) = wrist_of(g, target);
@@ -570,7 +576,7 @@ pub fn solve_nearest(
     current: &[f64; 7],
     prefer: PsiPreference,
 ) -> Result<ArmNearest, IkError> {
-    if !target.is_finite() || current.iter().any(|x| !x.is_finite()) {
+    if !target.is_finite() || !all_finite(current) {
         return Err(IkError::NonFinite);
     }
     let (mut x_sw, r7) = wrist_of(g, target);

@@ -12,7 +12,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::atan::{asin, atan2};
+use super::trig::{self, asin, atan2};
 
 use super::numeric::Limb;
 use super::{
@@ -137,7 +137,7 @@ pub fn solve_nearest(g: &LegGeometry, target: &Pose) -> Result<LegSolution, IkEr
     }
     let hz = -hz2.max(0.0).sqrt(); // the hip is above the ankle
     // Ankle roll: (m_y, m_z) = R_x(−q6) (d_y, h_z). Its sine and cosine are kept for the hip
-    // below, as are the other angles' (the inlined atan2 of `super::atan`, within 4 ulp).
+    // below, as are the other angles' (the inlined atan2 of `super::trig`, within 4 ulp).
     let (num6, den6) = (m.y * hz - m.z * dy, m.y * dy + m.z * hz);
     let r6 = (num6 * num6 + den6 * den6).sqrt();
     let (q6, (s6, c6)) = if rho2 > 0.0 && r6 > 0.0 {
@@ -162,7 +162,7 @@ pub fn solve_nearest(g: &LegGeometry, target: &Pose) -> Result<LegSolution, IkEr
     let (s4, c4) = if q[3] == t4 {
         (((1.0 - c4) * (1.0 + c4)).sqrt(), c4)
     } else {
-        q[3].sin_cos()
+        trig::sin_cos(q[3])
     };
     let (gx, gz) = (dz * s4, -dz * c4 - dka);
     q[4] = wrap(atan2(hz, hx) - atan2(gz, gx));

@@ -9,7 +9,7 @@
 //! not have the assumed structure is refused with a [`GeometryError`].
 
 pub mod arm;
-mod atan;
+mod trig;
 pub mod leg;
 pub mod numeric;
 mod psi_set;
@@ -62,11 +62,15 @@ impl Pose {
 
     /// Whether every entry is finite.
     pub fn is_finite(&self) -> bool {
-        self.pos
-            .iter()
-            .chain(self.rot.iter())
-            .all(|x| x.is_finite())
+        all_finite(self.pos.as_slice()) && all_finite(self.rot.as_slice())
     }
+}
+
+/// Whether every value is finite, without a branch per value: x · 0 is 0 for a finite x and
+/// NaN for an infinite or NaN one.
+#[inline]
+pub(crate) fn all_finite(xs: &[f64]) -> bool {
+    xs.iter().fold(0.0, |acc, x| acc + x * 0.0) == 0.0
 }
 
 /// Which limb.

@@ -14,7 +14,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use super::{atan, wrap};
+use super::{trig, wrap};
 
 /// The most intervals a set holds. A joint's set has at most 3 (two arcs, one through ±π),
 /// and the intersection of sets of a and b intervals has at most a + b − 1: a branch's six
@@ -174,7 +174,10 @@ impl PsiSet {
     /// interval it is in [rad]; `None` for the empty set.
     pub(super) fn nearest(&self, psi: f64) -> Option<Nearest> {
         let iv = self.intervals();
-        let (s, c) = psi.sin_cos();
+        if iv.is_empty() {
+            return None;
+        }
+        let (s, c) = trig::sin_cos(psi);
         let p = slope(s, c);
         if let Some(&(lo, hi)) = iv.iter().find(|&&(lo, hi)| p >= lo && p <= hi) {
             return Some(Nearest {
@@ -224,10 +227,10 @@ pub(super) fn angle(p: f64) -> f64 {
     // With q = cos/(|sin| + |cos|), |sin|/(|sin| + |cos|) = 1 − |q|.
     if p >= 0.0 {
         let q = 1.0 - p;
-        atan::atan2(1.0 - q.abs(), q)
+        trig::atan2(1.0 - q.abs(), q)
     } else {
         let q = p + 1.0;
-        -atan::atan2(1.0 - q.abs(), q)
+        -trig::atan2(1.0 - q.abs(), q)
     }
 }
 

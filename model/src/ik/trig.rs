@@ -1,11 +1,13 @@
-//! atan2 and asin inlined, within a few ulp of libm at a fraction of its cost (no call, no
-//! floating-point environment saved and restored), for the ends of the feasible-ψ arcs
-//! ([`super::psi_set`]), a dozen per arm solve. The joint angles themselves still come from
-//! the standard library.
+//! atan2, asin and sin_cos inlined, within a few ulp of libm at a fraction of its cost (no
+//! call, no floating-point environment saved and restored), for the closed-form IK's hot
+//! path: the joint angles, the ends of the feasible-ψ arcs ([`super::psi_set`]), the elbow's
+//! swing.
 //!
-//! The method is Cephes's `atan` (S. L. Moshier): the argument reduced to |t| ≤ 0.66 by
+//! The methods are Cephes's (S. L. Moshier). `atan`: the argument reduced to |t| ≤ 0.66 by
 //! atan t = π/2 − atan(1/t) beyond tan(3π/8) and π/4 + atan((t − 1)/(t + 1)) between, then a
-//! rational function of degree 4/5 in t².
+//! rational function of degree 4/5 in t². `sin_cos`: the argument reduced to |z| ≤ π/4 by the
+//! nearest even multiple of π/4 (π/4 in three parts, exact for the angles met here), then a
+//! polynomial of degree 5 in z² for each.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
@@ -69,6 +71,55 @@ pub(super) fn asin(x: f64) -> f64 {
     atan2(x, ((1.0 - x) * (1.0 + x)).sqrt())
 }
 
+/// π/4 in three parts, the first two with trailing zero bits (Cephes's DP1–DP3).
+const DP: [f64; 3] = [
+    7.853_981_256_484_985e-1,
+    3.774_894_707_930_798e-8,
+    2.695_151_429_079_059_5e-15,
+];
+const SIN: [f64; 6] = [
+    1.589_623_015_765_465_7e-10,
+    -2.505_074_776_285_780_7e-8,
+    2.755_731_362_138_572_5e-6,
+    -1.984_126_982_958_954e-4,
+    8.333_333_333_322_118e-3,
+    -1.666_666_666_666_663e-1,
+];
+const COS: [f64; 6] = [
+    -1.135_853_652_138_768_2e-11,
+    2.087_570_084_197_473e-9,
+    -2.755_731_417_929_674e-7,
+    2.480_158_728_885_170_5e-5,
+    -1.388_888_888_887_305_6e-3,
+    4.166_666_666_666_659e-2,
+];
+
+/// (sin x, cos x), as `f64::sin_cos`.
+#[inline]
+pub(super) fn sin_cos(x: f64) -> (f64, f64) {
+    let ax = x.abs();
+    // Beyond a million radians (never a joint or an arm angle) the reduction would lose bits.
+    if !(ax <= 1e6) {
+        return x.sin_cos();
+    }
+    let mut j = (ax * (4.0 / PI)) as u64;
+    j += j & 1;
+    let y = j as f64;
+    let z = ((ax - y * DP[0]) - y * DP[1]) - y * DP[2];
+    let zz = z * z;
+    let horner = |c: &[f64; 6]| ((((c[0] * zz + c[1]) * zz + c[2]) * zz + c[3]) * zz + c[4]) * zz + c[5];
+    let s = z + z * zz * horner(&SIN);
+    let c = 1.0 - 0.5 * zz + zz * zz * horner(&COS);
+    // ax = j π/4 + z, j even: the octant's sine and cosine.
+    let (sn, cs) = match j & 7 {
+        0 => (s, c),
+        2 => (c, -s),
+        4 => (-s, -c),
+        _ => (-c, s),
+    };
+    (if x < 0.0 { -sn } else { sn }, cs)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,5 +164,22 @@ mod tests {
             assert_eq!(atan2(y, x), f64::atan2(y, x), "atan2({y}, {x})");
         }
         assert!(worst < 1e-15, "{worst}");
+    }
+
+    #[test]
+    fn sin_cos_matches_the_standard_library() {
+        for i in 0..400_000 {
+            let x = -20.0 + (i as f64 + 0.37) * 40.0 / 400_000.0;
+            let ((s, c), (ws, wc)) = (sin_cos(x), x.sin_cos());
+            assert!((s - ws).abs() <= 2.0 * f64::EPSILON, "sin({x}) = {s}, std {ws}");
+            assert!((c - wc).abs() <= 2.0 * f64::EPSILON, "cos({x}) = {c}, std {wc}");
+        }
+        for x in [0.0, -0.0, 1e-300, PI, -PI, FRAC_PI_4, 1e6, 3e6, 1e300] {
+            let ((s, c), (ws, wc)) = (sin_cos(x), x.sin_cos());
+            let tol = |w: f64| 2.0 * f64::EPSILON * w.abs().max(1e-12);
+            assert!((s - ws).abs() <= tol(ws), "sin({x}) = {s}, std {ws}");
+            assert!((c - wc).abs() <= tol(wc), "cos({x}) = {c}, std {wc}");
+        }
+        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
     }
 }
