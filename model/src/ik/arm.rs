@@ -23,12 +23,12 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::trig;
 use super::numeric::Limb;
 use super::psi_set::{JointTrig, Nearest, PsiSet, Sinusoid, asin_joint, atan2_joint};
+use super::trig;
 use super::{
-    GeometryError, IkError, Pose, Side, all_finite, chain, geometry_error, rot_x, rot_y, rot_z, site_in_link,
-    wrap,
+    GeometryError, IkError, Pose, Side, all_finite, chain, geometry_error, rot_x, rot_y, rot_z,
+    site_in_link, wrap,
 };
 use crate::RobotModel;
 use crate::kinematics::skew;

@@ -9,10 +9,10 @@
 //! not have the assumed structure is refused with a [`GeometryError`].
 
 pub mod arm;
-mod trig;
 pub mod leg;
 pub mod numeric;
 mod psi_set;
+mod trig;
 
 use nalgebra::{Matrix3, Vector3};
 

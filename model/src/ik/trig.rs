@@ -98,8 +98,9 @@ const COS: [f64; 6] = [
 #[inline]
 pub(super) fn sin_cos(x: f64) -> (f64, f64) {
     let ax = x.abs();
-    // Beyond a million radians (never a joint or an arm angle) the reduction would lose bits.
-    if !(ax <= 1e6) {
+    // Beyond a million radians (never a joint or an arm angle) the reduction would lose bits;
+    // NaN goes the same way.
+    if ax > 1e6 || ax.is_nan() {
         return x.sin_cos();
     }
     let mut j = (ax * (4.0 / PI)) as u64;
@@ -107,7 +108,8 @@ pub(super) fn sin_cos(x: f64) -> (f64, f64) {
     let y = j as f64;
     let z = ((ax - y * DP[0]) - y * DP[1]) - y * DP[2];
     let zz = z * z;
-    let horner = |c: &[f64; 6]| ((((c[0] * zz + c[1]) * zz + c[2]) * zz + c[3]) * zz + c[4]) * zz + c[5];
+    let horner =
+        |c: &[f64; 6]| ((((c[0] * zz + c[1]) * zz + c[2]) * zz + c[3]) * zz + c[4]) * zz + c[5];
     let s = z + z * zz * horner(&SIN);
     let c = 1.0 - 0.5 * zz + zz * zz * horner(&COS);
     // ax = j π/4 + z, j even: the octant's sine and cosine.
@@ -171,8 +173,14 @@ mod tests {
         for i in 0..400_000 {
             let x = -20.0 + (i as f64 + 0.37) * 40.0 / 400_000.0;
             let ((s, c), (ws, wc)) = (sin_cos(x), x.sin_cos());
-            assert!((s - ws).abs() <= 2.0 * f64::EPSILON, "sin({x}) = {s}, std {ws}");
-            assert!((c - wc).abs() <= 2.0 * f64::EPSILON, "cos({x}) = {c}, std {wc}");
+            assert!(
+                (s - ws).abs() <= 2.0 * f64::EPSILON,
+                "sin({x}) = {s}, std {ws}"
+            );
+            assert!(
+                (c - wc).abs() <= 2.0 * f64::EPSILON,
+                "cos({x}) = {c}, std {wc}"
+            );
         }
         for x in [0.0, -0.0, 1e-300, PI, -PI, FRAC_PI_4, 1e6, 3e6, 1e300] {
             let ((s, c), (ws, wc)) = (sin_cos(x), x.sin_cos());
