@@ -24,7 +24,8 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Vector3};
 
 use super::numeric::Limb;
-use super::psi_set::{JointTrig, Nearest, PsiSet, Sinusoid, asin_joint, atan2_joint};
+use super::psi_roots::Conditions;
+use super::psi_set::{JointTrig, PsiSet, Sinusoid, asin_joint, atan2_joint};
 use super::trig;
 use super::{
     GeometryError, IkError, Pose, Side, all_finite, chain, geometry_error, rot_x, rot_y, rot_z,
@@ -339,6 +340,42 @@ impl Family {
             let (r0, r1, r2) = (n.row(0), n.row(1), n.row(2));
             Matrix3::from_rows(&[c4 * r0 - s4 * r2, r1.into_owned(), s4 * r0 + c4 * r2])
         })
+    }
+
+    /// Shoulder branch `bs`'s and wrist branch `bw`'s joint limits as sign conditions on
+    /// sinusoids in ψ (Eqs. 33–35 and 39–41; see `psi_roots`), in `out`; false when one of
+    /// the joints is never within its limits.
+    fn conditions(
+        &self,
+        wrist: &[Matrix3<f64>; 3],
+        trig: &[JointTrig; 7],
+        bs: usize,
+        bw: usize,
+        out: &mut Conditions,
+    ) -> bool {
+        let at = |m: &[Matrix3<f64>; 3], e: (usize, usize)| Sinusoid {
+            alpha: m[0][e],
+            beta: m[1][e],
+            gamma: m[2][e],
+        };
+        out.clear();
+        // θa = atan2(e0, e1), θb = asin(−e2), θc = atan2(e3, e4); the asin joint first, as its
+        // limits alone may rule the branch out (on HRP-4, every θb = π − asin).
+        let mut spherical = |m: &[Matrix3<f64>; 3], j: [usize; 3], e: [(usize, usize); 5], k| {
+            trig[j[1]].asin_conditions(at(m, e[2]).scaled(-1.0), k, out);
+            if out.impossible() {
+                return false;
+            }
+            trig[j[0]].atan2_conditions(at(m, e[0]), at(m, e[1]), k, out);
+            trig[j[2]].atan2_conditions(at(m, e[3]), at(m, e[4]), k, out);
+            true
+        };
+        // Eqs. (33)–(35): θ1 = atan2(R₀₂, R₂₂), θ2 = asin(−R₁₂), θ3 = atan2(R₁₀, R₁₁).
+        let shoulder = [self.a_s, self.b_s, self.c_s];
+        let e_s = [(0, 2), (2, 2), (1, 2), (1, 0), (1, 1)];
+        // Eqs. (39)–(41): θ5 = atan2(W₁₀, W₀₀), θ6 = asin(−W₂₀), θ7 = atan2(W₂₁, W₂₂).
+        let e_w = [(1, 0), (0, 0), (2, 0), (2, 1), (2, 2)];
+        spherical(&shoulder, [0, 1, 2], e_s, bs) && spherical(wrist, [4, 5, 6], e_w, bw)
     }
 
     /// The ψ at which each shoulder branch, and each wrist branch, is within its joints'
@@ -715,61 +752,43 @@ fn solve_reachable(
             ..s
         });
     }
-    // No branch at the preferred ψ: the feasible ψ of every branch in closed form, and the
-    // branches' feasible ψ nearest the preferred one, nearest first.
-    let mut cands = [None; 8];
+    // No branch at the preferred ψ: each branch's feasible ψ nearest the preferred one, from
+    // the roots of its joints' limit conditions (`psi_roots`).
     let trig = g.limit_trig();
+    let mut conds = Conditions::new();
+    let mut best: Option<(f64, f64, ArmSolution)> = None; // (|Δψ|, joint distance, solution)
     for (fi, f) in fams.iter().enumerate() {
         let Some(f) = f else { continue };
-        let psi_pref = prefs[fi];
-        let (shoulder, wrist) = f.feasible_sets(&trig);
-        for (bs, sh) in shoulder.iter().enumerate().filter(|(_, s)| !s.is_empty()) {
-            for (bw, wr) in wrist.iter().enumerate() {
-                if let Some(n) = sh.intersect(wr).nearest(psi_pref) {
-                    cands[4 * fi + 2 * bs + bw] = Some((n, psi_pref));
-                }
-            }
-        }
-    }
-    let mut order: [usize; 8] = std::array::from_fn(|i| i);
-    let dist = |i: usize| cands[i].map_or(f64::INFINITY, |(n, _): (Nearest, f64)| n.distance);
-    order.sort_unstable_by(|a, b| dist(*a).total_cmp(&dist(*b)));
-    let mut best: Option<(f64, f64, ArmSolution)> = None; // (|Δψ|, joint distance, solution)
-    for i in order {
-        let Some((n, psi_pref)) = cands[i] else { break };
-        if best.is_some_and(|(dp, _, _)| n.distance > dp + 1e-12) {
-            break;
-        }
-        let (f, bs, bw) = (
-            fams[i / 4].as_ref().expect("a candidate's family"),
-            (i / 2) % 2,
-            i % 2,
-        );
-        // At the nearest feasible ψ, or, should rounding put a joint past its tolerance there
-        // (a set's end where a joint's curve only touches its limit), just inside the interval.
-        let (lo, hi) = n.interval;
-        let inward = (1e-7f64).min(0.25 * (hi - lo));
-        let inside = if n.psi == lo {
-            lo + inward
-        } else if n.psi == hi {
-            hi - inward
-        } else {
-            0.5 * (lo + hi)
-        };
-        for psi in [n.psi, inside] {
-            let q = f.angles(psi)[bs][bw];
-            if !g.within(&q) {
+        let pref = trig::sin_cos(prefs[fi]);
+        let wrist = f.wrist_coefficients();
+        for (bs, bw) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            // A branch the asin joints' limits rule out (on HRP-4, every θ = π − asin).
+            if !(trig[1].asin_branch_possible(bs) && trig[5].asin_branch_possible(bw))
+                || !f.conditions(&wrist, &trig, bs, bw, &mut conds)
+            {
                 continue;
             }
-            let q = g.clamped(&q);
-            let key = (arc_distance(psi_pref, psi), distance(&q, current));
-            if best
-                .is_none_or(|(dp, dq, _)| key.0 < dp - 1e-12 || (key.0 <= dp + 1e-12 && key.1 < dq))
-            {
-                let psi = wrap(psi - f.psi0());
-                best = Some((key.0, key.1, ArmSolution { q, psi }));
+            for (s, c) in conds.nearest_roots(pref) {
+                let psi = trig::atan2(s, c);
+                if best.is_some_and(|(dp, _, _)| arc_distance(prefs[fi], psi) > dp + 1e-12) {
+                    break;
+                }
+                // At the root, or, should rounding put a joint past its tolerance there (a
+                // root where a joint's curve only touches its limit), just beside it.
+                let found = [0.0, 1e-9, -1e-9, 1e-7, -1e-7].into_iter().find_map(|d| {
+                    let q = f.angles(psi + d)[bs][bw];
+                    g.within(&q).then(|| (psi + d, g.clamped(&q)))
+                });
+                let Some((at, q)) = found else { continue };
+                let key = (arc_distance(prefs[fi], at), distance(&q, current));
+                if best.is_none_or(|(dp, dq, _)| {
+                    key.0 < dp - 1e-12 || (key.0 <= dp + 1e-12 && key.1 < dq)
+                }) {
+                    let psi = wrap(at - f.psi0());
+                    best = Some((key.0, key.1, ArmSolution { q, psi }));
+                }
+                break;
             }
-            break;
         }
     }
     best.map(|(_, _, s)| s)

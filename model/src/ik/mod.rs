@@ -12,6 +12,7 @@ pub mod arm;
 pub mod leg;
 pub mod numeric;
 mod psi_set;
+mod psi_roots;
 mod trig;
 
 use nalgebra::{Matrix3, Vector3};

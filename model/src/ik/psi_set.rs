@@ -14,6 +14,7 @@
 
 use std::f64::consts::{PI, TAU};
 
+use super::psi_roots::Conditions;
 use super::{trig, wrap};
 
 /// The most intervals a set holds. A joint's set has at most 3 (two arcs, one through ±π),
@@ -378,6 +379,62 @@ impl JointTrig {
                 piece(pieces[1]),
             ],
         }
+    }
+
+    /// Adds the joint θ = atan2(u, v) (branch 0) or θ + π (branch 1) to `out`, as the sign
+    /// conditions [`atan2_joint`] makes its sets of: g_lo ≥ 0 and −g_hi ≥ 0 (the signs swapped
+    /// on branch 1), both for an arc up to π long, either for a longer one.
+    pub(super) fn atan2_conditions(
+        &self,
+        u: Sinusoid,
+        v: Sinusoid,
+        branch: usize,
+        out: &mut Conditions,
+    ) {
+        out.joint();
+        let Some(((lo, (s_lo, c_lo)), (hi, (s_hi, c_hi)))) = self.arc else {
+            out.term(&[]);
+            return;
+        };
+        let sign = if branch == 0 { 1.0 } else { -1.0 };
+        let at_lo = u.scaled(c_lo).minus(v.scaled(s_lo)).scaled(sign);
+        let at_hi = u.scaled(c_hi).minus(v.scaled(s_hi)).scaled(-sign);
+        if hi - lo <= PI {
+            out.term(&[at_lo, at_hi]);
+        } else {
+            out.term(&[at_lo]);
+            out.term(&[at_hi]);
+        }
+    }
+
+    /// Whether an asin joint's branch (0: asin x, 1: π − asin x) can be within the limits.
+    pub(super) fn asin_branch_possible(&self, branch: usize) -> bool {
+        match branch {
+            0 => self.asin[0].is_some(),
+            _ => self.asin[1].is_some() || self.asin[2].is_some(),
+        }
+    }
+
+    /// Adds the joint θ = asin(x) (branch 0) or π − asin(x) (branch 1) to `out`: x between
+    /// the sines of the limits' pieces, as [`asin_joint`].
+    pub(super) fn asin_conditions(&self, x: Sinusoid, branch: usize, out: &mut Conditions) {
+        out.joint();
+        let mut between = |(x_lo, x_hi): (f64, f64)| {
+            let mut c = [x; 2];
+            let mut n = 0;
+            if x_lo > -1.0 {
+                c[n] = x.plus_const(-x_lo);
+                n += 1;
+            }
+            if x_hi < 1.0 {
+                c[n] = x.plus_const(-x_hi).scaled(-1.0);
+                n += 1;
+            }
+            out.term(&c[..n]);
+        };
+        let [b0, p1, p2] = self.asin;
+        let pieces = if branch == 0 { [b0, None] } else { [p1, p2] };
+        pieces.into_iter().flatten().for_each(&mut between);
     }
 }
 
