@@ -24,8 +24,9 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Vector3};
 
 use super::numeric::Limb;
-use super::psi_roots::Conditions;
-use super::psi_set::{JointTrig, PsiSet, Sinusoid, asin_joint, atan2_joint};
+use super::psi_roots::{Conditions, JointTrig, Sinusoid};
+#[cfg(test)]
+use super::psi_set::{PsiSet, asin_joint, atan2_joint};
 use super::trig;
 use super::{
     GeometryError, IkError, Pose, Side, all_finite, chain, geometry_error, rot_x, rot_y, rot_z,
@@ -379,7 +380,9 @@ impl Family {
     }
 
     /// The ψ at which each shoulder branch, and each wrist branch, is within its joints'
-    /// limits (Eqs. 33–35 and 39–41 as atan2 and asin of sinusoids in ψ; see `psi_set`).
+    /// limits (Eqs. 33–35 and 39–41 as atan2 and asin of sinusoids in ψ; see `psi_set`): the
+    /// sets the root search is checked against.
+    #[cfg(test)]
     fn feasible_sets(&self, trig: &[JointTrig; 7]) -> ([PsiSet; 2], [PsiSet; 2]) {
         let shoulder = [self.a_s, self.b_s, self.c_s];
         let at = |m: &[Matrix3<f64>; 3], e: (usize, usize)| Sinusoid {
@@ -763,9 +766,8 @@ fn solve_reachable(
         let wrist = f.wrist_coefficients();
         for (bs, bw) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
             // A branch the asin joints' limits rule out (on HRP-4, every θ = π − asin).
-            if !(trig[1].asin_branch_possible(bs) && trig[5].asin_branch_possible(bw))
-                || !f.conditions(&wrist, &trig, bs, bw, &mut conds)
-            {
+            let possible = trig[1].asin_branch_possible(bs) && trig[5].asin_branch_possible(bw);
+            if !(possible && f.conditions(&wrist, &trig, bs, bw, &mut conds)) {
                 continue;
             }
             for (s, c) in conds.nearest_roots(pref) {
@@ -972,6 +974,46 @@ mod tests {
             }
         }
         assert!(most >= 2, "the sets are never split: {most}");
+    }
+
+    /// For every branch the preferred ψ does not satisfy, the root search finds the feasible
+    /// ψ the closed-form sets say is nearest (2000 random targets from a cold start).
+    #[test]
+    fn the_root_search_finds_what_the_sets_say_is_nearest() {
+        let g = geometry();
+        let trig_ = g.limit_trig();
+        let start = midpoints(&g);
+        let mut conds = Conditions::new();
+        let mut compared = 0;
+        for p in workloads::arm_problems(&g, 2000, 0.1, 17) {
+            let (x_sw, r7) = wrist_of(&g, &p.target);
+            let mut fams = [None, None];
+            families(&g, &x_sw, &r7, &mut fams);
+            for f in fams.iter().flatten() {
+                let pref = psi_nearest_elbow(&g, f, &x_sw, &start);
+                let (shoulder, wrist) = f.feasible_sets(&trig_);
+                let w = f.wrist_coefficients();
+                for (bs, bw) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                    let sets = shoulder[bs].intersect(&wrist[bw]).nearest(pref);
+                    let roots = f
+                        .conditions(&w, &trig_, bs, bw, &mut conds)
+                        .then(|| conds.nearest_roots(trig::sin_cos(pref)).next())
+                        .flatten()
+                        .map(|(s, c)| arc_distance(pref, trig::atan2(s, c)));
+                    let Some(n) = sets.filter(|n| n.distance > 1e-9) else {
+                        continue;
+                    };
+                    let d = roots.expect("a feasible root where the sets have one");
+                    assert!(
+                        (d - n.distance).abs() < 1e-9,
+                        "{d} rad, sets {}",
+                        n.distance
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 500, "only {compared} branches compared");
     }
 
     /// Targets made with a joint within 1e-9 rad of a limit (inside), and with the elbow

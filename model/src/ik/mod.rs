@@ -11,8 +11,9 @@
 pub mod arm;
 pub mod leg;
 pub mod numeric;
-mod psi_set;
 mod psi_roots;
+#[cfg(test)]
+mod psi_set;
 mod trig;
 
 use nalgebra::{Matrix3, Vector3};

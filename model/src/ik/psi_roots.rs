@@ -1,15 +1,164 @@
 //! The feasible arm angle nearest a preferred one, from the roots of the joints' limit
 //! conditions (Shimizu et al. 2008, thesis §3.2).
 //!
-//! Each joint of an arm branch is within its limits where sign conditions f(ψ) ≥ 0 on one or
-//! two sinusoids f = α sinψ + β cosψ + γ hold (the conditions [`super::psi_set`]'s sets are
-//! made of; see `JointTrig::conditions`). A branch's feasible ψ are closed arcs whose ends
-//! are roots of those sinusoids, so when the preferred ψ is not feasible the nearest
-//! feasible one is the nearest root at which every condition holds. A root comes as
-//! (sin ψ, cos ψ) by products (no trigonometric call), its distance from the preferred ψ is
-//! ordered by cos Δψ, and a condition is tested there by evaluating its sinusoid.
+//! Each joint of the 7-DoF arm is, in ψ, an atan2 or an asin of sinusoids
+//! f = α sinψ + β cosψ + γ (Eqs. 30–41), so it is within its limits where sign conditions
+//! f(ψ) ≥ 0 on one or two such sinusoids hold ([`JointTrig::atan2_conditions`],
+//! [`JointTrig::asin_conditions`]). A branch's feasible ψ are then closed arcs whose ends are
+//! roots of those sinusoids, and when the preferred ψ is not feasible the nearest feasible
+//! one is the nearest root at which every condition holds: found in closed form, with no
+//! search over pieces of the circle and no set operation. A root comes as (sin ψ, cos ψ) by
+//! products (no trigonometric call), the roots are ordered by cos Δψ from the preferred ψ,
+//! and a condition is tested at a root by evaluating its sinusoid. `psi_set` builds the same
+//! conditions into sets, for the tests.
 
-use super::psi_set::Sinusoid;
+use std::f64::consts::{PI, TAU};
+
+/// A sinusoid α sinψ + β cosψ + γ of the arm angle: one entry of a matrix of Eq. (30) or
+/// Eq. (37).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Sinusoid {
+    pub alpha: f64,
+    pub beta: f64,
+    pub gamma: f64,
+}
+
+impl Sinusoid {
+    pub(super) fn scaled(self, k: f64) -> Self {
+        Self {
+            alpha: k * self.alpha,
+            beta: k * self.beta,
+            gamma: k * self.gamma,
+        }
+    }
+
+    pub(super) fn minus(self, o: Self) -> Self {
+        Self {
+            alpha: self.alpha - o.alpha,
+            beta: self.beta - o.beta,
+            gamma: self.gamma - o.gamma,
+        }
+    }
+
+    pub(super) fn plus_const(self, c: f64) -> Self {
+        Self {
+            gamma: self.gamma + c,
+            ..self
+        }
+    }
+}
+
+/// The feasible arc [lo, hi] of a joint angle on the circle, clipped to (−π, π]: `None` when
+/// it is the whole circle.
+fn clipped(lo: f64, hi: f64) -> Option<(f64, f64)> {
+    let (lo, hi) = (lo.max(-PI), hi.min(PI));
+    (hi - lo < TAU && !(lo <= -PI && hi >= PI)).then_some((lo, hi))
+}
+
+/// A limit [rad] with its (sine, cosine).
+type Limit = (f64, (f64, f64));
+
+/// A joint's limits and their sines and cosines, computed once per geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct JointTrig {
+    /// The limits it was made from [rad].
+    pub limits: (f64, f64),
+    /// The feasible arc [lo, hi] clipped to [−π, π], each end with (sin, cos); `None`: the
+    /// whole circle.
+    pub(super) arc: Option<(Limit, Limit)>,
+    /// For an asin joint: the bounds on x = sin θ of branch 0, and of branch 1's (up to two)
+    /// pieces; `None`: no ψ.
+    pub(super) asin: [Option<(f64, f64)>; 3],
+}
+
+impl JointTrig {
+    /// The limits [lo, hi] [rad].
+    pub(super) fn new(lo: f64, hi: f64) -> Self {
+        let limits = (lo, hi);
+        let Some((lo, hi)) = clipped(lo, hi) else {
+            return Self {
+                limits,
+                arc: None,
+                asin: [Some((-1.0, 1.0)), Some((-1.0, 1.0)), None],
+            };
+        };
+        let h = PI / 2.0;
+        let (a, b) = (lo.max(-h), hi.min(h));
+        // On [−π/2, π/2] the sine increases: θ ∈ [a, b] ⇔ x ∈ [sin a, sin b]. The angle arc
+        // [lo, hi] within [π/2, 3π/2] (its part in [π/2, π], and its part in [−π, −π/2] taken
+        // once round), where the sine decreases: π − θ ∈ [p, q] ⇔ x ∈ [sin q, sin p].
+        let pieces = [
+            (lo.max(h), hi.min(PI)),
+            (lo.max(-PI) + TAU, hi.min(-h) + TAU),
+        ];
+        let piece = |(p, q): (f64, f64)| (p <= q).then(|| (q.sin(), p.sin()));
+        Self {
+            limits,
+            arc: Some(((lo, lo.sin_cos()), (hi, hi.sin_cos()))),
+            asin: [
+                (a <= b).then(|| (a.sin(), b.sin())),
+                piece(pieces[0]),
+                piece(pieces[1]),
+            ],
+        }
+    }
+
+    /// Adds the joint θ = atan2(u, v) (branch 0) or θ + π (branch 1) to `out`, as the sign
+    /// conditions `psi_set::atan2_joint` makes its sets of: g_lo ≥ 0 and −g_hi ≥ 0 (the signs swapped
+    /// on branch 1), both for an arc up to π long, either for a longer one.
+    pub(super) fn atan2_conditions(
+        &self,
+        u: Sinusoid,
+        v: Sinusoid,
+        branch: usize,
+        out: &mut Conditions,
+    ) {
+        out.joint();
+        let Some(((lo, (s_lo, c_lo)), (hi, (s_hi, c_hi)))) = self.arc else {
+            out.term(&[]);
+            return;
+        };
+        let sign = if branch == 0 { 1.0 } else { -1.0 };
+        let at_lo = u.scaled(c_lo).minus(v.scaled(s_lo)).scaled(sign);
+        let at_hi = u.scaled(c_hi).minus(v.scaled(s_hi)).scaled(-sign);
+        if hi - lo <= PI {
+            out.term(&[at_lo, at_hi]);
+        } else {
+            out.term(&[at_lo]);
+            out.term(&[at_hi]);
+        }
+    }
+
+    /// Whether an asin joint's branch (0: asin x, 1: π − asin x) can be within the limits.
+    pub(super) fn asin_branch_possible(&self, branch: usize) -> bool {
+        match branch {
+            0 => self.asin[0].is_some(),
+            _ => self.asin[1].is_some() || self.asin[2].is_some(),
+        }
+    }
+
+    /// Adds the joint θ = asin(x) (branch 0) or π − asin(x) (branch 1) to `out`: x between
+    /// the sines of the limits' pieces, as `psi_set::asin_joint`.
+    pub(super) fn asin_conditions(&self, x: Sinusoid, branch: usize, out: &mut Conditions) {
+        out.joint();
+        let mut between = |(x_lo, x_hi): (f64, f64)| {
+            let mut c = [x; 2];
+            let mut n = 0;
+            if x_lo > -1.0 {
+                c[n] = x.plus_const(-x_lo);
+                n += 1;
+            }
+            if x_hi < 1.0 {
+                c[n] = x.plus_const(-x_hi).scaled(-1.0);
+                n += 1;
+            }
+            out.term(&c[..n]);
+        };
+        let [b0, p1, p2] = self.asin;
+        let pieces = if branch == 0 { [b0, None] } else { [p1, p2] };
+        pieces.into_iter().flatten().for_each(&mut between);
+    }
+}
 
 /// The most conditions a branch has: six joints, each two terms of two conditions.
 const MAX_CONDS: usize = 24;
@@ -107,7 +256,12 @@ impl Conditions {
             let inv = 1.0 / r2.sqrt();
             let x = -gamma * inv;
             let cx = ((1.0 - x) * (1.0 + x)).max(0.0).sqrt();
-            let (xa, xb, ca, cb) = (x * alpha * inv, x * beta * inv, cx * alpha * inv, cx * beta * inv);
+            let (xa, xb, ca, cb) = (
+                x * alpha * inv,
+                x * beta * inv,
+                cx * alpha * inv,
+                cx * beta * inv,
+            );
             for (s, c) in [(xa - cb, ca + xb), (xa + cb, xb - ca)] {
                 // Insertion: nearest (largest cos Δψ) first.
                 let key = c * pref.1 + s * pref.0;

@@ -1,20 +1,22 @@
-//! Sets of arm angles ψ in closed form (Shimizu et al. 2008, thesis §3.2): each joint of the
-//! 7-DoF arm is, in ψ, an atan2 or an asin of sinusoids α sinψ + β cosψ + γ (Eqs. 30–41), so
-//! the ψ at which it meets a limit are roots of such a sinusoid, and the side of the root it
-//! is feasible on is the sinusoid's sign. A joint's feasible set is then an intersection (or a
-//! union) of at most two arcs, and an arm branch's is the intersection of its six joints' —
-//! found once, with no search over pieces.
+//! Sets of arm angles ψ in closed form (Shimizu et al. 2008, thesis §3.2), built only in
+//! tests: the oracle the solver's root search (`psi_roots`) is checked against. Each joint of
+//! the 7-DoF arm is, in ψ, an atan2 or an asin of sinusoids α sinψ + β cosψ + γ (Eqs. 30–41),
+//! so the ψ at which it meets a limit are roots of such a sinusoid, and the side of the root
+//! it is feasible on is the sinusoid's sign. A joint's feasible set is then an intersection
+//! (or a union) of at most two arcs, and an arm branch's is the intersection of its six
+//! joints'.
 //!
 //! A [`PsiSet`] holds disjoint closed intervals of the circle, sorted; an arc through ±π is
 //! two intervals. Storage is inline: no allocation. The intervals are kept in a *slope
 //! angle* (a pseudo-angle, see [`slope`]): a monotone function of ψ found from (sin ψ, cos ψ)
 //! with one division, so that a sinusoid's roots, which come as sines and cosines, are
-//! ordered without an atan2 or an asin each. Only the ends a solver takes are turned back
-//! into angles ([`PsiSet::nearest`]).
+//! ordered without an atan2 or an asin each. Only the ends taken are turned back into angles
+//! ([`PsiSet::nearest`]). (The solver used these sets until the root search, which needs no
+//! set operation, replaced them: 0.84 against 1.1–1.3 µs a cold solve.)
 
 use std::f64::consts::{PI, TAU};
 
-use super::psi_roots::Conditions;
+use super::psi_roots::{JointTrig, Sinusoid};
 use super::{trig, wrap};
 
 /// The most intervals a set holds. A joint's set has at most 3 (two arcs, one through ±π),
@@ -71,7 +73,6 @@ impl PsiSet {
     }
 
     /// Whether the set holds the angle `psi` [rad].
-    #[cfg(test)]
     pub(super) fn contains(&self, psi: f64) -> bool {
         let (s, c) = psi.sin_cos();
         let p = slope(s, c);
@@ -246,49 +247,10 @@ pub(super) struct Nearest {
     pub interval: (f64, f64),
 }
 
-/// A sinusoid α sinψ + β cosψ + γ of the arm angle: one entry of a matrix of Eq. (30) or
-/// Eq. (37).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Sinusoid {
-    pub alpha: f64,
-    pub beta: f64,
-    pub gamma: f64,
-}
-
 impl Sinusoid {
-    pub(super) fn scaled(self, k: f64) -> Self {
-        Self {
-            alpha: k * self.alpha,
-            beta: k * self.beta,
-            gamma: k * self.gamma,
-        }
-    }
-
-    fn minus(self, o: Self) -> Self {
-        Self {
-            alpha: self.alpha - o.alpha,
-            beta: self.beta - o.beta,
-            gamma: self.gamma - o.gamma,
-        }
-    }
-
-    fn plus_const(self, c: f64) -> Self {
-        Self {
-            gamma: self.gamma + c,
-            ..self
-        }
-    }
-
     fn signs(self) -> (PsiSet, PsiSet) {
         PsiSet::signs(self.alpha, self.beta, self.gamma)
     }
-}
-
-/// The feasible arc [lo, hi] of a joint angle on the circle, clipped to (−π, π]: `None` when
-/// it is the whole circle.
-fn clipped(lo: f64, hi: f64) -> Option<(f64, f64)> {
-    let (lo, hi) = (lo.max(-PI), hi.min(PI));
-    (hi - lo < TAU && !(lo <= -PI && hi >= PI)).then_some((lo, hi))
 }
 
 /// The ψ at which θ = atan2(u(ψ), v(ψ)) (branch 0) and θ + π (branch 1) lie within
@@ -331,111 +293,6 @@ pub(super) fn atan2_joint(
         out[1] = combine(&below_lo, &above_hi);
     }
     out
-}
-
-/// A limit [rad] with its (sine, cosine).
-type Limit = (f64, (f64, f64));
-
-/// A joint's limits and their sines and cosines, computed once per geometry.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct JointTrig {
-    /// The limits it was made from [rad].
-    pub limits: (f64, f64),
-    /// The feasible arc [lo, hi] clipped to [−π, π], each end with (sin, cos); `None`: the
-    /// whole circle.
-    arc: Option<(Limit, Limit)>,
-    /// For an asin joint: the bounds on x = sin θ of branch 0, and of branch 1's (up to two)
-    /// pieces; `None`: no ψ.
-    asin: [Option<(f64, f64)>; 3],
-}
-
-impl JointTrig {
-    /// The limits [lo, hi] [rad].
-    pub(super) fn new(lo: f64, hi: f64) -> Self {
-        let limits = (lo, hi);
-        let Some((lo, hi)) = clipped(lo, hi) else {
-            return Self {
-                limits,
-                arc: None,
-                asin: [Some((-1.0, 1.0)), Some((-1.0, 1.0)), None],
-            };
-        };
-        let h = PI / 2.0;
-        let (a, b) = (lo.max(-h), hi.min(h));
-        // On [−π/2, π/2] the sine increases: θ ∈ [a, b] ⇔ x ∈ [sin a, sin b]. The angle arc
-        // [lo, hi] within [π/2, 3π/2] (its part in [π/2, π], and its part in [−π, −π/2] taken
-        // once round), where the sine decreases: π − θ ∈ [p, q] ⇔ x ∈ [sin q, sin p].
-        let pieces = [
-            (lo.max(h), hi.min(PI)),
-            (lo.max(-PI) + TAU, hi.min(-h) + TAU),
-        ];
-        let piece = |(p, q): (f64, f64)| (p <= q).then(|| (q.sin(), p.sin()));
-        Self {
-            limits,
-            arc: Some(((lo, lo.sin_cos()), (hi, hi.sin_cos()))),
-            asin: [
-                (a <= b).then(|| (a.sin(), b.sin())),
-                piece(pieces[0]),
-                piece(pieces[1]),
-            ],
-        }
-    }
-
-    /// Adds the joint θ = atan2(u, v) (branch 0) or θ + π (branch 1) to `out`, as the sign
-    /// conditions [`atan2_joint`] makes its sets of: g_lo ≥ 0 and −g_hi ≥ 0 (the signs swapped
-    /// on branch 1), both for an arc up to π long, either for a longer one.
-    pub(super) fn atan2_conditions(
-        &self,
-        u: Sinusoid,
-        v: Sinusoid,
-        branch: usize,
-        out: &mut Conditions,
-    ) {
-        out.joint();
-        let Some(((lo, (s_lo, c_lo)), (hi, (s_hi, c_hi)))) = self.arc else {
-            out.term(&[]);
-            return;
-        };
-        let sign = if branch == 0 { 1.0 } else { -1.0 };
-        let at_lo = u.scaled(c_lo).minus(v.scaled(s_lo)).scaled(sign);
-        let at_hi = u.scaled(c_hi).minus(v.scaled(s_hi)).scaled(-sign);
-        if hi - lo <= PI {
-            out.term(&[at_lo, at_hi]);
-        } else {
-            out.term(&[at_lo]);
-            out.term(&[at_hi]);
-        }
-    }
-
-    /// Whether an asin joint's branch (0: asin x, 1: π − asin x) can be within the limits.
-    pub(super) fn asin_branch_possible(&self, branch: usize) -> bool {
-        match branch {
-            0 => self.asin[0].is_some(),
-            _ => self.asin[1].is_some() || self.asin[2].is_some(),
-        }
-    }
-
-    /// Adds the joint θ = asin(x) (branch 0) or π − asin(x) (branch 1) to `out`: x between
-    /// the sines of the limits' pieces, as [`asin_joint`].
-    pub(super) fn asin_conditions(&self, x: Sinusoid, branch: usize, out: &mut Conditions) {
-        out.joint();
-        let mut between = |(x_lo, x_hi): (f64, f64)| {
-            let mut c = [x; 2];
-            let mut n = 0;
-            if x_lo > -1.0 {
-                c[n] = x.plus_const(-x_lo);
-                n += 1;
-            }
-            if x_hi < 1.0 {
-                c[n] = x.plus_const(-x_hi).scaled(-1.0);
-                n += 1;
-            }
-            out.term(&c[..n]);
-        };
-        let [b0, p1, p2] = self.asin;
-        let pieces = if branch == 0 { [b0, None] } else { [p1, p2] };
-        pieces.into_iter().flatten().for_each(&mut between);
-    }
 }
 
 /// The ψ at which θ = asin(x(ψ)) (branch 0, in [−π/2, π/2]) and π − θ (branch 1, in
