@@ -263,6 +263,15 @@ impl Conditions {
                 cx * beta * inv,
             );
             for (s, c) in [(xa - cb, ca + xb), (xa + cb, xb - ca)] {
+                // Going counter-clockwise from an infeasible preferred ψ, the first feasible ψ
+                // is where a condition becomes true (f rising); clockwise, where one becomes
+                // false (f falling): only those roots can be the answer on their side. A
+                // double root (f only touches zero) is one of each.
+                let rising = alpha * c - beta * s; // f′(ψ)
+                let ccw = s * pref.1 - c * pref.0; // sin(ψ − ψ_pref)
+                if rising * ccw < 0.0 {
+                    continue;
+                }
                 // Insertion: nearest (largest cos Δψ) first.
                 let key = c * pref.1 + s * pref.0;
                 let mut i = roots.n;
