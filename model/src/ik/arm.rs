@@ -201,6 +201,8 @@ impl super::numeric::Limb<7> for ArmGeometry {
 #[derive(Debug, Clone, Copy)]
 struct Family {
     theta4: f64,
+    /// The swing axis: the shoulder–wrist direction.
+    u: Vector3<f64>,
     /// R_03(ψ) = A_s sinψ + B_s cosψ + C_s (Eq. 30), ψ internal (from `r0`).
     a_s: Matrix3<f64>,
     b_s: Matrix3<f64>,
@@ -268,6 +270,7 @@ impl Family {
         let r4t = Matrix3::new(c4, 0.0, -s4, 0.0, 1.0, 0.0, s4, 0.0, c4);
         Self {
             theta4,
+            u,
             a_s,
             b_s,
             c_s,
@@ -303,6 +306,11 @@ impl Family {
     /// All four branches' joint angles at internal ψ: [shoulder branch][wrist branch].
     fn angles(&self, psi: f64) -> [[[f64; 7]; 2]; 2] {
         let (s, c) = trig::sin_cos(psi);
+        self.angles_at(s, c)
+    }
+
+    /// [`Self::angles`] at the internal ψ of sine `s` and cosine `c`.
+    fn angles_at(&self, s: f64, c: f64) -> [[[f64; 7]; 2]; 2] {
         // Eq. (30), then Eq. (36) directly (A_w sinψ + B_w cosψ + C_w, evaluated).
         let r03 = self.a_s * s + self.b_s * c + self.c_s;
         let w = self.r4t * r03.transpose() * self.r7;
@@ -515,16 +523,20 @@ pub struct ArmSolution {
 }
 
 /// Internal ψ at which the elbow comes nearest to the elbow of `current`.
-fn psi_nearest_elbow(g: &ArmGeometry, f: &Family, x_sw: &Vector3<f64>, current: &[f64; 7]) -> f64 {
+fn psi_nearest_elbow(f: &Family, current: &[f64; 7]) -> f64 {
     // R_y(θ1) R_x(θ2) R_z(θ3) (0, 0, −d_se) = −d_se (sin θ1 cos θ2, −sin θ2, cos θ1 cos θ2).
     let ((s1, c1), (s2, c2)) = (trig::sin_cos(current[0]), trig::sin_cos(current[1]));
-    let elbow = -g.d_se * Vector3::new(s1 * c2, -s2, c1 * c2);
-    // The elbow at internal ψ = 0, and the swing axis.
-    let e0 = f.c_s * Vector3::new(0.0, 0.0, -g.d_se) + f.b_s * Vector3::new(0.0, 0.0, -g.d_se);
-    let u = x_sw.normalize();
-    let a = e0 - u * u.dot(&e0);
-    let b = elbow - u * u.dot(&elbow);
-    trig::atan2(u.dot(&a.cross(&b)), a.dot(&b))
+    let elbow = Vector3::new(s1 * c2, -s2, c1 * c2);
+    // The elbow at internal ψ = 0: (B_s + C_s)(0, 0, −d_se), R°'s third column scaled. Both
+    // elbows' common factor −d_se scales both arguments of the atan2 alike, so it is dropped.
+    let e0 = f.b_s.column(2) + f.c_s.column(2);
+    // The angle about u between their components across u: u · (a × b) = u · (e0 × elbow),
+    // a · b = e0 · elbow − (u · e0)(u · elbow).
+    let u = &f.u;
+    trig::atan2(
+        u.dot(&e0.cross(&elbow)),
+        e0.dot(&elbow) - u.dot(&e0) * u.dot(&elbow),
+    )
 }
 
 fn distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
@@ -681,7 +693,7 @@ pub fn solve_tracking(
     families_or_elbow_limit(g, &x_sw, &r7, &mut fams);
     let mut best: Option<(f64, [f64; 7], f64)> = None;
     for f in fams.iter().flatten() {
-        let psi = psi_nearest_elbow(g, f, &x_sw, current);
+        let psi = psi_nearest_elbow(f, current);
         let public = wrap(psi - f.psi0());
         for q in f.angles(psi).iter().flatten() {
             let mut q = *q;
@@ -715,7 +727,7 @@ fn solve_reachable(
     prefer: PsiPreference,
 ) -> Result<ArmSolution, (usize, f64)> {
     let pref = |f: &Family| match prefer {
-        PsiPreference::Current => psi_nearest_elbow(g, f, x_sw, current),
+        PsiPreference::Current => psi_nearest_elbow(f, current),
         PsiPreference::Value(p) => wrap(p + f.psi0()),
     };
     // Fast path: some branch is within the limits at the preferred ψ. The family whose elbow
@@ -778,7 +790,11 @@ fn solve_reachable(
                 // At the root, or, should rounding put a joint past its tolerance there (a
                 // root where a joint's curve only touches its limit), just beside it.
                 let found = [0.0, 1e-9, -1e-9, 1e-7, -1e-7].into_iter().find_map(|d| {
-                    let q = f.angles(psi + d)[bs][bw];
+                    let q = if d == 0.0 {
+                        f.angles_at(s, c)
+                    } else {
+                        f.angles(psi + d)
+                    }[bs][bw];
                     g.within(&q).then(|| (psi + d, g.clamped(&q)))
                 });
                 let Some((at, q)) = found else { continue };
@@ -867,7 +883,7 @@ fn least_violating(
         // The arm angle nearest the current elbow too: among equally bad candidates the
         // nearest wins, and without it the choice hops between the sampled angles from one
         // cycle to the next (an arm folded at its elbow limit chattered so).
-        consider(psi_nearest_elbow(g, f, x_sw, current));
+        consider(psi_nearest_elbow(f, current));
     }
     let mut q = best.1;
     for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
@@ -881,7 +897,7 @@ pub fn arm_angle(g: &ArmGeometry, q: &[f64; 7]) -> f64 {
     let target = forward(g, q);
     let (x_sw, r7) = wrist_of(g, &target);
     let f = Family::new(&x_sw, &r7, g, q[3]);
-    wrap(psi_nearest_elbow(g, &f, &x_sw, q) - f.psi0())
+    wrap(psi_nearest_elbow(&f, q) - f.psi0())
 }
 
 #[cfg(test)]
@@ -926,7 +942,7 @@ mod tests {
             let mut nearest = f64::INFINITY;
             let mut ours = f64::INFINITY;
             for f in fams.iter().flatten() {
-                let pref = psi_nearest_elbow(&g, f, &x_sw, &start);
+                let pref = psi_nearest_elbow(f, &start);
                 for k in 0..steps {
                     let psi = -PI + k as f64 * step;
                     if f.angles(psi).iter().flatten().any(|q| g.within(q)) {
@@ -990,7 +1006,7 @@ mod tests {
             let mut fams = [None, None];
             families(&g, &x_sw, &r7, &mut fams);
             for f in fams.iter().flatten() {
-                let pref = psi_nearest_elbow(&g, f, &x_sw, &start);
+                let pref = psi_nearest_elbow(f, &start);
                 let (shoulder, wrist) = f.feasible_sets(&trig_);
                 let w = f.wrist_coefficients();
                 for (bs, bw) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
