@@ -530,13 +530,13 @@ fn psi_nearest_elbow(f: &Family, current: &[f64; 7]) -> f64 {
     // The elbow at internal ψ = 0: (B_s + C_s)(0, 0, −d_se), R°'s third column scaled. Both
     // elbows' common factor −d_se scales both arguments of the atan2 alike, so it is dropped.
     let e0 = f.b_s.column(2) + f.c_s.column(2);
-    // The angle about u between their components across u: u · (a × b) = u · (e0 × elbow),
-    // a · b = e0 · elbow − (u · e0)(u · elbow).
+    // The angle about u between their components across u, the components formed first: with
+    // the arm near straight both are short, and a · b expanded as e0 · elbow − (u · e0)(u · elbow)
+    // would lose them in the cancellation (2e-6 rad on the round-trip test).
     let u = &f.u;
-    trig::atan2(
-        u.dot(&e0.cross(&elbow)),
-        e0.dot(&elbow) - u.dot(&e0) * u.dot(&elbow),
-    )
+    let a = e0 - u * u.dot(&e0);
+    let b = elbow - u * u.dot(&elbow);
+    trig::atan2(u.dot(&a.cross(&b)), a.dot(&b))
 }
 
 fn distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
