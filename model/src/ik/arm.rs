@@ -928,12 +928,42 @@ mod tests {
     /// of either family is within the limits nearer than the solver's ψ (less a grid step).
     #[test]
     fn a_cold_solve_takes_the_nearest_feasible_arm_angle() {
-        let g = geometry();
+        let searched = nearest_feasible_psi_is_taken(&geometry(), 300, 11);
+        assert!(
+            searched > 100,
+            "only {searched} of 300 cold starts needed the search"
+        );
+    }
+
+    /// The same with wider limits than HRP-4's: the shoulder pitch unlimited, the shoulder
+    /// roll and the wrist pitch (the asin joints) past ±π/2, so that every branch and every
+    /// kind of joint condition comes into play.
+    #[test]
+    fn a_cold_solve_takes_the_nearest_feasible_arm_angle_with_wide_limits() {
+        let searched = nearest_feasible_psi_is_taken(&wide(), 150, 12);
+        assert!(
+            searched > 100,
+            "only {searched} of 150 cold starts needed the search"
+        );
+    }
+
+    fn wide() -> ArmGeometry {
+        let mut g = geometry();
+        (g.lower[0], g.upper[0]) = (-4.0, 4.0);
+        (g.lower[1], g.upper[1]) = (-2.6, 0.4);
+        (g.lower[5], g.upper[5]) = (-1.9, 0.3);
+        g
+    }
+
+    /// Cold solves of `n` random targets take the feasible ψ nearest the preferred one, by a
+    /// 20 000-step sampling of ψ; how many needed the search.
+    fn nearest_feasible_psi_is_taken(g: &ArmGeometry, n: usize, seed: u64) -> usize {
+        let g = g.clone();
         let start = midpoints(&g);
         let steps = 20_000;
         let step = TAU_ / steps as f64;
         let mut searched = 0;
-        for p in workloads::arm_problems(&g, 300, 0.05, 11) {
+        for p in workloads::arm_problems(&g, n, 0.05, seed) {
             let s = solve(&g, &p.target, &start, PsiPreference::Current).expect("reachable");
             check(&g, &p.target, &s);
             let (x_sw, r7) = wrist_of(&g, &p.target);
@@ -959,10 +989,7 @@ mod tests {
                 "ψ {ours} rad from the preferred, {nearest} sampled"
             );
         }
-        assert!(
-            searched > 100,
-            "only {searched} of 300 cold starts needed the search"
-        );
+        searched
     }
 
     const TAU_: f64 = 2.0 * PI;
@@ -996,12 +1023,24 @@ mod tests {
     /// ψ the closed-form sets say is nearest (2000 random targets from a cold start).
     #[test]
     fn the_root_search_finds_what_the_sets_say_is_nearest() {
-        let g = geometry();
+        let compared = roots_agree_with_sets(&geometry(), 2000, 17);
+        assert!(compared > 500, "only {compared} branches compared");
+    }
+
+    #[test]
+    fn the_root_search_finds_what_the_sets_say_is_nearest_with_wide_limits() {
+        let compared = roots_agree_with_sets(&wide(), 2000, 18);
+        assert!(compared > 500, "only {compared} branches compared");
+    }
+
+    /// Branches of `n` cold targets compared.
+    fn roots_agree_with_sets(g: &ArmGeometry, n: usize, seed: u64) -> usize {
+        let g = g.clone();
         let trig_ = g.limit_trig();
         let start = midpoints(&g);
         let mut conds = Conditions::new();
         let mut compared = 0;
-        for p in workloads::arm_problems(&g, 2000, 0.1, 17) {
+        for p in workloads::arm_problems(&g, n, 0.1, seed) {
             let (x_sw, r7) = wrist_of(&g, &p.target);
             let mut fams = [None, None];
             families(&g, &x_sw, &r7, &mut fams);
@@ -1029,7 +1068,7 @@ mod tests {
                 }
             }
         }
-        assert!(compared > 500, "only {compared} branches compared");
+        compared
     }
 
     /// Targets made with a joint within 1e-9 rad of a limit (inside), and with the elbow
