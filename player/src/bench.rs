@@ -24,11 +24,21 @@ pub struct Timing {
     pub p99_ns: f64,
 }
 
-/// Times every call of `f` over `items`, `rounds` times after one warm-up pass, less the cost
-/// of reading the clock.
+/// Untimed passes for at least this long before timing: a core coming out of idle may run
+/// slower for tens of milliseconds, longer than a pass of a fast workload takes.
+const WARM_UP: std::time::Duration = std::time::Duration::from_millis(100);
+
+/// Times every call of `f` over `items`, `rounds` times after [`WARM_UP`] of untimed passes,
+/// less the cost of reading the clock.
 pub fn time_calls<T>(items: &[T], rounds: usize, mut f: impl FnMut(&T)) -> Timing {
-    for it in items {
-        f(it);
+    let start = Instant::now();
+    loop {
+        for it in items {
+            f(it);
+        }
+        if start.elapsed() >= WARM_UP {
+            break;
+        }
     }
     let clock = clock_overhead_ns();
     let mut samples = Vec::with_capacity(items.len() * rounds.max(1));

@@ -139,11 +139,13 @@ impl ArmGeometry {
 
     /// The limits' trigonometry, as made from `lower` and `upper` (fields a caller may have
     /// changed since).
-    fn limit_trig(&self) -> [JointTrig; 7] {
+    fn limit_trig(&self) -> std::borrow::Cow<'_, [JointTrig; 7]> {
         if (0..7).all(|i| self.trig[i].limits == (self.lower[i], self.upper[i])) {
-            self.trig
+            std::borrow::Cow::Borrowed(&self.trig)
         } else {
-            std::array::from_fn(|i| JointTrig::new(self.lower[i], self.upper[i]))
+            std::borrow::Cow::Owned(std::array::from_fn(|i| {
+                JointTrig::new(self.lower[i], self.upper[i])
+            }))
         }
     }
 
@@ -311,9 +313,37 @@ impl Family {
 
     /// [`Self::angles`] at the internal ψ of sine `s` and cosine `c`.
     fn angles_at(&self, s: f64, c: f64) -> [[[f64; 7]; 2]; 2] {
-        // Eq. (30), then Eq. (36) directly (A_w sinψ + B_w cosψ + C_w, evaluated).
+        self.angles_of(&self.rotations(s, c))
+    }
+
+    /// R_03 (Eq. 30) and R_47 (Eq. 36) at the internal ψ of sine `s` and cosine `c`.
+    fn rotations(&self, s: f64, c: f64) -> (Matrix3<f64>, Matrix3<f64>) {
         let r03 = self.a_s * s + self.b_s * c + self.c_s;
-        let w = self.r4t * r03.transpose() * self.r7;
+        // R_47 = R_y(θ4)ᵀ (R_03ᵀ R_7); R_y(θ4)ᵀ mixes rows 0 and 2 only.
+        let n = r03.tr_mul(&self.r7);
+        let (c4, s4) = (self.r4t[(0, 0)], self.r4t[(2, 0)]);
+        let (n0, n2) = (n.row(0), n.row(2));
+        let w = Matrix3::from_rows(&[c4 * n0 - s4 * n2, n.row(1).into_owned(), s4 * n0 + c4 * n2]);
+        (r03, w)
+    }
+
+    /// Whether the asin joints of some branch (θ2 = asin(−R₁₂), θ6 = asin(−W₂₀), Eqs. 34 and
+    /// 40) are within their limits (to `LIMIT_TOLERANCE_RAD`) at these rotations: two
+    /// entries, where the joint angles take six atan2.
+    fn asin_joints_allow(
+        &self,
+        (r03, w): &(Matrix3<f64>, Matrix3<f64>),
+        trig: &[JointTrig; 7],
+    ) -> bool {
+        let tol = LIMIT_TOLERANCE_RAD;
+        let (x2, x6) = (-r03[(1, 2)], -w[(2, 0)]);
+        (trig[1].asin_may_hold(x2, 0, tol) || trig[1].asin_may_hold(x2, 1, tol))
+            && (trig[5].asin_may_hold(x6, 0, tol) || trig[5].asin_may_hold(x6, 1, tol))
+    }
+
+    /// [`Self::angles`] at these rotations.
+    fn angles_of(&self, (r03, w): &(Matrix3<f64>, Matrix3<f64>)) -> [[[f64; 7]; 2]; 2] {
+        let (r03, w) = (*r03, *w);
         let sh = |i: usize, j: usize| r03[(i, j)];
         let wr = |i: usize, j: usize| w[(i, j)];
         // Eqs. (33)–(35), with θ2 by atan2 so that it stays exact near ±π/2.
@@ -734,6 +764,7 @@ fn solve_reachable(
     // is nearer the current one first: every solution of the other is at least its elbow's
     // difference away, so when the first has one nearer than that the other is not built.
     let elbows = elbow_angles(g, x_sw);
+    let limits = g.limit_trig();
     let mut fams: [Option<Family>; 2] = [None, None];
     let mut prefs = [0.0; 2];
     let mut best: Option<(f64, ArmSolution)> = None;
@@ -748,7 +779,18 @@ fn solve_reachable(
         let f = fams[k].insert(Family::new(x_sw, r7, g, t4));
         let psi = pref(f);
         prefs[k] = psi;
-        for q in f.angles(psi).iter().flatten().filter(|q| g.within(q)) {
+        let (s, c) = trig::sin_cos(psi);
+        let rotations = f.rotations(s, c);
+        // Most preferred ψ that fail, fail at an asin joint: found so, before the angles.
+        if !f.asin_joints_allow(&rotations, &limits) {
+            continue;
+        }
+        for q in f
+            .angles_of(&rotations)
+            .iter()
+            .flatten()
+            .filter(|q| g.within(q))
+        {
             let q = g.clamped(q);
             let d = distance(&q, current);
             if best.is_none_or(|(bd, _)| d < bd) {
@@ -769,7 +811,6 @@ fn solve_reachable(
     }
     // No branch at the preferred ψ: each branch's feasible ψ nearest the preferred one, from
     // the roots of its joints' limit conditions (`psi_roots`).
-    let trig = g.limit_trig();
     let mut conds = Conditions::new();
     let mut best: Option<(f64, f64, ArmSolution)> = None; // (|Δψ|, joint distance, solution)
     for (fi, f) in fams.iter().enumerate() {
@@ -778,8 +819,8 @@ fn solve_reachable(
         let wrist = f.wrist_coefficients();
         for (bs, bw) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
             // A branch the asin joints' limits rule out (on HRP-4, every θ = π − asin).
-            let possible = trig[1].asin_branch_possible(bs) && trig[5].asin_branch_possible(bw);
-            if !(possible && f.conditions(&wrist, &trig, bs, bw, &mut conds)) {
+            let possible = limits[1].asin_branch_possible(bs) && limits[5].asin_branch_possible(bw);
+            if !(possible && f.conditions(&wrist, &limits, bs, bw, &mut conds)) {
                 continue;
             }
             for (s, c) in conds.nearest_roots(pref) {

@@ -129,6 +129,17 @@ impl JointTrig {
         }
     }
 
+    /// Whether an asin joint's branch (0: asin x, 1: π − asin x) is within the limits, up to
+    /// `tol` on x = sin θ (|Δ sin θ| ≤ |Δθ|: a tolerance on the angle is at least as loose).
+    pub(super) fn asin_may_hold(&self, x: f64, branch: usize, tol: f64) -> bool {
+        let within =
+            |p: Option<(f64, f64)>| p.is_some_and(|(lo, hi)| x >= lo - tol && x <= hi + tol);
+        match branch {
+            0 => within(self.asin[0]),
+            _ => within(self.asin[1]) || within(self.asin[2]),
+        }
+    }
+
     /// Whether an asin joint's branch (0: asin x, 1: π − asin x) can be within the limits.
     pub(super) fn asin_branch_possible(&self, branch: usize) -> bool {
         match branch {
