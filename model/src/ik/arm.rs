@@ -327,18 +327,27 @@ impl Family {
         (r03, w)
     }
 
-    /// Whether the asin joints of some branch (θ2 = asin(−R₁₂), θ6 = asin(−W₂₀), Eqs. 34 and
-    /// 40) are within their limits (to `LIMIT_TOLERANCE_RAD`) at these rotations: two
-    /// entries, where the joint angles take six atan2.
-    fn asin_joints_allow(
+    /// Whether some branch may be within the limits at these rotations (to
+    /// `LIMIT_TOLERANCE_RAD`, loosely): every joint's sign conditions on the matrix entries
+    /// (Eqs. 33–35 and 39–41), where the joint angles take six atan2. A branch this rules out
+    /// is outside its limits; one it lets through is confirmed by the angles.
+    fn some_branch_may_hold(
         &self,
         (r03, w): &(Matrix3<f64>, Matrix3<f64>),
         trig: &[JointTrig; 7],
     ) -> bool {
         let tol = LIMIT_TOLERANCE_RAD;
-        let (x2, x6) = (-r03[(1, 2)], -w[(2, 0)]);
-        (trig[1].asin_may_hold(x2, 0, tol) || trig[1].asin_may_hold(x2, 1, tol))
-            && (trig[5].asin_may_hold(x6, 0, tol) || trig[5].asin_may_hold(x6, 1, tol))
+        let shoulder = |k: usize| {
+            trig[1].asin_may_hold(-r03[(1, 2)], k, tol)
+                && trig[0].atan2_may_hold(r03[(0, 2)], r03[(2, 2)], k, tol)
+                && trig[2].atan2_may_hold(r03[(1, 0)], r03[(1, 1)], k, tol)
+        };
+        let wrist = |k: usize| {
+            trig[5].asin_may_hold(-w[(2, 0)], k, tol)
+                && trig[4].atan2_may_hold(w[(1, 0)], w[(0, 0)], k, tol)
+                && trig[6].atan2_may_hold(w[(2, 1)], w[(2, 2)], k, tol)
+        };
+        (shoulder(0) || shoulder(1)) && (wrist(0) || wrist(1))
     }
 
     /// [`Self::angles`] at these rotations.
@@ -781,8 +790,8 @@ fn solve_reachable(
         prefs[k] = psi;
         let (s, c) = trig::sin_cos(psi);
         let rotations = f.rotations(s, c);
-        // Most preferred ψ that fail, fail at an asin joint: found so, before the angles.
-        if !f.asin_joints_allow(&rotations, &limits) {
+        // A preferred ψ that fails is found so, before the angles' six atan2.
+        if !f.some_branch_may_hold(&rotations, &limits) {
             continue;
         }
         for q in f

@@ -140,6 +140,24 @@ impl JointTrig {
         }
     }
 
+    /// Whether θ = atan2(u, v) (branch 0) or θ + π (branch 1) is within the limits, up to
+    /// `tol` [rad], for entries u, v of a rotation matrix (the conditions of
+    /// [`Self::atan2_conditions`] at one point: g_L = ρ sin(θ − L) with ρ = |(u, v)| ≤ 1, so a
+    /// slack of `tol` on g is at least as loose as `tol` on θ).
+    pub(super) fn atan2_may_hold(&self, u: f64, v: f64, branch: usize, tol: f64) -> bool {
+        let Some(((lo, (s_lo, c_lo)), (hi, (s_hi, c_hi)))) = self.arc else {
+            return true;
+        };
+        let sign = if branch == 0 { 1.0 } else { -1.0 };
+        let at_lo = sign * (u * c_lo - v * s_lo) >= -tol;
+        let at_hi = -sign * (u * c_hi - v * s_hi) >= -tol;
+        if hi - lo <= PI {
+            at_lo && at_hi
+        } else {
+            at_lo || at_hi
+        }
+    }
+
     /// Whether an asin joint's branch (0: asin x, 1: π − asin x) can be within the limits.
     pub(super) fn asin_branch_possible(&self, branch: usize) -> bool {
         match branch {
