@@ -337,6 +337,8 @@ fn stance(
 /// What the CoM plan is made from.
 struct ComProblem<'a> {
     spec: &'a TaskSpec,
+    /// The QP's times, summed over solves.
+    qp_times: &'a std::cell::Cell<crate::qp::QpTimes>,
     model: &'a CartTable,
     gains: &'a PreviewGains,
     polygon: &'a ConvexPolygon,
@@ -373,15 +375,21 @@ fn com_x(p: &ComProblem, opts: &PlanOptions) -> Result<Vec<Vector3<f64>>, PlanEr
                 let shift = z_h * f_ref / (p.mass * G);
                 bounds.push((lo + margin + shift, hi - margin + shift));
             }
-            xs = crate::qp::solve(&crate::qp::QpProblem {
-                model: p.model,
-                x0,
-                y_ref: &p.y_ref[..p.steps],
-                q: spec.preview.q,
-                r: spec.preview.r,
-                y_bounds: &bounds,
-                com_bounds: opts.com_x_range_m,
-            })?;
+            let mut times = p.qp_times.get();
+            xs = crate::qp::solve_timed(
+                &crate::qp::QpProblem {
+                    model: p.model,
+                    x0,
+                    y_ref: &p.y_ref[..p.steps],
+                    q: spec.preview.q,
+                    r: spec.preview.r,
+                    y_bounds: &bounds,
+                    com_bounds: opts.com_x_range_m,
+                },
+                &mut times,
+            )?
+            .0;
+            p.qp_times.set(times);
         }
     }
     Ok(xs)
@@ -721,6 +729,7 @@ struct PreviewSetup<'a> {
     zmp_ref: Vector2<f64>,
     steps: usize,
     n_preview: usize,
+    qp_times: std::cell::Cell<crate::qp::QpTimes>,
 }
 
 impl PreviewSetup<'_> {
@@ -739,6 +748,7 @@ impl PreviewSetup<'_> {
         let xs = com_x(
             &ComProblem {
                 spec,
+                qp_times: &self.qp_times,
                 model: self.model,
                 gains: self.gains,
                 polygon: self.polygon,
@@ -798,6 +808,15 @@ pub fn plan(
     robot: &RobotDescription,
     opts: &PlanOptions,
 ) -> Result<Trajectory, PlanError> {
+    plan_timed(spec, robot, opts).map(|(t, _)| t)
+}
+
+/// [`plan`], and where the QP's time went (`wbc bench compile`; zero with the LQ solver).
+pub fn plan_timed(
+    spec: &TaskSpec,
+    robot: &RobotDescription,
+    opts: &PlanOptions,
+) -> Result<(Trajectory, crate::qp::QpTimes), PlanError> {
     let dt = spec.dt_s;
     let m = robot.mass_kg;
     let (z_c, z_h) = (spec.com.height_m, spec.hands.height_m);
@@ -820,6 +839,7 @@ pub fn plan(
         zmp_ref,
         steps,
         n_preview,
+        qp_times: Default::default(),
     };
     let (force_ref, xs) = preview.reaching_the_distance(&mut tl)?;
     let com0 = robot.initial_com;
@@ -907,7 +927,7 @@ pub fn plan(
     if opts.com_x_range_m.is_some() {
         check_force_range(spec, &polygon, &samples, m)?;
     }
-    Ok(Trajectory {
+    let trajectory = Trajectory {
         dt,
         samples,
         phases: tl.phases(spec.arc.is_some()),
@@ -925,5 +945,6 @@ pub fn plan(
             lean_max_m: lean_max,
         },
         warnings,
-    })
+    };
+    Ok((trajectory, preview.qp_times.get()))
 }

@@ -67,19 +67,61 @@ pub fn solve(p: &QpProblem) -> Result<Vec<Vector3<f64>>, QpError> {
     solve_with(p).map(|(xs, _)| xs)
 }
 
+/// Where a QP solve's time went [s] (`wbc bench compile`), summed over solves.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct QpTimes {
+    /// QP solves.
+    pub solves: usize,
+    /// Building the problem's sparse matrices (interior point only).
+    pub build_s: f64,
+    /// The solver's setup: scaling and the KKT system's symbolic factorization (interior
+    /// point only).
+    pub setup_s: f64,
+    /// Solving: the Riccati recursion and its bound check, or the interior point's
+    /// iterations.
+    pub solve_s: f64,
+}
+
+impl QpTimes {
+    fn add(&mut self, o: QpTimes) {
+        self.solves += o.solves;
+        self.build_s += o.build_s;
+        self.setup_s += o.setup_s;
+        self.solve_s += o.solve_s;
+    }
+}
+
 /// [`solve`], and how.
 pub fn solve_with(p: &QpProblem) -> Result<(Vec<Vector3<f64>>, QpMethod), QpError> {
+    solve_timed(p, &mut QpTimes::default())
+}
+
+/// [`solve_with`], adding its times to `times`.
+pub fn solve_timed(
+    p: &QpProblem,
+    times: &mut QpTimes,
+) -> Result<(Vec<Vector3<f64>>, QpMethod), QpError> {
     let k_n = p.y_ref.len();
     if k_n < 2 || p.y_bounds.len() != k_n {
         return Err(QpError::Solver(
             "needs at least two samples and one bound per sample".into(),
         ));
     }
+    let t0 = std::time::Instant::now();
     let xs = riccati(p);
-    if within_bounds(p, &xs) {
-        return Ok((xs, QpMethod::Riccati));
-    }
-    interior_point(p).map(|xs| (xs, QpMethod::InteriorPoint))
+    let ok = within_bounds(p, &xs);
+    let mut t = QpTimes {
+        solves: 1,
+        solve_s: t0.elapsed().as_secs_f64(),
+        ..QpTimes::default()
+    };
+    let result = if ok {
+        Ok((xs, QpMethod::Riccati))
+    } else {
+        interior_point(p, &mut t).map(|xs| (xs, QpMethod::InteriorPoint))
+    };
+    times.add(t);
+    result
 }
 
 /// Whether the states `xs` keep y_k and the CoM within their bounds.
@@ -137,7 +179,8 @@ fn riccati(p: &QpProblem) -> Vec<Vector3<f64>> {
 }
 
 /// The QP by clarabel's interior-point method.
-fn interior_point(p: &QpProblem) -> Result<Vec<Vector3<f64>>, QpError> {
+fn interior_point(p: &QpProblem, times: &mut QpTimes) -> Result<Vec<Vector3<f64>>, QpError> {
+    let t0 = std::time::Instant::now();
     let k_n = p.y_ref.len();
     let (a, b, c) = (p.model.a, p.model.b, p.model.c);
     let xi = |k: usize, j: usize| 3 * k + j;
@@ -233,9 +276,14 @@ fn interior_point(p: &QpProblem) -> Result<Vec<Vector3<f64>>, QpError> {
         .verbose(false)
         .build()
         .map_err(|e| QpError::Solver(e.to_string()))?;
+    let t1 = std::time::Instant::now();
     let mut solver = DefaultSolver::new(&pm, &q, &am, &bv, &cones, settings)
         .map_err(|e| QpError::Solver(e.to_string()))?;
+    let t2 = std::time::Instant::now();
     solver.solve();
+    times.build_s += (t1 - t0).as_secs_f64();
+    times.setup_s += (t2 - t1).as_secs_f64();
+    times.solve_s += t2.elapsed().as_secs_f64();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
@@ -288,7 +336,7 @@ mod tests {
         let p = problem(&model, &y_ref, &bounds);
         let (xs, method) = solve_with(&p).unwrap();
         assert_eq!(method, QpMethod::Riccati);
-        let ip = interior_point(&p).unwrap();
+        let ip = interior_point(&p, &mut QpTimes::default()).unwrap();
         let cost = |xs: &[Vector3<f64>]| {
             // u_k from the states: x_{k+1} − A x_k = b u_k, read off the last row (b[2] = dt).
             let mut prev = 0.0;

@@ -132,6 +132,14 @@ struct CompileBench {
     /// `--solver qp` at dt = 5 ms with the approach and the preload cut to 0.1 s, where the
     /// ZMP bound binds (the interior-point method) [ms].
     qp_binding_5ms_ms: f64,
+    /// Of that plan, in its median run: QP solves (the planner's pass on the cruise solves
+    /// twice), and the QP's matrix building, solver setup and solving, summed [ms].
+    qp_binding_solves: usize,
+    qp_binding_build_ms: f64,
+    qp_binding_setup_ms: f64,
+    qp_binding_solve_ms: f64,
+    /// The same split for the non-binding QP plan (Riccati: solving only) [ms].
+    qp_5ms_solve_ms: f64,
 
     /// Samples planned at 5 ms and at 1 ms.
     samples: [usize; 2],
@@ -381,6 +389,22 @@ fn write_bundled_task(dir: &std::path::Path) -> Result<std::path::PathBuf> {
     Ok(dir.to_path_buf())
 }
 
+/// The QP's times in the plan of median total QP time over `rounds` plans.
+fn qp_split(
+    spec: &wbc_compiler::task::TaskSpec,
+    desc: &wbc_compiler::robot::RobotDescription,
+    opts: &wbc_compiler::plan::PlanOptions,
+    rounds: usize,
+) -> wbc_compiler::qp::QpTimes {
+    let mut runs: Vec<wbc_compiler::qp::QpTimes> = (0..rounds.max(1))
+        .filter_map(|_| wbc_compiler::plan::plan_timed(spec, desc, opts).ok())
+        .map(|(_, t)| t)
+        .collect();
+    let total = |t: &wbc_compiler::qp::QpTimes| t.build_s + t.setup_s + t.solve_s;
+    runs.sort_by(|a, b| total(a).total_cmp(&total(b)));
+    runs.get(runs.len() / 2).copied().unwrap_or_default()
+}
+
 fn compile_bench(rounds: usize) -> CompileBench {
     use wbc_compiler::plan::{PlanOptions, Solver};
     let time_plan = |spec: &wbc_compiler::task::TaskSpec,
@@ -406,12 +430,23 @@ fn compile_bench(rounds: usize) -> CompileBench {
     spec.object.t_max_s = 0.1;
     opts.solver = Solver::Qp;
     let (qp_binding_5ms_ms, _) = time_plan(&spec, &desc, &opts);
+    let binding = qp_split(&spec, &desc, &opts, rounds);
+    let plain = {
+        let (spec, desc, mut opts) = wbc_compiler::bundled::push_box_10kg_plan_inputs(0.005);
+        opts.solver = Solver::Qp;
+        qp_split(&spec, &desc, &opts, rounds)
+    };
     CompileBench {
         rounds,
         lq_5ms_ms,
         lq_1ms_ms,
         qp_5ms_ms,
         qp_binding_5ms_ms,
+        qp_binding_solves: binding.solves,
+        qp_binding_build_ms: binding.build_s * 1e3,
+        qp_binding_setup_ms: binding.setup_s * 1e3,
+        qp_binding_solve_ms: binding.solve_s * 1e3,
+        qp_5ms_solve_ms: plain.solve_s * 1e3,
         samples: [n5, n1],
         peak_memory_mb: peak_memory_mb(),
     }
@@ -984,13 +1019,22 @@ fn compile_text(r: &CompileBench) -> String {
     );
     w!(
         o,
-        "  QP, dt = 5 ms           {:>8.3} ms   (no bound binds: Riccati)",
-        r.qp_5ms_ms
+        "  QP, dt = 5 ms           {:>8.3} ms   (no bound binds: Riccati, {:.3} ms of it solving)",
+        r.qp_5ms_ms,
+        r.qp_5ms_solve_ms
     );
     w!(
         o,
         "  QP, dt = 5 ms, binding  {:>8.3} ms   (approach and preload 0.1 s: interior point)",
         r.qp_binding_5ms_ms
+    );
+    w!(
+        o,
+        "    of which the QP      {} solves: build {:.3} ms, solver setup {:.3} ms, solve {:.3} ms",
+        r.qp_binding_solves,
+        r.qp_binding_build_ms,
+        r.qp_binding_setup_ms,
+        r.qp_binding_solve_ms
     );
     w!(
         o,
