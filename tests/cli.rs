@@ -199,3 +199,35 @@ fn bench_ik_rejects_zero_targets() {
     let o = wbc(&["bench", "ik", "--targets", "0"]);
     assert_bad_input(&o, &["--targets", "[1, 1000000]"]);
 }
+
+/// An output that is the input file itself (by the same path or another) is refused in one
+/// line, and the input is left as it was.
+#[test]
+fn compile_and_play_refuse_to_overwrite_their_input() {
+    let dir = common::scratch_dir("cli", "overwrite");
+    let task = dir.join("t.toml");
+    std::fs::copy(common::repo_path("tasks/push_box_10kg.toml"), &task).unwrap();
+    let before = std::fs::read(&task).unwrap();
+    let t = task.display().to_string();
+    assert_bad_input(&wbc(&["compile", &t, "-o", &t]), &["-o", "is the input"]);
+    assert_eq!(
+        std::fs::read(&task).unwrap(),
+        before,
+        "the task was touched"
+    );
+
+    let plan = dir.join("p.mcap");
+    let p = plan.display().to_string();
+    assert!(wbc(&["compile", &t, "-o", &p]).status.success());
+    let plan_bytes = std::fs::read(&plan).unwrap();
+    let same = dir.join(".").join("p.mcap").display().to_string();
+    for flag in ["--log", "--record"] {
+        assert_bad_input(&wbc(&["play", &p, flag, &same]), &[flag, "is the input"]);
+        assert_eq!(
+            std::fs::read(&plan).unwrap(),
+            plan_bytes,
+            "{flag}: the plan was touched"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

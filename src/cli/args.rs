@@ -152,6 +152,27 @@ impl From<ViewArg> for View {
     }
 }
 
+/// Refuses an output path that is the input file itself (the same file by another path or a
+/// link too): writing it would replace what the command is reading.
+pub fn not_the_input(
+    flag: &str,
+    output: &std::path::Path,
+    input: &std::path::Path,
+) -> anyhow::Result<()> {
+    let same = match (std::fs::canonicalize(output), std::fs::canonicalize(input)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if same {
+        anyhow::bail!(
+            "{flag} {}: that is the input {} itself; write to another path",
+            output.display(),
+            input.display()
+        );
+    }
+    Ok(())
+}
+
 /// Reports a command line clap refused: help and version as clap prints them, anything else
 /// as one line on stderr, exit code 2.
 pub fn refuse(e: clap::Error) -> ExitCode {

@@ -75,6 +75,7 @@ fn min_margin(t: &wbc_compiler::trajectory::Trajectory) -> f64 {
 }
 
 pub fn run(args: CompileArgs) -> Result<Outcome> {
+    super::args::not_the_input("-o", &args.output, &args.task)?;
     let task = TaskSource::read(&args.task)?;
     let opts = CompileOptions {
         solver: match args.solver {

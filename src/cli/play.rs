@@ -130,6 +130,11 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             parent.display()
         );
     }
+    for (flag, out) in [("--log", &args.log), ("--record", &args.record)] {
+        if let Some(out) = out {
+            super::args::not_the_input(flag, out, &args.file)?;
+        }
+    }
     let mut stream = match ReferenceStream::open(&args.file) {
         Ok(s) => s,
         Err(StreamError::Kick { .. }) => return run_kick(&args),
