@@ -231,3 +231,30 @@ fn compile_and_play_refuse_to_overwrite_their_input() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `wbc diff` with every channel `--ignore`d has compared nothing: an error, not "within
+/// tolerance".
+#[test]
+fn diff_with_every_channel_ignored_is_an_error() {
+    let dir = common::scratch_dir("cli", "diff-nothing");
+    let plan = dir.join("p.mcap");
+    let p = plan.display().to_string();
+    let task = common::repo("tasks/push_box_10kg.toml");
+    assert!(wbc(&["compile", &task, "-o", &p]).status.success());
+    let topics: Vec<String> = wbc_compiler::mcap_io::read(&plan)
+        .unwrap()
+        .channels
+        .into_keys()
+        .collect();
+    assert!(topics.len() > 3, "{topics:?}");
+    let mut args = vec!["diff", p.as_str(), p.as_str()];
+    assert!(
+        wbc(&args).status.success(),
+        "a file is within tolerance of itself"
+    );
+    for t in &topics {
+        args.extend(["--ignore", t.as_str()]);
+    }
+    assert_bad_input(&wbc(&args), &["nothing to compare"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -35,6 +35,17 @@ pub fn run(args: DiffArgs) -> Result<Outcome> {
             bail!("--ignore {topic}: neither file has that channel");
         }
     }
+    if a.channels.is_empty() && b.channels.is_empty() {
+        // "Within tolerance" having compared nothing would pass any regression test.
+        bail!(
+            "nothing to compare: no channel is left in either file{}",
+            if args.ignore.is_empty() {
+                String::new()
+            } else {
+                format!(" after {} --ignore", args.ignore.len())
+            }
+        );
+    }
     let report = diff::diff(&a, &b, args.tol);
     if args.json {
         emit_json(&report)?;
