@@ -77,8 +77,8 @@ pub struct QpTimes {
     /// The solver's setup: scaling and the KKT system's symbolic factorization (interior
     /// point only).
     pub setup_s: f64,
-    /// Solving: the Riccati recursion and its bound check, or the interior point's
-    /// iterations.
+    /// Solving: the Riccati recursion and its bound check, and, when a bound binds, the
+    /// interior point's iterations.
     pub solve_s: f64,
 }
 

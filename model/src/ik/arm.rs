@@ -334,18 +334,18 @@ impl Family {
     fn some_branch_may_hold(
         &self,
         (r03, w): &(Matrix3<f64>, Matrix3<f64>),
-        trig: &[JointTrig; 7],
+        limits: &[JointTrig; 7],
     ) -> bool {
         let tol = LIMIT_TOLERANCE_RAD;
         let shoulder = |k: usize| {
-            trig[1].asin_may_hold(-r03[(1, 2)], k, tol)
-                && trig[0].atan2_may_hold(r03[(0, 2)], r03[(2, 2)], k, tol)
-                && trig[2].atan2_may_hold(r03[(1, 0)], r03[(1, 1)], k, tol)
+            limits[1].asin_may_hold(-r03[(1, 2)], k, tol)
+                && limits[0].atan2_may_hold(r03[(0, 2)], r03[(2, 2)], k, tol)
+                && limits[2].atan2_may_hold(r03[(1, 0)], r03[(1, 1)], k, tol)
         };
         let wrist = |k: usize| {
-            trig[5].asin_may_hold(-w[(2, 0)], k, tol)
-                && trig[4].atan2_may_hold(w[(1, 0)], w[(0, 0)], k, tol)
-                && trig[6].atan2_may_hold(w[(2, 1)], w[(2, 2)], k, tol)
+            limits[5].asin_may_hold(-w[(2, 0)], k, tol)
+                && limits[4].atan2_may_hold(w[(1, 0)], w[(0, 0)], k, tol)
+                && limits[6].atan2_may_hold(w[(2, 1)], w[(2, 2)], k, tol)
         };
         (shoulder(0) || shoulder(1)) && (wrist(0) || wrist(1))
     }
@@ -396,7 +396,7 @@ impl Family {
     fn conditions(
         &self,
         wrist: &[Matrix3<f64>; 3],
-        trig: &[JointTrig; 7],
+        limits: &[JointTrig; 7],
         bs: usize,
         bw: usize,
         out: &mut Conditions,
@@ -410,12 +410,12 @@ impl Family {
         // θa = atan2(e0, e1), θb = asin(−e2), θc = atan2(e3, e4); the asin joint first, as its
         // limits alone may rule the branch out (on HRP-4, every θb = π − asin).
         let mut spherical = |m: &[Matrix3<f64>; 3], j: [usize; 3], e: [(usize, usize); 5], k| {
-            trig[j[1]].asin_conditions(at(m, e[2]).scaled(-1.0), k, out);
+            limits[j[1]].asin_conditions(at(m, e[2]).scaled(-1.0), k, out);
             if out.impossible() {
                 return false;
             }
-            trig[j[0]].atan2_conditions(at(m, e[0]), at(m, e[1]), k, out);
-            trig[j[2]].atan2_conditions(at(m, e[3]), at(m, e[4]), k, out);
+            limits[j[0]].atan2_conditions(at(m, e[0]), at(m, e[1]), k, out);
+            limits[j[2]].atan2_conditions(at(m, e[3]), at(m, e[4]), k, out);
             true
         };
         // Eqs. (33)–(35): θ1 = atan2(R₀₂, R₂₂), θ2 = asin(−R₁₂), θ3 = atan2(R₁₀, R₁₁).
@@ -430,7 +430,7 @@ impl Family {
     /// limits (Eqs. 33–35 and 39–41 as atan2 and asin of sinusoids in ψ; see `psi_set`): the
     /// sets the root search is checked against.
     #[cfg(test)]
-    fn feasible_sets(&self, trig: &[JointTrig; 7]) -> ([PsiSet; 2], [PsiSet; 2]) {
+    fn feasible_sets(&self, limits: &[JointTrig; 7]) -> ([PsiSet; 2], [PsiSet; 2]) {
         let shoulder = [self.a_s, self.b_s, self.c_s];
         let at = |m: &[Matrix3<f64>; 3], e: (usize, usize)| Sinusoid {
             alpha: m[0][e],
@@ -445,10 +445,10 @@ impl Family {
         let spherical = |m: &[Matrix3<f64>; 3], j: [usize; 3], e: [(usize, usize); 5]| {
             // θa = atan2(e0, e1), θb = asin(−e2), θc = atan2(e3, e4); the asin joint first,
             // as its limits alone may rule a branch out (on HRP-4, every θb = π − asin).
-            let mut sets = asin_joint(neg(at(m, e[2])), &trig[j[1]]);
+            let mut sets = asin_joint(neg(at(m, e[2])), &limits[j[1]]);
             let alive = |sets: &[PsiSet; 2]| [!sets[0].is_empty(), !sets[1].is_empty()];
             for (u, v, t) in [(e[0], e[1], j[0]), (e[3], e[4], j[2])] {
-                let a = atan2_joint(at(m, u), at(m, v), &trig[t], alive(&sets));
+                let a = atan2_joint(at(m, u), at(m, v), &limits[t], alive(&sets));
                 for (s, a) in sets.iter_mut().zip(&a) {
                     if !s.is_empty() {
                         *s = s.intersect(a);
