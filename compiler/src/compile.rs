@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use wbc_model::{RobotModel, assets, mjcf};
 
 use crate::format::FormatError;
-use crate::format::kick::kick_bytes;
+use crate::format::PlanKind;
+use crate::format::kick::{kick_bytes, steps_bytes};
 use crate::format::plan::plan_bytes;
 use crate::format::writer::Compression;
 use crate::kick::{self, KickSpec, KickTrajectory};
@@ -17,6 +18,7 @@ use crate::robot::{self, DescribeError, RobotDescription};
 use crate::task::{self, TaskError, TaskSpec};
 use crate::trajectory::Trajectory;
 use crate::verify::Verifier;
+use crate::walk::{self, WalkSpec};
 
 /// How to compile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -243,6 +245,15 @@ pub enum Plan {
         /// The references.
         traj: KickTrajectory,
     },
+    /// A walk with no object.
+    Walk {
+        /// The spec.
+        spec: Box<WalkSpec>,
+        /// The references (the channels of a kick).
+        traj: KickTrajectory,
+        /// The footsteps as planned.
+        steps: Vec<walk::Step>,
+    },
 }
 
 /// A compiled task: the plan, the robot it is for, the task's source.
@@ -263,7 +274,7 @@ impl Compiled {
     pub fn motion(&self) -> Option<&MotionPlan> {
         match &self.plan {
             Plan::Motion(m) => Some(m),
-            Plan::Kick { .. } => None,
+            Plan::Kick { .. } | Plan::Walk { .. } => None,
         }
     }
 
@@ -272,6 +283,7 @@ impl Compiled {
         match &self.plan {
             Plan::Motion(m) => &m.spec.name,
             Plan::Kick { spec, .. } => &spec.name,
+            Plan::Walk { spec, .. } => &spec.name,
         }
     }
 
@@ -283,7 +295,7 @@ impl Compiled {
                 m.traj.samples.len(),
                 m.traj.samples.last().map_or(0.0, |s| s.t),
             ),
-            Plan::Kick { traj, .. } => (
+            Plan::Kick { traj, .. } | Plan::Walk { traj, .. } => (
                 traj.dt,
                 traj.samples.len(),
                 traj.samples.last().map_or(0.0, |s| s.t),
@@ -303,6 +315,13 @@ impl Compiled {
             Plan::Kick { spec, traj } => {
                 kick_bytes(spec, &self.source, &self.robot, traj, compression)
             }
+            Plan::Walk { spec, traj, .. } => steps_bytes(
+                (PlanKind::Walk, &spec.name),
+                &self.source,
+                &self.robot,
+                traj,
+                compression,
+            ),
         }
         .map_err(CompileError::Encode)
     }
@@ -323,7 +342,11 @@ pub fn compile_with(
     opts: &CompileOptions,
     verifier: Option<&dyn Verifier>,
 ) -> Result<Compiled, CompileError> {
-    if task::kind_of(&task.text, &task.origin)? == "kick" {
+    let kind = task::kind_of(&task.text, &task.origin)?;
+    if kind == "walk" {
+        return compile_walk(task);
+    }
+    if kind == "kick" {
         let spec = KickSpec::from_toml(&task.text, &task.origin)?;
         let (robot, note) = Robot::for_task(&spec.model, &task.dir)?;
         let desc = robot.describe(&spec.initial_key)?;
@@ -350,6 +373,27 @@ pub fn compile_with(
         c.warnings.push(note);
     }
     Ok(c)
+}
+
+/// Compiles a walking-only task (`kind = "walk"`).
+fn compile_walk(task: &TaskSource) -> Result<Compiled, CompileError> {
+    let spec = WalkSpec::from_toml(&task.text, &task.origin)?;
+    let (robot, note) = Robot::for_task(&spec.model, &task.dir)?;
+    let desc = robot.describe(&spec.initial_key)?;
+    let gait = walk::gait::plan(&desc, &spec.walk, spec.dt_s).map_err(|e| CompileError::Plan {
+        task: spec.name.clone(),
+        error: PlanError::Walk(e),
+    })?;
+    Ok(Compiled {
+        source: task.text.clone(),
+        robot: desc,
+        plan: Plan::Walk {
+            spec: Box::new(spec),
+            traj: gait.trajectory(),
+            steps: gait.steps,
+        },
+        warnings: note.into_iter().collect(),
+    })
 }
 
 /// Compiles a parsed push or pull spec for `robot`; `source` is recorded in the file and

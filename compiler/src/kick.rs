@@ -21,7 +21,7 @@ pub use crate::trajectory::FootRef;
 use crate::trajectory::{ComRef, Phase};
 
 /// Which foot stands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Foot {
     /// The right foot.
@@ -161,6 +161,10 @@ impl KickSpec {
 pub struct KickZmp {
     /// (x, y) [m].
     pub planned: [f64; 2],
+    /// The ZMP reference the CoM was planned for (x, y) [m] (a walk's; a kick's is not
+    /// written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<[f64; 2]>,
 }
 
 /// One sample of the kick.
@@ -172,6 +176,8 @@ pub struct KickSample {
     pub com: ComRef,
     /// ZMP of the cart-table model, (x, y) [m].
     pub zmp: [f64; 2],
+    /// The ZMP reference (x, y) [m] (a walk's).
+    pub zmp_ref: Option<[f64; 2]>,
     /// Right, left foot.
     pub feet: [FootRef; 2],
 }
@@ -329,6 +335,7 @@ pub fn plan(spec: &KickSpec, robot: &RobotDescription) -> Result<KickTrajectory,
                 acc: [a.x, a.y, a.z],
             },
             zmp: [c.x - c.z / G * a.x, c.y - c.z / G * a.y],
+            zmp_ref: None,
             feet,
         });
     }

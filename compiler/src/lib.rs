@@ -31,5 +31,6 @@ pub mod stream;
 pub mod task;
 pub mod trajectory;
 pub mod verify;
+pub mod walk;
 
 pub use compile::{CompileError, CompileOptions, Compiled, TaskSource, compile, compile_with};

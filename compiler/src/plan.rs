@@ -45,6 +45,9 @@ pub enum PlanError {
     /// The constrained QP found no plan.
     #[error(transparent)]
     Qp(#[from] crate::qp::QpError),
+    /// A walk's footsteps or gait.
+    #[error(transparent)]
+    Walk(#[from] crate::walk::GaitError),
     /// The stance gives no support polygon.
     #[error("stance: {0}")]
     Stance(#[from] BalanceError),

@@ -14,7 +14,7 @@ use std::path::Path;
 use mcap::records::Record;
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
-use crate::format::{FileChannel, PLAN_METADATA, PlanChannel, PlanKind, PlanMetadata};
+use crate::format::{FileChannel, PLAN_METADATA, PlanChannel, PlanMetadata};
 use crate::trajectory::{ComRef, ForceRef, HandRef, ObjectRef, Phase, Sample, ZmpRef};
 
 /// Why the stream stopped.
@@ -46,10 +46,12 @@ pub enum StreamError {
     },
     /// A kick plan: not a stream of push or pull samples (`wbc play` reads it whole, as a
     /// [`crate::format::KickFile`]).
-    #[error("{path}: a kick plan (task_kind 'kick'), not a push or pull plan")]
+    #[error("{path}: a {kind} plan (task_kind '{kind}'), not a push or pull plan")]
     Kick {
         /// The file.
         path: String,
+        /// `kick` or `walk`.
+        kind: &'static str,
     },
     /// A sample that is missing, late, or out of order.
     #[error("{path}: {message} at t = {t_s:.4} s")]
@@ -514,9 +516,10 @@ fn read_header(
     };
     let plan = PlanMetadata::from_record(&metadata)
         .map_err(|e| records.not_a_plan(format!("metadata record {PLAN_METADATA}: {e}")))?;
-    if plan.task_kind == PlanKind::Kick {
+    if plan.task_kind.is_steps() {
         return Err(StreamError::Kick {
             path: records.path.clone(),
+            kind: plan.task_kind.name(),
         });
     }
     let dt = plan.dt_s;

@@ -70,9 +70,10 @@ pub struct Along {
 pub fn plan_of(file: WbcFile, path: &std::path::Path) -> Result<PlanFile> {
     match file {
         WbcFile::Plan(p) => Ok(*p),
-        WbcFile::Kick(_) => bail!(
-            "{}: task_kind = \"kick\": the GZMP analysis takes push or pull plans",
-            path.display()
+        WbcFile::Kick(k) => bail!(
+            "{}: task_kind = \"{}\": the GZMP analysis takes push or pull plans",
+            path.display(),
+            k.metadata.task_kind.name()
         ),
         WbcFile::Log(_) => bail!(
             "{}: a `wbc play` log: the GZMP analysis takes a plan from wbc compile",
@@ -87,9 +88,10 @@ pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
     let normal = match meta.task_kind {
         PlanKind::Push => -Vector3::x(),
         PlanKind::Pull => Vector3::x(),
-        PlanKind::Kick => bail!(
-            "{}: task_kind = \"kick\": the GZMP analysis takes push or pull plans",
-            file.display()
+        k @ (PlanKind::Kick | PlanKind::Walk) => bail!(
+            "{}: task_kind = \"{}\": the GZMP analysis takes push or pull plans",
+            file.display(),
+            k.name()
         ),
     };
     let mass = meta.robot_mass_kg;

@@ -247,6 +247,15 @@ fn run_kick(args: &PlayArgs) -> Result<Outcome> {
     }
     let kick = format::KickFile::read(&args.file)?;
     let mut cfg = KickConfig::new(args.method.into());
+    if kick.metadata.task_kind == format::PlanKind::Walk {
+        let mut g = wbc_player::control::stabilizer::WALK_GAINS;
+        if let Ok(v) = std::env::var("WBC_STAB") {
+            let v: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
+            g.k_com = v[0];
+            g.k_zmp = v[1];
+        }
+        cfg.controller.stabilizer = (g.k_com > 0.0 || g.k_zmp > 0.0).then_some(g);
+    }
     cfg.log = args.log.is_some();
     cfg.compression = compression(args.uncompressed);
     if args.record.is_some() || args.pictures.storyboard.is_some() {

@@ -1,5 +1,5 @@
 //! Any file wbc writes, told apart by its first metadata record: a play log (`wbc.play`), or
-//! a compiled file (`wbc.compile`) that is a kick or a push or pull plan.
+//! a compiled file (`wbc.compile`) that is a kick, a walk, or a push or pull plan.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -7,7 +7,7 @@ use std::path::Path;
 use super::kick::KickFile;
 use super::log::PlayLog;
 use super::metadata::MetadataError;
-use super::plan::{PlanFile, PlanKind, PlanMetadata};
+use super::plan::{PlanFile, PlanMetadata};
 use super::reader::{ChannelInfo, RawFile};
 use super::{FormatError, PLAN_METADATA, PLAY_METADATA};
 
@@ -16,7 +16,7 @@ use super::{FormatError, PLAN_METADATA, PLAY_METADATA};
 pub enum WbcFile {
     /// A push or pull plan.
     Plan(Box<PlanFile>),
-    /// A kick.
+    /// A kick or a walk.
     Kick(Box<KickFile>),
     /// A play log.
     Log(Box<PlayLog>),
@@ -33,7 +33,7 @@ impl WbcFile {
             .record(PLAN_METADATA, PlanMetadata::from_record)?
             .map(|m| m.task_kind);
         match kind {
-            Some(PlanKind::Kick) => Ok(Self::Kick(Box::new(KickFile::from_raw(&raw)?))),
+            Some(k) if k.is_steps() => Ok(Self::Kick(Box::new(KickFile::from_raw(&raw)?))),
             Some(_) => Ok(Self::Plan(Box::new(PlanFile::from_raw(&raw)?))),
             None => Err(FormatError::WrongKind {
                 path: raw.path.clone(),

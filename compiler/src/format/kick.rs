@@ -1,5 +1,6 @@
-//! A compiled kick (the RMC experiment): the CoM and both feet, with the same `wbc.compile`
-//! record as a plan ([`PlanMetadata`], `task_kind` kick, no push or pull fields).
+//! A compiled kick (the RMC experiment) or walk: the CoM and both feet, with the same
+//! `wbc.compile` record as a plan ([`PlanMetadata`], `task_kind` kick or walk, no push or
+//! pull fields).
 
 use std::path::Path;
 
@@ -37,10 +38,21 @@ pub fn kick_bytes(
     traj: &KickTrajectory,
     compression: Compression,
 ) -> Result<Vec<u8>, FormatError> {
+    steps_bytes((PlanKind::Kick, &spec.name), source, robot, traj, compression)
+}
+
+/// A kick's or a walk's file bytes (`kind`, task name): the same channels.
+pub fn steps_bytes(
+    (kind, name): (PlanKind, &str),
+    source: &str,
+    robot: &RobotDescription,
+    traj: &KickTrajectory,
+    compression: Compression,
+) -> Result<Vec<u8>, FormatError> {
     let duration = traj.samples.last().map_or(0.0, |s| s.t);
     let meta = PlanMetadata {
         phases: traj.phases.clone(),
-        ..PlanMetadata::new(PlanKind::Kick, &spec.name, source, traj.dt, duration, robot)
+        ..PlanMetadata::new(kind, name, source, traj.dt, duration, robot)
     };
     let record = meta
         .to_record()
@@ -53,14 +65,18 @@ pub fn kick_bytes(
             phase += 1;
         }
         f.write(COM, s.t, &s.com)?;
-        f.write(ZMP, s.t, &KickZmp { planned: s.zmp })?;
+        let zmp = KickZmp {
+            planned: s.zmp,
+            reference: s.zmp_ref,
+        };
+        f.write(ZMP, s.t, &zmp)?;
         f.write(FOOT_RIGHT, s.t, &s.feet[0])?;
         f.write(FOOT_LEFT, s.t, &s.feet[1])?;
     }
     f.finish()
 }
 
-/// A whole kick file, read: (t [s], message) per channel.
+/// A whole kick or walk file, read: (t [s], message) per channel.
 #[derive(Debug, Clone)]
 pub struct KickFile {
     /// The `wbc.compile` record.
@@ -78,17 +94,17 @@ pub struct KickFile {
 }
 
 impl KickFile {
-    /// Reads a kick file. Another kind of file is an error.
+    /// Reads a kick or walk file. Another kind of file is an error.
     pub fn read(path: &Path) -> Result<Self, FormatError> {
         Self::from_raw(&RawFile::read(path)?)
     }
 
     pub(crate) fn from_raw(raw: &RawFile) -> Result<Self, FormatError> {
-        let metadata = plan_metadata(raw, "a kick")?;
-        if metadata.task_kind != PlanKind::Kick {
+        let metadata = plan_metadata(raw, "a kick or a walk")?;
+        if !metadata.task_kind.is_steps() {
             return Err(FormatError::WrongKind {
                 path: raw.path.clone(),
-                message: "not a kick plan".into(),
+                message: "not a kick or walk plan".into(),
             });
         }
         Ok(Self {

@@ -87,6 +87,34 @@ pub enum PlanKind {
     Pull,
     /// The RMC experiment's kick.
     Kick,
+    /// A walk (no object).
+    Walk,
+}
+
+impl PlanKind {
+    /// The `task_kind` as written.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Push => "push",
+            Self::Pull => "pull",
+            Self::Kick => "kick",
+            Self::Walk => "walk",
+        }
+    }
+
+    /// A kick or a walk: a file of the CoM and the feet (read as a [`super::KickFile`]), with
+    /// no hands, force or object.
+    pub fn is_steps(self) -> bool {
+        matches!(self, Self::Kick | Self::Walk)
+    }
+
+    /// The task's key frame, from a kick's or a walk's task source (`name` for messages).
+    pub fn steps_initial_key(self, source: &str, name: &str) -> Result<String, crate::task::TaskError> {
+        Ok(match self {
+            Self::Walk => crate::walk::WalkSpec::from_toml(source, name)?.initial_key,
+            _ => crate::kick::KickSpec::from_toml(source, name)?.initial_key,
+        })
+    }
 }
 
 impl From<TaskKind> for PlanKind {
@@ -231,7 +259,7 @@ impl PlanMetadata {
                 ),
             });
         }
-        if m.format_version == 1 && m.task_spec.is_none() && m.task_kind != PlanKind::Kick {
+        if m.format_version == 1 && m.task_spec.is_none() && !m.task_kind.is_steps() {
             m.task_spec = TaskSpec::from_toml(&m.task_source, "task_source").ok();
         }
         Ok(m)
@@ -244,6 +272,7 @@ impl PlanMetadata {
             value: "(absent)".into(),
             message: match self.task_kind {
                 PlanKind::Kick => "a kick plan has no push or pull task".into(),
+                PlanKind::Walk => "a walk plan has no push or pull task".into(),
                 _ => "missing, and task_source does not read as a task: recompile the plan \
                       with this version of `wbc compile`"
                     .into(),
@@ -439,10 +468,13 @@ impl PlanFile {
 
     pub(crate) fn from_raw(raw: &RawFile) -> Result<Self, FormatError> {
         let metadata = plan_metadata(raw, "a push or pull plan")?;
-        if metadata.task_kind == PlanKind::Kick {
+        if metadata.task_kind.is_steps() {
             return Err(FormatError::WrongKind {
                 path: raw.path.clone(),
-                message: "task_kind kick: a kick plan, not a push or pull plan".into(),
+                message: format!(
+                    "task_kind {}: not a push or pull plan",
+                    metadata.task_kind.name()
+                ),
             });
         }
         Ok(Self {

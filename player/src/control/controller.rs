@@ -10,6 +10,7 @@ use wbc_compiler::task::{ActiveHands, TaskKind, TaskSpec};
 use wbc_compiler::trajectory::{FootRef, HandRef, Sample};
 
 use super::hand::{self, AxisCommand, HandLimits};
+use super::stabilizer::{Stabilizer, StabilizerGains};
 use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic, ik_only};
 use wbc_model::ik::{IkError, Pose};
 use wbc_model::kinematics::{KinematicsData, forward_kinematics, frames_and_com, site_pose};
@@ -40,6 +41,9 @@ pub struct ControllerOptions {
     pub method: Method,
     /// Options of the RMC.
     pub rmc: analytic::Options,
+    /// Balance feedback from the measured CoM and ZMP ([`Stabilizer`]); `None`: the plan's
+    /// CoM open loop (the thesis's pushes).
+    pub stabilizer: Option<StabilizerGains>,
 }
 
 /// How the whole body follows the references each cycle.
@@ -71,6 +75,7 @@ impl Default for ControllerOptions {
                 base_rotation_weight: 0.1,
                 ..analytic::Options::default()
             },
+            stabilizer: None,
         }
     }
 }
@@ -114,6 +119,9 @@ pub struct CycleReport {
     pub base_rot: Matrix3<f64>,
     /// The commanded configuration's base position [m].
     pub base_pos: Vector3<f64>,
+    /// The stabilizer's offset of the commanded CoM from the plan's (x, y) [m] (zero without
+    /// it).
+    pub com_offset: [f64; 2],
 }
 
 /// The encoders' kinematics ([`Controller::measure`]) [m].
@@ -189,6 +197,10 @@ pub struct Controller {
     /// Whether the RMC workspace's kinematics are those of the reference configuration (the
     /// analytic step ends with them): the next cycle then need not compute them again.
     work_kin_current: bool,
+    /// Balance feedback, when on.
+    stabilizer: Option<Stabilizer>,
+    /// The ZMP the foot sensors measured at the period's start [m].
+    zmp_measured: Option<nalgebra::Vector2<f64>>,
 }
 
 /// The force lead's correction gain [m/(N s)] (`ControllerOptions::force_gain`): on
@@ -318,6 +330,8 @@ impl Controller {
             lead_correction: [0.0; 2],
             arm_out_of_reach: [false; 2],
             work_kin_current: false,
+            stabilizer: opts.stabilizer.map(Stabilizer::new),
+            zmp_measured: None,
             model,
         })
     }
@@ -332,6 +346,12 @@ impl Controller {
     /// for the force lead's correction ([`ControllerOptions::force_gain`]).
     pub fn set_wrist_forces(&mut self, f: [f64; 2]) {
         self.wrist_force = f.map(|x| if x.is_finite() { x } else { 0.0 });
+    }
+
+    /// The ZMP the foot force sensors measure now [m] (`None`: the feet carry too little), for
+    /// the stabilizer ([`ControllerOptions::stabilizer`]).
+    pub fn set_zmp_measurement(&mut self, zmp: Option<nalgebra::Vector2<f64>>) {
+        self.zmp_measured = zmp.filter(|p| p.iter().all(|x| x.is_finite()));
     }
 
     /// The base's attitude as the robot estimates it (IMU), for the leg odometry of
@@ -493,7 +513,11 @@ impl Controller {
         }
         report.hand_axis = self.axis;
 
-        report.rmc = self.resolve(now, next, com, hands, dt)?;
+        report.rmc = self.resolve(now, next, (com, m.com_from_feet), hands, dt)?;
+        report.com_offset = self
+            .stabilizer
+            .as_ref()
+            .map_or([0.0; 2], |s| s.offset().into());
         report.feet = self.feet.map(|f| f.pos);
         report.support = self.support;
         report.base_rot = self.state.base_rot;
@@ -505,21 +529,27 @@ impl Controller {
     /// The whole body for the cycle from `now` to `next`: the momentum targets of
     /// Eqs. (67)–(69) (CoM feedback on the compiled velocity, base height held, L = 0), the
     /// feet where they stand or where the plan moves them, the hands at `hands`; by the
-    /// [`Method`] of the options.
+    /// [`Method`] of the options. `com`: the reference configuration's CoM, and the CoM by leg
+    /// odometry (for the stabilizer) [m].
     fn resolve(
         &mut self,
         now: &Sample,
         next: &Sample,
-        com: Vector3<f64>,
+        (com, com_measured): (Vector3<f64>, Vector3<f64>),
         hands: [Pose; 2],
         dt: f64,
     ) -> Result<StepReport, ControlError> {
+        let mut c_ref = Vector3::from(now.com.pos);
+        let mut v_ref = Vector3::from(now.com.vel);
+        if let Some(s) = self.stabilizer.as_mut() {
+            let p_ref = nalgebra::Vector2::from(now.zmp.planned);
+            let cmd = s.step((c_ref, v_ref, p_ref), (com_measured, self.zmp_measured), dt);
+            (c_ref, v_ref) = (cmd.pos, cmd.vel);
+        }
         if let Some(feet) = &next.feet {
             self.feet = feet.map(|f| foot_pose(&f));
             self.support = feet.map(|f| f.support);
         }
-        let c_ref = Vector3::from(now.com.pos);
-        let v_ref = Vector3::from(now.com.vel);
         let p = (v_ref + (c_ref - com) * self.opts.com_gain) * self.mass;
         let targets = Targets {
             com_velocity: v_ref,

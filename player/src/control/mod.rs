@@ -2,9 +2,11 @@
 //!
 //! - [`hand`]: hand control by acceleration with the hand-speed limit of Eq. (70).
 //! - [`controller`]: one control cycle — references → hand commands → RMC → joint targets.
+//! - [`stabilizer`]: balance feedback for walking from the measured CoM and ZMP.
 
 pub mod controller;
 pub mod hand;
+pub mod stabilizer;
 
 pub use controller::{
     ControlError, Controller, ControllerOptions, CycleReport, HandVelocity, Method, foot_pose,

@@ -103,6 +103,16 @@ pub fn zmp_reading(
     out
 }
 
+/// The ZMP from the foot sensors alone [m], when the feet carry at least `min_support_n` [N]
+/// (what the stabilizer reads; [`zmp_reading`] also places it in the support polygon).
+pub fn measured_zmp(plant: &dyn Plant, min_support_n: f64) -> Option<Vector2<f64>> {
+    let w = plant.foot_wrenches();
+    let support_n: f64 = w.iter().map(|w| w.force.z).sum();
+    (support_n >= min_support_n)
+        .then(|| zmp_on_plane(&w, plant.floor_height(), MIN_SUPPORT_FORCE_N).ok())
+        .flatten()
+}
+
 /// The generalized ZMP of a motion, its CoM acceleration by a second difference over
 /// 2 × 25 ms.
 #[derive(Debug, Clone)]

@@ -212,6 +212,7 @@ pub fn run(
         };
         let f = plant.wrist_forces_mean();
         controller.set_wrist_forces([f[0].x, f[1].x]);
+        controller.set_zmp_measurement(balance::measured_zmp(plant, min_support));
         lap(&mut stats.times.sense_s);
         let t0 = Instant::now();
         let report = controller.step(&now, &next, &encoders, dt)?;

@@ -62,9 +62,10 @@ pub fn play_kick(
 ) -> Result<Played, PlayError> {
     let plan = &kick.metadata;
     check_model(plan)?;
-    let spec = wbc_compiler::kick::KickSpec::from_toml(&plan.task_source, &plan.task_name)
-        .map_err(|e| PlayError::Incompatible(format!("the kick's task: {e}")))?;
-    let key = spec.initial_key;
+    let key = plan
+        .task_kind
+        .steps_initial_key(&plan.task_source, &plan.task_name)
+        .map_err(|e| PlayError::Incompatible(format!("the plan's task: {e}")))?;
     let mut setup = super::scene::prepare_floor()?;
     if let Some(r) = &cfg.record {
         super::render::prepare_model(&mut setup.model, &r.picture)?;

@@ -1,0 +1,314 @@
+//! A walk's references: the ZMP walks from foot to foot (Kajita et al. 2003), the CoM follows
+//! it by preview control of the cart-table model (the thesis's Eqs. 59–62 without a hand
+//! force), the swing foot rises, moves and lands flat.
+
+use nalgebra::{Vector2, Vector3};
+
+use super::footsteps::{Footstep, FootstepError, footsteps};
+use super::spec::WalkMotion;
+use crate::plan::min_jerk;
+use crate::preview::{self, CartTable, PreviewError, PreviewGains};
+use crate::robot::RobotDescription;
+use crate::task::G;
+use crate::trajectory::{ComRef, FootRef, Phase};
+
+/// The preview servo's weights and horizon for walking: Kajita et al. 2003's Q = 1,
+/// R = 1e-6 at 5 ms, over 1.6 s.
+pub const WALK_PREVIEW: (f64, f64, f64) = (1.0, 1e-6, 1.6);
+
+/// The share of single support before the swing foot starts moving forward (it rises first)
+/// and the share left after it stops (it comes down vertically) [1].
+pub const SWING_LIFT_SHARE: f64 = 0.1;
+/// See [`SWING_LIFT_SHARE`].
+pub const SWING_LAND_SHARE: f64 = 0.15;
+
+/// The shortest time the ZMP takes to move onto the first support foot, and back between the
+/// feet after the last step [s].
+pub const ZMP_SHIFT_MIN_S: f64 = 0.5;
+
+/// Why a walk cannot be planned.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GaitError {
+    /// The footsteps.
+    #[error(transparent)]
+    Footstep(#[from] FootstepError),
+    /// The preview gains.
+    #[error(transparent)]
+    Preview(#[from] PreviewError),
+    /// No footstep at all.
+    #[error("the walk has no footstep")]
+    NoStep,
+}
+
+/// One planned step: a foot's swing from `from` to `to` (sole frame origins) [m] between
+/// `lift_s` and `land_s` [s].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    /// 0 right, 1 left.
+    pub foot: usize,
+    /// Lift-off position [m].
+    pub from: Vector3<f64>,
+    /// Landing position [m].
+    pub to: Vector3<f64>,
+    /// Lift-off time [s].
+    pub lift_s: f64,
+    /// Landing time [s].
+    pub land_s: f64,
+}
+
+/// One sample of a walk.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaitSample {
+    /// Time [s].
+    pub t: f64,
+    /// CoM.
+    pub com: ComRef,
+    /// The ZMP reference (x, y) [m].
+    pub zmp_ref: [f64; 2],
+    /// The cart-table ZMP of the CoM reference (x, y) [m].
+    pub zmp: [f64; 2],
+    /// Right, left feet.
+    pub feet: [FootRef; 2],
+}
+
+/// A planned walk.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gait {
+    /// Control period [s].
+    pub dt: f64,
+    /// From t = 0.
+    pub samples: Vec<GaitSample>,
+    /// The steps, in time order.
+    pub steps: Vec<Step>,
+    /// `stand`, one phase per step (`step 1 right`, …), `hold`.
+    pub phases: Vec<Phase>,
+}
+
+/// The bell 64 τ³ (1 − τ)³ of the swing foot's height, 1 at mid-swing, with zero velocity and
+/// acceleration at both ends: (b, db/dτ, d²b/dτ²).
+fn bell(tau: f64) -> (f64, f64, f64) {
+    if !(0.0..=1.0).contains(&tau) {
+        return (0.0, 0.0, 0.0);
+    }
+    let u = 1.0 - tau;
+    (
+        64.0 * tau.powi(3) * u.powi(3),
+        192.0 * tau * tau * u * u * (1.0 - 2.0 * tau),
+        384.0 * tau * u * ((1.0 - 2.0 * tau).powi(2) - tau * u),
+    )
+}
+
+/// The swing foot of `step` at `t` [s], raised by `height` [m]: (position, velocity,
+/// acceleration).
+fn swing(step: &Step, height: f64, t: f64) -> [Vector3<f64>; 3] {
+    let d = step.land_s - step.lift_s;
+    let tau = (t - step.lift_s) / d;
+    let (t0, t1) = (SWING_LIFT_SHARE * d, (1.0 - SWING_LAND_SHARE) * d);
+    let (s, ds, dds) = min_jerk(t - step.lift_s - t0, t1 - t0);
+    let (b, db, ddb) = bell(tau);
+    let delta = step.to - step.from;
+    let up = Vector3::z() * height;
+    [
+        step.from + delta * s + up * b,
+        delta * ds + up * (db / d),
+        delta * dds + up * (ddb / (d * d)),
+    ]
+}
+
+/// The centre of foot `i`'s sole outline with its sole frame at `origin` [m].
+fn sole_centre(robot: &RobotDescription, i: usize, origin: Vector3<f64>) -> Vector2<f64> {
+    origin.xy() + robot.soles[i].centre
+}
+
+/// The ZMP reference's waypoints: (time [s], where the ZMP is then), moving by minimum jerk
+/// between them. It starts under the initial CoM, moves onto the first support foot before
+/// the first lift-off, stays on each support foot through single support, moves onto the
+/// next support foot through double support, and ends between the feet.
+fn zmp_waypoints(
+    robot: &RobotDescription,
+    walk: &WalkMotion,
+    (steps, feet0): (&[Step], [Vector3<f64>; 2]),
+    end_s: f64,
+) -> Vec<(f64, Vector2<f64>)> {
+    let ds = walk.double_support_s;
+    let mut feet = feet0;
+    let centre = |feet: &[Vector3<f64>; 2], i: usize| sole_centre(robot, i, feet[i]);
+    let com0 = robot.initial_com.xy();
+    let first = steps[0];
+    let shift = ds.max(ZMP_SHIFT_MIN_S).min(walk.start_s);
+    let mut w = vec![
+        (0.0, com0),
+        (first.lift_s - shift, com0),
+        (first.lift_s, centre(&feet, 1 - first.foot)),
+    ];
+    for (k, s) in steps.iter().enumerate() {
+        // Single support: on the support foot.
+        w.push((s.land_s, centre(&feet, 1 - s.foot)));
+        feet[s.foot] = s.to;
+        match steps.get(k + 1) {
+            // Double support: onto the next step's support foot.
+            Some(next) => w.push((next.lift_s, centre(&feet, 1 - next.foot))),
+            None => {
+                let settle = ds.max(ZMP_SHIFT_MIN_S).min(end_s - s.land_s);
+                let mid = (centre(&feet, 0) + centre(&feet, 1)) / 2.0;
+                w.push((s.land_s + settle, mid));
+                w.push((end_s, mid));
+            }
+        }
+    }
+    w
+}
+
+/// The ZMP reference at `t` [s] from `waypoints` (minimum jerk between them).
+fn zmp_at(waypoints: &[(f64, Vector2<f64>)], t: f64) -> Vector2<f64> {
+    let i = waypoints.partition_point(|(s, _)| *s <= t);
+    match (i.checked_sub(1).map(|j| waypoints[j]), waypoints.get(i)) {
+        (Some((t0, a)), Some(&(t1, b))) if t1 > t0 => a + (b - a) * min_jerk(t - t0, t1 - t0).0,
+        (Some((_, a)), _) => a,
+        (None, Some(&(_, b))) => b,
+        (None, None) => Vector2::zeros(),
+    }
+}
+
+/// Plans a walk from the robot's initial posture: its footsteps, the ZMP reference through
+/// them, the CoM at its initial height by preview control, the swing feet.
+pub fn plan(robot: &RobotDescription, walk: &WalkMotion, dt: f64) -> Result<Gait, GaitError> {
+    let feet0: [Vector3<f64>; 2] = [0, 1].map(|i| {
+        let f = robot.initial_feet[i];
+        Vector3::new(f.x, f.y, robot.initial_sole_height[i])
+    });
+    let list: Vec<Footstep> = footsteps(walk, robot.initial_feet)?;
+    if list.is_empty() {
+        return Err(GaitError::NoStep);
+    }
+    let single = walk.step_s - walk.double_support_s;
+    let mut feet = feet0;
+    let steps: Vec<Step> = list
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let lift_s = walk.start_s + k as f64 * walk.step_s;
+            let from = feet[f.foot];
+            let to = Vector3::new(f.to.x, f.to.y, from.z);
+            feet[f.foot] = to;
+            Step {
+                foot: f.foot,
+                from,
+                to,
+                lift_s,
+                land_s: lift_s + single,
+            }
+        })
+        .collect();
+    let last_land = steps.last().map_or(walk.start_s, |s| s.land_s);
+    let end_s = last_land + walk.end_s;
+    let waypoints = zmp_waypoints(robot, walk, (&steps, feet0), end_s);
+
+    let n_samples = (end_s / dt).round() as usize + 1;
+    let com0 = robot.initial_com;
+    let model = CartTable::new(dt, com0.z, G);
+    let (q, r, horizon) = WALK_PREVIEW;
+    let n_preview = (horizon / dt).round() as usize;
+    let gains = PreviewGains::new(&model, q, r, n_preview, dt)?;
+    let zmp_ref: Vec<Vector2<f64>> = (0..n_samples + n_preview)
+        .map(|k| zmp_at(&waypoints, k as f64 * dt))
+        .collect();
+    let mut states = [Vec::new(), Vec::new()];
+    for (axis, out) in states.iter_mut().enumerate() {
+        let y_ref: Vec<f64> = zmp_ref.iter().map(|p| p[axis]).collect();
+        let x0 = Vector3::new(com0[axis], 0.0, 0.0);
+        preview::run(&model, &gains, x0, &y_ref, n_samples, out);
+    }
+
+    let mut samples = Vec::with_capacity(n_samples);
+    for k in 0..n_samples {
+        let t = k as f64 * dt;
+        let (sx, sy) = (states[0][k], states[1][k]);
+        let com = ComRef {
+            pos: [sx.x, sy.x, com0.z],
+            vel: [sx.y, sy.y, 0.0],
+            acc: [sx.z, sy.z, 0.0],
+        };
+        samples.push(GaitSample {
+            t,
+            com,
+            zmp_ref: [zmp_ref[k].x, zmp_ref[k].y],
+            zmp: [
+                sx.x - com0.z / G * sx.z,
+                sy.x - com0.z / G * sy.z,
+            ],
+            feet: feet_at(&steps, feet0, walk.step_height_m, t),
+        });
+    }
+    Ok(Gait {
+        dt,
+        samples,
+        phases: phases(&steps, walk, end_s),
+        steps,
+    })
+}
+
+/// Both feet at `t` [s]: each where its last step put it, or swinging.
+pub fn feet_at(steps: &[Step], feet0: [Vector3<f64>; 2], height: f64, t: f64) -> [FootRef; 2] {
+    [0, 1].map(|i| {
+        let mut pos = feet0[i];
+        for s in steps.iter().filter(|s| s.foot == i) {
+            if t >= s.land_s {
+                pos = s.to;
+            } else if t > s.lift_s {
+                let [p, v, a] = swing(s, height, t);
+                return FootRef {
+                    pos: p.into(),
+                    quat: [1.0, 0.0, 0.0, 0.0],
+                    vel: v.into(),
+                    acc: a.into(),
+                    support: false,
+                };
+            } else {
+                break;
+            }
+        }
+        FootRef {
+            pos: pos.into(),
+            quat: [1.0, 0.0, 0.0, 0.0],
+            vel: [0.0; 3],
+            acc: [0.0; 3],
+            support: true,
+        }
+    })
+}
+
+fn phases(steps: &[Step], walk: &WalkMotion, end_s: f64) -> Vec<Phase> {
+    let phase = |name: String, start: f64, end: f64| Phase { name, start, end };
+    let mut v = vec![phase("stand".into(), 0.0, walk.start_s)];
+    for (k, s) in steps.iter().enumerate() {
+        let side = if s.foot == 0 { "right" } else { "left" };
+        let end = steps.get(k + 1).map_or(s.land_s, |n| n.lift_s);
+        v.push(phase(format!("step {} {side}", k + 1), s.lift_s, end));
+    }
+    let last = steps.last().map_or(walk.start_s, |s| s.land_s);
+    v.push(phase("hold".into(), last, end_s));
+    v
+}
+
+impl Gait {
+    /// The walk as a file's samples: the CoM, the cart-table ZMP with its reference, the feet
+    /// (the channels of a kick).
+    pub fn trajectory(&self) -> crate::kick::KickTrajectory {
+        crate::kick::KickTrajectory {
+            dt: self.dt,
+            samples: self
+                .samples
+                .iter()
+                .map(|s| crate::kick::KickSample {
+                    t: s.t,
+                    com: s.com,
+                    zmp: s.zmp,
+                    zmp_ref: Some(s.zmp_ref),
+                    feet: s.feet,
+                })
+                .collect(),
+            phases: self.phases.clone(),
+        }
+    }
+}

@@ -1,0 +1,209 @@
+//! The `[walk]` section of a task, and the walking-only task (`kind = "walk"`, the stepping
+//! stone to pushing while walking): where the feet go and how fast.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use crate::kick::Foot;
+use crate::task::{TaskError, check};
+
+/// One footstep given by the task: which foot, and where its sole frame lands (x, y) [m].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FootstepSpec {
+    /// `right` or `left`.
+    pub foot: Foot,
+    /// Where its sole frame's origin lands, x [m], in [−3, 3] of the start.
+    pub x_m: f64,
+    /// And y [m], in [−1, 1] of the start.
+    pub y_m: f64,
+}
+
+/// How the robot walks (`[walk]`): either a distance in steps of a length, or a list of
+/// footsteps. All distances along +x from where the feet start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WalkMotion {
+    /// How far the feet end up ahead of where they start [m], in (0, 5]; with
+    /// `step_length_m`, instead of `footsteps`.
+    #[serde(default)]
+    pub distance_m: Option<f64>,
+    /// The advance of each footstep over the one before it [m], in [0.02, 0.3]; the last
+    /// steps are shorter to end at `distance_m` with the feet side by side.
+    #[serde(default)]
+    pub step_length_m: Option<f64>,
+    /// The footsteps, in order, instead of `distance_m` and `step_length_m` (1 to 100).
+    #[serde(default)]
+    pub footsteps: Option<Vec<FootstepSpec>>,
+    /// The foot that steps first (with `distance_m`): `right` (default) or `left`.
+    #[serde(default = "default_first")]
+    pub first_foot: Foot,
+    /// One step: single support then double support [s], in [0.3, 4].
+    pub step_s: f64,
+    /// The double-support part of each step [s], in [0.05, step_s − 0.2].
+    pub double_support_s: f64,
+    /// How high the swing foot rises [m], in [0.01, 0.15].
+    #[serde(default = "default_height")]
+    pub step_height_m: f64,
+    /// Standing before the first step (the ZMP then moves onto the first support foot)
+    /// [s], in [0.5, 10].
+    #[serde(default = "default_start")]
+    pub start_s: f64,
+    /// Standing after the last step (the ZMP back between the feet) [s], in [0.5, 10].
+    #[serde(default = "default_end")]
+    pub end_s: f64,
+}
+
+fn default_first() -> Foot {
+    Foot::Right
+}
+fn default_height() -> f64 {
+    0.04
+}
+fn default_start() -> f64 {
+    1.0
+}
+fn default_end() -> f64 {
+    1.5
+}
+
+/// The most footsteps a task may list or generate.
+pub const MAX_FOOTSTEPS: usize = 100;
+
+impl WalkMotion {
+    /// Checks every field against its range (`walk.…` in messages).
+    pub fn validate(&self) -> Result<(), TaskError> {
+        check(
+            "walk.step_s",
+            self.step_s,
+            (0.3..=4.0).contains(&self.step_s),
+            "[0.3, 4] s",
+        )?;
+        let ds = self.double_support_s;
+        check(
+            "walk.double_support_s",
+            ds,
+            ds >= 0.05 && ds <= self.step_s - 0.2,
+            "[0.05, walk.step_s − 0.2] s",
+        )?;
+        check(
+            "walk.step_height_m",
+            self.step_height_m,
+            (0.01..=0.15).contains(&self.step_height_m),
+            "[0.01, 0.15] m",
+        )?;
+        check(
+            "walk.start_s",
+            self.start_s,
+            (0.5..=10.0).contains(&self.start_s),
+            "[0.5, 10] s",
+        )?;
+        check(
+            "walk.end_s",
+            self.end_s,
+            (0.5..=10.0).contains(&self.end_s),
+            "[0.5, 10] s",
+        )?;
+        match (&self.footsteps, self.distance_m, self.step_length_m) {
+            (Some(steps), None, None) => {
+                if steps.is_empty() || steps.len() > MAX_FOOTSTEPS {
+                    return Err(TaskError::Range {
+                        field: "walk.footsteps",
+                        value: format!("{} footsteps", steps.len()),
+                        allowed: "1 to 100 footsteps",
+                    });
+                }
+                for s in steps {
+                    check(
+                        "walk.footsteps.x_m",
+                        s.x_m,
+                        (-3.0..=3.0).contains(&s.x_m),
+                        "[-3, 3] m",
+                    )?;
+                    check(
+                        "walk.footsteps.y_m",
+                        s.y_m,
+                        (-1.0..=1.0).contains(&s.y_m),
+                        "[-1, 1] m",
+                    )?;
+                }
+                Ok(())
+            }
+            (None, Some(d), Some(l)) => {
+                check("walk.distance_m", d, d > 0.0 && d <= 5.0, "(0, 5] m")?;
+                check(
+                    "walk.step_length_m",
+                    l,
+                    (0.02..=0.3).contains(&l),
+                    "[0.02, 0.3] m",
+                )?;
+                if (d / l).ceil() as usize + 1 > MAX_FOOTSTEPS {
+                    return Err(TaskError::Range {
+                        field: "walk.step_length_m",
+                        value: format!("{l}"),
+                        allowed: "at least walk.distance_m / 99",
+                    });
+                }
+                Ok(())
+            }
+            _ => Err(TaskError::Range {
+                field: "walk",
+                value: "a mix of distance_m, step_length_m and footsteps".into(),
+                allowed: "either distance_m and step_length_m, or footsteps",
+            }),
+        }
+    }
+}
+
+/// A walking-only task (`kind = "walk"`): no object, the hands held where they start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WalkSpec {
+    /// Task name.
+    pub name: String,
+    /// `walk`.
+    pub kind: String,
+    /// Control period [s], in (0, 0.05].
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    /// The robot's MJCF file, relative to the task file.
+    #[serde(default = "default_model")]
+    pub model: std::path::PathBuf,
+    /// The key frame the robot starts from.
+    #[serde(default = "default_key")]
+    pub initial_key: String,
+    /// The steps.
+    pub walk: WalkMotion,
+}
+
+fn default_dt() -> f64 {
+    0.005
+}
+fn default_model() -> std::path::PathBuf {
+    crate::task::DEFAULT_MODEL.into()
+}
+fn default_key() -> String {
+    "half_sitting".into()
+}
+
+impl WalkSpec {
+    /// Parses and validates TOML text (`path` for messages).
+    pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
+        let spec: WalkSpec = crate::task::parse_toml(text, path)?;
+        check(
+            "dt_s",
+            spec.dt_s,
+            spec.dt_s > 0.0 && spec.dt_s <= 0.05,
+            "(0, 0.05] s",
+        )?;
+        if spec.kind != "walk" {
+            return Err(TaskError::Range {
+                field: "kind",
+                value: spec.kind.clone(),
+                allowed: "walk",
+            });
+        }
+        spec.walk.validate()?;
+        Ok(spec)
+    }
+}

@@ -1,0 +1,106 @@
+//! Balance feedback for walking: the CoM velocity the whole body is given is corrected by the
+//! measured CoM and ZMP (Choi et al., "Posture/walking control for humanoid robot based on
+//! kinematic resolution of CoM Jacobian with embedded motion", IEEE T-RO 2007):
+//!
+//!   u = ċ_ref + k_c (c_ref − c) − k_p (p_ref − p),
+//!
+//! c the CoM by leg odometry (encoders and the IMU's attitude, anchored at the soles on the
+//! floor where they were put), p the ZMP from the foot force/torque sensors. The controller
+//! integrates u into the CoM it commands. For the linear inverted pendulum of natural
+//! frequency ω = √(g / z_c), the loop is stable for k_c > ω and 0 < k_p < ω (Choi's
+//! Theorem 1). The ZMP term acts through the CoM's acceleration, at once; the CoM term brings
+//! the robot's own CoM back to the plan when its servos and soles give under the load and it
+//! leans further than its joint angles say.
+//!
+//! Only what a robot measures: encoders, IMU, foot force sensors.
+
+use nalgebra::{Vector2, Vector3};
+
+/// The gains of [`Stabilizer`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StabilizerGains {
+    /// k_c: CoM position feedback [1/s], > ω.
+    pub k_com: f64,
+    /// k_p: ZMP feedback [1/s], in (0, ω).
+    pub k_zmp: f64,
+    /// Time constant of the measured ZMP's low-pass [s] (the impacts of landing feet).
+    pub zmp_tau_s: f64,
+    /// The most the commanded CoM may move from the plan's, per axis [m].
+    pub max_offset_m: f64,
+}
+
+/// The walking gains: ω = 3.6 rad/s for HRP-4's CoM at 0.76 m.
+pub const WALK_GAINS: StabilizerGains = StabilizerGains {
+    k_com: 8.0,
+    k_zmp: 2.0,
+    zmp_tau_s: 0.01,
+    max_offset_m: 0.05,
+};
+
+/// The stabilizer's state: the commanded CoM's offset from the plan's, the filtered ZMP.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stabilizer {
+    gains: StabilizerGains,
+    offset: Vector2<f64>,
+    zmp: Option<Vector2<f64>>,
+}
+
+/// The CoM the whole body is given: position [m], velocity [m/s].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComCommand {
+    /// Position [m].
+    pub pos: Vector3<f64>,
+    /// Velocity [m/s].
+    pub vel: Vector3<f64>,
+}
+
+impl Stabilizer {
+    /// At rest on the plan.
+    pub fn new(gains: StabilizerGains) -> Self {
+        Self {
+            gains,
+            offset: Vector2::zeros(),
+            zmp: None,
+        }
+    }
+
+    /// The commanded CoM's offset from the plan's (x, y) [m].
+    pub fn offset(&self) -> Vector2<f64> {
+        self.offset
+    }
+
+    /// One period of `dt` [s]: the plan's CoM `c_ref` [m], `v_ref` [m/s] and ZMP `p_ref` [m];
+    /// the measured CoM `c` [m] and ZMP `p` [m] (`None`: the feet carry nothing, no ZMP
+    /// feedback). Returns the CoM to command for the period.
+    pub fn step(
+        &mut self,
+        (c_ref, v_ref, p_ref): (Vector3<f64>, Vector3<f64>, Vector2<f64>),
+        (c, p): (Vector3<f64>, Option<Vector2<f64>>),
+        dt: f64,
+    ) -> ComCommand {
+        let g = &self.gains;
+        let alpha = dt / (g.zmp_tau_s + dt);
+        self.zmp = match (self.zmp, p.filter(|p| p.iter().all(|x| x.is_finite()))) {
+            (Some(z), Some(p)) => Some(z + (p - z) * alpha),
+            (None, p) => p,
+            (_, None) => None,
+        };
+        let mut u = v_ref.xy();
+        if c.iter().all(|x| x.is_finite()) {
+            u += (c_ref.xy() - c.xy()) * g.k_com;
+        }
+        if let Some(z) = self.zmp {
+            u -= (p_ref - z) * g.k_zmp;
+        }
+        // u is the commanded CoM's velocity: its offset from the plan's integrates u − ċ_ref,
+        // within ± max_offset_m.
+        let m = g.max_offset_m;
+        let before = self.offset;
+        self.offset = (before + (u - v_ref.xy()) * dt).map(|x| x.clamp(-m, m));
+        let du = (self.offset - before) / dt;
+        ComCommand {
+            pos: Vector3::new(c_ref.x + self.offset.x, c_ref.y + self.offset.y, c_ref.z),
+            vel: Vector3::new(v_ref.x + du.x, v_ref.y + du.y, v_ref.z),
+        }
+    }
+}
