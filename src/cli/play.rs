@@ -93,6 +93,10 @@ pub struct PlayArgs {
     /// 14.7 N]; the plan keeps its own prior (`object.force_n`)
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub latch_force: Option<f64>,
+    /// Walks: play the plan open loop, without the balance feedback (the stabilizer on the
+    /// measured CoM and ZMP, and the swing feet's correction by leg odometry).
+    #[arg(long)]
+    pub no_stabilizer: bool,
     /// Write every cycle to this MCAP file (atomically, at the end): wbc's channels, and
     /// the robot in 3D for Foxglove (`/tf`, `/scene/robot`, `/scene/markers`).
     #[arg(long)]
@@ -157,9 +161,15 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
     }
     let mut stream = match ReferenceStream::open(&args.file) {
         Ok(s) => s,
-        Err(StreamError::Kick { .. }) => return run_kick(&args),
+        Err(StreamError::Kick { kind, .. }) => return run_kick(&args, kind),
         Err(e) => return Err(e.into()),
     };
+    if args.no_stabilizer {
+        bail!(
+            "--no-stabilizer is for walks; {} is a push or pull plan, whose feet stay planted",
+            args.file.display()
+        );
+    }
     let cfg = PlayConfig {
         scene: args.scene.map(Into::into),
         object_mass: args.object_mass,
@@ -222,9 +232,9 @@ fn stop_live(live: Option<Arc<Mutex<Live>>>) {
     }
 }
 
-/// A kick (thesis §6.1.1): on the floor scene, by `--method`; the push and pull options do
-/// not apply.
-fn run_kick(args: &PlayArgs) -> Result<Outcome> {
+/// A kick (thesis §6.1.1) or a walk (`kind`): on the floor scene, by `--method`; the push and
+/// pull options do not apply.
+fn run_kick(args: &PlayArgs, kind: &str) -> Result<Outcome> {
     let not_for_kicks = [
         ("--scene", args.scene.is_some_and(|s| s != SceneArg::Floor)),
         ("--object-mass", args.object_mass.is_some()),
@@ -241,20 +251,21 @@ fn run_kick(args: &PlayArgs) -> Result<Outcome> {
     ];
     if let Some((flag, _)) = not_for_kicks.iter().find(|(_, given)| *given) {
         bail!(
-            "{flag} is for push and pull plans; {} is a kick, played on the floor scene (choose the method with --method rmc or --method ik-only)",
+            "{flag} is for push and pull plans; {} is a {kind}, played on the floor scene (choose the method with --method rmc or --method ik-only)",
             args.file.display()
         );
     }
     let kick = format::KickFile::read(&args.file)?;
+    let walk = kick.metadata.task_kind == format::PlanKind::Walk;
+    if args.no_stabilizer && !walk {
+        bail!(
+            "--no-stabilizer is for walks; {} is a kick, played open loop as the thesis did",
+            args.file.display()
+        );
+    }
     let mut cfg = KickConfig::new(args.method.into());
-    if kick.metadata.task_kind == format::PlanKind::Walk {
-        let mut g = wbc_player::control::stabilizer::WALK_GAINS;
-        if let Ok(v) = std::env::var("WBC_STAB") {
-            let v: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
-            g.k_com = v[0];
-            g.k_zmp = v[1];
-        }
-        cfg.controller.stabilizer = (g.k_com > 0.0 || g.k_zmp > 0.0).then_some(g);
+    if walk && !args.no_stabilizer {
+        cfg.controller = cfg.controller.walking();
     }
     cfg.log = args.log.is_some();
     cfg.compression = compression(args.uncompressed);
@@ -409,9 +420,56 @@ fn kick_text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
             k.kick_waist_tilt_max_deg
         );
     }
+    if let Some(w) = &s.walk {
+        walk_text(&mut o, w);
+    }
     zmp_text(&mut o, s, "the stance foot rolling on its edge");
     loop_text(&mut o, s, log);
     o
+}
+
+/// A walk's lines: footsteps, landings, the ZMP through each step.
+fn walk_text(o: &mut String, w: &wbc_compiler::format::WalkOutcome) {
+    let mm = |v: &[f64]| {
+        v.iter()
+            .map(|e| format!("{:.1}", e * 1000.0))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    w!(
+        o,
+        "footsteps           {} landed of {} planned; the soles moved {:.3} m along x",
+        w.walk_landing_error_m.len(),
+        w.walk_steps,
+        w.walk_distance_m
+    );
+    w!(
+        o,
+        "landing error       {} at most; per step (mm): {}",
+        w.walk_landing_error_max_m
+            .map_or("—".to_string(), |e| format!("{e:.4} m")),
+        mm(&w.walk_landing_error_m)
+    );
+    let margins: Vec<f64> = w
+        .walk_step_zmp_margin_min_m
+        .iter()
+        .map(|m| m.unwrap_or(f64::NAN))
+        .collect();
+    w!(
+        o,
+        "ZMP margin by step  (mm, the least from each lift-off to the next): {}",
+        mm(&margins)
+    );
+    w!(
+        o,
+        "CoM                 {:.4} m from its reference at most (horizontal)",
+        w.walk_com_error_max_m
+    );
+    w!(
+        o,
+        "waist               yaw {:.2} deg at most (IMU)",
+        w.walk_waist_yaw_max_deg
+    );
 }
 
 /// The ZMP's smallest margin and its time at the edge (`edge`: what that means here).

@@ -38,7 +38,13 @@ pub fn kick_bytes(
     traj: &KickTrajectory,
     compression: Compression,
 ) -> Result<Vec<u8>, FormatError> {
-    steps_bytes((PlanKind::Kick, &spec.name), source, robot, traj, compression)
+    steps_bytes(
+        (PlanKind::Kick, &spec.name),
+        source,
+        robot,
+        traj,
+        compression,
+    )
 }
 
 /// A kick's or a walk's file bytes (`kind`, task name): the same channels.

@@ -42,7 +42,7 @@ pub use log::{LogChannel, PlayLog, PlayLogWriter, PlayMetadata};
 pub use metadata::{MetadataError, from_metadata, to_metadata};
 pub use plan::{PlanChannel, PlanFile, PlanKind, PlanMetadata};
 pub use reader::ChannelInfo;
-pub use summary::{KickOutcome, PlaySummary};
+pub use summary::{KickOutcome, PlaySummary, WalkOutcome};
 pub use writer::{ChannelDecl, Compression, Mirror, Output, SharedMirror, Writer};
 
 /// Name of a compiled file's metadata record (plans and kicks).

@@ -109,7 +109,11 @@ impl PlanKind {
     }
 
     /// The task's key frame, from a kick's or a walk's task source (`name` for messages).
-    pub fn steps_initial_key(self, source: &str, name: &str) -> Result<String, crate::task::TaskError> {
+    pub fn steps_initial_key(
+        self,
+        source: &str,
+        name: &str,
+    ) -> Result<String, crate::task::TaskError> {
         Ok(match self {
             Self::Walk => crate::walk::WalkSpec::from_toml(source, name)?.initial_key,
             _ => crate::kick::KickSpec::from_toml(source, name)?.initial_key,

@@ -130,6 +130,31 @@ pub struct PlaySummary {
     /// A kick's outcome (thesis §6.1.1, Fig. 12); absent for pushes and pulls.
     #[serde(default, flatten)]
     pub kick: Option<KickOutcome>,
+    /// A walk's outcome; absent for other plans.
+    #[serde(default, flatten)]
+    pub walk: Option<WalkOutcome>,
+}
+
+/// What a walk played in MuJoCo did (the `walk_*` keys of the summary). Lengths in metres,
+/// angles in degrees; per-footstep lists in the plan's order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WalkOutcome {
+    /// Footsteps the plan has.
+    pub walk_steps: usize,
+    /// Per footstep landed: the horizontal distance of the simulated sole from its planned
+    /// landing point at the planned landing time [m].
+    pub walk_landing_error_m: Vec<f64>,
+    /// The largest of them [m] (`null` when no foot landed).
+    pub walk_landing_error_max_m: Option<f64>,
+    /// Per footstep: the smallest signed margin of the measured ZMP inside the support
+    /// polygon from its lift-off to the next lift-off (or the end) [m] (`null`: no reading).
+    pub walk_step_zmp_margin_min_m: Vec<Option<f64>>,
+    /// How far the soles moved along x, the mean of both, start to end [m].
+    pub walk_distance_m: f64,
+    /// Largest horizontal distance of the simulated CoM from its reference [m].
+    pub walk_com_error_max_m: f64,
+    /// Largest yaw of the base (IMU) from its start [deg].
+    pub walk_waist_yaw_max_deg: f64,
 }
 
 /// What a kick played in MuJoCo did (the `kick_*` keys of the summary). Lengths in metres,

@@ -233,10 +233,7 @@ pub fn plan(robot: &RobotDescription, walk: &WalkMotion, dt: f64) -> Result<Gait
             t,
             com,
             zmp_ref: [zmp_ref[k].x, zmp_ref[k].y],
-            zmp: [
-                sx.x - com0.z / G * sx.z,
-                sy.x - com0.z / G * sy.z,
-            ],
+            zmp: [sx.x - com0.z / G * sx.z, sy.x - com0.z / G * sy.z],
             feet: feet_at(&steps, feet0, walk.step_height_m, t),
         });
     }

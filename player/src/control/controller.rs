@@ -10,7 +10,7 @@ use wbc_compiler::task::{ActiveHands, TaskKind, TaskSpec};
 use wbc_compiler::trajectory::{FootRef, HandRef, Sample};
 
 use super::hand::{self, AxisCommand, HandLimits};
-use super::stabilizer::{Stabilizer, StabilizerGains};
+use super::stabilizer::{Stabilizer, StabilizerGains, SwingFeedback, SwingGains};
 use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic, ik_only};
 use wbc_model::ik::{IkError, Pose};
 use wbc_model::kinematics::{KinematicsData, forward_kinematics, frames_and_com, site_pose};
@@ -44,6 +44,9 @@ pub struct ControllerOptions {
     /// Balance feedback from the measured CoM and ZMP ([`Stabilizer`]); `None`: the plan's
     /// CoM open loop (the thesis's pushes).
     pub stabilizer: Option<StabilizerGains>,
+    /// Swing feet corrected by leg odometry ([`SwingFeedback`]); `None`: placed by the joint
+    /// angles alone.
+    pub swing_feedback: Option<SwingGains>,
 }
 
 /// How the whole body follows the references each cycle.
@@ -76,6 +79,20 @@ impl Default for ControllerOptions {
                 ..analytic::Options::default()
             },
             stabilizer: None,
+            swing_feedback: None,
+        }
+    }
+}
+
+impl ControllerOptions {
+    /// These options with the walking feedback on: the [`Stabilizer`] with
+    /// [`super::stabilizer::WALK_GAINS`] and the [`SwingFeedback`] with
+    /// [`super::stabilizer::SWING_GAINS`].
+    pub fn walking(self) -> Self {
+        Self {
+            stabilizer: Some(super::stabilizer::WALK_GAINS),
+            swing_feedback: Some(super::stabilizer::SWING_GAINS),
+            ..self
         }
     }
 }
@@ -137,6 +154,9 @@ pub struct Measured {
     pub hands_from_feet: [Vector3<f64>; 2],
     /// CoM by the same leg odometry.
     pub com_from_feet: Vector3<f64>,
+    /// The soles (right, left) by the same leg odometry: a swing foot relative to the
+    /// support foot.
+    pub feet_from_feet: [Vector3<f64>; 2],
 }
 
 /// Why a cycle failed.
@@ -199,6 +219,8 @@ pub struct Controller {
     work_kin_current: bool,
     /// Balance feedback, when on.
     stabilizer: Option<Stabilizer>,
+    /// Swing feet feedback, when on.
+    swing: Option<SwingFeedback>,
     /// The ZMP the foot sensors measured at the period's start [m].
     zmp_measured: Option<nalgebra::Vector2<f64>>,
 }
@@ -331,6 +353,7 @@ impl Controller {
             arm_out_of_reach: [false; 2],
             work_kin_current: false,
             stabilizer: opts.stabilizer.map(Stabilizer::new),
+            swing: opts.swing_feedback.map(SwingFeedback::new),
             zmp_measured: None,
             model,
         })
@@ -380,11 +403,14 @@ impl Controller {
         let airborne = !self.support.iter().any(|s| *s);
         let anchored = self.support.map(|s| s || airborne);
         let anchors = anchored.iter().filter(|a| **a).count() as f64;
+        let soles = self
+            .sole_sites
+            .map(|s| site_pose(&self.model, &self.kin, s));
         for (f, foot) in self.feet.iter().enumerate() {
             if !anchored[f] {
                 continue;
             }
-            let (p, r) = site_pose(&self.model, &self.kin, self.sole_sites[f]);
+            let (p, r) = soles[f];
             // The rigid motion that puts this sole back where it was put; with an attitude
             // estimate, only its translation (the soles give a little on the floor, and a
             // milliradian at the sole is a millimetre at the hands).
@@ -395,6 +421,7 @@ impl Controller {
             let pc = foot.pos - rc * p;
             for i in 0..2 {
                 m.hands_from_feet[i] += (rc * m.hands[i] + pc) / anchors;
+                m.feet_from_feet[i] += (rc * soles[i].0 + pc) / anchors;
             }
             m.com_from_feet += (rc * m.com + pc) / anchors;
         }
@@ -513,7 +540,7 @@ impl Controller {
         }
         report.hand_axis = self.axis;
 
-        report.rmc = self.resolve(now, next, (com, m.com_from_feet), hands, dt)?;
+        report.rmc = self.resolve(now, next, (com, &m), hands, dt)?;
         report.com_offset = self
             .stabilizer
             .as_ref()
@@ -535,7 +562,7 @@ impl Controller {
         &mut self,
         now: &Sample,
         next: &Sample,
-        (com, com_measured): (Vector3<f64>, Vector3<f64>),
+        (com, measured): (Vector3<f64>, &Measured),
         hands: [Pose; 2],
         dt: f64,
     ) -> Result<StepReport, ControlError> {
@@ -543,12 +570,25 @@ impl Controller {
         let mut v_ref = Vector3::from(now.com.vel);
         if let Some(s) = self.stabilizer.as_mut() {
             let p_ref = nalgebra::Vector2::from(now.zmp.planned);
-            let cmd = s.step((c_ref, v_ref, p_ref), (com_measured, self.zmp_measured), dt);
+            let cmd = s.step(
+                (c_ref, v_ref, p_ref),
+                (measured.com_from_feet, self.zmp_measured),
+                dt,
+            );
             (c_ref, v_ref) = (cmd.pos, cmd.vel);
         }
         if let Some(feet) = &next.feet {
             self.feet = feet.map(|f| foot_pose(&f));
             self.support = feet.map(|f| f.support);
+        }
+        let mut foot_targets = self.feet;
+        if let Some(s) = self.swing.as_mut() {
+            let plan = self.feet.map(|f| f.pos);
+            let offsets = s.step((plan, self.support), measured.feet_from_feet, dt);
+            for (t, o) in foot_targets.iter_mut().zip(offsets) {
+                t.pos.x += o.x;
+                t.pos.y += o.y;
+            }
         }
         let p = (v_ref + (c_ref - com) * self.opts.com_gain) * self.mass;
         let targets = Targets {
@@ -561,7 +601,7 @@ impl Controller {
                 ),
                 l: Vector3::zeros(),
             },
-            feet: self.feet,
+            feet: foot_targets,
             hands,
             limb_velocity: None,
         };

@@ -104,3 +104,65 @@ impl Stabilizer {
         }
     }
 }
+
+/// The gains of [`SwingFeedback`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingGains {
+    /// Integral gain on the swing foot's horizontal error by leg odometry [1/s].
+    pub k_swing: f64,
+    /// The largest correction, per axis [m].
+    pub max_m: f64,
+    /// Once the foot stands, the correction fades with this time constant [s].
+    pub fade_s: f64,
+}
+
+/// The walking gains: the swing lasts 0.6 s on walk_1m; 10/s corrects in 0.1 s (30/s
+/// rang with the stabilizer and the feet landed 2.8 cm off; 20/s: 7 mm, 10/s: 2.3 mm).
+pub const SWING_GAINS: SwingGains = SwingGains {
+    k_swing: 10.0,
+    max_m: 0.03,
+    fade_s: 0.2,
+};
+
+/// Landing where the plan says: the swing foot's command is corrected by the integral of its
+/// horizontal error relative to the support foot, by leg odometry. The controller's own
+/// configuration is not the robot's (the servos give under the load, the soles roll a
+/// little): a swing foot placed by the joint angles alone lands 1.5–2 mm a step ahead of its
+/// plan on walk_1m, and the error adds up from step to step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwingFeedback {
+    gains: SwingGains,
+    offset: [Vector2<f64>; 2],
+}
+
+impl SwingFeedback {
+    /// No correction yet.
+    pub fn new(gains: SwingGains) -> Self {
+        Self {
+            gains,
+            offset: [Vector2::zeros(); 2],
+        }
+    }
+
+    /// One period of `dt` [s]: each foot's planned position `plan` [m], whether it stands
+    /// (`support`), and where leg odometry puts it (`measured`) [m]. Returns the horizontal
+    /// corrections to add to the feet's commands (right, left) [m].
+    pub fn step(
+        &mut self,
+        (plan, support): ([Vector3<f64>; 2], [bool; 2]),
+        measured: [Vector3<f64>; 2],
+        dt: f64,
+    ) -> [Vector2<f64>; 2] {
+        let g = &self.gains;
+        for i in 0..2 {
+            let o = &mut self.offset[i];
+            if support[i] {
+                *o *= (-dt / g.fade_s).exp();
+            } else if measured[i].iter().all(|x| x.is_finite()) {
+                let e = (plan[i] - measured[i]).xy();
+                *o = (*o + e * (g.k_swing * dt)).map(|x| x.clamp(-g.max_m, g.max_m));
+            }
+        }
+        self.offset
+    }
+}

@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 use wbc_compiler::balance::ConvexPolygon;
 use wbc_compiler::format::KickFile;
-use wbc_compiler::format::summary::KickOutcome;
+use wbc_compiler::format::summary::{KickOutcome, WalkOutcome};
 use wbc_compiler::trajectory::{ForceRef, HandRef, ObjectRef, Sample, ZmpRef};
 
 use super::balance::zmp_reading;
@@ -116,6 +116,54 @@ pub struct KickStats {
     tilt: f64,
     zmp_margin_min: Option<(f64, f64)>,
     zmp_at_edge_cycles: u64,
+    steps: StepStats,
+}
+
+/// The footsteps as played: where each landed, the ZMP's margin through each.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct StepStats {
+    /// The plan's support flags in the last period.
+    support: Option<[bool; 2]>,
+    /// Per footstep landed: horizontal distance from its plan [m].
+    landing_error: Vec<f64>,
+    /// Per footstep lifted: the smallest ZMP margin since its lift-off [m].
+    margin: Vec<Option<f64>>,
+    /// The soles' mean x at the start and now [m].
+    feet_x: Option<(f64, f64)>,
+}
+
+impl StepStats {
+    /// One period: the plan's feet `plan`, the simulated soles `feet` [m], the measured ZMP's
+    /// margin `margin` [m].
+    fn cycle(
+        &mut self,
+        plan: &[wbc_compiler::trajectory::FootRef; 2],
+        feet: Option<&[Vector3<f64>; 2]>,
+        margin: Option<f64>,
+    ) {
+        let support = plan.map(|f| f.support);
+        let before = self.support.unwrap_or(support);
+        for i in 0..2 {
+            if before[i] && !support[i] {
+                self.margin.push(None);
+            }
+            if !before[i]
+                && support[i]
+                && let Some(f) = feet
+            {
+                let e = (f[i] - Vector3::from(plan[i].pos)).xy().norm();
+                self.landing_error.push(e);
+            }
+        }
+        if let (Some(m), Some(last)) = (margin, self.margin.last_mut()) {
+            *last = Some(last.map_or(m, |w: f64| w.min(m)));
+        }
+        if let Some(f) = feet {
+            let x = 0.5 * (f[0].x + f[1].x);
+            self.feet_x = Some((self.feet_x.map_or(x, |(x0, _)| x0), x));
+        }
+        self.support = Some(support);
+    }
 }
 
 impl KickStats {
@@ -130,6 +178,20 @@ impl KickStats {
             kick_com_error_max_m: self.com_err,
             kick_waist_yaw_max_deg: self.yaw.to_degrees(),
             kick_waist_tilt_max_deg: self.tilt.to_degrees(),
+        }
+    }
+
+    /// The summary's walk fields, for a plan of `steps` footsteps.
+    pub fn walk_outcome(&self, steps: usize) -> WalkOutcome {
+        let s = &self.steps;
+        WalkOutcome {
+            walk_steps: steps,
+            walk_landing_error_m: s.landing_error.clone(),
+            walk_landing_error_max_m: s.landing_error.iter().copied().reduce(f64::max),
+            walk_step_zmp_margin_min_m: s.margin.clone(),
+            walk_distance_m: s.feet_x.map_or(0.0, |(x0, x)| x - x0),
+            walk_com_error_max_m: self.com_err,
+            walk_waist_yaw_max_deg: self.yaw.to_degrees(),
         }
     }
 
@@ -178,6 +240,7 @@ impl<'a> KickObserver<'a> {
                 tilt: 0.0,
                 zmp_margin_min: None,
                 zmp_at_edge_cycles: 0,
+                steps: StepStats::default(),
             },
             log,
             kick_end_s,
@@ -224,7 +287,12 @@ impl Observer for KickObserver<'_> {
         let rel = imu * r0.transpose();
         s.yaw = s.yaw.max(rel[(1, 0)].atan2(rel[(0, 0)]).abs());
         s.tilt = s.tilt.max(imu[(2, 2)].clamp(-1.0, 1.0).acos());
-        let Some(truth) = plant.truth() else {
+        let truth = plant.truth();
+        if let Some(plan) = &c.next.feet {
+            let margin = zmp.margin.filter(|m| m.is_finite());
+            s.steps.cycle(plan, truth.as_ref().map(|t| &t.feet), margin);
+        }
+        let Some(truth) = truth else {
             (self.progress)(t, self.duration);
             return Ok(());
         };

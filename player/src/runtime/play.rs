@@ -355,6 +355,7 @@ pub fn summarize(
         distance_ratio: fidelity.distance_ratio,
         method: Some(method_name(ctx.method).to_string()),
         kick: None,
+        walk: None,
     }
 }
 

@@ -141,8 +141,15 @@ pub fn play_kick(
     let log = observer.take_log();
     finish(&mut plant, wall, (log, run.times), |wall_s| {
         let stats = &observer.stats;
+        let walk = plan.task_kind == wbc_compiler::format::PlanKind::Walk;
+        let steps = plan
+            .phases
+            .iter()
+            .filter(|p| p.name.starts_with("step "))
+            .count();
         PlaySummary {
-            kick: Some(stats.outcome(kick_end_s)),
+            kick: (!walk).then(|| stats.outcome(kick_end_s)),
+            walk: walk.then(|| stats.walk_outcome(steps)),
             ..summarize(&ctx, &run, &stats.zmp(), &robot.joints, wall_s)
         }
     })
