@@ -291,6 +291,7 @@ fn summary() -> PlaySummary {
         distance_ratio: Some(0.79),
         method: Some("rmc".into()),
         kick: None,
+        walk: None,
     }
 }
 
@@ -354,7 +355,7 @@ fn a_play_log_reads_back_as_written() {
 /// A kick's summary keeps its `kick_*` keys flat in the record and reads back whole; a push's
 /// has none and reads back without.
 #[test]
-fn a_kick_summary_reads_back_with_its_outcome() {
+fn a_kick_or_walk_summary_reads_back_with_its_outcome() {
     let kick = PlaySummary {
         method: Some("ik-only".into()),
         kick: Some(wbc_compiler::format::KickOutcome {
@@ -369,10 +370,23 @@ fn a_kick_summary_reads_back_with_its_outcome() {
         }),
         ..summary()
     };
-    for s in [kick, summary()] {
+    let walk = PlaySummary {
+        walk: Some(wbc_compiler::format::WalkOutcome {
+            walk_steps: 3,
+            walk_landing_error_m: vec![0.001, 0.0025],
+            walk_landing_error_max_m: Some(0.0025),
+            walk_step_zmp_margin_min_m: vec![Some(0.03), None, Some(-0.5)],
+            walk_distance_m: 0.75,
+            walk_com_error_max_m: 0.0125,
+            walk_waist_yaw_max_deg: 0.25,
+        }),
+        ..summary()
+    };
+    for s in [kick, walk, summary()] {
         let record = wbc_compiler::format::metadata::to_metadata(&s).unwrap();
         assert_eq!(record.contains_key("kick_end_s"), s.kick.is_some());
-        assert!(!record.contains_key("kick"));
+        assert_eq!(record.contains_key("walk_steps"), s.walk.is_some());
+        assert!(!record.contains_key("kick") && !record.contains_key("walk"));
         let back: PlaySummary = wbc_compiler::format::metadata::from_metadata(&record).unwrap();
         assert_eq!(back, s);
     }

@@ -26,6 +26,12 @@ pub const SWING_LAND_SHARE: f64 = 0.15;
 /// feet after the last step [s].
 pub const ZMP_SHIFT_MIN_S: f64 = 0.5;
 
+/// The first lift-off [s]: after standing `start_s`, the ZMP moves onto the first support
+/// foot in the double support time, at least [`ZMP_SHIFT_MIN_S`].
+pub fn first_lift_s(walk: &WalkMotion) -> f64 {
+    walk.start_s + walk.double_support_s.max(ZMP_SHIFT_MIN_S)
+}
+
 /// Why a walk cannot be planned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GaitError {
@@ -38,6 +44,26 @@ pub enum GaitError {
     /// No footstep at all.
     #[error("the walk has no footstep")]
     NoStep,
+    /// The plan's own ZMP leaves the feet's support polygon.
+    #[error(
+        "the planned ZMP leaves the support polygon by {depth_m:.3} m at t = {t_s:.3} s: the plan itself tips the robot over; \
+         give walk.start_s, walk.step_s or walk.double_support_s more time, or shorten walk.step_length_m",
+        depth_m = -margin_m
+    )]
+    ZmpOutside {
+        /// When it is deepest outside [s].
+        t_s: f64,
+        /// Its signed margin then (< 0) [m].
+        margin_m: f64,
+    },
+    /// The feet on the floor give no support polygon.
+    #[error("at t = {t_s:.3} s: {error}")]
+    Support {
+        /// When [s].
+        t_s: f64,
+        /// Why.
+        error: crate::balance::BalanceError,
+    },
 }
 
 /// One planned step: a foot's swing from `from` to `to` (sole frame origins) [m] between
@@ -135,10 +161,9 @@ fn zmp_waypoints(
     let centre = |feet: &[Vector3<f64>; 2], i: usize| sole_centre(robot, i, feet[i]);
     let com0 = robot.initial_com.xy();
     let first = steps[0];
-    let shift = ds.max(ZMP_SHIFT_MIN_S).min(walk.start_s);
     let mut w = vec![
         (0.0, com0),
-        (first.lift_s - shift, com0),
+        (walk.start_s, com0),
         (first.lift_s, centre(&feet, 1 - first.foot)),
     ];
     for (k, s) in steps.iter().enumerate() {
@@ -187,7 +212,7 @@ pub fn plan(robot: &RobotDescription, walk: &WalkMotion, dt: f64) -> Result<Gait
         .iter()
         .enumerate()
         .map(|(k, f)| {
-            let lift_s = walk.start_s + k as f64 * walk.step_s;
+            let lift_s = first_lift_s(walk) + k as f64 * walk.step_s;
             let from = feet[f.foot];
             let to = Vector3::new(f.to.x, f.to.y, from.z);
             feet[f.foot] = to;
@@ -237,12 +262,51 @@ pub fn plan(robot: &RobotDescription, walk: &WalkMotion, dt: f64) -> Result<Gait
             feet: feet_at(&steps, feet0, walk.step_height_m, t),
         });
     }
+    if let Some((t_s, margin_m)) = worst_zmp_margin(robot, &samples)?.filter(|(_, m)| *m < 0.0) {
+        return Err(GaitError::ZmpOutside { t_s, margin_m });
+    }
     Ok(Gait {
         dt,
         samples,
         phases: phases(&steps, walk, end_s),
         steps,
     })
+}
+
+/// The support polygon of the feet the plan has on the floor, into `out` [m].
+pub fn support_polygon(
+    robot: &RobotDescription,
+    feet: &[FootRef; 2],
+    out: &mut crate::balance::ConvexPolygon,
+) -> Result<(), crate::balance::BalanceError> {
+    let mut corners = [Vector2::zeros(); 8];
+    let mut n = 0;
+    for (i, f) in feet.iter().enumerate().filter(|(_, f)| f.support) {
+        corners[n..n + 4]
+            .copy_from_slice(&robot.soles[i].corners(&Vector2::new(f.pos[0], f.pos[1])));
+        n += 4;
+    }
+    *out = crate::balance::ConvexPolygon::hull_of(&corners[..n])?;
+    Ok(())
+}
+
+/// The smallest signed margin of the plan's ZMP inside the support polygon, and when:
+/// (t [s], margin [m]).
+fn worst_zmp_margin(
+    robot: &RobotDescription,
+    samples: &[GaitSample],
+) -> Result<Option<(f64, f64)>, GaitError> {
+    let mut poly = crate::balance::ConvexPolygon::default();
+    let mut worst: Option<(f64, f64)> = None;
+    for s in samples {
+        support_polygon(robot, &s.feet, &mut poly)
+            .map_err(|error| GaitError::Support { t_s: s.t, error })?;
+        let m = poly.signed_distance(&Vector2::from(s.zmp));
+        if worst.is_none_or(|(_, w)| m < w) {
+            worst = Some((s.t, m));
+        }
+    }
+    Ok(worst)
 }
 
 /// Both feet at `t` [s]: each where its last step put it, or swinging.
@@ -277,7 +341,7 @@ pub fn feet_at(steps: &[Step], feet0: [Vector3<f64>; 2], height: f64, t: f64) ->
 
 fn phases(steps: &[Step], walk: &WalkMotion, end_s: f64) -> Vec<Phase> {
     let phase = |name: String, start: f64, end: f64| Phase { name, start, end };
-    let mut v = vec![phase("stand".into(), 0.0, walk.start_s)];
+    let mut v = vec![phase("stand".into(), 0.0, first_lift_s(walk))];
     for (k, s) in steps.iter().enumerate() {
         let side = if s.foot == 0 { "right" } else { "left" };
         let end = steps.get(k + 1).map_or(s.land_s, |n| n.lift_s);
@@ -307,5 +371,97 @@ impl Gait {
                 .collect(),
             phases: self.phases.clone(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::balance::ConvexPolygon;
+    use crate::compile::Robot;
+    use crate::walk::WalkSpec;
+
+    fn walk_1m() -> (RobotDescription, WalkSpec, Gait) {
+        let spec = WalkSpec::from_toml(include_str!("../../../tasks/walk_1m.toml"), "walk_1m")
+            .expect("the bundled walk reads");
+        let robot = Robot::hrp4().describe(&spec.initial_key).expect("HRP-4");
+        let gait = plan(&robot, &spec.walk, spec.dt_s).expect("it plans");
+        (robot, spec, gait)
+    }
+
+    /// The support polygon of the feet the plan has on the floor at sample `s`.
+    fn support(robot: &RobotDescription, s: &GaitSample) -> ConvexPolygon {
+        let mut p = ConvexPolygon::default();
+        support_polygon(robot, &s.feet, &mut p).expect("a polygon");
+        p
+    }
+
+    #[test]
+    fn walk_1m_alternates_eight_footsteps_to_a_metre() {
+        let (robot, _, gait) = walk_1m();
+        assert_eq!(gait.steps.len(), 8);
+        for (k, s) in gait.steps.iter().enumerate() {
+            assert_eq!(
+                s.foot,
+                k % 2,
+                "step {k} starts with the right foot and alternates"
+            );
+            assert!((s.to.x - s.from.x) <= 0.3 + 1e-12, "{s:?}");
+        }
+        let last = gait.samples.last().unwrap();
+        for i in 0..2 {
+            let moved = last.feet[i].pos[0] - robot.initial_feet[i].x;
+            assert!((moved - 1.0).abs() < 1e-12, "foot {i} moved {moved} m");
+        }
+    }
+
+    #[test]
+    fn the_zmp_reference_and_the_plans_zmp_stay_inside_the_support_polygon() {
+        let (robot, _, gait) = walk_1m();
+        let mut worst = f64::INFINITY;
+        for s in &gait.samples {
+            let poly = support(&robot, s);
+            let r = poly.signed_distance(&Vector2::from(s.zmp_ref));
+            assert!(r > 0.02, "the reference at t = {} s: margin {r} m", s.t);
+            worst = worst.min(poly.signed_distance(&Vector2::from(s.zmp)));
+        }
+        // The preview servo tracks its reference to within a few millimetres.
+        assert!(
+            worst > 0.02,
+            "the plan's ZMP comes within {worst} m of the edge"
+        );
+    }
+
+    #[test]
+    fn each_swing_foot_rises_to_the_step_height_and_lands_at_rest_on_its_footstep() {
+        let (_, spec, gait) = walk_1m();
+        for s in &gait.steps {
+            let peak = gait
+                .samples
+                .iter()
+                .filter(|x| x.t > s.lift_s && x.t < s.land_s)
+                .map(|x| x.feet[s.foot].pos[2] - s.from.z)
+                .fold(0.0, f64::max);
+            assert!((peak - spec.walk.step_height_m).abs() < 1e-3, "{peak}");
+            let [p, v, _] = swing(s, spec.walk.step_height_m, s.land_s);
+            assert!((p - s.to).norm() < 1e-12 && v.norm() < 1e-12, "{p} {v}");
+        }
+        // The CoM ends at rest between the feet.
+        let last = gait.samples.last().unwrap();
+        assert!(last.com.vel[0].abs() < 2e-3 && last.com.vel[1].abs() < 2e-3);
+    }
+
+    #[test]
+    fn a_listed_footstep_that_crosses_the_feet_is_refused() {
+        let (robot, mut spec, _) = walk_1m();
+        spec.walk.distance_m = None;
+        spec.walk.step_length_m = None;
+        spec.walk.footsteps = Some(vec![crate::walk::FootstepSpec {
+            foot: crate::kick::Foot::Right,
+            x_m: 0.1,
+            y_m: 0.1,
+        }]);
+        let e = plan(&robot, &spec.walk, spec.dt_s).unwrap_err();
+        assert!(e.to_string().contains("footstep 1"), "{e}");
     }
 }

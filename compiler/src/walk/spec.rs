@@ -45,8 +45,10 @@ pub struct WalkMotion {
     /// How high the swing foot rises [m], in [0.01, 0.15].
     #[serde(default = "default_height")]
     pub step_height_m: f64,
-    /// Standing before the first step (the ZMP then moves onto the first support foot)
-    /// [s], in [0.5, 10].
+    /// Standing still before the ZMP moves onto the first support foot [s], in [1, 10]. The
+    /// preview servo sees the steps 1.6 s ahead: from rest, a ZMP that starts moving 1 s in
+    /// starts the CoM with a jerk whose ZMP spikes 1.3 cm past the plan, 0.5 s in 17 cm
+    /// (1.5 s: 0.3 mm).
     #[serde(default = "default_start")]
     pub start_s: f64,
     /// Standing after the last step (the ZMP back between the feet) [s], in [0.5, 10].
@@ -61,7 +63,7 @@ fn default_height() -> f64 {
     0.04
 }
 fn default_start() -> f64 {
-    1.0
+    1.5
 }
 fn default_end() -> f64 {
     1.5
@@ -95,8 +97,8 @@ impl WalkMotion {
         check(
             "walk.start_s",
             self.start_s,
-            (0.5..=10.0).contains(&self.start_s),
-            "[0.5, 10] s",
+            (1.0..=10.0).contains(&self.start_s),
+            "[1, 10] s",
         )?;
         check(
             "walk.end_s",

@@ -419,9 +419,9 @@ impl Controller {
                 None => foot.rot * r.transpose(),
             };
             let pc = foot.pos - rc * p;
-            for i in 0..2 {
+            for (i, sole) in soles.iter().enumerate() {
                 m.hands_from_feet[i] += (rc * m.hands[i] + pc) / anchors;
-                m.feet_from_feet[i] += (rc * soles[i].0 + pc) / anchors;
+                m.feet_from_feet[i] += (rc * sole.0 + pc) / anchors;
             }
             m.com_from_feet += (rc * m.com + pc) / anchors;
         }

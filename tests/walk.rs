@@ -1,0 +1,161 @@
+//! Walking (issue 19's stepping stone to pushing while walking): `tasks/walk_1m.toml`
+//! compiled by the real `wbc compile` and played against the real MuJoCo on the floor scene.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{stderr, wbc};
+
+use wbc_compiler::format::{KickFile, WalkOutcome};
+use wbc_player::control::Method;
+use wbc_player::sim::kick::{KickConfig, play_kick};
+use wbc_player::sim::play::PlaySummary;
+
+fn scratch(name: &str) -> PathBuf {
+    common::scratch("walk", name)
+}
+
+/// `tasks/walk_1m.toml` with `edits`, compiled into a file named after `name`.
+fn compile(name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let task = scratch(&format!("{name}.toml"));
+    common::task_variant("walk_1m", edits, &task);
+    let out = scratch(&format!("{name}.mcap"));
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "compile {name}: {}", stderr(&o));
+    let _ = std::fs::remove_file(task);
+    out
+}
+
+/// Plays a walk file, with the walking feedback or open loop.
+fn play(file: &Path, stabilized: bool) -> PlaySummary {
+    let walk = KickFile::read(file).expect("a walk file reads");
+    let mut cfg = KickConfig::new(Method::Rmc);
+    if stabilized {
+        cfg.controller = cfg.controller.walking();
+    }
+    play_kick(&walk, &cfg, &mut |_, _| {})
+        .expect("the walk plays")
+        .summary
+}
+
+fn outcome(s: &PlaySummary) -> &WalkOutcome {
+    s.walk.as_ref().expect("a walk's summary has its outcome")
+}
+
+/// HRP-4 walks 1.0 m forward in eight footsteps without falling: every foot lands within
+/// 1 cm of its plan, and the measured ZMP stays inside the support polygon through every step.
+/// Open loop (no stabilizer), the same plan falls.
+#[test]
+fn walk_1m_lands_every_footstep_within_a_centimetre() {
+    let file = compile("walk_1m", &[]);
+    let s = play(&file, true);
+    assert!(!s.fell, "{:?}", s.fall_reason);
+    let w = outcome(&s);
+    assert_eq!(w.walk_steps, 8, "{w:?}");
+    assert_eq!(
+        w.walk_landing_error_m.len(),
+        8,
+        "every footstep lands: {w:?}"
+    );
+    assert!(w.walk_landing_error_max_m.unwrap() < 0.01, "{w:?}");
+    assert_eq!(w.walk_step_zmp_margin_min_m.len(), 8);
+    for (k, m) in w.walk_step_zmp_margin_min_m.iter().enumerate() {
+        assert!(
+            m.is_some_and(|m| m > 0.005),
+            "step {}: ZMP margin {m:?} m",
+            k + 1
+        );
+    }
+    assert!((w.walk_distance_m - 1.0).abs() < 0.01, "{w:?}");
+    assert!(
+        s.zmp_margin_min_m.unwrap() > 0.005,
+        "{:?}",
+        s.zmp_margin_min_m
+    );
+    assert!(s.kick.is_none(), "a walk has no kick outcome");
+
+    let open = play(&file, false);
+    assert!(open.fell, "open loop, walk_1m falls: {:?}", outcome(&open));
+    let _ = std::fs::remove_file(file);
+}
+
+/// Longer, faster steps (0.2 m in 0.7 s, the left foot first) walk too.
+#[test]
+fn a_faster_walk_with_the_left_foot_first_stands() {
+    let file = compile(
+        "walk_fast",
+        &[
+            (
+                "step_length_m = 0.15",
+                "step_length_m = 0.2\nfirst_foot = \"left\"",
+            ),
+            ("step_s = 0.8", "step_s = 0.7"),
+        ],
+    );
+    let s = play(&file, true);
+    assert!(!s.fell, "{:?}", s.fall_reason);
+    let w = outcome(&s);
+    assert_eq!(w.walk_landing_error_m.len(), w.walk_steps);
+    assert!(w.walk_landing_error_max_m.unwrap() < 0.02, "{w:?}");
+    assert!(
+        w.walk_step_zmp_margin_min_m
+            .iter()
+            .all(|m| m.is_some_and(|m| m > 0.0)),
+        "{w:?}"
+    );
+    let _ = std::fs::remove_file(file);
+}
+
+/// The same task compiles to the same bytes; `wbc play` prints the footsteps; a walk's options
+/// are checked.
+#[test]
+fn walk_files_are_deterministic_and_bad_walks_are_refused() {
+    let a = compile("walk_a", &[]);
+    let b = compile("walk_b", &[]);
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+
+    let bad = scratch("bad.toml");
+    for (from, to, field) in [
+        (
+            "step_length_m = 0.15",
+            "step_length_m = 0.5",
+            "walk.step_length_m = 0.5",
+        ),
+        (
+            "double_support_s = 0.2",
+            "double_support_s = 0.7",
+            "walk.double_support_s = 0.7",
+        ),
+        (
+            "step_length_m = 0.15",
+            "step_length_m = 0.15\nfootsteps = [{ foot = \"right\", x_m = 0.1, y_m = 0.0 }]",
+            "either distance_m and step_length_m, or footsteps",
+        ),
+    ] {
+        common::task_variant("walk_1m", &[(from, to)], &bad);
+        let out = scratch("bad.mcap");
+        let o = wbc(&[
+            "compile",
+            bad.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{to}: {}", stderr(&o));
+        assert!(stderr(&o).contains(field), "{to}: {}", stderr(&o));
+        assert!(!out.exists(), "no file for a refused task");
+    }
+    // A push plan has no stabilizer to turn off.
+    let push = scratch("push.mcap");
+    common::compile_bundled("push_box_10kg", &push, &[]);
+    let o = wbc(&["play", push.to_str().unwrap(), "--no-stabilizer"]);
+    assert!(!o.status.success() && stderr(&o).contains("--no-stabilizer is for walks"));
+    for f in [a, b, bad, push] {
+        let _ = std::fs::remove_file(f);
+    }
+}
