@@ -108,7 +108,11 @@ fn channel_schemas_are_generated_from_their_messages() {
     for ch in KickChannel::ALL {
         let k = match ch {
             KickChannel::Com => keys(&s.com),
-            KickChannel::Zmp => BTreeSet::from(["planned".to_string()]),
+            // A walk's ZMP also carries its reference (a kick's omits it).
+            KickChannel::Zmp => keys(&wbc_compiler::kick::KickZmp {
+                planned: s.zmp,
+                reference: Some(s.zmp),
+            }),
             KickChannel::FootRight | KickChannel::FootLeft => keys(&s.feet[0]),
             KickChannel::Phase => keys(&traj.phases[0]),
         };

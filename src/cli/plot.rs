@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use plotters::prelude::*;
-use wbc_compiler::format::{self, KickFile, PlanFile, PlanKind, PlayLog, WbcFile};
+use wbc_compiler::format::{self, KickFile, PlanFile, PlayLog, WbcFile};
 
 use super::{Outcome, args};
 
@@ -321,7 +321,7 @@ pub fn run(args: PlotArgs) -> Result<Outcome> {
     let panels = match &file {
         WbcFile::Plan(p) => push_panels(&name, plan_curves(p)),
         WbcFile::Kick(k) => kick_panels(&name, k),
-        WbcFile::Log(l) if l.metadata.plan.task_kind == PlanKind::Kick => kicked_panels(&name, l),
+        WbcFile::Log(l) if l.metadata.plan.task_kind.is_steps() => kicked_panels(&name, l),
         WbcFile::Log(l) => push_panels(&name, played_curves(l)),
     };
     if panels.iter().flat_map(|p| &p.2).all(|c| c.2.is_empty()) {

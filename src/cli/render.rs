@@ -4,9 +4,8 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
+use wbc_compiler::format::PlayLog;
 use wbc_compiler::format::log::PlayedMass;
-use wbc_compiler::format::{PlanKind, PlayLog};
-use wbc_compiler::kick::KickSpec;
 use wbc_player::sim::record::{RecordOptions, Recorder};
 use wbc_player::sim::render::{PictureOptions, default_times, prepare_model};
 use wbc_player::sim::scene::{self, ObjectMass, Scene};
@@ -91,10 +90,13 @@ pub fn run(args: RenderArgs) -> Result<Outcome> {
     }
     let meta = &log.metadata;
     let context = || format!("{}: the log's plan", args.log.display());
-    let (mut setup, initial_key) = if meta.plan.task_kind == PlanKind::Kick {
-        let spec = KickSpec::from_toml(&meta.plan.task_source, &meta.plan.task_name)
+    let (mut setup, initial_key) = if meta.plan.task_kind.is_steps() {
+        let key = meta
+            .plan
+            .task_kind
+            .steps_initial_key(&meta.plan.task_source, &meta.plan.task_name)
             .with_context(context)?;
-        (scene::prepare_floor()?, spec.initial_key)
+        (scene::prepare_floor()?, key)
     } else {
         let spec = meta.plan.spec().with_context(context)?;
         let scene = Scene::from_name(&meta.play.scene)?;
