@@ -48,6 +48,9 @@ pub enum PlanError {
     /// A walk's footsteps or gait.
     #[error(transparent)]
     Walk(#[from] crate::walk::GaitError),
+    /// A push with a walk.
+    #[error(transparent)]
+    WalkPush(#[from] crate::walk::push::WalkPushError),
     /// The stance gives no support polygon.
     #[error("stance: {0}")]
     Stance(#[from] BalanceError),
@@ -221,19 +224,19 @@ fn cruise_distance(spec: &TaskSpec) -> f64 {
 
 /// The phase boundaries [s].
 #[derive(Debug, Clone, Copy)]
-struct Timeline {
-    contact: f64,
-    breakaway: f64,
-    move_end: f64,
-    arc_end: f64,
-    release_end: f64,
-    end: f64,
+pub(crate) struct Timeline {
+    pub(crate) contact: f64,
+    pub(crate) breakaway: f64,
+    pub(crate) move_end: f64,
+    pub(crate) arc_end: f64,
+    pub(crate) release_end: f64,
+    pub(crate) end: f64,
     /// The distance the move covers, [`cruise_distance`] [m].
-    cruise_m: f64,
+    pub(crate) cruise_m: f64,
 }
 
 impl Timeline {
-    fn new(spec: &TaskSpec) -> Self {
+    pub(crate) fn new(spec: &TaskSpec) -> Self {
         let p = &spec.phases;
         let contact = p.approach_s;
         let breakaway = contact + spec.object.t_max_s;
@@ -251,7 +254,7 @@ impl Timeline {
         }
     }
 
-    fn phases(&self, arc: bool) -> Vec<Phase> {
+    pub(crate) fn phases(&self, arc: bool) -> Vec<Phase> {
         let mut v = vec![
             ("approach", 0.0, self.contact),
             ("preload", self.contact, self.breakaway),
@@ -275,7 +278,7 @@ impl Timeline {
 }
 
 /// The force reference on the object along x at time `t` [N].
-fn force_reference(spec: &TaskSpec, tl: &Timeline, t: f64) -> f64 {
+pub(crate) fn force_reference(spec: &TaskSpec, tl: &Timeline, t: f64) -> f64 {
     let o = &spec.object;
     let sign = spec.kind.sign();
     let sliding = o.sliding_force();
@@ -323,7 +326,7 @@ pub fn stance_feet(spec: &TaskSpec, robot: &RobotDescription) -> [Vector2<f64>; 
 }
 
 /// The support polygon and the ZMP reference of the stance [m].
-fn stance(
+pub(crate) fn stance(
     spec: &TaskSpec,
     robot: &RobotDescription,
 ) -> Result<(ConvexPolygon, Vector2<f64>), PlanError> {
@@ -399,7 +402,7 @@ fn com_x(p: &ComProblem, opts: &PlanOptions) -> Result<Vec<Vector3<f64>>, PlanEr
 }
 
 /// The hands' plan: where they touch the object, and how they are turned.
-struct HandPlan {
+pub(crate) struct HandPlan {
     active: [bool; 2],
     contact_points: [Vector3<f64>; 2],
     initial: [crate::robot::HandPose; 2],
@@ -410,15 +413,15 @@ struct HandPlan {
 /// The object's planned state along x: displacement [m], speed [m/s], whether it slides,
 /// whether the hands hold it at the planned distance.
 #[derive(Debug, Clone, Copy, Default)]
-struct ObjectState {
-    s: f64,
-    v: f64,
-    moving: bool,
+pub(crate) struct ObjectState {
+    pub(crate) s: f64,
+    pub(crate) v: f64,
+    pub(crate) moving: bool,
     held: bool,
 }
 
 impl HandPlan {
-    fn new(spec: &TaskSpec, robot: &RobotDescription, zmp_ref: Vector2<f64>) -> Self {
+    pub(crate) fn new(spec: &TaskSpec, robot: &RobotDescription, zmp_ref: Vector2<f64>) -> Self {
         let active = match spec.hands.active {
             ActiveHands::Both => [true, true],
             ActiveHands::Right => [true, false],
@@ -451,7 +454,7 @@ impl HandPlan {
     /// The hands at time `t` [s]: blended (`blend` = s, ds/dt, d²s/dt² of the approach) to
     /// the contact points, then moving with the object (acceleration `a` [m/s²]) or on the
     /// door's arc. Also the hinge angle [rad].
-    fn at(
+    pub(crate) fn at(
         &self,
         spec: &TaskSpec,
         tl: &Timeline,
@@ -526,7 +529,13 @@ impl ObjectState {
     /// The object's acceleration at `t` [s] under the planned hand force `f_planned` [N]
     /// (Eqs. 63–65), Coulomb friction with static = dynamic μ: at rest until the planned force
     /// reaches F_max, then a = (F − μ M g sgn v) / M until it stops again.
-    fn acceleration(&mut self, spec: &TaskSpec, tl: &Timeline, t: f64, f_planned: f64) -> f64 {
+    pub(crate) fn acceleration(
+        &mut self,
+        spec: &TaskSpec,
+        tl: &Timeline,
+        t: f64,
+        f_planned: f64,
+    ) -> f64 {
         let o = &spec.object;
         let sign = spec.kind.sign();
         let in_contact = t >= tl.contact;
@@ -551,7 +560,7 @@ impl ObjectState {
     }
 
     /// One period of `dt` [s] at acceleration `a` [m/s²].
-    fn advance(&mut self, spec: &TaskSpec, a: f64, dt: f64) {
+    pub(crate) fn advance(&mut self, spec: &TaskSpec, a: f64, dt: f64) {
         let sign = spec.kind.sign();
         if self.moving && sign * (self.v + a * dt) <= 0.0 && sign * a < 0.0 {
             // Friction stops it within this period: it comes to rest where v reaches 0.
@@ -593,7 +602,7 @@ pub const WITHDRAW_S: f64 = 0.3;
 /// torso (their x follows the CoM's return from the release's end, plus [`WITHDRAW_M`] in
 /// [`WITHDRAW_S`]), so that the arms stay in reach while the CoM returns over the feet; left
 /// on the face, they stretch out of reach by up to 0.07 m (measured on random push tasks).
-fn withdraw_hands(samples: &mut [Sample], release_end: f64, hold_s: f64) {
+pub(crate) fn withdraw_hands(samples: &mut [Sample], release_end: f64, hold_s: f64) {
     let Some(k0) = samples.iter().position(|s| s.t > release_end + 1e-9) else {
         return;
     };
@@ -801,7 +810,7 @@ impl PreviewSetup<'_> {
 
 /// Eq. (64): the hand force a CoM output y − ZMP_ref [m] balances, for a robot of `mass` [kg]
 /// with the hands `z_hand` [m] high [N].
-fn balanced_force(mass: f64, z_hand: f64) -> impl Fn(f64) -> f64 {
+pub(crate) fn balanced_force(mass: f64, z_hand: f64) -> impl Fn(f64) -> f64 {
     move |dy| mass * G / z_hand * dy
 }
 
@@ -820,6 +829,9 @@ pub fn plan_timed(
     robot: &RobotDescription,
     opts: &PlanOptions,
 ) -> Result<(Trajectory, crate::qp::QpTimes), PlanError> {
+    if spec.walk.is_some() {
+        return crate::walk::push::plan(spec, robot, opts).map(|t| (t, Default::default()));
+    }
     let dt = spec.dt_s;
     let m = robot.mass_kg;
     let (z_c, z_h) = (spec.com.height_m, spec.hands.height_m);

@@ -15,7 +15,7 @@ use mcap::records::Record;
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
 use crate::format::{FileChannel, PLAN_METADATA, PlanChannel, PlanMetadata};
-use crate::trajectory::{ComRef, ForceRef, HandRef, ObjectRef, Phase, Sample, ZmpRef};
+use crate::trajectory::{ComRef, FootRef, ForceRef, HandRef, ObjectRef, Phase, Sample, ZmpRef};
 
 /// Why the stream stopped.
 #[derive(Debug, thiserror::Error)]
@@ -74,6 +74,7 @@ struct Slots {
     force: Option<ForceRef>,
     hands: [Option<HandRef>; 2],
     object: Option<ObjectRef>,
+    feet: [Option<FootRef>; 2],
 }
 
 impl Slots {
@@ -85,6 +86,8 @@ impl Slots {
             PlanChannel::HandRight => self.hands[0].is_some(),
             PlanChannel::HandLeft => self.hands[1].is_some(),
             PlanChannel::Object => self.object.is_some(),
+            PlanChannel::FootRight => self.feet[0].is_some(),
+            PlanChannel::FootLeft => self.feet[1].is_some(),
             PlanChannel::Phase
             | PlanChannel::Transforms
             | PlanChannel::Scene
@@ -101,6 +104,8 @@ impl Slots {
             PlanChannel::HandRight => put(&mut self.hands[0], serde_json::from_slice(json)?),
             PlanChannel::HandLeft => put(&mut self.hands[1], serde_json::from_slice(json)?),
             PlanChannel::Object => put(&mut self.object, serde_json::from_slice(json)?),
+            PlanChannel::FootRight => put(&mut self.feet[0], serde_json::from_slice(json)?),
+            PlanChannel::FootLeft => put(&mut self.feet[1], serde_json::from_slice(json)?),
             PlanChannel::Phase
             | PlanChannel::Transforms
             | PlanChannel::Scene
@@ -117,14 +122,21 @@ impl Slots {
             force: self.force?,
             hands: [self.hands[0]?, self.hands[1]?],
             object: self.object?,
-            feet: None,
+            feet: match self.feet {
+                [Some(r), Some(l)] => Some([r, l]),
+                _ => None,
+            },
         })
     }
 }
 
-/// The channels every sample has (all but `/phase`), in file order.
-fn sample_channels() -> impl Iterator<Item = PlanChannel> {
-    PlanChannel::ALL.iter().copied().filter(|c| c.is_sample())
+/// The channels every sample has (all but `/phase` and the 3D view's; the feet's in a plan
+/// that `walks`), in file order.
+fn sample_channels(walks: bool) -> impl Iterator<Item = PlanChannel> {
+    PlanChannel::ALL
+        .iter()
+        .copied()
+        .filter(move |c| c.is_sample() && (walks || !c.is_foot()))
 }
 
 /// The file, record by record.
@@ -314,7 +326,7 @@ impl ReferenceStream {
                 self.expected_samples()
             )
         } else {
-            let missing: Vec<&str> = sample_channels()
+            let missing: Vec<&str> = sample_channels(self.plan.walks())
                 .filter(|c| !slots.filled(*c))
                 .map(PlanChannel::topic)
                 .collect();
@@ -333,7 +345,7 @@ impl ReferenceStream {
         let want = ns(t);
         let mut slots = Slots::default();
         let mut filled = 0;
-        let needed = sample_channels().count();
+        let needed = sample_channels(self.plan.walks()).count();
         while filled < needed {
             let Some(record) = self.records.next()? else {
                 return Err(self

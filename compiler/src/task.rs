@@ -83,6 +83,10 @@ pub struct TaskSpec {
     /// Preview controller weights and horizon.
     #[serde(default)]
     pub preview: PreviewSpec,
+    /// Optional: the robot walks while the object moves (beyond the thesis; issue 19). The
+    /// walk's distance defaults to `phases.distance_m`.
+    #[serde(default)]
+    pub walk: Option<crate::walk::WalkMotion>,
 }
 
 fn default_dt() -> f64 {
@@ -237,7 +241,7 @@ impl Default for StanceSpec {
 #[serde(deny_unknown_fields)]
 pub struct LimiterSpec {
     /// Horizon t [s], in (0, 10]; default the move's time over 8
-    /// ([`LIMITER_HORIZON_MOVE_SHARE`]). The thesis's t = 1 s is for a light box's runaway
+    /// ([`LIMITER_HORIZON_MOVE_SHARE`]), with a `[walk]` 0.2 s ([`WALK_LIMITER_HORIZON_S`]). The thesis's t = 1 s is for a light box's runaway
     /// hands (§6.3.2): against a matched box it caps a hand at its distance to go over t, so its
     /// last approach is exponential with time constant t, and a 1.6 s move covers 76 % of its
     /// distance in MuJoCo (push_box_10kg; 97 % with t = 0.2 s, `docs/results/fidelity.md`).
@@ -249,6 +253,12 @@ pub struct LimiterSpec {
 /// the distance with the plan (the cap binds about one horizon before the move ends, with a
 /// seventh of the distance to go).
 pub const LIMITER_HORIZON_MOVE_SHARE: f64 = 0.125;
+
+/// The limiter's default horizon for a push that walks [s]: push_box_10kg's (its 1.6 s move
+/// over 8). A walk's move is long, and the hands approach their goal at the walking speed
+/// until the cap binds a horizon before it: with the share of push_walk_10kg's move (1 s)
+/// the box stopped 5 % short of its distance in MuJoCo.
+pub const WALK_LIMITER_HORIZON_S: f64 = 0.2;
 
 /// Preview control (Kajita's preview servo with integral action).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -385,9 +395,11 @@ impl TaskSpec {
     /// The limiter's horizon t of Eq. (70) [s]: the task's, or the move's time times
     /// [`LIMITER_HORIZON_MOVE_SHARE`].
     pub fn limiter_horizon_s(&self) -> f64 {
-        self.limiter
-            .horizon_s
-            .unwrap_or(LIMITER_HORIZON_MOVE_SHARE * self.phases.move_s)
+        self.limiter.horizon_s.unwrap_or(if self.walk.is_some() {
+            WALK_LIMITER_HORIZON_S
+        } else {
+            LIMITER_HORIZON_MOVE_SHARE * self.phases.move_s
+        })
     }
 
     /// Reads and validates a task file.
@@ -493,12 +505,29 @@ impl TaskSpec {
             (0.1..=30.0).contains(&p.move_s),
             "[0.1, 30] s",
         )?;
-        check(
-            "phases.distance_m",
-            p.distance_m,
-            p.distance_m > 0.0 && p.distance_m <= 1.0,
-            "(0, 1] m",
-        )?;
+        if let Some(w) = &self.walk {
+            check(
+                "phases.distance_m",
+                p.distance_m,
+                p.distance_m > 0.0 && p.distance_m <= 5.0,
+                "(0, 5] m with [walk]",
+            )?;
+            if self.arc.is_some() {
+                return Err(TaskError::Range {
+                    field: "walk",
+                    value: "with [arc]".into(),
+                    allowed: "a straight push or pull (no [arc])",
+                });
+            }
+            w.with_distance(p.distance_m).validate()?;
+        } else {
+            check(
+                "phases.distance_m",
+                p.distance_m,
+                p.distance_m > 0.0 && p.distance_m <= 1.0,
+                "(0, 1] m (up to 5 m with [walk])",
+            )?;
+        }
         check(
             "phases.release_s",
             p.release_s,

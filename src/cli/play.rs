@@ -164,13 +164,14 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         Err(StreamError::Kick { kind, .. }) => return run_kick(&args, kind),
         Err(e) => return Err(e.into()),
     };
-    if args.no_stabilizer {
+    let walks = stream.plan().walks();
+    if args.no_stabilizer && !walks {
         bail!(
-            "--no-stabilizer is for walks; {} is a push or pull plan, whose feet stay planted",
+            "--no-stabilizer is for walks; {} is a push or pull plan whose feet stay planted",
             args.file.display()
         );
     }
-    let cfg = PlayConfig {
+    let mut cfg = PlayConfig {
         scene: args.scene.map(Into::into),
         object_mass: args.object_mass,
         friction: args.friction,
@@ -199,6 +200,9 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             None
         },
     };
+    if walks && !args.no_stabilizer {
+        cfg.controller = cfg.controller.walking();
+    }
     let live = start_live(&args)?;
     let cfg = PlayConfig {
         live: live.as_ref().map(Live::shared),

@@ -23,7 +23,7 @@ use crate::compile::MotionPlan;
 use crate::robot::RobotDescription;
 use crate::task::{PreviewSpec, TaskKind, TaskSpec};
 use crate::trajectory::{
-    ComRef, ForceRef, Gains, HandRef, ObjectRef, Phase, Sample, Trajectory, ZmpRef,
+    ComRef, FootRef, ForceRef, Gains, HandRef, ObjectRef, Phase, Sample, Trajectory, ZmpRef,
 };
 
 file_channels! {
@@ -41,6 +41,10 @@ file_channels! {
         HandLeft => HAND_LEFT: Json HandRef, "/hand/left", "wbc.HandRef";
         /// The object's planned state.
         Object => OBJECT: Json ObjectRef, "/object", "wbc.ObjectRef";
+        /// The right foot (a plan that walks; none in a plan whose feet stay planted).
+        FootRight => FOOT_RIGHT: Json FootRef, "/foot/right", "wbc.FootRef";
+        /// The left foot (a plan that walks).
+        FootLeft => FOOT_LEFT: Json FootRef, "/foot/left", "wbc.FootRef";
         /// The phases, one message at each phase's start.
         Phase => PHASE: Json Phase, "/phase", "wbc.Phase";
         /// The 3D view's frames: the robot as the controller commands it (every
@@ -61,6 +65,11 @@ impl PlanChannel {
     /// view's).
     pub fn is_sample(self) -> bool {
         self != Self::Phase && !self.is_view3d()
+    }
+
+    /// Whether this is a foot's channel: only a plan that walks has them.
+    pub fn is_foot(self) -> bool {
+        matches!(self, Self::FootRight | Self::FootLeft)
     }
 
     /// Whether this is one of the 3D view's channels.
@@ -269,6 +278,11 @@ impl PlanMetadata {
         Ok(m)
     }
 
+    /// Whether the plan walks (a push or pull with a `[walk]`): its samples then have feet.
+    pub fn walks(&self) -> bool {
+        self.task_spec.as_ref().is_some_and(|s| s.walk.is_some())
+    }
+
     /// The task spec of a push or pull plan.
     pub fn spec(&self) -> Result<&TaskSpec, MetadataError> {
         self.task_spec.as_ref().ok_or_else(|| MetadataError::Field {
@@ -298,7 +312,8 @@ pub fn hand_goal_x(spec: &TaskSpec, traj: &Trajectory) -> Option<f64> {
 }
 
 impl Writer<PlanChannel> {
-    /// A plan file with this metadata record, its 3D channels declared if `view`.
+    /// A plan file with this metadata record, its 3D channels declared if `view`, its feet's
+    /// if the plan walks (`metadata`'s task has a `[walk]`).
     pub fn plan(
         metadata: &PlanMetadata,
         compression: Compression,
@@ -307,7 +322,8 @@ impl Writer<PlanChannel> {
         let record = metadata
             .to_record()
             .map_err(|e| FormatError::Write(e.to_string()))?;
-        let declared = |c: PlanChannel| view || !c.is_view3d();
+        let walks = metadata.walks();
+        let declared = |c: PlanChannel| (view || !c.is_view3d()) && (walks || !c.is_foot());
         Self::with_channels(PLAN_METADATA, record, Output::file(compression), declared)
     }
 
@@ -318,7 +334,12 @@ impl Writer<PlanChannel> {
         self.write(FORCE, s.t, &s.force)?;
         self.write(HAND_RIGHT, s.t, &s.hands[0])?;
         self.write(HAND_LEFT, s.t, &s.hands[1])?;
-        self.write(OBJECT, s.t, &s.object)
+        self.write(OBJECT, s.t, &s.object)?;
+        if let Some(feet) = &s.feet {
+            self.write(FOOT_RIGHT, s.t, &feet[0])?;
+            self.write(FOOT_LEFT, s.t, &feet[1])?;
+        }
+        Ok(())
     }
 }
 
@@ -429,6 +450,8 @@ pub struct PlanFile {
     pub hands: [Vec<(f64, HandRef)>; 2],
     /// `/object`.
     pub object: Vec<(f64, ObjectRef)>,
+    /// `/foot/right`, `/foot/left` (a plan that walks; empty otherwise).
+    pub feet: [Vec<(f64, FootRef)>; 2],
     /// `/phase`.
     pub phases: Vec<(f64, Phase)>,
 }
@@ -455,7 +478,10 @@ impl PlanFile {
                 force: self.force[k].1,
                 hands: [self.hands[0][k].1, self.hands[1][k].1],
                 object: self.object[k].1,
-                feet: None,
+                feet: match (self.feet[0].get(k), self.feet[1].get(k)) {
+                    (Some(r), Some(l)) => Some([r.1, l.1]),
+                    _ => None,
+                },
             })
             .collect()
     }
@@ -488,6 +514,7 @@ impl PlanFile {
             force: raw.decode(FORCE)?,
             hands: [raw.decode(HAND_RIGHT)?, raw.decode(HAND_LEFT)?],
             object: raw.decode(OBJECT)?,
+            feet: [raw.decode(FOOT_RIGHT)?, raw.decode(FOOT_LEFT)?],
             phases: raw.decode(PHASE)?,
             metadata,
         })

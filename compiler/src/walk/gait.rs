@@ -29,7 +29,7 @@ pub const ZMP_SHIFT_MIN_S: f64 = 0.5;
 /// The first lift-off [s]: after standing `start_s`, the ZMP moves onto the first support
 /// foot in the double support time, at least [`ZMP_SHIFT_MIN_S`].
 pub fn first_lift_s(walk: &WalkMotion) -> f64 {
-    walk.start_s + walk.double_support_s.max(ZMP_SHIFT_MIN_S)
+    walk.start_s + shift_s(walk)
 }
 
 /// Why a walk cannot be planned.
@@ -150,20 +150,19 @@ fn sole_centre(robot: &RobotDescription, i: usize, origin: Vector3<f64>) -> Vect
 /// between them. It starts under the initial CoM, moves onto the first support foot before
 /// the first lift-off, stays on each support foot through single support, moves onto the
 /// next support foot through double support, and ends between the feet.
-fn zmp_waypoints(
+pub(crate) fn zmp_waypoints(
     robot: &RobotDescription,
     walk: &WalkMotion,
     (steps, feet0): (&[Step], [Vector3<f64>; 2]),
+    (stand_s, standing): (f64, Vector2<f64>),
     end_s: f64,
 ) -> Vec<(f64, Vector2<f64>)> {
-    let ds = walk.double_support_s;
     let mut feet = feet0;
     let centre = |feet: &[Vector3<f64>; 2], i: usize| sole_centre(robot, i, feet[i]);
-    let com0 = robot.initial_com.xy();
     let first = steps[0];
     let mut w = vec![
-        (0.0, com0),
-        (walk.start_s, com0),
+        (0.0, standing),
+        (stand_s, standing),
         (first.lift_s, centre(&feet, 1 - first.foot)),
     ];
     for (k, s) in steps.iter().enumerate() {
@@ -174,7 +173,7 @@ fn zmp_waypoints(
             // Double support: onto the next step's support foot.
             Some(next) => w.push((next.lift_s, centre(&feet, 1 - next.foot))),
             None => {
-                let settle = ds.max(ZMP_SHIFT_MIN_S).min(end_s - s.land_s);
+                let settle = shift_s(walk).min(end_s - s.land_s);
                 let mid = (centre(&feet, 0) + centre(&feet, 1)) / 2.0;
                 w.push((s.land_s + settle, mid));
                 w.push((end_s, mid));
@@ -185,7 +184,7 @@ fn zmp_waypoints(
 }
 
 /// The ZMP reference at `t` [s] from `waypoints` (minimum jerk between them).
-fn zmp_at(waypoints: &[(f64, Vector2<f64>)], t: f64) -> Vector2<f64> {
+pub(crate) fn zmp_at(waypoints: &[(f64, Vector2<f64>)], t: f64) -> Vector2<f64> {
     let i = waypoints.partition_point(|(s, _)| *s <= t);
     match (i.checked_sub(1).map(|j| waypoints[j]), waypoints.get(i)) {
         (Some((t0, a)), Some(&(t1, b))) if t1 > t0 => a + (b - a) * min_jerk(t - t0, t1 - t0).0,
@@ -198,36 +197,12 @@ fn zmp_at(waypoints: &[(f64, Vector2<f64>)], t: f64) -> Vector2<f64> {
 /// Plans a walk from the robot's initial posture: its footsteps, the ZMP reference through
 /// them, the CoM at its initial height by preview control, the swing feet.
 pub fn plan(robot: &RobotDescription, walk: &WalkMotion, dt: f64) -> Result<Gait, GaitError> {
-    let feet0: [Vector3<f64>; 2] = [0, 1].map(|i| {
-        let f = robot.initial_feet[i];
-        Vector3::new(f.x, f.y, robot.initial_sole_height[i])
-    });
-    let list: Vec<Footstep> = footsteps(walk, robot.initial_feet)?;
-    if list.is_empty() {
-        return Err(GaitError::NoStep);
-    }
-    let single = walk.step_s - walk.double_support_s;
-    let mut feet = feet0;
-    let steps: Vec<Step> = list
-        .iter()
-        .enumerate()
-        .map(|(k, f)| {
-            let lift_s = first_lift_s(walk) + k as f64 * walk.step_s;
-            let from = feet[f.foot];
-            let to = Vector3::new(f.to.x, f.to.y, from.z);
-            feet[f.foot] = to;
-            Step {
-                foot: f.foot,
-                from,
-                to,
-                lift_s,
-                land_s: lift_s + single,
-            }
-        })
-        .collect();
+    let feet0 = initial_feet(robot);
+    let steps = timed_steps(robot, walk, first_lift_s(walk))?;
     let last_land = steps.last().map_or(walk.start_s, |s| s.land_s);
     let end_s = last_land + walk.end_s;
-    let waypoints = zmp_waypoints(robot, walk, (&steps, feet0), end_s);
+    let standing = (walk.start_s, robot.initial_com.xy());
+    let waypoints = zmp_waypoints(robot, walk, (&steps, feet0), standing, end_s);
 
     let n_samples = (end_s / dt).round() as usize + 1;
     let com0 = robot.initial_com;
@@ -292,7 +267,7 @@ pub fn support_polygon(
 
 /// The smallest signed margin of the plan's ZMP inside the support polygon, and when:
 /// (t [s], margin [m]).
-fn worst_zmp_margin(
+pub(crate) fn worst_zmp_margin(
     robot: &RobotDescription,
     samples: &[GaitSample],
 ) -> Result<Option<(f64, f64)>, GaitError> {
@@ -307,6 +282,52 @@ fn worst_zmp_margin(
         }
     }
     Ok(worst)
+}
+
+/// The sole frames (right, left) in the initial posture [m].
+pub fn initial_feet(robot: &RobotDescription) -> [Vector3<f64>; 2] {
+    [0, 1].map(|i| {
+        let f = robot.initial_feet[i];
+        Vector3::new(f.x, f.y, robot.initial_sole_height[i])
+    })
+}
+
+/// The footsteps of `walk` from the initial posture, the first lifting off at `first_lift`
+/// [s], one every `step_s`.
+pub fn timed_steps(
+    robot: &RobotDescription,
+    walk: &WalkMotion,
+    first_lift: f64,
+) -> Result<Vec<Step>, GaitError> {
+    let list: Vec<Footstep> = footsteps(walk, robot.initial_feet)?;
+    if list.is_empty() {
+        return Err(GaitError::NoStep);
+    }
+    let single = walk.step_s - walk.double_support_s;
+    let mut feet = initial_feet(robot);
+    Ok(list
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let lift_s = first_lift + k as f64 * walk.step_s;
+            let from = feet[f.foot];
+            let to = Vector3::new(f.to.x, f.to.y, from.z);
+            feet[f.foot] = to;
+            Step {
+                foot: f.foot,
+                from,
+                to,
+                lift_s,
+                land_s: lift_s + single,
+            }
+        })
+        .collect())
+}
+
+/// How long the ZMP takes onto the first support foot, and back between the feet after the
+/// last step: the double support time, at least [`ZMP_SHIFT_MIN_S`] [s].
+pub fn shift_s(walk: &WalkMotion) -> f64 {
+    walk.double_support_s.max(ZMP_SHIFT_MIN_S)
 }
 
 /// Both feet at `t` [s]: each where its last step put it, or swinging.

@@ -7,6 +7,7 @@
 
 pub mod footsteps;
 pub mod gait;
+pub mod push;
 pub mod spec;
 
 pub use gait::{Gait, GaitError, GaitSample, Step};

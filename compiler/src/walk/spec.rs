@@ -73,6 +73,16 @@ fn default_end() -> f64 {
 pub const MAX_FOOTSTEPS: usize = 100;
 
 impl WalkMotion {
+    /// This walk, covering `distance` [m] when it gives neither a distance nor footsteps (a
+    /// push's walk follows the object).
+    pub fn with_distance(&self, distance: f64) -> Self {
+        let mut w = self.clone();
+        if w.footsteps.is_none() && w.distance_m.is_none() {
+            w.distance_m = Some(distance);
+        }
+        w
+    }
+
     /// Checks every field against its range (`walk.…` in messages).
     pub fn validate(&self) -> Result<(), TaskError> {
         check(
