@@ -159,3 +159,54 @@ fn walk_files_are_deterministic_and_bad_walks_are_refused() {
         let _ = std::fs::remove_file(f);
     }
 }
+
+/// Pushing while walking (issue 19): the push_walk_10kg plan (10 kg, μ 0.3) passes
+/// `wbc check` (balanced with the hands on the box, every limb follows, the force range
+/// inside each step's support polygon) and in MuJoCo moves the box more than 1.0 m in under
+/// 15 s without a fall, the measured ZMP inside the support polygon throughout.
+#[test]
+fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
+    use wbc_compiler::stream::ReferenceStream;
+    use wbc_player::sim::play::{PlayConfig, play};
+
+    let plan = scratch("push_walk_10kg.mcap");
+    common::compile_bundled("push_walk_10kg", &plan, &[]);
+    let o = wbc(&["check", plan.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "check: {}", stderr(&o));
+    let check: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(check["balanced"], true, "{check}");
+    assert_eq!(check["feasible"], true, "{check}");
+    assert!(
+        check["feet_only_margin_min_m"].as_f64().unwrap() > 0.0,
+        "{check}"
+    );
+
+    let mut stream = ReferenceStream::open(&plan).unwrap();
+    assert!(stream.plan().walks());
+    let mut cfg = PlayConfig::default();
+    cfg.controller = cfg.controller.walking();
+    let s = play(&mut stream, &cfg, &mut |_, _| {}).unwrap().summary;
+    assert!(!s.fell, "{:?}", s.fall_reason);
+    assert!(s.aborted_at_s.is_none(), "{:?}", s.abort_reason);
+    assert!(s.duration_s <= 15.0, "{} s", s.duration_s);
+    assert!(
+        s.object_displacement_m >= 1.0,
+        "{} m",
+        s.object_displacement_m
+    );
+    assert!(
+        s.zmp_margin_min_m.unwrap() > 0.0,
+        "{:?}",
+        s.zmp_margin_min_m
+    );
+    // Open loop the same plan does not push the box its metre upright.
+    let mut stream = ReferenceStream::open(&plan).unwrap();
+    let open = play(&mut stream, &PlayConfig::default(), &mut |_, _| {})
+        .unwrap()
+        .summary;
+    assert!(
+        open.fell || open.aborted_at_s.is_some() || open.object_displacement_m < 1.0,
+        "open loop: {open:?}"
+    );
+    let _ = std::fs::remove_file(plan);
+}

@@ -62,8 +62,46 @@ struct CheckReport {
 pub struct Along {
     /// (trajectory time [s], analysis).
     pub samples: Vec<(f64, wbc_compiler::balance::GzmpAnalysis)>,
-    /// The feet's support polygon.
+    /// The feet's support polygon at the stance.
     pub feet: wbc_compiler::balance::ConvexPolygon,
+    /// A plan that walks: the support polygon of the feet it has on the floor, per sample.
+    pub feet_by_sample: Vec<wbc_compiler::balance::ConvexPolygon>,
+}
+
+impl Along {
+    /// The feet's support polygon at sample `k`.
+    pub fn feet_at(&self, k: usize) -> &wbc_compiler::balance::ConvexPolygon {
+        self.feet_by_sample.get(k).unwrap_or(&self.feet)
+    }
+}
+
+/// A walking plan's support polygons, one per sample, from the bundled HRP-4's soles (the
+/// plan file carries the feet, not the soles' outlines).
+fn walking_polygons(
+    file: &std::path::Path,
+    plan: &PlanFile,
+) -> Result<Vec<wbc_compiler::balance::ConvexPolygon>> {
+    if plan.feet[0].is_empty() {
+        return Ok(Vec::new());
+    }
+    let meta = &plan.metadata;
+    let robot = wbc_compiler::compile::Robot::hrp4();
+    if meta.model_sha256 != wbc_compiler::format::sha256_hex(robot.text.as_bytes()) {
+        bail!(
+            "{}: a plan that walks is checked with the bundled HRP-4's soles; this one was made for model {}",
+            file.display(),
+            meta.model_name
+        );
+    }
+    let desc = robot.describe(&meta.spec()?.initial_key)?;
+    let mut out = Vec::with_capacity(plan.feet[0].len());
+    for ((t, r), (_, l)) in plan.feet[0].iter().zip(&plan.feet[1]) {
+        let mut poly = wbc_compiler::balance::ConvexPolygon::default();
+        wbc_compiler::walk::gait::support_polygon(&desc, &[*r, *l], &mut poly)
+            .with_context(|| format!("{}: the feet at t = {t:.3} s", file.display()))?;
+        out.push(poly);
+    }
+    Ok(out)
 }
 
 /// The push or pull plan in `file` (read from `path`); another kind of file is an error.
@@ -109,13 +147,15 @@ pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
         bail!("{}: no /com channel", file.display());
     }
     let opts = RegionOptions::default();
+    let feet_by_sample = walking_polygons(file, plan)?;
     let mut contacts = Vec::with_capacity(polygon.len() + 2);
     let mut samples = Vec::with_capacity(plan.com.len());
     for (k, (t, com)) in plan.com.iter().enumerate() {
         let t = *t;
         contacts.clear();
+        let vertices = feet_by_sample.get(k).map_or(&polygon[..], |p| p.vertices());
         contacts.extend(
-            polygon
+            vertices
                 .iter()
                 .map(|p| Contact::floor(Vector3::new(p.x, p.y, 0.0))),
         );
@@ -142,7 +182,11 @@ pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
             analyze(&contacts, &input, &opts).with_context(|| format!("t = {t:.3} s"))?,
         ));
     }
-    Ok(Along { samples, feet })
+    Ok(Along {
+        samples,
+        feet,
+        feet_by_sample,
+    })
 }
 
 /// The contract's verdict on `plan`, as `wbc compile` gives it: the plan through the player's
@@ -160,11 +204,17 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>]) -> Result<Option<Contract
     let support: Vec<[f64; 2]> = polygon.iter().map(|p| [p.x, p.y]).collect();
     let dry = DryRunPlan::new(spec, &samples, meta.dt_s, &support, meta.hand_goal_x_m);
     let run = dry_run(&robot.model, &dry, ControllerOptions::default())?;
-    let verdict =
-        match wbc_compiler::plan::check_force_range(spec, &feet, &samples, meta.robot_mass_kg) {
-            Err(e) => Err(e.to_string()),
-            Ok(()) => run.verdict().map(|v| v.warnings).map_err(|e| e.to_string()),
-        };
+    // A plan that walks had its force range checked against each sample's support polygon
+    // by the planner; the stance's polygon is not its support once it steps.
+    let range = if spec.walk.is_some() {
+        Ok(())
+    } else {
+        wbc_compiler::plan::check_force_range(spec, &feet, &samples, meta.robot_mass_kg)
+    };
+    let verdict = match range {
+        Err(e) => Err(e.to_string()),
+        Ok(()) => run.verdict().map(|v| v.warnings).map_err(|e| e.to_string()),
+    };
     let torque = run
         .effort
         .iter()
@@ -220,14 +270,14 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         first_unbalanced_margin_m: None,
         feet_only_margin_min_m: f64::INFINITY,
     };
-    for (t, a) in &along.samples {
+    for (k, (t, a)) in along.samples.iter().enumerate() {
         if a.margin < report.margin_min_m && first_contact.is_none_or(|c| *t >= c) {
             report.margin_min_m = a.margin;
             report.margin_min_at_s = *t;
         }
         report.feet_only_margin_min_m = report
             .feet_only_margin_min_m
-            .min(along.feet.signed_distance(&a.gzmp));
+            .min(along.feet_at(k).signed_distance(&a.gzmp));
         if !a.balanced && report.first_unbalanced_s.is_none() {
             report.balanced = false;
             report.first_unbalanced_s = Some(*t);

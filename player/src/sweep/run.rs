@@ -135,7 +135,7 @@ fn play_one(cell: &Cell, plan: &PlanVariant, compiled: &CompiledPlan, out: &Path
     if row.error.is_some() {
         return row;
     }
-    let cfg = PlayConfig {
+    let mut cfg = PlayConfig {
         object_mass: Some(
             cell.actual
                 .mass_kg
@@ -150,7 +150,13 @@ fn play_one(cell: &Cell, plan: &PlanVariant, compiled: &CompiledPlan, out: &Path
     };
     let played = ReferenceStream::open(&compiled.path)
         .map_err(|e| e.to_string())
-        .and_then(|mut s| play(&mut s, &cfg, &mut |_, _| {}).map_err(|e| e.to_string()));
+        .and_then(|mut s| {
+            // A plan that walks plays with the walking feedback, as `wbc play` plays it.
+            if s.plan().walks() {
+                cfg.controller = cfg.controller.walking();
+            }
+            play(&mut s, &cfg, &mut |_, _| {}).map_err(|e| e.to_string())
+        });
     match played {
         Ok(p) => row.set_play(&p.summary),
         Err(e) => row.error = Some(e),
