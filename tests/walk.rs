@@ -150,12 +150,56 @@ fn walk_files_are_deterministic_and_bad_walks_are_refused() {
         assert!(stderr(&o).contains(field), "{to}: {}", stderr(&o));
         assert!(!out.exists(), "no file for a refused task");
     }
+    // The floor view from above: the footsteps, the CoM and the ZMP, planned and played.
+    let log = scratch("walk_a.play.mcap");
+    let o = wbc(&["play", a.to_str().unwrap(), "--log", log.to_str().unwrap()]);
+    assert!(o.status.success(), "play: {}", stderr(&o));
+    for (file, needles) in [
+        (
+            &a,
+            &[
+                "footsteps (planned soles)",
+                "ZMP (planned)",
+                "CoM (planned)",
+            ][..],
+        ),
+        (
+            &log,
+            &[
+                "footsteps (simulated soles)",
+                "ZMP (foot sensors)",
+                "CoM (simulated)",
+                "x [m]",
+                "y [m]",
+            ][..],
+        ),
+    ] {
+        let svg = scratch("floor.svg");
+        let o = wbc(&[
+            "plot",
+            file.to_str().unwrap(),
+            "--floor",
+            "-o",
+            svg.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "plot --floor: {}", stderr(&o));
+        let text = std::fs::read_to_string(&svg).unwrap();
+        for n in needles {
+            assert!(
+                text.contains(n),
+                "{n} missing from the floor view of {file:?}"
+            );
+        }
+        // One sole outline per stance: the eight footsteps and the two feet's start.
+        assert!(text.matches("<polygon").count() >= 10, "{file:?}");
+        let _ = std::fs::remove_file(svg);
+    }
     // A push plan has no stabilizer to turn off.
     let push = scratch("push.mcap");
     common::compile_bundled("push_box_10kg", &push, &[]);
     let o = wbc(&["play", push.to_str().unwrap(), "--no-stabilizer"]);
     assert!(!o.status.success() && stderr(&o).contains("--no-stabilizer is for walks"));
-    for f in [a, b, bad, push] {
+    for f in [a, b, bad, push, log] {
         let _ = std::fs::remove_file(f);
     }
 }
@@ -207,6 +251,55 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
     assert!(
         open.fell || open.aborted_at_s.is_some() || open.object_displacement_m < 1.0,
         "open loop: {open:?}"
+    );
+    let _ = std::fs::remove_file(plan);
+}
+
+/// A 20 kg box pushed a metre while walking (push_walk_20kg, μ 0.3: 58.9 N to keep it
+/// sliding): the plan passes the contract without a warning and in MuJoCo the box moves at
+/// least 1.0 m with no fall. A box 0.6 times as heavy as planned is pushed too, with the
+/// stabilizer taking back the lean the wrist sensors say it does not need; without that
+/// (the lean as planned) the robot falls onto the light box.
+#[test]
+fn push_walk_20kg_pushes_the_box_a_metre_and_carries_a_lighter_one() {
+    use wbc_compiler::stream::ReferenceStream;
+    use wbc_player::sim::play::{PlayConfig, play};
+
+    let plan = scratch("push_walk_20kg.mcap");
+    common::compile_bundled("push_walk_20kg", &plan, &[]);
+    let o = wbc(&["check", plan.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "check: {}", stderr(&o));
+    let check: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(check["feasible"], true, "{check}");
+    assert_eq!(check["warnings"], serde_json::json!([]), "{check}");
+
+    let run = |mass: Option<f64>, force_lean: bool| {
+        let mut stream = ReferenceStream::open(&plan).unwrap();
+        let mut cfg = PlayConfig {
+            object_mass: mass.map(wbc_player::sim::scene::ObjectMass::Kg),
+            ..PlayConfig::default()
+        };
+        cfg.controller = cfg.controller.walking();
+        if !force_lean && let Some(g) = cfg.controller.stabilizer.as_mut() {
+            g.max_force_lean_m = 0.0;
+        }
+        play(&mut stream, &cfg, &mut |_, _| {}).unwrap().summary
+    };
+    let s = run(None, true);
+    assert!(!s.fell, "{:?}", s.fall_reason);
+    assert!(s.aborted_at_s.is_none(), "{:?}", s.abort_reason);
+    assert!(
+        s.object_displacement_m >= 1.0,
+        "{} m",
+        s.object_displacement_m
+    );
+    let light = run(Some(12.0), true);
+    assert!(!light.fell && light.aborted_at_s.is_none(), "{light:?}");
+    assert!(light.object_displacement_m >= 1.0, "{light:?}");
+    let planned_lean = run(Some(12.0), false);
+    assert!(
+        planned_lean.fell || planned_lean.aborted_at_s.is_some(),
+        "{planned_lean:?}"
     );
     let _ = std::fs::remove_file(plan);
 }

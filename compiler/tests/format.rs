@@ -85,6 +85,11 @@ fn channel_schemas_are_generated_from_their_messages() {
     let c = compiled("push_box_10kg");
     let m = c.motion().unwrap();
     let s = &m.traj.samples[0];
+    // A push that walks also carries its feet.
+    let walking = compiled("push_walk_10kg");
+    let feet = walking.motion().unwrap().traj.samples[0]
+        .feet
+        .expect("a walking push's feet");
     for ch in PlanChannel::ALL {
         let k = match ch {
             PlanChannel::Com => keys(&s.com),
@@ -93,6 +98,7 @@ fn channel_schemas_are_generated_from_their_messages() {
             PlanChannel::HandRight | PlanChannel::HandLeft => keys(&s.hands[0]),
             PlanChannel::Object => keys(&s.object),
             PlanChannel::Phase => keys(&m.traj.phases[0]),
+            PlanChannel::FootRight | PlanChannel::FootLeft => keys(&feet[0]),
             PlanChannel::Transforms | PlanChannel::Scene | PlanChannel::Markers => {
                 assert_eq!(ch.schema().message_encoding, "protobuf");
                 continue;

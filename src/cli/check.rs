@@ -55,6 +55,8 @@ struct CheckReport {
     /// The ZMP of the feet alone (the classic test), its smallest margin [m]: negative where
     /// only the hands' contact keeps the robot up.
     feet_only_margin_min_m: f64,
+    /// When [s].
+    feet_only_margin_min_at_s: f64,
 }
 
 /// The GZMP analysis at every sample of a compiled push or pull plan, and the feet's own
@@ -269,15 +271,18 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         first_unbalanced_s: None,
         first_unbalanced_margin_m: None,
         feet_only_margin_min_m: f64::INFINITY,
+        feet_only_margin_min_at_s: 0.0,
     };
     for (k, (t, a)) in along.samples.iter().enumerate() {
         if a.margin < report.margin_min_m && first_contact.is_none_or(|c| *t >= c) {
             report.margin_min_m = a.margin;
             report.margin_min_at_s = *t;
         }
-        report.feet_only_margin_min_m = report
-            .feet_only_margin_min_m
-            .min(along.feet_at(k).signed_distance(&a.gzmp));
+        let feet_only = along.feet_at(k).signed_distance(&a.gzmp);
+        if feet_only < report.feet_only_margin_min_m {
+            report.feet_only_margin_min_m = feet_only;
+            report.feet_only_margin_min_at_s = *t;
+        }
         if !a.balanced && report.first_unbalanced_s.is_none() {
             report.balanced = false;
             report.first_unbalanced_s = Some(*t);
@@ -300,8 +305,9 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         );
         w!(
             o,
-            "feet alone    {:.4} m min (the classic ZMP test; < 0 where the hands hold the robot)",
-            report.feet_only_margin_min_m
+            "feet alone    {:.4} m min, at {:.3} s (the classic ZMP test; < 0 where the hands hold the robot)",
+            report.feet_only_margin_min_m,
+            report.feet_only_margin_min_at_s
         );
         match (report.first_unbalanced_s, report.first_unbalanced_margin_m) {
             (Some(t), Some(m)) => w!(

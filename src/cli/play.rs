@@ -77,7 +77,7 @@ pub struct PlayArgs {
     #[arg(long, value_enum, default_value_t = HandVelocityArg::Commanded)]
     pub hand_velocity: HandVelocityArg,
     /// Integral gain of the force lead's correction from the wrist sensors [m/(N s)]
-    /// (0: the lead from the servo stiffness alone).
+    /// (0: the lead from the servo stiffness alone; default 0.005, 0.01 for plans that walk).
     #[arg(long)]
     pub force_gain: Option<f64>,
     /// Follow the plan to its end even when the robot cannot: no abort when a leg or an arm
@@ -202,6 +202,9 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
     };
     if walks && !args.no_stabilizer {
         cfg.controller = cfg.controller.walking();
+        if let Some(g) = args.force_gain {
+            cfg.controller.force_gain = g;
+        }
     }
     let live = start_live(&args)?;
     let cfg = PlayConfig {

@@ -22,8 +22,9 @@ pub struct PlotArgs {
     pub width: u32,
     #[arg(long, default_value_t = 900, value_parser = args::count("--height", 200u32, 8000))]
     pub height: u32,
-    /// Draw the floor instead (push and pull plans): the feet, the CoM's ground track, the
-    /// GZMP's path and its region at a few times (Harada et al. 2006, Figs. 10–11).
+    /// Draw the floor instead: for push and pull plans the feet, the CoM's ground track, the
+    /// GZMP's path and its region at a few times (Harada et al. 2006, Figs. 10–11); for plans
+    /// that walk (and their play logs) the footsteps, the CoM and the ZMP from above.
     #[arg(long)]
     pub floor: bool,
 }
@@ -314,6 +315,9 @@ fn panel(
 pub fn run(args: PlotArgs) -> Result<Outcome> {
     let file = WbcFile::read(&args.file)?;
     if args.floor {
+        if let Some(done) = super::floor::walk_floor(&args, &file)? {
+            return Ok(done);
+        }
         let plan = super::check::plan_of(file, &args.file)?;
         return floor(&args, &plan);
     }

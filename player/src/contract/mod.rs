@@ -365,8 +365,21 @@ pub fn dry_run(
         .skip(1)
         .map(|s| s.force.planned)
         .collect();
-    let mut plant = KinematicPlant::new(model, start.clone(), plan.dt, force, active, plan.support)
-        .ok_or_else(|| DryRunError::Setup("the model lacks the hand or sole sites".into()))?;
+    let stance: Vec<[bool; 2]> = plan
+        .samples
+        .iter()
+        .skip(1)
+        .map(|s| s.feet.map_or([true, true], |f| f.map(|f| f.support)))
+        .collect();
+    let mut plant = KinematicPlant::new(
+        model,
+        start.clone(),
+        plan.dt,
+        (force, stance),
+        active,
+        plan.support,
+    )
+    .ok_or_else(|| DryRunError::Setup("the model lacks the hand or sole sites".into()))?;
     let mut controller = Controller::new(model.clone(), spec, start, plan.hand_goal_x, opts)
         .map_err(|e| DryRunError::Setup(e.to_string()))?;
     let mut watch = Watch {

@@ -19,6 +19,8 @@ pub struct KinematicPlant {
     cycles: u64,
     /// The planned force on the object along x at each period's end [N].
     force: Vec<f64>,
+    /// Which soles stand on the floor at each period's end (right, left).
+    stance: Vec<[bool; 2]>,
     /// Which hands push (right, left).
     active: [bool; 2],
     hand_sites: [usize; 2],
@@ -29,19 +31,19 @@ pub struct KinematicPlant {
     tau: Vec<f64>,
     /// Per joint: the largest static torque over its effort limit [1], and when [s].
     effort: Vec<(f64, f64)>,
-    /// The right sole's orientation where it was put (the start's) in the world.
-    sole_rot: Matrix3<f64>,
+    /// The soles' orientations where they were put (the start's) in the world (right, left).
+    sole_rot: [Matrix3<f64>; 2],
 }
 
 impl KinematicPlant {
     /// Starting at `start`, stepping by `period` [s]; `force[k]` is the planned force at the
-    /// end of period k [N], shared by the `active` hands; `support` the support polygon's
-    /// vertices [m].
+    /// end of period k [N], shared by the `active` hands, and `stance[k]` which soles stand
+    /// then (both when empty); `support` the support polygon's vertices [m].
     pub fn new(
         model: &RobotModel,
         start: RobotState,
         period: f64,
-        force: Vec<f64>,
+        (force, stance): (Vec<f64>, Vec<[bool; 2]>),
         active: [bool; 2],
         support: &[[f64; 2]],
     ) -> Option<Self> {
@@ -50,7 +52,7 @@ impl KinematicPlant {
         let sole_sites = [site("r_sole")?, site("l_sole")?];
         let mut kin = KinematicsData::new(model);
         forward_kinematics(model, &start, &mut kin);
-        let sole_rot = wbc_model::kinematics::site_pose(model, &kin, sole_sites[0]).1;
+        let sole_rot = sole_sites.map(|s| wbc_model::kinematics::site_pose(model, &kin, s).1);
         Some(Self {
             sole_rot,
             jac: Matrix6xN::zeros(6 + model.nq()),
@@ -68,6 +70,7 @@ impl KinematicPlant {
             period,
             cycles: 0,
             force,
+            stance,
             active,
             support: support
                 .iter()
@@ -193,10 +196,16 @@ impl Plant for KinematicPlant {
     }
 
     fn base_attitude(&self) -> Matrix3<f64> {
-        // The servos hold the targets on the start's base; the base itself turns so that the
-        // right sole stays where it was put (what an IMU on the robot would read).
-        let sole = wbc_model::kinematics::site_pose(&self.model, &self.kin, self.sole_sites[0]).1;
-        self.sole_rot * sole.transpose() * self.state.base_rot
+        // The servos hold the targets on the start's base; the base itself turns so that a
+        // standing sole stays as it was put (what an IMU on the robot would read): the right,
+        // unless only the left stands (a walk's swing foot is in the air).
+        let k = (self.cycles as usize).min(self.stance.len().saturating_sub(1));
+        let f = match self.stance.get(k) {
+            Some([false, true]) => 1,
+            _ => 0,
+        };
+        let sole = wbc_model::kinematics::site_pose(&self.model, &self.kin, self.sole_sites[f]).1;
+        self.sole_rot[f] * sole.transpose() * self.state.base_rot
     }
 
     fn hand_compliance_x(&self) -> [f64; 2] {

@@ -86,12 +86,14 @@ impl Default for ControllerOptions {
 
 impl ControllerOptions {
     /// These options with the walking feedback on: the [`Stabilizer`] with
-    /// [`super::stabilizer::WALK_GAINS`] and the [`SwingFeedback`] with
-    /// [`super::stabilizer::SWING_GAINS`].
+    /// [`super::stabilizer::WALK_GAINS`], the [`SwingFeedback`] with
+    /// [`super::stabilizer::SWING_GAINS`] and the force lead's correction at
+    /// [`WALK_FORCE_GAIN`].
     pub fn walking(self) -> Self {
         Self {
             stabilizer: Some(super::stabilizer::WALK_GAINS),
             swing_feedback: Some(super::stabilizer::SWING_GAINS),
+            force_gain: WALK_FORCE_GAIN,
             ..self
         }
     }
@@ -229,6 +231,12 @@ pub struct Controller {
 /// push_box_10kg and push_box_20kg it brings the delivered force from 0.87× and 0.78× of the
 /// plan to 0.97× and 0.96× (0.002: 0.95×, 0.94×; 0.02 oscillates, 6.6 N of chatter).
 pub const FORCE_GAIN: f64 = 0.005;
+
+/// The force lead's correction gain while walking [m/(N s)]: every landing jolts the body
+/// the hands hang from, and the box's force with it; twice [`FORCE_GAIN`] takes the chatter
+/// of push_walk_10kg from 1.1 N to 0.8 N and lets push_walk_20kg stand (at 0.005 it falls
+/// sideways in the walk; 0 and 0.02 fall too).
+pub const WALK_FORCE_GAIN: f64 = 0.01;
 
 /// The largest correction of the force lead [m].
 const LEAD_CORRECTION_MAX_M: f64 = 0.01;
@@ -553,6 +561,33 @@ impl Controller {
         Ok(report)
     }
 
+    /// How much further the CoM should lean for the force the wrist sensors read rather than
+    /// the planned one, z_h (F_meas − F_plan) / (m g) [m] (the moment balance of Eqs. 58–62
+    /// about the ZMP, z_h the working hands' height above the soles); `None` while no hand
+    /// works on the object.
+    fn force_lean(&self, now: &Sample) -> Option<f64> {
+        let working = |i: usize| self.active[i] && now.hands[i].contact;
+        let n = (0..2).filter(|&i| working(i)).count();
+        if n == 0 {
+            return None;
+        }
+        let measured: f64 = (0..2)
+            .filter(|&i| working(i))
+            .map(|i| self.wrist_force[i])
+            .sum();
+        let z_hand = (0..2)
+            .filter(|&i| working(i))
+            .map(|i| now.hands[i].pos[2])
+            .sum::<f64>()
+            / n as f64;
+        let z_sole = self.feet.iter().map(|f| f.pos.z).sum::<f64>() / 2.0;
+        let planned = now.force.planned;
+        let lean = (z_hand - z_sole) * (measured - planned) / (self.mass * wbc_model::G);
+        // Only less lean than planned: the plan leans as far as the legs reach (the contract
+        // checks them at the planned lean), a heavier object is met by the hands' limit.
+        Some(if lean * planned > 0.0 { 0.0 } else { lean })
+    }
+
     /// The whole body for the cycle from `now` to `next`: the momentum targets of
     /// Eqs. (67)–(69) (CoM feedback on the compiled velocity, base height held, L = 0), the
     /// feet where they stand or where the plan moves them, the hands at `hands`; by the
@@ -568,11 +603,13 @@ impl Controller {
     ) -> Result<StepReport, ControlError> {
         let mut c_ref = Vector3::from(now.com.pos);
         let mut v_ref = Vector3::from(now.com.vel);
+        let lean = self.force_lean(now);
         if let Some(s) = self.stabilizer.as_mut() {
             let p_ref = nalgebra::Vector2::from(now.zmp.planned);
             let cmd = s.step(
                 (c_ref, v_ref, p_ref),
                 (measured.com_from_feet, self.zmp_measured),
+                lean,
                 dt,
             );
             (c_ref, v_ref) = (cmd.pos, cmd.vel);

@@ -12,7 +12,14 @@
 //! the robot's own CoM back to the plan when its servos and soles give under the load and it
 //! leans further than its joint angles say.
 //!
-//! Only what a robot measures: encoders, IMU, foot force sensors.
+//! While the hands push, the wrist force sensors move the CoM reference too (the external
+//! wrench compensation of mc_rtc's LIPM stabilizer, its CoM-offset mode): the plan leans the
+//! CoM by z_h F_plan / (m g) against the force it expects (Eqs. 58–62); when the object
+//! resists with F_meas instead, the lean that keeps the ZMP at its reference is
+//! z_h (F_meas − F_plan) / (m g) further. Low-passed (the landings jolt the hands' force) and
+//! bounded, it carries a box lighter or heavier than the prior knowledge said.
+//!
+//! Only what a robot measures: encoders, IMU, foot and wrist force sensors.
 
 use nalgebra::{Vector2, Vector3};
 
@@ -27,14 +34,20 @@ pub struct StabilizerGains {
     pub zmp_tau_s: f64,
     /// The most the commanded CoM may move from the plan's, per axis [m].
     pub max_offset_m: f64,
+    /// Time constant of the low-pass on the lean from the measured hand force [s].
+    pub force_tau_s: f64,
+    /// The most the measured hand force may move the CoM reference along x [m].
+    pub max_force_lean_m: f64,
 }
 
 /// The walking gains: ω = 3.6 rad/s for HRP-4's CoM at 0.76 m.
 pub const WALK_GAINS: StabilizerGains = StabilizerGains {
     k_com: 8.0,
-    k_zmp: 2.0,
+    k_zmp: 3.0,
     zmp_tau_s: 0.01,
     max_offset_m: 0.05,
+    force_tau_s: 1.0,
+    max_force_lean_m: 0.06,
 };
 
 /// The stabilizer's state: the commanded CoM's offset from the plan's, the filtered ZMP.
@@ -43,6 +56,8 @@ pub struct Stabilizer {
     gains: StabilizerGains,
     offset: Vector2<f64>,
     zmp: Option<Vector2<f64>>,
+    /// The CoM reference's shift along x from the measured hand force [m].
+    force_lean: f64,
 }
 
 /// The CoM the whole body is given: position [m], velocity [m/s].
@@ -61,6 +76,7 @@ impl Stabilizer {
             gains,
             offset: Vector2::zeros(),
             zmp: None,
+            force_lean: 0.0,
         }
     }
 
@@ -69,16 +85,32 @@ impl Stabilizer {
         self.offset
     }
 
+    /// The CoM reference's shift along x from the measured hand force [m].
+    pub fn force_lean(&self) -> f64 {
+        self.force_lean
+    }
+
     /// One period of `dt` [s]: the plan's CoM `c_ref` [m], `v_ref` [m/s] and ZMP `p_ref` [m];
     /// the measured CoM `c` [m] and ZMP `p` [m] (`None`: the feet carry nothing, no ZMP
-    /// feedback). Returns the CoM to command for the period.
+    /// feedback); `lean`: z_h (F_meas − F_plan) / (m g) while the hands push [m] (`None`: no
+    /// hand on the object). Returns the CoM to command for the period.
     pub fn step(
         &mut self,
         (c_ref, v_ref, p_ref): (Vector3<f64>, Vector3<f64>, Vector2<f64>),
         (c, p): (Vector3<f64>, Option<Vector2<f64>>),
+        lean: Option<f64>,
         dt: f64,
     ) -> ComCommand {
         let g = &self.gains;
+        let target = lean
+            .filter(|l| l.is_finite())
+            .unwrap_or(0.0)
+            .clamp(-g.max_force_lean_m, g.max_force_lean_m);
+        let lean_before = self.force_lean;
+        self.force_lean += (target - lean_before) * (dt / (g.force_tau_s + dt));
+        let lean_rate = (self.force_lean - lean_before) / dt;
+        let c_ref = c_ref + Vector3::new(self.force_lean, 0.0, 0.0);
+        let v_ref = v_ref + Vector3::new(lean_rate, 0.0, 0.0);
         let alpha = dt / (g.zmp_tau_s + dt);
         self.zmp = match (self.zmp, p.filter(|p| p.iter().all(|x| x.is_finite()))) {
             (Some(z), Some(p)) => Some(z + (p - z) * alpha),
