@@ -303,3 +303,31 @@ fn push_walk_20kg_pushes_the_box_a_metre_and_carries_a_lighter_one() {
     );
     let _ = std::fs::remove_file(plan);
 }
+
+/// A push's walk follows the object: footsteps, a walk distance or walk timings of its own
+/// are refused, naming the field.
+#[test]
+fn a_push_refuses_walk_fields_that_the_object_decides() {
+    let bad = scratch("bad_push.toml");
+    let out = scratch("bad_push.mcap");
+    for (to, field) in [
+        (
+            "step_height_m = 0.04\nfootsteps = [{ foot = \"right\", x_m = 0.1, y_m = 0.0 }]",
+            "walk.footsteps",
+        ),
+        ("step_height_m = 0.04\ndistance_m = 0.5", "walk.distance_m"),
+        ("step_height_m = 0.04\nstart_s = 3.0", "walk.start_s"),
+    ] {
+        common::task_variant("push_walk_10kg", &[("step_height_m = 0.04", to)], &bad);
+        let o = wbc(&[
+            "compile",
+            bad.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{to}: {}", stderr(&o));
+        assert!(stderr(&o).contains(field), "{to}: {}", stderr(&o));
+        assert!(!out.exists(), "no file for a refused task");
+    }
+    let _ = std::fs::remove_file(bad);
+}

@@ -519,6 +519,7 @@ impl TaskSpec {
                     allowed: "a straight push or pull (no [arc])",
                 });
             }
+            w.validate_in_push()?;
             w.with_distance(p.distance_m).validate()?;
         } else {
             check(

@@ -83,6 +83,47 @@ impl WalkMotion {
         w
     }
 
+    /// Refuses what a push's or pull's walk does not take: its footsteps follow the object
+    /// over `phases.distance_m` from the breakaway to the end of the move.
+    pub fn validate_in_push(&self) -> Result<(), TaskError> {
+        let refuse = |field, value: String, allowed| {
+            Err(TaskError::Range {
+                field,
+                value,
+                allowed,
+            })
+        };
+        if let Some(steps) = &self.footsteps {
+            return refuse(
+                "walk.footsteps",
+                format!("{} footsteps", steps.len()),
+                "none in a push or pull: its footsteps follow the object",
+            );
+        }
+        if let Some(d) = self.distance_m {
+            return refuse(
+                "walk.distance_m",
+                format!("{d}"),
+                "none in a push or pull: the walk covers phases.distance_m",
+            );
+        }
+        if self.start_s != default_start() {
+            return refuse(
+                "walk.start_s",
+                format!("{}", self.start_s),
+                "none in a push or pull: the steps start at the breakaway (phases)",
+            );
+        }
+        if self.end_s != default_end() {
+            return refuse(
+                "walk.end_s",
+                format!("{}", self.end_s),
+                "none in a push or pull: the feet come side by side as the object stops",
+            );
+        }
+        Ok(())
+    }
+
     /// Checks every field against its range (`walk.…` in messages).
     pub fn validate(&self) -> Result<(), TaskError> {
         check(
