@@ -16,10 +16,42 @@ use crate::trajectory::{ComRef, FootRef, Phase};
 /// R = 1e-6 at 5 ms, over 1.6 s.
 pub const WALK_PREVIEW: (f64, f64, f64) = (1.0, 1e-6, 1.6);
 
-/// The share of single support before the swing foot starts moving forward (it rises first)
-/// and the share left after it stops (it comes down vertically) [1].
-pub const SWING_LIFT_SHARE: f64 = 0.1;
-/// See [`SWING_LIFT_SHARE`].
+/// How a swing foot moves: it rises by the bell 64 τ³ (1 − τ)³ to `height_m` and moves forward
+/// by minimum jerk from `lift_share` of single support to `1 − SWING_LAND_SHARE` of it, so
+/// that it lifts before it moves and comes down vertically.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Swing {
+    /// The bell's height [m].
+    pub height_m: f64,
+    /// The share of single support before the foot moves forward [1].
+    pub lift_share: f64,
+}
+
+impl Swing {
+    /// A walk's: forward from 10 % of single support (the bell at 5 % of its height).
+    pub fn walk(height_m: f64) -> Self {
+        Self {
+            height_m,
+            lift_share: 0.1,
+        }
+    }
+
+    /// A walking push's: forward from 25 % (the bell at 42 %). The CoM leans ahead of the
+    /// feet, the trailing leg is stretched and its foot lags its lift by 1–2 cm; moving
+    /// forward at 10 % it dragged its toe on the floor (push_walk_20kg rode the stance toe,
+    /// margin −0.3 mm; with the hands at 0.93 m it fell; at 25 %: +9.9 mm, and 0.93 m
+    /// stands). A walk keeps 10 %: at 25 % the 0.7 s steps of 0.2 m land 34 mm off, not 13.
+    pub fn push(height_m: f64) -> Self {
+        Self {
+            height_m,
+            lift_share: 0.25,
+        }
+    }
+}
+
+/// The share of single support left after the swing foot stops moving forward (it comes down
+/// vertically) [1]: stopping later lands the feet moving (at 90 %, 26 mm off after eight
+/// steps of walk_1m).
 pub const SWING_LAND_SHARE: f64 = 0.15;
 
 /// The shortest time the ZMP takes to move onto the first support foot, and back between the
@@ -124,12 +156,13 @@ fn bell(tau: f64) -> (f64, f64, f64) {
     )
 }
 
-/// The swing foot of `step` at `t` [s], raised by `height` [m]: (position, velocity,
+/// The swing foot of `step` at `t` [s], moving as `shape` says: (position, velocity,
 /// acceleration).
-fn swing(step: &Step, height: f64, t: f64) -> [Vector3<f64>; 3] {
+fn swing(step: &Step, shape: Swing, t: f64) -> [Vector3<f64>; 3] {
     let d = step.land_s - step.lift_s;
     let tau = (t - step.lift_s) / d;
-    let (t0, t1) = (SWING_LIFT_SHARE * d, (1.0 - SWING_LAND_SHARE) * d);
+    let height = shape.height_m;
+    let (t0, t1) = (shape.lift_share * d, (1.0 - SWING_LAND_SHARE) * d);
     let (s, ds, dds) = min_jerk(t - step.lift_s - t0, t1 - t0);
     let (b, db, ddb) = bell(tau);
     let delta = step.to - step.from;
@@ -234,7 +267,7 @@ pub fn plan(robot: &RobotDescription, walk: &WalkMotion, dt: f64) -> Result<Gait
             com,
             zmp_ref: [zmp_ref[k].x, zmp_ref[k].y],
             zmp: [sx.x - com0.z / G * sx.z, sy.x - com0.z / G * sy.z],
-            feet: feet_at(&steps, feet0, walk.step_height_m, t),
+            feet: feet_at(&steps, feet0, Swing::walk(walk.step_height_m), t),
         });
     }
     if let Some((t_s, margin_m)) = worst_zmp_margin(robot, &samples)?.filter(|(_, m)| *m < 0.0) {
@@ -331,14 +364,14 @@ pub fn shift_s(walk: &WalkMotion) -> f64 {
 }
 
 /// Both feet at `t` [s]: each where its last step put it, or swinging.
-pub fn feet_at(steps: &[Step], feet0: [Vector3<f64>; 2], height: f64, t: f64) -> [FootRef; 2] {
+pub fn feet_at(steps: &[Step], feet0: [Vector3<f64>; 2], shape: Swing, t: f64) -> [FootRef; 2] {
     [0, 1].map(|i| {
         let mut pos = feet0[i];
         for s in steps.iter().filter(|s| s.foot == i) {
             if t >= s.land_s {
                 pos = s.to;
             } else if t > s.lift_s {
-                let [p, v, a] = swing(s, height, t);
+                let [p, v, a] = swing(s, shape, t);
                 return FootRef {
                     pos: p.into(),
                     quat: [1.0, 0.0, 0.0, 0.0],
@@ -464,7 +497,7 @@ mod tests {
                 .map(|x| x.feet[s.foot].pos[2] - s.from.z)
                 .fold(0.0, f64::max);
             assert!((peak - spec.walk.step_height_m).abs() < 1e-3, "{peak}");
-            let [p, v, _] = swing(s, spec.walk.step_height_m, s.land_s);
+            let [p, v, _] = swing(s, Swing::walk(spec.walk.step_height_m), s.land_s);
             assert!((p - s.to).norm() < 1e-12 && v.norm() < 1e-12, "{p} {v}");
         }
         // The CoM ends at rest between the feet.

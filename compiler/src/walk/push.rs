@@ -248,7 +248,7 @@ pub fn plan(
         let feet = feet_at(
             &walk.steps,
             walk.feet0,
-            spec.walk.as_ref().map_or(0.04, |w| w.step_height_m),
+            gait::Swing::push(spec.walk.as_ref().map_or(0.04, |w| w.step_height_m)),
             t,
         );
         support_polygon(robot, &feet, &mut polygon)
