@@ -243,6 +243,18 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
         "{:?}",
         s.zmp_margin_min_m
     );
+    // Every footstep lands (within 5 cm: the soles fall behind the plan by about 2 mm a step
+    // under the push), the ZMP inside the support polygon through each.
+    let w = s.walk.as_ref().expect("a walking push's footsteps");
+    assert!(w.walk_steps >= 8, "{w:?}");
+    assert_eq!(w.walk_landing_error_m.len(), w.walk_steps, "{w:?}");
+    assert!(w.walk_landing_error_max_m.unwrap() < 0.05, "{w:?}");
+    assert!(
+        w.walk_step_zmp_margin_min_m
+            .iter()
+            .all(|m| m.is_some_and(|m| m > 0.0)),
+        "{w:?}"
+    );
     // Open loop the same plan does not push the box its metre upright.
     let mut stream = ReferenceStream::open(&plan).unwrap();
     let open = play(&mut stream, &PlayConfig::default(), &mut |_, _| {})

@@ -445,7 +445,7 @@ fn walk_text(o: &mut String, w: &wbc_compiler::format::WalkOutcome) {
     };
     w!(
         o,
-        "footsteps           {} landed of {} planned; the soles moved {:.3} m along x",
+        "footsteps           {} landed of {}; the soles moved {:.3} m along x",
         w.walk_landing_error_m.len(),
         w.walk_steps,
         w.walk_distance_m
@@ -577,6 +577,9 @@ fn text(s: &PlaySummary, log: Option<&PathBuf>) -> String {
             "box sensor force    peak {f:.1} N (breakaway force reached at {})",
             opt(s.sensor_force_reached_at_s, "s", 2)
         );
+    }
+    if let Some(w) = &s.walk {
+        walk_text(&mut o, w);
     }
     zmp_text(&mut o, s, "a foot rolling on its toe or heel");
     w!(o, "hand force peak     {:.1} N", s.hand_force_peak_n);

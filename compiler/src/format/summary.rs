@@ -139,7 +139,7 @@ pub struct PlaySummary {
 /// angles in degrees; per-footstep lists in the plan's order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WalkOutcome {
-    /// Footsteps the plan has.
+    /// Footsteps the plan has (a walk), or that lifted in the play (a push that walks).
     pub walk_steps: usize,
     /// Per footstep landed: the horizontal distance of the simulated sole from its planned
     /// landing point at the planned landing time [m].

@@ -10,6 +10,7 @@ use wbc_compiler::trajectory::{ForceRef, HandRef, ObjectRef, Sample, ZmpRef};
 use super::balance::zmp_reading;
 use super::fall::Fall;
 use super::play::{CycleLog, PlayLogger, PlayStats, ZMP_EDGE_M};
+use super::steps::StepStats;
 use super::{Cycle, Observer, References, RunError};
 use crate::control::Controller;
 use crate::plant::{ObjectTruth, Plant};
@@ -119,53 +120,6 @@ pub struct KickStats {
     steps: StepStats,
 }
 
-/// The footsteps as played: where each landed, the ZMP's margin through each.
-#[derive(Debug, Clone, PartialEq, Default)]
-struct StepStats {
-    /// The plan's support flags in the last period.
-    support: Option<[bool; 2]>,
-    /// Per footstep landed: horizontal distance from its plan [m].
-    landing_error: Vec<f64>,
-    /// Per footstep lifted: the smallest ZMP margin since its lift-off [m].
-    margin: Vec<Option<f64>>,
-    /// The soles' mean x at the start and now [m].
-    feet_x: Option<(f64, f64)>,
-}
-
-impl StepStats {
-    /// One period: the plan's feet `plan`, the simulated soles `feet` [m], the measured ZMP's
-    /// margin `margin` [m].
-    fn cycle(
-        &mut self,
-        plan: &[wbc_compiler::trajectory::FootRef; 2],
-        feet: Option<&[Vector3<f64>; 2]>,
-        margin: Option<f64>,
-    ) {
-        let support = plan.map(|f| f.support);
-        let before = self.support.unwrap_or(support);
-        for i in 0..2 {
-            if before[i] && !support[i] {
-                self.margin.push(None);
-            }
-            if !before[i]
-                && support[i]
-                && let Some(f) = feet
-            {
-                let e = (f[i] - Vector3::from(plan[i].pos)).xy().norm();
-                self.landing_error.push(e);
-            }
-        }
-        if let (Some(m), Some(last)) = (margin, self.margin.last_mut()) {
-            *last = Some(last.map_or(m, |w: f64| w.min(m)));
-        }
-        if let Some(f) = feet {
-            let x = 0.5 * (f[0].x + f[1].x);
-            self.feet_x = Some((self.feet_x.map_or(x, |(x0, _)| x0), x));
-        }
-        self.support = Some(support);
-    }
-}
-
 impl KickStats {
     /// The summary's kick fields, for a kick that ends at `kick_end_s` [s].
     pub fn outcome(&self, kick_end_s: f64) -> KickOutcome {
@@ -183,16 +137,7 @@ impl KickStats {
 
     /// The summary's walk fields, for a plan of `steps` footsteps.
     pub fn walk_outcome(&self, steps: usize) -> WalkOutcome {
-        let s = &self.steps;
-        WalkOutcome {
-            walk_steps: steps,
-            walk_landing_error_m: s.landing_error.clone(),
-            walk_landing_error_max_m: s.landing_error.iter().copied().reduce(f64::max),
-            walk_step_zmp_margin_min_m: s.margin.clone(),
-            walk_distance_m: s.feet_x.map_or(0.0, |(x0, x)| x - x0),
-            walk_com_error_max_m: self.com_err,
-            walk_waist_yaw_max_deg: self.yaw.to_degrees(),
-        }
+        self.steps.outcome(steps)
     }
 
     /// The ZMP's statistics in the form of a push's: its smallest margin inside the support
@@ -289,8 +234,13 @@ impl Observer for KickObserver<'_> {
         s.tilt = s.tilt.max(imu[(2, 2)].clamp(-1.0, 1.0).acos());
         let truth = plant.truth();
         if let Some(plan) = &c.next.feet {
-            let margin = zmp.margin.filter(|m| m.is_finite());
-            s.steps.cycle(plan, truth.as_ref().map(|t| &t.feet), margin);
+            s.steps
+                .cycle(plan, truth.as_ref().map(|t| &t.feet), zmp.margin);
+            s.steps.body(
+                truth.as_ref().map(|t| t.com),
+                Vector3::from(c.next.com.pos),
+                imu,
+            );
         }
         let Some(truth) = truth else {
             (self.progress)(t, self.duration);

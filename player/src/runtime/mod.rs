@@ -25,6 +25,7 @@ pub mod guard;
 pub mod kick;
 pub mod play;
 pub mod recovery;
+pub mod steps;
 
 use std::time::Instant;
 

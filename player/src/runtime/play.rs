@@ -76,6 +76,8 @@ pub struct PlayStats {
     pub speed_limited: u64,
     /// Force, ZMP and distance against the plan.
     pub fidelity: super::fidelity::Fidelity,
+    /// The footsteps, for a plan that walks.
+    pub steps: super::steps::StepStats,
 }
 
 /// The statistics of a play and its log, cycle by cycle.
@@ -189,6 +191,13 @@ impl Observer for PlayObserver<'_> {
                 s.acc_peak = s.acc_peak.max(a.abs());
                 s.speed_limited += u64::from(c.report.hand_axis[i].limited);
             }
+        }
+        if let Some(plan) = &c.next.feet {
+            let feet = truth.as_ref().map(|t| &t.feet);
+            self.stats.steps.cycle(plan, feet, zmp.margin);
+            let com_ref = nalgebra::Vector3::from(c.next.com.pos);
+            let com = truth.as_ref().map(|t| t.com);
+            self.stats.steps.body(com, com_ref, plant.base_attitude());
         }
         let measured_zmp = zmp.zmp.map(|p| [p.x, p.y]);
         // The force as the 200 Hz controller reads it: the 1 kHz sensor averaged over the
@@ -355,7 +364,11 @@ pub fn summarize(
         distance_ratio: fidelity.distance_ratio,
         method: Some(method_name(ctx.method).to_string()),
         kick: None,
-        walk: None,
+        // A push that walks: the footsteps lifted in the play.
+        walk: stats
+            .steps
+            .stepped()
+            .then(|| stats.steps.outcome(stats.steps.lifted())),
     }
 }
 
