@@ -48,6 +48,7 @@ impl RecordArgs {
                 height: self.size.height,
                 view: self.view.into(),
                 from_left: false,
+                follow: false,
             },
         }
     }

@@ -122,7 +122,10 @@ pub fn play_kick(
             .iter()
             .map(|p| (p.name.clone(), p.start, p.end))
             .collect();
-        plant.record(r, super::render::default_times(&phases, duration))?;
+        let mut r = r.clone();
+        // A walk leaves the fixed frame: the camera follows it.
+        r.picture.follow = plan.task_kind == wbc_compiler::format::PlanKind::Walk;
+        plant.record(&r, super::render::default_times(&phases, duration))?;
     }
     let kick_end_s = plan
         .phases

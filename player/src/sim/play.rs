@@ -188,6 +188,7 @@ pub fn play(
         let times = super::render::default_times(&phases, stream.duration());
         let mut r = r.clone();
         r.picture.from_left = from_left;
+        r.picture.follow = stream.plan().walks();
         plant.record(&r, times)?;
     }
     let mut observer = PlayObserver::new(

@@ -39,6 +39,8 @@ pub struct PictureOptions {
     pub view: View,
     /// Look from the robot's left (set by the scene: see [`camera`]).
     pub from_left: bool,
+    /// Follow the robot's waist (a plan that walks: it leaves the fixed frame).
+    pub follow: bool,
 }
 
 impl Default for PictureOptions {
@@ -48,6 +50,7 @@ impl Default for PictureOptions {
             height: 480,
             view: View::Side,
             from_left: false,
+            follow: false,
         }
     }
 }
@@ -92,8 +95,10 @@ pub enum RenderError {
 
 /// The free camera for `view`, framing a robot standing at the origin and an object up to a
 /// metre ahead of it; from the robot's left instead of its right when `from_left` (a door
-/// hinged on the right swings open towards a camera on the right).
-pub fn camera(view: View, from_left: bool) -> MjvCamera {
+/// hinged on the right swings open towards a camera on the right). With `track`, a body id,
+/// MuJoCo's tracking camera instead: it keeps its distance and angles to that body's subtree
+/// CoM as it moves.
+pub fn camera(view: View, from_left: bool, track: Option<usize>) -> MjvCamera {
     let (mut azimuth, elevation, distance) = match view {
         View::Side => (90.0, -8.0, 2.7),
         View::Front => (150.0, -15.0, 2.9),
@@ -101,10 +106,17 @@ pub fn camera(view: View, from_left: bool) -> MjvCamera {
     if from_left {
         azimuth = -azimuth;
     }
+    let (type_, trackbodyid) = match track {
+        Some(id) => (
+            mujoco_rs::mujoco_c::mjtCamera_::mjCAMERA_TRACKING,
+            id as i32,
+        ),
+        None => (mujoco_rs::mujoco_c::mjtCamera_::mjCAMERA_FREE, -1),
+    };
     MjvCamera {
-        type_: mujoco_rs::mujoco_c::mjtCamera_::mjCAMERA_FREE as i32,
+        type_: type_ as i32,
         fixedcamid: -1,
-        trackbodyid: -1,
+        trackbodyid,
         lookat: [0.3, 0.0, 0.72],
         distance,
         azimuth,
@@ -131,6 +143,9 @@ pub fn prepare_model(model: &mut MjModel, opts: &PictureOptions) -> Result<(), R
     Ok(())
 }
 
+/// The body a following camera tracks.
+const FOLLOWED_BODY: &str = "waist";
+
 /// Renders frames of one model.
 pub struct FrameRenderer {
     renderer: MjRenderer,
@@ -141,10 +156,15 @@ pub struct FrameRenderer {
 impl FrameRenderer {
     /// A renderer for `model` (prepared with [`prepare_model`]).
     pub fn new(model: &MjModel, opts: &PictureOptions) -> Result<Self, RenderError> {
+        let track = if opts.follow {
+            model.name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_BODY, FOLLOWED_BODY)
+        } else {
+            None
+        };
         let renderer = MjRenderer::builder()
             .width(opts.width)
             .height(opts.height)
-            .camera(camera(opts.view, opts.from_left))
+            .camera(camera(opts.view, opts.from_left, track))
             .build(model)
             .map_err(|e| RenderError::NoGl(format!("{e:?}")))?;
         Ok(Self {
