@@ -19,18 +19,7 @@ fn scratch(name: &str) -> PathBuf {
 /// Compiles `tasks/kick.toml` with the real `wbc compile`, with the `edits` made to it, into
 /// a file named after `name`.
 fn compile(name: &str, edits: &[(&str, &str)]) -> PathBuf {
-    let task = scratch(&format!("{name}.toml"));
-    common::task_variant("kick", edits, &task);
-    let out = scratch(&format!("{name}.mcap"));
-    let o = wbc(&[
-        "compile",
-        task.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "compile {name}: {}", stderr(&o));
-    let _ = std::fs::remove_file(task);
-    out
+    common::compile_variant("kick", "kick", name, edits)
 }
 
 fn play(kick: &KickFile, method: Method, log: bool) -> (PlaySummary, Option<PlayLog>) {

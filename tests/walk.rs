@@ -18,18 +18,21 @@ fn scratch(name: &str) -> PathBuf {
 
 /// `tasks/walk_1m.toml` with `edits`, compiled into a file named after `name`.
 fn compile(name: &str, edits: &[(&str, &str)]) -> PathBuf {
-    let task = scratch(&format!("{name}.toml"));
-    common::task_variant("walk_1m", edits, &task);
-    let out = scratch(&format!("{name}.mcap"));
+    common::compile_variant("walk", "walk_1m", name, edits)
+}
+
+/// `wbc compile task` exits 2 naming `field`, and writes no file.
+fn assert_refused(task: &Path, field: &str) {
+    let out = scratch("refused.mcap");
     let o = wbc(&[
         "compile",
         task.to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "compile {name}: {}", stderr(&o));
-    let _ = std::fs::remove_file(task);
-    out
+    assert_eq!(o.status.code(), Some(2), "{field}: {}", stderr(&o));
+    assert!(stderr(&o).contains(field), "{field}: {}", stderr(&o));
+    assert!(!out.exists(), "no file for a refused task");
 }
 
 /// Plays a walk file, with the walking feedback or open loop.
@@ -139,16 +142,7 @@ fn walk_files_are_deterministic_and_bad_walks_are_refused() {
         ),
     ] {
         common::task_variant("walk_1m", &[(from, to)], &bad);
-        let out = scratch("bad.mcap");
-        let o = wbc(&[
-            "compile",
-            bad.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(o.status.code(), Some(2), "{to}: {}", stderr(&o));
-        assert!(stderr(&o).contains(field), "{to}: {}", stderr(&o));
-        assert!(!out.exists(), "no file for a refused task");
+        assert_refused(&bad, field);
     }
     // The floor view from above: the footsteps, the CoM and the ZMP, planned and played.
     let log = scratch("walk_a.play.mcap");
@@ -204,20 +198,44 @@ fn walk_files_are_deterministic_and_bad_walks_are_refused() {
     }
 }
 
+/// A bundled push that walks, compiled, and `wbc check --json`'s verdict on it (which must
+/// exit 0).
+fn checked_push(task: &str) -> (PathBuf, serde_json::Value) {
+    let plan = scratch(&format!("{task}.mcap"));
+    common::compile_bundled(task, &plan, &[]);
+    let o = wbc(&["check", plan.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "check: {}", stderr(&o));
+    (plan, serde_json::from_slice(&o.stdout).unwrap())
+}
+
+/// Plays a push plan that walks against a box of `mass` [kg] (`None`: the planned one), with
+/// the walking feedback (`walking`; the wrist sensors' lean when `force_lean`) or open loop.
+fn play_push(plan: &Path, mass: Option<f64>, walking: bool, force_lean: bool) -> PlaySummary {
+    use wbc_compiler::stream::ReferenceStream;
+    use wbc_player::sim::play::{PlayConfig, play};
+
+    let mut stream = ReferenceStream::open(plan).unwrap();
+    assert!(stream.plan().walks());
+    let mut cfg = PlayConfig {
+        object_mass: mass.map(wbc_player::sim::scene::ObjectMass::Kg),
+        ..PlayConfig::default()
+    };
+    if walking {
+        cfg.controller = cfg.controller.walking();
+    }
+    if !force_lean && let Some(g) = cfg.controller.stabilizer.as_mut() {
+        g.max_force_lean_m = 0.0;
+    }
+    play(&mut stream, &cfg, &mut |_, _| {}).unwrap().summary
+}
+
 /// Pushing while walking (issue 19): the push_walk_10kg plan (10 kg, μ 0.3) passes
 /// `wbc check` (balanced with the hands on the box, every limb follows, the force range
 /// inside each step's support polygon) and in MuJoCo moves the box more than 1.0 m in under
 /// 15 s without a fall, the measured ZMP inside the support polygon throughout.
 #[test]
 fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
-    use wbc_compiler::stream::ReferenceStream;
-    use wbc_player::sim::play::{PlayConfig, play};
-
-    let plan = scratch("push_walk_10kg.mcap");
-    common::compile_bundled("push_walk_10kg", &plan, &[]);
-    let o = wbc(&["check", plan.to_str().unwrap(), "--json"]);
-    assert!(o.status.success(), "check: {}", stderr(&o));
-    let check: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (plan, check) = checked_push("push_walk_10kg");
     assert_eq!(check["balanced"], true, "{check}");
     assert_eq!(check["feasible"], true, "{check}");
     assert!(
@@ -225,11 +243,7 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
         "{check}"
     );
 
-    let mut stream = ReferenceStream::open(&plan).unwrap();
-    assert!(stream.plan().walks());
-    let mut cfg = PlayConfig::default();
-    cfg.controller = cfg.controller.walking();
-    let s = play(&mut stream, &cfg, &mut |_, _| {}).unwrap().summary;
+    let s = play_push(&plan, None, true, true);
     assert!(!s.fell, "{:?}", s.fall_reason);
     assert!(s.aborted_at_s.is_none(), "{:?}", s.abort_reason);
     assert!(s.duration_s <= 15.0, "{} s", s.duration_s);
@@ -256,10 +270,7 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
         "{w:?}"
     );
     // Open loop the same plan does not push the box its metre upright.
-    let mut stream = ReferenceStream::open(&plan).unwrap();
-    let open = play(&mut stream, &PlayConfig::default(), &mut |_, _| {})
-        .unwrap()
-        .summary;
+    let open = play_push(&plan, None, false, false);
     assert!(
         open.fell || open.aborted_at_s.is_some() || open.object_displacement_m < 1.0,
         "open loop: {open:?}"
@@ -274,32 +285,19 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
 /// (the lean as planned) the robot falls onto the light box.
 #[test]
 fn push_walk_20kg_pushes_the_box_a_metre_and_carries_a_lighter_one() {
-    use wbc_compiler::stream::ReferenceStream;
-    use wbc_player::sim::play::{PlayConfig, play};
-
-    let plan = scratch("push_walk_20kg.mcap");
-    common::compile_bundled("push_walk_20kg", &plan, &[]);
-    let o = wbc(&["check", plan.to_str().unwrap(), "--json"]);
-    assert!(o.status.success(), "check: {}", stderr(&o));
-    let check: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (plan, check) = checked_push("push_walk_20kg");
     assert_eq!(check["feasible"], true, "{check}");
     assert_eq!(check["warnings"], serde_json::json!([]), "{check}");
 
-    let run = |mass: Option<f64>, force_lean: bool| {
-        let mut stream = ReferenceStream::open(&plan).unwrap();
-        let mut cfg = PlayConfig {
-            object_mass: mass.map(wbc_player::sim::scene::ObjectMass::Kg),
-            ..PlayConfig::default()
-        };
-        cfg.controller = cfg.controller.walking();
-        if !force_lean && let Some(g) = cfg.controller.stabilizer.as_mut() {
-            g.max_force_lean_m = 0.0;
-        }
-        play(&mut stream, &cfg, &mut |_, _| {}).unwrap().summary
-    };
+    let run = |mass, force_lean| play_push(&plan, mass, true, force_lean);
     let s = run(None, true);
     assert!(!s.fell, "{:?}", s.fall_reason);
     assert!(s.aborted_at_s.is_none(), "{:?}", s.abort_reason);
+    assert!(
+        s.zmp_margin_min_m.unwrap() > 0.0,
+        "{:?}",
+        s.zmp_margin_min_m
+    );
     assert!(
         s.object_displacement_m >= 1.0,
         "{} m",
@@ -321,7 +319,6 @@ fn push_walk_20kg_pushes_the_box_a_metre_and_carries_a_lighter_one() {
 #[test]
 fn a_push_refuses_walk_fields_that_the_object_decides() {
     let bad = scratch("bad_push.toml");
-    let out = scratch("bad_push.mcap");
     for (to, field) in [
         (
             "step_height_m = 0.04\nfootsteps = [{ foot = \"right\", x_m = 0.1, y_m = 0.0 }]",
@@ -331,15 +328,7 @@ fn a_push_refuses_walk_fields_that_the_object_decides() {
         ("step_height_m = 0.04\nstart_s = 3.0", "walk.start_s"),
     ] {
         common::task_variant("push_walk_10kg", &[("step_height_m = 0.04", to)], &bad);
-        let o = wbc(&[
-            "compile",
-            bad.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(o.status.code(), Some(2), "{to}: {}", stderr(&o));
-        assert!(stderr(&o).contains(field), "{to}: {}", stderr(&o));
-        assert!(!out.exists(), "no file for a refused task");
+        assert_refused(&bad, field);
     }
     let _ = std::fs::remove_file(bad);
 }

@@ -526,6 +526,18 @@ impl HandPlan {
 }
 
 impl ObjectState {
+    /// The `/object` message of this state, at acceleration `a` [m/s²] and `hinge_angle`
+    /// [rad] along a door's arc.
+    pub(crate) fn reference(&self, a: f64, hinge_angle: f64) -> ObjectRef {
+        ObjectRef {
+            displacement: self.s,
+            velocity: self.v,
+            acceleration: a,
+            moving: self.moving,
+            hinge_angle,
+        }
+    }
+
     /// The object's acceleration at `t` [s] under the planned hand force `f_planned` [N]
     /// (Eqs. 63–65), Coulomb friction with static = dynamic μ: at rest until the planned force
     /// reaches F_max, then a = (F − μ M g sgn v) / M until it stops again.
@@ -910,13 +922,7 @@ pub fn plan_timed(
                 planned: f_planned,
             },
             hands,
-            object: ObjectRef {
-                displacement: obj.s,
-                velocity: obj.v,
-                acceleration: a,
-                moving: obj.moving,
-                hinge_angle,
-            },
+            object: obj.reference(a, hinge_angle),
             feet: None,
         });
         obj.advance(spec, a, dt);

@@ -10,7 +10,7 @@ use wbc_compiler::robot::RobotDescription;
 use wbc_compiler::trajectory::FootRef;
 
 use super::Outcome;
-use super::plot::PlotArgs;
+use super::plot::{PlotArgs, closed, floor_chart};
 
 const BLUE: RGBColor = RGBColor(31, 119, 180);
 const ORANGE: RGBColor = RGBColor(255, 127, 14);
@@ -238,25 +238,7 @@ fn draw(args: &PlotArgs, floor: &WalkFloor) -> Result<()> {
         let e = |x: DrawingAreaErrorKind<std::io::Error>| anyhow::anyhow!("drawing: {x}");
         let root = SVGBackend::with_string(&mut svg, (args.width, args.height)).into_drawing_area();
         root.fill(&WHITE).map_err(e)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&floor.title, ("sans-serif", 18))
-            .margin(15)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(e)?;
-        chart
-            .configure_mesh()
-            .x_desc("x [m]")
-            .y_desc("y [m]")
-            .draw()
-            .map_err(e)?;
-        let closed = |v: &[(f64, f64)]| {
-            v.iter()
-                .copied()
-                .chain(v.first().copied())
-                .collect::<Vec<_>>()
-        };
+        let mut chart = floor_chart(&root, &floor.title, (x0..x1, y0..y1))?;
         let soles = [
             (&floor.planned_steps, BLACK, "footsteps (planned soles)"),
             (&floor.played_steps, RED, "footsteps (simulated soles)"),

@@ -350,6 +350,41 @@ pub fn run(args: PlotArgs) -> Result<Outcome> {
     Ok(Outcome::Success)
 }
 
+/// A chart of the floor seen from above, x and y in metres, on `root`.
+pub(super) fn floor_chart<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    title: &str,
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+) -> Result<FloorChart<'a, 'b>> {
+    let e = |x: DrawingAreaErrorKind<std::io::Error>| anyhow::anyhow!("drawing: {x}");
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 18))
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("x [m]")
+        .y_desc("y [m]")
+        .draw()
+        .map_err(e)?;
+    Ok(chart)
+}
+
+/// A floor chart: x and y in metres.
+pub(super) type FloorChart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The points of polygon `v`, closed (the first again at the end).
+pub(super) fn closed(v: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    v.iter().copied().chain(v.first().copied()).collect()
+}
+
 /// The floor view: feet, CoM track, GZMP path and regions.
 fn floor(args: &PlotArgs, plan: &PlanFile) -> Result<Outcome> {
     let along = super::check::gzmp_along(&args.file, plan)?;
@@ -392,28 +427,11 @@ fn floor(args: &PlotArgs, plan: &PlanFile) -> Result<Outcome> {
         let e = |x: DrawingAreaErrorKind<std::io::Error>| anyhow::anyhow!("drawing: {x}");
         let root = SVGBackend::with_string(&mut svg, (args.width, args.height)).into_drawing_area();
         root.fill(&WHITE).map_err(e)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "floor: feet, CoM track, GZMP and its region",
-                ("sans-serif", 18),
-            )
-            .margin(15)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d((cx - half)..(cx + half), (cy - half)..(cy + half))
-            .map_err(e)?;
-        chart
-            .configure_mesh()
-            .x_desc("x [m]")
-            .y_desc("y [m]")
-            .draw()
-            .map_err(e)?;
-        let closed = |v: &[(f64, f64)]| {
-            v.iter()
-                .copied()
-                .chain(v.first().copied())
-                .collect::<Vec<_>>()
-        };
+        let mut chart = floor_chart(
+            &root,
+            "floor: feet, CoM track, GZMP and its region",
+            ((cx - half)..(cx + half), (cy - half)..(cy + half)),
+        )?;
         chart
             .draw_series(LineSeries::new(closed(&feet), BLACK.stroke_width(2)))
             .map_err(e)?

@@ -76,3 +76,20 @@ pub fn task_variant(task: &str, edits: &[(&str, &str)], out: &Path) {
     );
     std::fs::write(out, text).expect("the task variant is written");
 }
+
+/// `tasks/{task}.toml` with `edits` (see [`task_variant`]), compiled by the real
+/// `wbc compile` into a scratch file of test binary `prefix` named after `name`.
+pub fn compile_variant(prefix: &str, task: &str, name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let toml = scratch(prefix, &format!("{name}.toml"));
+    task_variant(task, edits, &toml);
+    let out = scratch(prefix, &format!("{name}.mcap"));
+    let o = wbc(&[
+        "compile",
+        toml.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "compile {name}: {}", stderr(&o));
+    let _ = std::fs::remove_file(toml);
+    out
+}

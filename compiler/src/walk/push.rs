@@ -23,7 +23,7 @@ use crate::plan::{
 use crate::preview::{self, CartTable, PreviewGains};
 use crate::robot::RobotDescription;
 use crate::task::{G, TaskSpec};
-use crate::trajectory::{ComRef, ForceRef, Gains, ObjectRef, Sample, Trajectory, ZmpRef};
+use crate::trajectory::{ComRef, ForceRef, Gains, Sample, Trajectory, ZmpRef};
 
 /// Why a walking push was refused, beyond [`PlanError`]'s push reasons.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -286,13 +286,7 @@ pub fn plan(
                 planned: f_planned,
             },
             hands,
-            object: ObjectRef {
-                displacement: obj.s,
-                velocity: obj.v,
-                acceleration: a,
-                moving: obj.moving,
-                hinge_angle,
-            },
+            object: obj.reference(a, hinge_angle),
             feet: Some(feet),
         });
         obj.advance(spec, a, dt);
