@@ -312,6 +312,16 @@ fn push_walk_20kg_pushes_the_box_a_metre_and_carries_a_lighter_one() {
         "{planned_lean:?}"
     );
     let _ = std::fs::remove_file(plan);
+    // The hands at 0.96 m lean the body further: the trailing knee straightens, its foot
+    // drags as it lifts and the robot falls in MuJoCo; the contract refuses the plan.
+    let higher = scratch("push_walk_20kg_high.toml");
+    common::task_variant(
+        "push_walk_20kg",
+        &[("height_m = 0.90", "height_m = 0.96")],
+        &higher,
+    );
+    assert_refused(&higher, "knee straightens");
+    let _ = std::fs::remove_file(higher);
 }
 
 /// A push's walk follows the object: footsteps, a walk distance or walk timings of its own

@@ -22,6 +22,19 @@ use wbc_model::{RobotModel, RobotState};
 use crate::control::{Controller, ControllerOptions};
 use crate::plant::Plant;
 use crate::rmc::LIMBS;
+use wbc_model::ik::Side;
+use wbc_model::ik::leg::LegGeometry;
+
+/// The knee's place in [`LegGeometry::joints`] (hip yaw, roll, pitch, knee, ankle pitch, roll).
+const KNEE: usize = 3;
+
+/// While a plan walks, each knee stays at least this bent in the dry run [rad]. Near straight
+/// the leg is near its singularity: joint motion no longer moves the foot along the leg, and
+/// the trailing foot of a walking push drags as it lifts. push_walk_20kg's knees bend to
+/// 0.21 rad at least, and it stands with a 9.9 mm ZMP margin; with the hands at 0.92–0.96 m
+/// they reach their straight limit (0.01 rad), and the plays ride the sole's edge (0.92–0.94
+/// m) or fall (0.96 m). push_walk_10kg: 0.57 rad.
+pub const KNEE_BENT_MIN_RAD: f64 = 0.1;
 use crate::runtime::fall::Fall;
 use crate::runtime::{self, Cycle, Observer, References, RunError, RunOptions};
 pub use plant::KinematicPlant;
@@ -41,6 +54,8 @@ pub struct LimbTrouble {
     pub first_beyond_tolerance_s: Option<f64>,
     /// Periods with a joint clamped inside the RMC.
     pub clamped_cycles: u64,
+    /// A leg of a plan that walks: its knee's smallest flexion [rad], and when [s].
+    pub knee_min: Option<(f64, f64)>,
 }
 
 /// A joint's largest static torque in the dry run.
@@ -136,6 +151,19 @@ impl DryRun {
                             ARM_SHORT_LIMIT_M * 1e3
                         ),
                     });
+                }
+                (true, ..) => {
+                    if let Some((q, at)) = t.knee_min.filter(|(q, _)| *q < KNEE_BENT_MIN_RAD) {
+                        return Err(Infeasible {
+                            t_s: at,
+                            limb: LIMBS[l],
+                            what: format!(
+                                "its knee straightens to {q:.2} rad while walking ({KNEE_BENT_MIN_RAD} rad \
+                                 at least): a stretched leg loses its foot's motion along itself, and \
+                                 the trailing foot drags as it lifts"
+                            ),
+                        });
+                    }
                 }
                 _ => {}
             }
@@ -241,6 +269,8 @@ struct Watch {
     breakaway_s: f64,
     distance_m: f64,
     dt: f64,
+    /// The legs' knee joints (right, left), model ids.
+    knees: [Option<usize>; 2],
     out: DryRun,
 }
 
@@ -273,6 +303,16 @@ impl Observer for Watch {
                 }
             }
             trouble.clamped_cycles += u64::from(r.limb_clamped[l]);
+        }
+        if c.next.feet.is_some() {
+            for (leg, knee) in self.knees.iter().enumerate() {
+                if let Some(q) = knee.and_then(|j| c.targets.get(j)) {
+                    let w = &mut self.out.limbs[leg].knee_min;
+                    if w.is_none_or(|(m, _)| *q < m) {
+                        *w = Some((*q, t));
+                    }
+                }
+            }
         }
         if let Some(short) = c.report.goal_shortfall_m {
             self.out.limited_travel = Some(1.0 - short.max(0.0) / self.distance_m);
@@ -382,10 +422,16 @@ pub fn dry_run(
     .ok_or_else(|| DryRunError::Setup("the model lacks the hand or sole sites".into()))?;
     let mut controller = Controller::new(model.clone(), spec, start, plan.hand_goal_x, opts)
         .map_err(|e| DryRunError::Setup(e.to_string()))?;
+    let knees = [Side::Right, Side::Left].map(|side| {
+        LegGeometry::from_model(model, side)
+            .ok()
+            .map(|g| g.joints[KNEE])
+    });
     let mut watch = Watch {
         breakaway_s: plan.breakaway_s,
         distance_m: spec.phases.distance_m,
         dt: plan.dt,
+        knees,
         out: DryRun {
             idle_arms: active.map(|a| !a),
             ..DryRun::default()
@@ -483,6 +529,16 @@ mod tests {
         let e = leg.verdict().unwrap_err().to_string();
         assert!(
             e.starts_with("right leg at 3.900 s") && e.contains("20 mm"),
+            "{e}"
+        );
+        // A walking leg whose knee straightens is refused; bent enough, it passes.
+        let mut knee = DryRun::default();
+        knee.limbs[1].knee_min = Some((0.2, 6.1));
+        assert!(knee.verdict().is_ok());
+        knee.limbs[1].knee_min = Some((0.05, 6.1));
+        let e = knee.verdict().unwrap_err().to_string();
+        assert!(
+            e.starts_with("left leg at 6.100 s") && e.contains("knee straightens to 0.05 rad"),
             "{e}"
         );
         // An idle arm out of reach (the fridge's left, the torso leaning away) only warns.
