@@ -17,13 +17,18 @@ use wbc_compiler::format::view3d;
 use wbc_compiler::task::{ActiveHands, TaskSpec};
 use wbc_compiler::trajectory::{Sample, Trajectory};
 use wbc_compiler::verify::{Infeasible, Verified, Verifier};
+use wbc_model::ik::Side;
+use wbc_model::ik::leg::LegGeometry;
 use wbc_model::{RobotModel, RobotState};
 
 use crate::control::{Controller, ControllerOptions};
 use crate::plant::Plant;
 use crate::rmc::LIMBS;
-use wbc_model::ik::Side;
-use wbc_model::ik::leg::LegGeometry;
+use crate::runtime::fall::Fall;
+use crate::runtime::{self, Cycle, Observer, References, RunError, RunOptions};
+pub use plant::KinematicPlant;
+
+pub use crate::runtime::guard::{ARM_REACH_TOLERANCE_M, ARM_SHORT_LIMIT_M, LEG_REACH_TOLERANCE_M};
 
 /// The knee's place in [`LegGeometry::joints`] (hip yaw, roll, pitch, knee, ankle pitch, roll).
 const KNEE: usize = 3;
@@ -35,11 +40,6 @@ const KNEE: usize = 3;
 /// they reach their straight limit (0.01 rad), and the plays ride the sole's edge (0.92–0.94
 /// m) or fall (0.96 m). push_walk_10kg: 0.57 rad.
 pub const KNEE_BENT_MIN_RAD: f64 = 0.1;
-use crate::runtime::fall::Fall;
-use crate::runtime::{self, Cycle, Observer, References, RunError, RunOptions};
-pub use plant::KinematicPlant;
-
-pub use crate::runtime::guard::{ARM_REACH_TOLERANCE_M, ARM_SHORT_LIMIT_M, LEG_REACH_TOLERANCE_M};
 
 /// One limb's trouble in the dry run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

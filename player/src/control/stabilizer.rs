@@ -17,7 +17,8 @@
 //! CoM by z_h F_plan / (m g) against the force it expects (Eqs. 58–62); when the object
 //! resists with F_meas instead, the lean that keeps the ZMP at its reference is
 //! z_h (F_meas − F_plan) / (m g) further. Low-passed (the landings jolt the hands' force) and
-//! bounded, it carries a box lighter or heavier than the prior knowledge said.
+//! bounded, and only ever taking lean back (the controller's choice), it carries a box lighter
+//! than the prior knowledge said.
 //!
 //! Only what a robot measures: encoders, IMU, foot and wrist force sensors.
 
@@ -83,11 +84,6 @@ impl Stabilizer {
     /// The commanded CoM's offset from the plan's (x, y) [m].
     pub fn offset(&self) -> Vector2<f64> {
         self.offset
-    }
-
-    /// The CoM reference's shift along x from the measured hand force [m].
-    pub fn force_lean(&self) -> f64 {
-        self.force_lean
     }
 
     /// One period of `dt` [s]: the plan's CoM `c_ref` [m], `v_ref` [m/s] and ZMP `p_ref` [m];
@@ -196,5 +192,51 @@ impl SwingFeedback {
             }
         }
         self.offset
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The commanded CoM, the robot following it exactly, no ZMP reading, `n` periods of 5 ms
+    /// with the measured-force lean `lean`.
+    fn settle(s: &mut Stabilizer, c_ref: Vector3<f64>, lean: Option<f64>, n: usize) -> ComCommand {
+        let mut c = c_ref;
+        let mut cmd = None;
+        for _ in 0..n {
+            let out = s.step(
+                (c_ref, Vector3::zeros(), c_ref.xy()),
+                (c, None),
+                lean,
+                0.005,
+            );
+            c = out.pos;
+            cmd = Some(out);
+        }
+        cmd.unwrap()
+    }
+
+    #[test]
+    fn the_wrist_sensors_lean_moves_the_com_reference_slowly_and_within_bounds() {
+        let c_ref = Vector3::new(0.15, 0.0, 0.76);
+        let mut s = Stabilizer::new(WALK_GAINS);
+        // After one time constant, 63 % of the way; after six, there.
+        let one = settle(&mut s, c_ref, Some(-0.03), 200);
+        assert!(
+            (one.pos.x - (0.15 - 0.03 * 0.632)).abs() < 1e-3,
+            "{}",
+            one.pos.x
+        );
+        let all = settle(&mut s, c_ref, Some(-0.03), 1000);
+        assert!((all.pos.x - 0.12).abs() < 1e-4, "{}", all.pos.x);
+        assert!(all.vel.x.abs() < 1e-3 && all.pos.y.abs() < 1e-12);
+        // Bounded; gone again once the hands let go; a NaN reading is no lean.
+        let far = settle(&mut Stabilizer::new(WALK_GAINS), c_ref, Some(-1.0), 2000);
+        assert!((far.pos.x - (0.15 - WALK_GAINS.max_force_lean_m)).abs() < 1e-4);
+        let gone = settle(&mut s, c_ref, None, 2000);
+        assert!((gone.pos.x - 0.15).abs() < 1e-4, "{}", gone.pos.x);
+        let nan = settle(&mut Stabilizer::new(WALK_GAINS), c_ref, Some(f64::NAN), 10);
+        assert!((nan.pos.x - 0.15).abs() < 1e-12);
     }
 }
