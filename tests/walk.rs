@@ -342,3 +342,30 @@ fn a_push_refuses_walk_fields_that_the_object_decides() {
     }
     let _ = std::fs::remove_file(bad);
 }
+
+/// A pull that walks walks backwards behind the object: push_walk_10kg turned into a 0.6 m
+/// pull compiles (the contract's dry run passes) and every footstep lands behind where the
+/// foot started, the feet ending side by side about where the object's slide ends.
+#[test]
+fn a_pull_that_walks_walks_backwards() {
+    let plan = common::compile_variant(
+        "walk",
+        "push_walk_10kg",
+        "pull_walk",
+        &[
+            ("kind = \"push\"", "kind = \"pull\""),
+            ("distance_m = 1.2", "distance_m = 0.6"),
+        ],
+    );
+    let p = wbc_compiler::format::PlanFile::read(&plan).expect("a plan file");
+    let [right, left] = &p.feet;
+    let (x0, x1) = (right[0].1.pos[0], right.last().unwrap().1.pos[0]);
+    assert!(x1 < x0 - 0.5, "the right foot from {x0} m to {x1} m");
+    let (l0, l1) = (left[0].1.pos[0], left.last().unwrap().1.pos[0]);
+    assert!(
+        (x1 - x0 - (l1 - l0)).abs() < 1e-9,
+        "side by side at the end"
+    );
+    assert!(right.iter().all(|(_, f)| f.pos[0] <= x0 + 1e-9));
+    let _ = std::fs::remove_file(plan);
+}

@@ -101,12 +101,13 @@ impl PushWalk {
             let lift_s = first_lift + k as f64 * walk.step_s;
             // The middle of the next single support, which this foot carries.
             let mid = lift_s + walk.step_s + 0.5 * single;
-            let advance = spec.kind.sign() * s_at(mid);
+            // The object's displacement is signed: a pull's feet walk backwards.
+            let advance = s_at(mid);
             let x = feet0[foot].x + advance;
             let from = feet[foot];
             let other = feet[1 - foot];
-            if (from.x - feet0[foot].x - spec.kind.sign() * rest).abs() < 1e-9
-                && (other.x - feet0[1 - foot].x - spec.kind.sign() * rest).abs() < 1e-9
+            if (from.x - feet0[foot].x - rest).abs() < 1e-9
+                && (other.x - feet0[1 - foot].x - rest).abs() < 1e-9
             {
                 break;
             }
