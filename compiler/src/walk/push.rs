@@ -181,46 +181,15 @@ pub fn plan(
     let force_ref: Vec<f64> = (0..n)
         .map(|k| force_reference(spec, &tl, k as f64 * dt))
         .collect();
-    // The object slides under the reference force (Eqs. 63–65), not under the force the CoM
-    // balances (a push's): that one carries the preview's millimetres of tracking error on the
-    // stepping ZMP, which over a long slide stopped the object short (0.76 of 1 m).
-    let object: Vec<f64> = {
-        let mut obj = ObjectState::default();
-        (0..steps)
-            .map(|k| {
-                let t = k as f64 * dt;
-                let f = if t >= tl.contact { force_ref[k] } else { 0.0 };
-                let a = obj.acceleration(spec, &tl, t, f);
-                let s = obj.s;
-                obj.advance(spec, a, dt);
-                s
-            })
-            .collect()
-    };
+    let object = object_slide(spec, &tl, &force_ref[..steps]);
     let walk = PushWalk::new(spec, robot, &tl, (zmp_stand, &object))?;
     let zmp_ref: Vec<Vector2<f64>> = (0..n).map(|k| walk.zmp_ref(k as f64 * dt)).collect();
-    // Eq. (59): the x output tracks the ZMP reference plus the force's lean.
-    let y_x: Vec<f64> = (0..n)
-        .map(|k| zmp_ref[k].x + z_h * force_ref[k] / (m * G))
-        .collect();
-    let y_y: Vec<f64> = zmp_ref.iter().map(|p| p.y).collect();
     let com0 = robot.initial_com;
-    let (mut xs, mut ys) = (Vec::new(), Vec::new());
-    preview::run(
-        &model,
-        &gains,
-        Vector3::new(com0.x, 0.0, 0.0),
-        &y_x,
+    let (xs, ys) = com_paths(
+        (&model, &gains),
+        com0.xy(),
+        (&zmp_ref, &force_ref, (z_h, m * G)),
         steps,
-        &mut xs,
-    );
-    preview::run(
-        &model,
-        &gains,
-        Vector3::new(com0.y, 0.0, 0.0),
-        &y_y,
-        steps,
-        &mut ys,
     );
 
     let hand_plan = HandPlan::new(spec, robot, zmp_stand);
@@ -295,18 +264,7 @@ pub fn plan(
     if sign > 0.0 {
         withdraw_hands(&mut samples, tl.release_end, spec.phases.hold_s);
     }
-    let mut warnings = Vec::new();
-    if let Some((t_s, margin_m)) = worst {
-        if margin_m < 0.0 && opts.com_x_range_m.is_some() {
-            return Err(PlanError::ZmpOutside { t_s, margin_m });
-        }
-        if margin_m < spec.stance.margin_m {
-            warnings.push(format!(
-                "the planned ZMP comes within {margin_m:.4} m of the support polygon's edge at t = {t_s:.3} s (margin wanted: {:.3} m)",
-                spec.stance.margin_m
-            ));
-        }
-    }
+    let warnings = zmp_warnings(spec, opts, worst)?;
     // The push's phases; the footsteps are in the feet's channels (their `support`).
     Ok(Trajectory {
         dt,
@@ -327,6 +285,85 @@ pub fn plan(
         },
         warnings,
     })
+}
+
+/// The object's planned displacement at each sample [m] (signed: a pull's is negative). It
+/// slides under the reference force `force_ref` (Eqs. 63–65), not under the force the CoM
+/// balances (a push's): that one carries the preview's millimetres of tracking error on the
+/// stepping ZMP, which over a long slide stopped the object short (0.76 of 1 m).
+fn object_slide(spec: &TaskSpec, tl: &Timeline, force_ref: &[f64]) -> Vec<f64> {
+    let dt = spec.dt_s;
+    let mut obj = ObjectState::default();
+    force_ref
+        .iter()
+        .enumerate()
+        .map(|(k, f_ref)| {
+            let t = k as f64 * dt;
+            let f = if t >= tl.contact { *f_ref } else { 0.0 };
+            let a = obj.acceleration(spec, tl, t, f);
+            let s = obj.s;
+            obj.advance(spec, a, dt);
+            s
+        })
+        .collect()
+}
+
+/// The CoM's x and y states (position, velocity, acceleration) for `steps` samples, by the
+/// preview servo from `com0` [m]: Eq. (59), the x output tracks the ZMP reference plus the
+/// force's lean z_h F / (m g) (`z_h` [m], `mg` [N]); y tracks the ZMP reference.
+fn com_paths(
+    (model, gains): (&CartTable, &PreviewGains),
+    com0: Vector2<f64>,
+    (zmp_ref, force_ref, (z_h, mg)): (&[Vector2<f64>], &[f64], (f64, f64)),
+    steps: usize,
+) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+    let y_x: Vec<f64> = zmp_ref
+        .iter()
+        .zip(force_ref)
+        .map(|(p, f)| p.x + z_h * f / mg)
+        .collect();
+    let y_y: Vec<f64> = zmp_ref.iter().map(|p| p.y).collect();
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    preview::run(
+        model,
+        gains,
+        Vector3::new(com0.x, 0.0, 0.0),
+        &y_x,
+        steps,
+        &mut xs,
+    );
+    preview::run(
+        model,
+        gains,
+        Vector3::new(com0.y, 0.0, 0.0),
+        &y_y,
+        steps,
+        &mut ys,
+    );
+    (xs, ys)
+}
+
+/// The plan's verdict on its smallest ZMP margin `worst` (when [s], margin [m]): refused
+/// outside the support polygon (unless the feasibility check is off), a warning within the
+/// stance's margin.
+fn zmp_warnings(
+    spec: &TaskSpec,
+    opts: &PlanOptions,
+    worst: Option<(f64, f64)>,
+) -> Result<Vec<String>, PlanError> {
+    let mut warnings = Vec::new();
+    if let Some((t_s, margin_m)) = worst {
+        if margin_m < 0.0 && opts.com_x_range_m.is_some() {
+            return Err(PlanError::ZmpOutside { t_s, margin_m });
+        }
+        if margin_m < spec.stance.margin_m {
+            warnings.push(format!(
+                "the planned ZMP comes within {margin_m:.4} m of the support polygon's edge at t = {t_s:.3} s (margin wanted: {:.3} m)",
+                spec.stance.margin_m
+            ));
+        }
+    }
+    Ok(warnings)
 }
 
 /// [`crate::plan::check_force_range`] at one sample of a walk: with the hands delivering a
