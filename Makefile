@@ -10,6 +10,11 @@ else
 MUJOCO := $(MUJOCO_DYNAMIC_LINK_DIR)/libmujoco.so
 endif
 
+# The ffmpeg `wbc play --record x.mp4` runs: `make tools` puts a static one into .tools/bin
+# (from the PyPI wheel imageio-ffmpeg); set WBC_FFMPEG to use another.
+WBC_FFMPEG ?= $(CURDIR)/.tools/bin/ffmpeg
+export WBC_FFMPEG
+
 .PHONY: demo test lint build mujoco tools clean pictures
 
 demo: $(MUJOCO)

@@ -209,31 +209,65 @@ fn played_log(d: &Path) -> PathBuf {
     log
 }
 
-/// What ffprobe finds in a video file's first video stream: the codec, the size [px], the
-/// frames it decodes and the duration [s].
-fn probe_video(path: &Path) -> (String, u64, u64, u64, f64) {
-    let o = Command::new("ffprobe")
-        .args(["-v", "error", "-select_streams", "v:0", "-count_frames"])
-        .args([
-            "-show_entries",
-            "stream=codec_type,codec_name,width,height,nb_read_frames",
-        ])
-        .args(["-show_entries", "format=duration", "-of", "json"])
-        .arg(path)
+/// The ffmpeg the video tests run and hand to wbc: `$WBC_FFMPEG` (the Makefile points it at
+/// `.tools/bin/ffmpeg`), else `.tools/bin/ffmpeg` when `make tools` fetched it, else `ffmpeg`
+/// on the PATH.
+fn ffmpeg() -> String {
+    if let Some(p) = std::env::var("WBC_FFMPEG").ok().filter(|p| !p.is_empty()) {
+        return p;
+    }
+    let fetched = common::repo_path(".tools/bin/ffmpeg");
+    if fetched.is_file() {
+        return fetched.display().to_string();
+    }
+    "ffmpeg".into()
+}
+
+/// `wbc ARGS…` with the tests' ffmpeg ([`ffmpeg`]) as `WBC_FFMPEG`.
+fn wbc_video(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(args)
+        .env("WBC_FFMPEG", ffmpeg())
         .output()
-        .expect("ffprobe runs (on Debian: apt-get install ffmpeg)");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let s = &v["streams"][0];
-    assert_eq!(s["codec_type"], "video", "{v}");
-    let num = |x: &serde_json::Value| x.as_u64().or_else(|| x.as_str()?.parse().ok());
-    (
-        s["codec_name"].as_str().unwrap().to_string(),
-        num(&s["width"]).unwrap(),
-        num(&s["height"]).unwrap(),
-        num(&s["nb_read_frames"]).unwrap(),
-        v["format"]["duration"].as_str().unwrap().parse().unwrap(),
-    )
+        .unwrap()
+}
+
+/// What ffmpeg finds in a video file's first video stream: the codec, the size [px], the
+/// frames it decodes (raw RGB bytes over the frame's size) and the duration [s].
+fn probe_video(path: &Path) -> (String, u64, u64, u64, f64) {
+    let o = Command::new(ffmpeg())
+        .args(["-hide_banner", "-i"])
+        .arg(path)
+        .args(["-map", "0:v:0", "-f", "rawvideo", "-pix_fmt", "rgb24", "-"])
+        .output()
+        .expect(
+            "ffmpeg runs (`make tools` fetches one into .tools/bin; or apt-get install ffmpeg)",
+        );
+    let info = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{info}");
+    let video = info
+        .lines()
+        .find_map(|l| l.split_once("Video: ").map(|(_, v)| v))
+        .unwrap_or_else(|| panic!("no video stream in {info}"));
+    let codec = video.split([' ', ',']).next().unwrap().to_string();
+    let (w, h) = video
+        .split([' ', ','])
+        .find_map(|t| {
+            let (w, h) = t.split_once('x')?;
+            Some((w.parse::<u64>().ok()?, h.parse::<u64>().ok()?))
+        })
+        .unwrap_or_else(|| panic!("no size in {video}"));
+    let hms = info
+        .split_once("Duration: ")
+        .and_then(|(_, d)| d.split(',').next())
+        .unwrap_or_else(|| panic!("no duration in {info}"));
+    let duration_s = hms
+        .split(':')
+        .map(|x| x.trim().parse::<f64>().unwrap())
+        .fold(0.0, |acc, x| acc * 60.0 + x);
+    let frame_bytes = w * h * 3;
+    assert_eq!(o.stdout.len() as u64 % frame_bytes, 0, "{info}");
+    (codec, w, h, o.stdout.len() as u64 / frame_bytes, duration_s)
 }
 
 /// Nothing but `keep` in `d`: no output and no temporary file was left.
@@ -256,7 +290,7 @@ fn render_to_avi_makes_a_video_and_other_extensions_are_refused() {
     let d = common::scratch_dir("render", "avi");
     let log = played_log(&d).display().to_string();
     let avi = d.join("r.avi");
-    let o = wbc(&[
+    let o = wbc_video(&[
         "render",
         &log,
         "-o",
@@ -301,12 +335,23 @@ fn render_to_avi_makes_a_video_and_other_extensions_are_refused() {
     let o = Command::new(env!("CARGO_BIN_EXE_wbc"))
         .args(["render", &log, "-o", avi.to_str().unwrap()])
         .env("PATH", &empty)
+        .env_remove("WBC_FFMPEG")
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("writing .avi needs ffmpeg"), "{err}");
+    assert!(err.contains("apt-get install ffmpeg"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
+    // WBC_FFMPEG naming a program that does not run is said so.
+    let o = Command::new(env!("CARGO_BIN_EXE_wbc"))
+        .args(["render", &log, "-o", avi.to_str().unwrap()])
+        .env("WBC_FFMPEG", empty.join("no-ffmpeg"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("no-ffmpeg does not run"), "{err}");
     assert_only(&d, &["bin", "log.mcap", "plan.mcap"]);
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -319,7 +364,7 @@ fn play_records_an_mp4_video() {
     let plan = d.join("plan.mcap");
     common::compile_bundled("push_box_10kg", &plan, &[]);
     let mp4 = d.join("out.mp4");
-    let o = wbc(&[
+    let o = wbc_video(&[
         "play",
         &plan.display().to_string(),
         "--record",

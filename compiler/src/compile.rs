@@ -44,7 +44,7 @@ impl TaskSource {
     /// Reads a task file.
     pub fn read(path: &Path) -> Result<Self, CompileError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let text = wbc_model::input::read_to_string(path, wbc_model::input::TASK).map_err(|e| {
             CompileError::Task(TaskError::Read {
                 path: origin.clone(),
                 message: e.to_string(),
@@ -93,9 +93,9 @@ impl Robot {
     /// file is there, the bundled HRP-4 (the same file); the second value says so.
     pub fn for_task(model: &Path, dir: &Path) -> Result<(Self, Option<String>), CompileError> {
         let path = dir.join(model);
-        let text = match std::fs::read_to_string(&path) {
+        let text = match wbc_model::input::read_to_string(&path, wbc_model::input::MODEL) {
             Ok(t) => t,
-            Err(_) if model == Path::new(task::DEFAULT_MODEL) => {
+            Err(e) if e.is_not_found() && model == Path::new(task::DEFAULT_MODEL) => {
                 // The path as the task writes it, not as resolved from the working folder:
                 // the note is stored in the plan, which must not depend on where `wbc compile`
                 // ran.
@@ -166,7 +166,10 @@ pub enum CompileError {
         message: String,
     },
     /// The legs cannot hold the stance at the task's CoM height.
-    #[error("{task}: stance and com.height_m = {z_com_m} m: {error}")]
+    #[error(
+        "{task}: stance and com.height_m = {} m: {error}",
+        wbc_model::number::Short(*.z_com_m)
+    )]
     Stance {
         /// The task.
         task: String,

@@ -5,13 +5,19 @@
 //! (Eq. 61). With the hand force, y = ZMP_x + z_hand F / (m g) (Eq. 59): tracking a y reference
 //! built from the planned force leans the CoM against the force ahead of time.
 
-use nalgebra::{Matrix1, Matrix3, Matrix4, RowVector3, SMatrix, SVector, Vector3, Vector4};
+use nalgebra::{
+    Matrix1, Matrix3, Matrix4, RowVector3, RowVector4, SMatrix, SVector, Vector3, Vector4,
+};
+use wbc_model::number::Short;
 
 /// Why gains could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PreviewError {
     /// The Riccati iteration did not converge (weights too extreme for the time step).
-    #[error("the Riccati equation did not converge (dt = {dt_s} s, Q = {q}, R = {r})")]
+    #[error(
+        "the Riccati equation did not converge (dt = {} s, Q = {}, R = {})",
+        Short(*.dt_s), Short(*.q), Short(*.r)
+    )]
     NoConvergence {
         /// Time step [s].
         dt_s: f64,
@@ -59,10 +65,64 @@ pub struct PreviewGains {
 /// doubling algorithm (Chu, Fan & Lin 2005) for a stabilising first guess, then Newton's
 /// method (Hewer 1971) to full precision, each step a 16 × 16 Stein equation.
 fn dare(a: &Matrix4<f64>, b: &Vector4<f64>, q: &Matrix4<f64>, r: f64) -> Option<Matrix4<f64>> {
-    let mut p = doubling(a, b, q, r)?;
+    let stable = |p: &Matrix4<f64>| is_stable(&(a - b * gain(a, b, p, r)));
+    // Newton's refinement keeps the stabilising solution when it starts close to it; where it
+    // wanders to another (an ill-conditioned problem), the doubling result may stand alone.
+    if let Some(first) = doubling(a, b, q, r) {
+        let found = [newton(a, b, q, r, first), Some(first)]
+            .into_iter()
+            .flatten()
+            .find(stable);
+        if found.is_some() {
+            return found;
+        }
+    }
+    // Where doubling stops short (it can, for a small dt or a small r), the plain Riccati
+    // recursion from P = Q, slow but monotone towards the stabilising solution, then Newton.
+    let slow = iterate(a, b, q, r)?;
+    [newton(a, b, q, r, slow), Some(slow)]
+        .into_iter()
+        .flatten()
+        .find(stable)
+}
+
+/// The Riccati recursion P ← Aᵀ P A − Aᵀ P b (r + bᵀ P b)⁻¹ bᵀ P A + Q from P = Q, up to
+/// [`ITERATIONS`] steps.
+fn iterate(a: &Matrix4<f64>, b: &Vector4<f64>, q: &Matrix4<f64>, r: f64) -> Option<Matrix4<f64>> {
+    const ITERATIONS: usize = 2_000_000;
+    let mut p = *q;
+    for _ in 0..ITERATIONS {
+        let k = gain(a, b, &p, r);
+        let next = a.transpose() * p * (a - b * k) + q;
+        let next = (next + next.transpose()) / 2.0;
+        if !next.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let change = (next - p).norm();
+        p = next;
+        if change <= 1e-15 * p.norm() {
+            return Some(p);
+        }
+    }
+    None
+}
+
+/// The state feedback K = (r + bᵀ P b)⁻¹ bᵀ P A of a DARE solution P (1 × 4).
+fn gain(a: &Matrix4<f64>, b: &Vector4<f64>, p: &Matrix4<f64>, r: f64) -> RowVector4<f64> {
+    let s = 1.0 / (r + (b.transpose() * p * b)[0]);
+    s * b.transpose() * p * a
+}
+
+/// Newton's method (Hewer 1971) from `p`.
+fn newton(
+    a: &Matrix4<f64>,
+    b: &Vector4<f64>,
+    q: &Matrix4<f64>,
+    r: f64,
+    mut p: Matrix4<f64>,
+) -> Option<Matrix4<f64>> {
     for _ in 0..50 {
-        let s = 1.0 / (r + (b.transpose() * p * b)[0]);
-        let k = s * b.transpose() * p * a; // 1 × 4
+        let k = gain(a, b, &p, r);
         let ac = a - b * k;
         let rhs = q + k.transpose() * r * k;
         // P = A_cᵀ P A_c + rhs  ⇔  (I − A_cᵀ ⊗ A_cᵀ) vec(P) = vec(rhs).
@@ -143,6 +203,11 @@ impl PreviewGains {
         let g_x = RowVector3::new(gx4[1], gx4[2], gx4[3]);
         let k: Matrix1<f64> = Matrix1::new(s);
         let ac = at - bt * (k * bt.transpose() * p * at);
+        // The DARE has other solutions than the stabilising one; ill-conditioned (a tiny dt
+        // makes b ∝ dt³), Newton's method can land on one. Its gains would run away: refuse.
+        if !is_stable(&ac) {
+            return Err(PreviewError::NoConvergence { dt_s: dt, q, r });
+        }
         let mut x = -(ac.transpose() * p * it);
         let mut g_p = Vec::with_capacity(n);
         g_p.push(-g_i);
@@ -152,6 +217,25 @@ impl PreviewGains {
         }
         Ok(Self { g_i, g_x, g_p })
     }
+}
+
+/// Whether xₖ₊₁ = M xₖ decays: ‖M^(2^j)‖ by repeated squaring, until it is below 10⁻⁶
+/// (stable) or above 10¹⁵⁰ (not: a transient growth of this non-normal matrix, its four
+/// eigenvalues near 1 when dt is small, stays far below). Its eigenvalues are not accurate
+/// enough to tell; its powers are.
+fn is_stable(m: &Matrix4<f64>) -> bool {
+    let mut power = *m;
+    for _ in 0..48 {
+        let norm = power.norm();
+        if !norm.is_finite() || norm > 1e150 {
+            return false;
+        }
+        if norm < 1e-6 {
+            return true;
+        }
+        power *= power;
+    }
+    false
 }
 
 /// Σ aᵢ bᵢ with four running sums (in a fixed order, so results are reproducible).
@@ -255,5 +339,62 @@ mod tests {
             .map(|k| (y(k) - y_ref[k]).abs())
             .fold(0.0, f64::max);
         assert!(worst < 1e-3, "tracking error {worst}");
+    }
+
+    /// The gains stabilise the closed loop and track a step for every control period the task
+    /// format allows (`dt_s` in [1e-4, 0.05] s) and a wide range of weights: the DARE solve
+    /// used to return a non-stabilising solution for some of them (a CoM running off to 325 km).
+    #[test]
+    fn gains_track_a_step_over_the_allowed_periods_and_weights() {
+        for &dt in &[1e-4, 4e-4, 1e-3, 3e-3, 5e-3, 0.02, 0.05] {
+            for &r in &[1e-9, 1e-8, 1e-6, 1e-4, 1e-2] {
+                let m = CartTable::new(dt, 0.76, 9.80665);
+                let n = (1.6 / dt) as usize;
+                let g = PreviewGains::new(&m, 1.0, r, n, dt)
+                    .unwrap_or_else(|e| panic!("dt = {dt} s, r = {r}: {e}"));
+                let steps = (6.0 / dt) as usize;
+                let y_ref: Vec<f64> = (0..steps + n)
+                    .map(|k| if k as f64 * dt >= 2.0 { 0.1 } else { 0.0 })
+                    .collect();
+                let mut xs = Vec::new();
+                run(&m, &g, Vector3::zeros(), &y_ref, steps, &mut xs);
+                let y_end = (m.c * xs[steps - 1])[0];
+                let x_max = xs.iter().map(|x| x.x.abs()).fold(0.0, f64::max);
+                assert!(
+                    (y_end - 0.1).abs() < 2e-3 && x_max < 0.2,
+                    "dt = {dt} s, r = {r}: ZMP ends at {y_end} m (reference 0.1 m), |CoM| up to {x_max} m"
+                );
+            }
+        }
+    }
+}
+#[cfg(test)]
+mod scan_tmp {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn scan_dt() {
+        for &dt in &[1e-4, 8e-5, 6e-5, 5e-5, 4e-5, 3e-5, 2e-5] {
+            for &r in &[1e-9, 1e-8, 1e-6, 1e-4, 1e-2] {
+                let m = CartTable::new(dt, 0.76, 9.80665);
+                let n = (1.6 / dt) as usize;
+                let t0 = std::time::Instant::now();
+                match PreviewGains::new(&m, 1.0, r, n, dt) {
+                    Err(e) => println!("dt={dt} r={r}: {e} ({:?})", t0.elapsed()),
+                    Ok(g) => {
+                        let el = t0.elapsed();
+                        let steps = (6.0 / dt) as usize;
+                        let y_ref: Vec<f64> = (0..steps + n)
+                            .map(|k| if k as f64 * dt >= 2.0 { 0.1 } else { 0.0 })
+                            .collect();
+                        let mut xs = Vec::new();
+                        run(&m, &g, Vector3::zeros(), &y_ref, steps, &mut xs);
+                        let y_end = (m.c * xs[steps - 1])[0];
+                        let x_max = xs.iter().map(|x| x.x.abs()).fold(0.0, f64::max);
+                        println!("dt={dt} r={r}: ok {el:?} y_end {y_end:e} xmax {x_max:e}");
+                    }
+                }
+            }
+        }
     }
 }

@@ -225,14 +225,13 @@ impl ReferenceStream {
             path: shown.clone(),
             message: e.to_string(),
         };
+        // A regular file only (a FIFO would block the open, a device never end).
+        wbc_model::input::check(path, wbc_model::input::DATA).map_err(|e| StreamError::Io {
+            path: shown.clone(),
+            message: e.to_string(),
+        })?;
         let mut file = File::open(path).map_err(io)?;
         let len = file.metadata().map_err(io)?.len();
-        if path.is_dir() {
-            return Err(StreamError::Io {
-                path: shown,
-                message: "is a directory, not an MCAP file".into(),
-            });
-        }
         let mut tail = [0u8; 8];
         if len < 16 {
             return Err(StreamError::Corrupt {

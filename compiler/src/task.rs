@@ -350,7 +350,7 @@ pub(crate) fn check(
     } else {
         Err(TaskError::Range {
             field,
-            value: format!("{value}"),
+            value: wbc_model::number::short(value),
             allowed,
         })
     }
@@ -405,9 +405,11 @@ impl TaskSpec {
     /// Reads and validates a task file.
     pub fn from_file(path: &Path) -> Result<(Self, String), TaskError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| TaskError::Read {
-            path: shown.clone(),
-            message: e.to_string(),
+        let text = wbc_model::input::read_to_string(path, wbc_model::input::TASK).map_err(|e| {
+            TaskError::Read {
+                path: shown.clone(),
+                message: e.to_string(),
+            }
         })?;
         Ok((Self::from_toml(&text, &shown)?, text))
     }

@@ -6,6 +6,8 @@
 //! - [`mjcf`]: our MJCF-subset reader.
 //! - [`kinematics`]: forward kinematics, Jacobians, the momentum matrices of RMC.
 //! - [`ik`]: closed-form arm (7-DoF, arm angle) and leg (6-DoF) IK, and the iterative baseline.
+//! - [`input`]: reading the files a user names (regular files only, capped in size).
+//! - [`number`]: floats in messages, short (`1e-300`, not 300 digits).
 //! - [`assets`]: the bundled HRP-4 model and scenes, compiled into the binary.
 //! - [`workloads`]: seeded IK problems and whole-body states, shared by benches and tests.
 //!
@@ -14,8 +16,10 @@
 
 pub mod assets;
 pub mod ik;
+pub mod input;
 pub mod kinematics;
 pub mod mjcf;
+pub mod number;
 mod state;
 pub mod workloads;
 

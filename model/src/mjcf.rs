@@ -23,8 +23,8 @@ pub enum MjcfError {
     Read {
         /// The file.
         path: String,
-        /// What the OS said.
-        cause: std::io::Error,
+        /// What the OS said, or why the file was not read ([`crate::input`]).
+        cause: crate::input::InputError,
     },
     /// Not well-formed XML.
     #[error("malformed XML: {0}")]
@@ -667,9 +667,11 @@ pub fn from_str(text: &str) -> Result<RobotModel, MjcfError> {
 
 /// Reads a robot model from an MJCF file.
 pub fn from_file(path: &Path) -> Result<RobotModel, MjcfError> {
-    let text = std::fs::read_to_string(path).map_err(|cause| MjcfError::Read {
-        path: path.display().to_string(),
-        cause,
+    let text = crate::input::read_to_string(path, crate::input::MODEL).map_err(|cause| {
+        MjcfError::Read {
+            path: path.display().to_string(),
+            cause,
+        }
     })?;
     from_str(&text)
 }

@@ -344,7 +344,7 @@ fn sweep_bench(runs: usize) -> Result<SweepBench> {
         "bench sweep",
         &write_bundled_task(&dir)?,
     )?;
-    let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = wbc_player::sweep::cpus::usable_cpus();
     let (mut serial, mut parallel, mut tables) = (Vec::new(), Vec::new(), Vec::new());
     let result = (|| -> Result<()> {
         for _ in 0..runs {

@@ -22,7 +22,8 @@ pub struct SweepArgs {
     /// --shard, this shard's part).
     #[arg(short, long, required = true)]
     pub output: Option<PathBuf>,
-    /// Plays at once, in [1, 256] [default: the machine's cores].
+    /// Plays at once, in [1, 256] [default: the CPUs this process may use: its affinity mask,
+    /// cgroup CPU quota and, in a Slurm job, SLURM_CPUS_PER_TASK].
     #[arg(long, value_parser = super::args::count("--jobs", 1usize, 256))]
     pub jobs: Option<usize>,
     /// Run only the K-th of N deterministic slices of the cells (1 ≤ K ≤ N), writing
@@ -78,9 +79,7 @@ pub fn run(args: SweepArgs) -> Result<Outcome> {
     };
     // Everything is checked before anything is written.
     let spec = SweepSpec::read(&spec_path)?;
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = args.jobs.unwrap_or_else(sweep::cpus::usable_cpus);
     let (_, cells) = sweep::cells::enumerate(&spec)?;
     let to_run = args
         .shard

@@ -52,7 +52,7 @@ pub enum BalanceError {
         n: usize,
     },
     /// A quantity that must be positive is not.
-    #[error("{what} = {value} must be positive")]
+    #[error("{what} = {} must be positive", wbc_model::number::Short(*.value))]
     NotPositive {
         /// Which quantity, with its unit.
         what: &'static str,

@@ -50,10 +50,11 @@ impl RawFile {
     /// Reads `path`.
     pub(crate) fn read(path: &Path) -> Result<Self, FormatError> {
         let shown = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| FormatError::Io {
-            path: shown.clone(),
-            message: e.to_string(),
-        })?;
+        let bytes =
+            wbc_model::input::read(path, wbc_model::input::DATA).map_err(|e| FormatError::Io {
+                path: shown.clone(),
+                message: e.to_string(),
+            })?;
         Self::from_bytes(&bytes, &shown)
     }
 

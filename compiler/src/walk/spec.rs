@@ -193,7 +193,7 @@ impl WalkMotion {
                 if (d / l).ceil() as usize + 1 > MAX_FOOTSTEPS {
                     return Err(TaskError::Range {
                         field: "walk.step_length_m",
-                        value: format!("{l}"),
+                        value: wbc_model::number::short(l),
                         allowed: "at least walk.distance_m / 99",
                     });
                 }

@@ -56,16 +56,11 @@ fn one_line(text: &str) -> String {
 pub fn load_file(path: &Path) -> Result<MjModel, SimError> {
     let shown = path.display().to_string();
     // MuJoCo's own message for a missing file is vague; the OS's is not.
-    std::fs::File::open(path).map_err(|cause| SimError::Read {
+    // And a device, a FIFO or a huge file is refused before MuJoCo reads it.
+    wbc_model::input::check(path, wbc_model::input::MODEL).map_err(|cause| SimError::Read {
         path: shown.clone(),
         cause,
     })?;
-    if path.is_dir() {
-        return Err(SimError::Read {
-            path: shown,
-            cause: std::io::Error::other("is a directory, not an MJCF file"),
-        });
-    }
     MjModel::from_xml(path).map_err(|e| SimError::Load {
         path: shown,
         message: one_line(&full_message(path, None, &e)),

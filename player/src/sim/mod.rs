@@ -44,8 +44,8 @@ pub enum SimError {
     Read {
         /// The file.
         path: String,
-        /// What the OS said.
-        cause: std::io::Error,
+        /// What the OS said, or why the file was not read ([`wbc_model::input`]).
+        cause: wbc_model::input::InputError,
     },
     /// MuJoCo refused the model.
     #[error("MuJoCo cannot load {path}: {message}")]

@@ -10,6 +10,7 @@ use wbc_compiler::format::{Compression, Output, SharedMirror, sha256_hex};
 use wbc_compiler::stream::{ReferenceStream, StreamError};
 use wbc_compiler::task::TaskKind;
 use wbc_model::assets;
+use wbc_model::number::Short;
 use wbc_model::{RobotModel, RobotState};
 
 use super::SimError;
@@ -290,7 +291,7 @@ fn check_config(cfg: &PlayConfig) -> Result<(), SimError> {
     {
         return Err(SimError::OutOfRange {
             field: "--object-mass",
-            value: format!("{m} kg"),
+            value: format!("{} kg", Short(m)),
             allowed: "(0, 1000] kg, or inf",
         });
     }
@@ -299,7 +300,7 @@ fn check_config(cfg: &PlayConfig) -> Result<(), SimError> {
     {
         return Err(SimError::OutOfRange {
             field: "--friction",
-            value: format!("{mu}"),
+            value: Short(mu).to_string(),
             allowed: "[0, 2]",
         });
     }
@@ -308,7 +309,7 @@ fn check_config(cfg: &PlayConfig) -> Result<(), SimError> {
     {
         return Err(SimError::OutOfRange {
             field: "--latch-force",
-            value: format!("{f} N"),
+            value: format!("{} N", Short(f)),
             allowed: "[0, 500] N",
         });
     }

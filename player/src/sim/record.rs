@@ -48,7 +48,7 @@ impl RecordOptions {
         if !(self.fps > 0.0 && self.fps <= MAX_FPS) {
             return Err(RenderError::OutOfRange {
                 field: "--fps",
-                value: format!("{}", self.fps),
+                value: wbc_model::number::short(self.fps),
                 allowed: "(0, 120] frames/s",
             });
         }
@@ -169,9 +169,21 @@ pub struct VideoSink {
     frames: usize,
 }
 
-/// Whether `ffmpeg` can be run.
-fn have_ffmpeg() -> bool {
-    Command::new("ffmpeg")
+/// The environment variable naming the ffmpeg program to run (an absolute path, say
+/// `.tools/bin/ffmpeg`, which `make tools` fetches and the Makefile sets); unset or empty,
+/// `ffmpeg` is looked up on `PATH`.
+pub const FFMPEG_VAR: &str = "WBC_FFMPEG";
+
+/// The ffmpeg program: `$WBC_FFMPEG` when set, else `ffmpeg` from `PATH`.
+pub fn ffmpeg_program() -> std::ffi::OsString {
+    std::env::var_os(FFMPEG_VAR)
+        .filter(|p| !p.is_empty())
+        .unwrap_or_else(|| "ffmpeg".into())
+}
+
+/// Whether `program` can be run as ffmpeg.
+fn have_ffmpeg(program: &std::ffi::OsStr) -> bool {
+    Command::new(program)
         .arg("-version")
         .stdout(Stdio::null())
         .stderr(Stdio::null())
@@ -188,18 +200,24 @@ fn spawn_ffmpeg(
     height: u32,
     fps: f64,
 ) -> Result<Kind, RenderError> {
-    if !have_ffmpeg() {
+    let program = ffmpeg_program();
+    if !have_ffmpeg(&program) {
+        let found = match std::env::var_os(FFMPEG_VAR).filter(|p| !p.is_empty()) {
+            Some(p) => format!("{FFMPEG_VAR}={} does not run", p.to_string_lossy()),
+            None => format!("none on PATH and {FFMPEG_VAR} unset"),
+        };
         return Err(write_err(
             path,
             format!(
-                "writing .{} needs ffmpeg, which is not installed (apt-get install ffmpeg), \
-                 or record to .gif or a folder of PNG frames instead",
+                "writing .{} needs ffmpeg ({found}): apt-get install ffmpeg, or `make tools` \
+                 and {FFMPEG_VAR}=$PWD/.tools/bin/ffmpeg; or record to .gif or a folder of \
+                 PNG frames instead",
                 video.ext
             ),
         ));
     }
     let tmp = temp_file_beside(path).map_err(|e| write_err(path, e))?;
-    let child = Command::new("ffmpeg")
+    let child = Command::new(&program)
         .args(["-loglevel", "error", "-y"])
         .args(["-f", "rawvideo", "-pix_fmt", "rgb24"])
         .args(["-s", &format!("{width}x{height}"), "-r", &format!("{fps}")])

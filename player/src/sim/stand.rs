@@ -91,7 +91,7 @@ pub fn stand(model: &MjModel, cfg: &StandConfig) -> Result<StandReport, SimError
     if !(cfg.seconds > 0.0 && cfg.seconds <= MAX_SECONDS) {
         return Err(SimError::OutOfRange {
             field: "--seconds",
-            value: format!("{} s", cfg.seconds),
+            value: format!("{} s", wbc_model::number::Short(cfg.seconds)),
             allowed: "(0, 3600] s",
         });
     }

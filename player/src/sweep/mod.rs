@@ -6,9 +6,11 @@
 //! - [`spec`]: the sweep file and its validation.
 //! - [`cells`]: the plans and cells, in a fixed order; the random push tasks.
 //! - [`run`]: compiling each plan once, playing the cells in parallel.
+//! - [`cpus`]: the default number of plays at once (the CPUs this process may use).
 //! - [`results`]: the rows, `results.json` and `results.csv`, merging shards.
 
 pub mod cells;
+pub mod cpus;
 pub mod results;
 pub mod run;
 pub mod spec;

@@ -200,9 +200,11 @@ impl SweepResults {
 
     /// Reads a results file or a shard's part.
     pub fn read(path: &Path) -> Result<Self, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::Read {
-            path: path.display().to_string(),
-            message: e.to_string(),
+        let text = wbc_model::input::read_to_string(path, wbc_model::input::DATA).map_err(|e| {
+            SweepError::Read {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            }
         })?;
         serde_json::from_str(&text)
             .map_err(|e| SweepError::Merge(format!("{}: {e}", path.display())))

@@ -217,10 +217,13 @@ pub const MAX_CELLS: usize = 100_000;
 impl SweepSpec {
     /// Reads and validates the spec at `path` (its task files read too).
     pub fn read(path: &Path) -> Result<Self, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::Read {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text =
+            wbc_model::input::read_to_string(path, wbc_model::input::SWEEP_SPEC).map_err(|e| {
+                SweepError::Read {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                }
+            })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Self::from_text(&text, &path.display().to_string(), dir)
     }
@@ -304,10 +307,13 @@ fn read_tasks(paths: &[PathBuf], dir: &Path) -> Result<Vec<(String, String, Path
     let mut out: Vec<(String, String, PathBuf)> = Vec::with_capacity(paths.len());
     for p in paths {
         let path = dir.join(p);
-        let text = std::fs::read_to_string(&path).map_err(|e| SweepError::Read {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text =
+            wbc_model::input::read_to_string(&path, wbc_model::input::TASK).map_err(|e| {
+                SweepError::Read {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                }
+            })?;
         let spec = wbc_compiler::task::TaskSpec::from_toml(&text, &path.display().to_string())
             .map_err(|e| SweepError::Task(e.to_string()))?;
         if out.iter().any(|(n, _, _)| *n == spec.name) {
@@ -349,7 +355,7 @@ fn numbers(
 
 fn show(v: &Value) -> String {
     match v {
-        Value::Number(x) => format!("{x}"),
+        Value::Number(x) => wbc_model::number::short(*x),
         Value::Flag(b) => format!("{b}"),
         Value::Word(Word::Inf) => "\"inf\"".into(),
     }
