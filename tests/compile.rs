@@ -211,8 +211,26 @@ fn bad_task_files_are_refused_with_the_field_and_range() {
             "t_max_s = 0.0",
             &["object.t_max_s", "(0, 30] s"],
         ),
-        ("dt", "dt_s = 0.005", "dt_s = 0.1", &["dt_s", "(0, 0.05] s"]),
+        (
+            "dt",
+            "dt_s = 0.005",
+            "dt_s = 0.1",
+            &["dt_s", "[1e-5, 0.05] s"],
+        ),
         ("dt0", "dt_s = 0.005", "dt_s = 0.0", &["dt_s"]),
+        (
+            // Issue 35: accepted, then a 411-character error with a 300-digit number.
+            "dt_tiny",
+            "dt_s = 0.005",
+            "dt_s = 1e-300",
+            &["dt_s = 1e-300 is outside", "[1e-5, 0.05] s"],
+        ),
+        (
+            "move_huge",
+            "move_s = 1.6",
+            "move_s = 1e308",
+            &["phases.move_s = 1e308 is outside"],
+        ),
         (
             "nan",
             "mass_kg = 10.0",
@@ -262,6 +280,9 @@ fn bad_task_files_are_refused_with_the_field_and_range() {
                 err.contains(n),
                 "{name}: stderr should mention {n:?}: {err}"
             );
+        }
+        if matches!(*name, "dt_tiny" | "move_huge") {
+            assert!(err.len() < 200, "{name}: {} bytes: {err}", err.len());
         }
         assert!(!out.exists(), "{name}: an output file was left");
         let leftovers: Vec<_> = std::fs::read_dir(&d)

@@ -281,7 +281,7 @@ fn the_documents_runnable_examples_run() {
         }
     });
     let mut times = times.into_inner().unwrap();
-    times.sort_by(|a, b| b.0.cmp(&a.0));
+    times.sort_by_key(|t| std::cmp::Reverse(t.0));
     eprintln!(
         "{} runnable blocks in {:.1} s on {workers} threads; slowest:",
         blocks.len(),

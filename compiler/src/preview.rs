@@ -341,9 +341,9 @@ mod tests {
         assert!(worst < 1e-3, "tracking error {worst}");
     }
 
-    /// The gains stabilise the closed loop and track a step for every control period the task
-    /// format allows (`dt_s` in [1e-4, 0.05] s) and a wide range of weights: the DARE solve
-    /// used to return a non-stabilising solution for some of them (a CoM running off to 325 km).
+    /// The gains stabilise the closed loop and track a step from a 0.1 ms to the task format's
+    /// longest control period (0.05 s) over a wide range of weights: the DARE solve used to
+    /// return a non-stabilising solution for some of them (a CoM running off to 325 km).
     #[test]
     fn gains_track_a_step_over_the_allowed_periods_and_weights() {
         for &dt in &[1e-4, 4e-4, 1e-3, 3e-3, 5e-3, 0.02, 0.05] {
@@ -367,34 +367,17 @@ mod tests {
             }
         }
     }
-}
-#[cfg(test)]
-mod scan_tmp {
-    use super::*;
+
+    /// At the task format's shortest control period (`dt_s` = 1e-5 s) the Riccati solve still
+    /// finds a stabilising solution for every weight ratio tried (at 1e-6 s it fails for the
+    /// default R = 1e-6: the bound).
     #[test]
-    #[ignore]
-    fn scan_dt() {
-        for &dt in &[1e-4, 8e-5, 6e-5, 5e-5, 4e-5, 3e-5, 2e-5] {
-            for &r in &[1e-9, 1e-8, 1e-6, 1e-4, 1e-2] {
-                let m = CartTable::new(dt, 0.76, 9.80665);
-                let n = (1.6 / dt) as usize;
-                let t0 = std::time::Instant::now();
-                match PreviewGains::new(&m, 1.0, r, n, dt) {
-                    Err(e) => println!("dt={dt} r={r}: {e} ({:?})", t0.elapsed()),
-                    Ok(g) => {
-                        let el = t0.elapsed();
-                        let steps = (6.0 / dt) as usize;
-                        let y_ref: Vec<f64> = (0..steps + n)
-                            .map(|k| if k as f64 * dt >= 2.0 { 0.1 } else { 0.0 })
-                            .collect();
-                        let mut xs = Vec::new();
-                        run(&m, &g, Vector3::zeros(), &y_ref, steps, &mut xs);
-                        let y_end = (m.c * xs[steps - 1])[0];
-                        let x_max = xs.iter().map(|x| x.x.abs()).fold(0.0, f64::max);
-                        println!("dt={dt} r={r}: ok {el:?} y_end {y_end:e} xmax {x_max:e}");
-                    }
-                }
-            }
+    fn gains_exist_at_the_shortest_period() {
+        for &r in &[1e-9, 1e-8, 1e-6, 1e-4, 1e-2] {
+            let m = CartTable::new(1e-5, 0.76, 9.80665);
+            let g = PreviewGains::new(&m, 1.0, r, 10, 1e-5)
+                .unwrap_or_else(|e| panic!("dt = 1e-5 s, r = {r}: {e}"));
+            assert!(g.g_i.is_finite() && g.g_i > 0.0, "r = {r}: G_I = {}", g.g_i);
         }
     }
 }

@@ -98,6 +98,11 @@ fn default_key() -> String {
 /// The model a task names when it names none: the repository's HRP-4, relative to the task.
 pub const DEFAULT_MODEL: &str = "../models/hrp4.xml";
 
+/// The shortest control period a task may have [s]: the preview servo's Riccati solve is
+/// stabilising down to it for every weight tried, and first fails at 1e-6 s (Q = 1, R = 1e-6).
+/// Planning is O(samples × preview samples): push_box_10kg takes about 90 s and 650 MB at it.
+pub const MIN_DT_S: f64 = 1e-5;
+
 fn default_model() -> PathBuf {
     PathBuf::from(DEFAULT_MODEL)
 }
@@ -425,8 +430,8 @@ impl TaskSpec {
         check(
             "dt_s",
             self.dt_s,
-            self.dt_s > 0.0 && self.dt_s <= 0.05,
-            "(0, 0.05] s",
+            (MIN_DT_S..=0.05).contains(&self.dt_s),
+            "[1e-5, 0.05] s",
         )?;
         let c = &self.com;
         check(
