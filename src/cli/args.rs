@@ -253,3 +253,12 @@ fn one_line(e: &clap::Error) -> String {
             .join(" "),
     }
 }
+
+/// `--uncompressed`, or zstd.
+pub fn compression(uncompressed: bool) -> wbc_compiler::format::Compression {
+    if uncompressed {
+        wbc_compiler::format::Compression::None
+    } else {
+        wbc_compiler::format::Compression::Zstd
+    }
+}

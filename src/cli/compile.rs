@@ -88,7 +88,7 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
         allow_infeasible: args.allow_infeasible,
     };
     let compiled = wbc_player::contract::compile(&task, &opts)?;
-    let bytes = compiled.to_bytes_with(super::play::compression(args.uncompressed))?;
+    let bytes = compiled.to_bytes_with(super::args::compression(args.uncompressed))?;
     format::write_atomic(&args.output, &bytes)?;
     for w in &compiled.warnings {
         eprintln!("wbc: warning: {w}");

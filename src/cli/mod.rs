@@ -17,7 +17,6 @@ pub mod bench;
 pub mod check;
 pub mod compile;
 pub mod diff;
-pub mod floor;
 pub mod inspect;
 pub mod live;
 pub mod model;

@@ -189,7 +189,7 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
             ..ControllerOptions::default()
         },
         log: args.log.is_some(),
-        compression: compression(args.uncompressed),
+        compression: args::compression(args.uncompressed),
         live: None,
         play_to_end: args.play_to_end,
         conventional: args.conventional,
@@ -275,7 +275,7 @@ fn run_kick(args: &PlayArgs, kind: &str) -> Result<Outcome> {
         cfg.controller = cfg.controller.walking();
     }
     cfg.log = args.log.is_some();
-    cfg.compression = compression(args.uncompressed);
+    cfg.compression = args::compression(args.uncompressed);
     if args.record.is_some() || args.pictures.storyboard.is_some() {
         cfg.record = Some(args.pictures.options(args.record.clone()));
     }
@@ -285,15 +285,6 @@ fn run_kick(args: &PlayArgs, kind: &str) -> Result<Outcome> {
     let played = play_kick(&kick, &cfg, &mut |t, total| bar.show(t, total))?;
     stop_live(live);
     report(args, &played, kick_text)
-}
-
-/// `--uncompressed`, or zstd.
-pub fn compression(uncompressed: bool) -> format::Compression {
-    if uncompressed {
-        format::Compression::None
-    } else {
-        format::Compression::Zstd
-    }
 }
 
 /// The progress bar on a terminal (none with `--json`).

@@ -23,9 +23,11 @@ pub mod estimate;
 pub mod references;
 pub mod report;
 pub mod run;
+pub mod task;
 
 pub use report::ProbeReport;
-pub use run::{ProbeError, ProbeTask, probe};
+pub use run::probe;
+pub use task::{ProbeError, ProbeTask};
 
 use estimate::{Estimate, G, LowPass, SlideSample};
 

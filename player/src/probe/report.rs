@@ -8,7 +8,7 @@ use wbc_compiler::trajectory::Trajectory;
 
 use super::estimate::Estimate;
 use super::references::ProbeStats;
-use super::run::{ProbeError, ProbeTask};
+use super::task::{ProbeError, ProbeTask};
 use super::{ProbeOutcome, Prober};
 use crate::runtime::fall::Fall;
 

@@ -5,42 +5,16 @@
 use std::time::Instant;
 
 use wbc_compiler::compile::{CompileError, CompileOptions, Robot, compile_spec};
-use wbc_compiler::task::TaskSpec;
 use wbc_compiler::trajectory::Sample;
 use wbc_model::RobotState;
 
 use super::references::{MAX_PROBE_S, ProbeReferences};
 use super::report::{ProbeReport, learned_task};
+use super::task::{ProbeError, ProbeTask};
 use super::{ProbeConfig, ProbeOutcome, Prober};
-use crate::control::{ControlError, Controller, ControllerOptions};
+use crate::control::{Controller, ControllerOptions};
 use crate::plant::Plant;
 use crate::runtime::{self, Cycle, Observer, RunError, RunOptions, fall::Fall};
-
-/// What to probe with.
-#[derive(Debug, Clone)]
-pub struct ProbeTask {
-    /// The task whose geometry (stance, hands, CoM height) the probe and the learned task
-    /// use; its object values are ignored.
-    pub template: TaskSpec,
-    /// The template's TOML text (the learned file keeps its other settings and comments).
-    pub template_source: String,
-    /// The scene's name, for the learned file's comment.
-    pub scene: String,
-}
-
-/// Why the probe could not run.
-#[derive(Debug, thiserror::Error)]
-pub enum ProbeError {
-    /// The template task does not plan, or the learned task does not parse.
-    #[error("{0}")]
-    Task(String),
-    /// The controller could not be set up.
-    #[error(transparent)]
-    Control(#[from] ControlError),
-    /// The play loop.
-    #[error(transparent)]
-    Run(#[from] RunError),
-}
 
 /// Sees nothing: the probe's references do their own bookkeeping.
 struct Quiet;

@@ -12,8 +12,8 @@ use std::time::Instant;
 use wbc_compiler::stream::ReferenceStream;
 use wbc_model::RobotModel;
 
+use super::error::PlayError;
 use super::plant::MujocoPlant;
-use super::play::PlayError;
 use super::scene::{Scene, prepare};
 use crate::plant::{Command, Plant};
 

@@ -11,8 +11,9 @@ use wbc_compiler::trajectory::HandRef;
 use wbc_model::kinematics::{KinematicsData, forward_kinematics, site_pose};
 use wbc_model::{RobotModel, RobotState};
 
+use super::error::PlayError;
 use super::plant::MujocoPlant;
-use super::play::{PlayError, PlaySummary, Played, check_model, finish};
+use super::play::{PlaySummary, Played, check_model, finish};
 use super::scene::Scene;
 use crate::control::{Controller, ControllerOptions};
 use crate::runtime::balance::MIN_SUPPORT_SHARE;

@@ -17,6 +17,7 @@
 //! - [`stand`]: HRP-4 holding a key-frame posture (`wbc sim stand`).
 
 pub mod bare;
+pub mod error;
 pub mod imu;
 pub mod info;
 pub mod kick;

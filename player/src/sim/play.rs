@@ -7,22 +7,23 @@ use std::time::Instant;
 use wbc_compiler::format::log::{PlayMetadata, PlaySettings, PlayedMass};
 use wbc_compiler::format::plan::PlanMetadata;
 use wbc_compiler::format::{Compression, Output, SharedMirror, sha256_hex};
-use wbc_compiler::stream::{ReferenceStream, StreamError};
+use wbc_compiler::stream::ReferenceStream;
 use wbc_compiler::task::TaskKind;
 use wbc_model::assets;
 use wbc_model::number::Short;
 use wbc_model::{RobotModel, RobotState};
 
 use super::SimError;
+pub use super::error::PlayError;
 use super::plant::MujocoPlant;
 use super::scene::MAX_OBJECT_MASS_KG;
 pub use super::scene::{ObjectMass, Scene};
-use crate::control::{ControlError, Controller, ControllerOptions};
+use crate::control::{Controller, ControllerOptions};
 use crate::runtime::conventional::FixedCom;
 use crate::runtime::guard::GuardOptions;
 use crate::runtime::play::{PlayContext, PlayLogger, PlayObserver, StreamReferences, summarize};
 pub use crate::runtime::play::{PlaySummary, ZMP_EDGE_M};
-use crate::runtime::{self, RunError, RunOptions};
+use crate::runtime::{self, RunOptions};
 
 pub use wbc_compiler::format::summary::SUMMARY_METADATA;
 
@@ -65,35 +66,6 @@ pub struct Played {
     pub log: Option<Vec<u8>>,
     /// Where the loop's wall-clock time went.
     pub times: crate::runtime::LoopTimes,
-}
-
-/// Why `play` stopped.
-#[derive(Debug, thiserror::Error)]
-pub enum PlayError {
-    /// The scene or an argument.
-    #[error(transparent)]
-    Sim(#[from] SimError),
-    /// Rendering or writing the recording.
-    #[error(transparent)]
-    Render(#[from] super::render::RenderError),
-    /// The reference file.
-    #[error(transparent)]
-    Stream(#[from] StreamError),
-    /// The controller.
-    #[error(transparent)]
-    Control(#[from] ControlError),
-    /// The play loop.
-    #[error(transparent)]
-    Run(#[from] RunError),
-    /// The probe.
-    #[error(transparent)]
-    Probe(#[from] crate::probe::ProbeError),
-    /// A reference that this robot or scene cannot play.
-    #[error("{0}")]
-    Incompatible(String),
-    /// Writing the log.
-    #[error("log: {0}")]
-    Log(String),
 }
 
 /// Plays the plan in `stream` against the scene of `cfg`. `progress` is called after every

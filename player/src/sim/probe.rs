@@ -12,9 +12,9 @@ use wbc_compiler::task::TaskSpec;
 use wbc_model::RobotModel;
 
 use super::SimError;
+use super::error::PlayError;
 use super::objects::SceneObject;
 use super::plant::MujocoPlant;
-use super::play::PlayError;
 use super::scene::{ObjectMass, Scene};
 use crate::probe::{ProbeReport, ProbeTask};
 

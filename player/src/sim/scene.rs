@@ -9,8 +9,8 @@ use mujoco_rs::wrappers::mj_model::traits::ModelType;
 use nalgebra::{Matrix3, Vector3};
 use wbc_compiler::task::{TaskKind, TaskSpec};
 
+use super::error::PlayError;
 use super::objects::{Door, SceneObject, SlidingBox};
-use super::play::PlayError;
 use super::{SimError, need};
 use wbc_model::assets::{self, Asset};
 use wbc_model::{RobotModel, RobotState};

@@ -9,15 +9,9 @@ use wbc_compiler::format::{self, PlanKind, PlanMetadata, WbcFile};
 use wbc_compiler::robot::RobotDescription;
 use wbc_compiler::trajectory::FootRef;
 
-use super::Outcome;
-use super::plot::{PlotArgs, closed, floor_chart};
-
-const BLUE: RGBColor = RGBColor(31, 119, 180);
-const ORANGE: RGBColor = RGBColor(255, 127, 14);
-const GREEN: RGBColor = RGBColor(44, 160, 44);
-const RED: RGBColor = RGBColor(214, 39, 40);
-const GREY: RGBColor = RGBColor(110, 110, 110);
-const PURPLE: RGBColor = RGBColor(148, 103, 189);
+use super::args::PlotArgs;
+use super::chart::{BLUE, GREEN, GREY, ORANGE, PURPLE, RED, closed, floor_chart};
+use crate::cli::Outcome;
 
 /// A polyline on the floor: label, colour, width [px], (x, y) points [m].
 type Track = (&'static str, RGBColor, u32, Vec<(f64, f64)>);
