@@ -7,6 +7,8 @@
 //! - [`qp`]: the same plan as a constrained QP over the whole horizon (clarabel).
 //! - [`plan`]: spec → reference trajectories: force profile, CoM, hands (thesis §4).
 //! - [`trajectory`]: the compiled samples.
+//! - [`motion_plan`]: a compiled push or pull and what it was made from (what
+//!   [`format::plan`] writes).
 //! - [`kick`]: the kicking motion of the RMC experiment (thesis §6.1).
 //! - [`verify`]: the seam for the whole-body check that the player's controller runs.
 //! - [`diff`]: field-by-field comparison of two files (`wbc diff`).
@@ -23,6 +25,7 @@ pub mod diff;
 pub mod format;
 pub mod kick;
 pub mod mcap_io;
+pub mod motion_plan;
 pub mod plan;
 pub mod preview;
 pub mod qp;

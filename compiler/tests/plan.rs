@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use wbc_compiler::compile::MotionPlan;
+use wbc_compiler::motion_plan::MotionPlan;
 use wbc_compiler::plan::Solver;
 use wbc_compiler::robot::RobotDescription;
 use wbc_compiler::task::{G, TaskSpec};

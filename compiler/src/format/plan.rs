@@ -19,7 +19,7 @@ use super::reader::{ChannelInfo, RawFile};
 use super::view3d::{Markers, View3d};
 use super::writer::{Compression, Output, Writer};
 use super::{FormatError, PLAN_METADATA, sha256_hex};
-use crate::compile::MotionPlan;
+use crate::motion_plan::MotionPlan;
 use crate::robot::RobotDescription;
 use crate::task::{PreviewSpec, TaskKind, TaskSpec};
 use crate::trajectory::{
