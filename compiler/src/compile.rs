@@ -16,7 +16,8 @@ use crate::kick::{self, KickSpec, KickTrajectory};
 use crate::motion_plan::{MotionPlan, PlanView};
 use crate::plan::{self, PlanError, PlanOptions, Solver};
 use crate::robot::{self, DescribeError, RobotDescription};
-use crate::task::{self, TaskError, TaskSpec};
+use crate::task::TaskSpec;
+use crate::task_file::{self, TaskError};
 use crate::trajectory::Trajectory;
 use crate::verify::Verifier;
 use crate::walk::{self, WalkSpec};
@@ -96,7 +97,7 @@ impl Robot {
         let path = dir.join(model);
         let text = match wbc_model::input::read_to_string(&path, wbc_model::input::MODEL) {
             Ok(t) => t,
-            Err(e) if e.is_not_found() && model == Path::new(task::DEFAULT_MODEL) => {
+            Err(e) if e.is_not_found() && model == Path::new(task_file::DEFAULT_MODEL) => {
                 // The path as the task writes it, not as resolved from the working folder:
                 // the note is stored in the plan, which must not depend on where `wbc compile`
                 // ran.
@@ -321,7 +322,7 @@ pub fn compile_with(
     opts: &CompileOptions,
     verifier: Option<&dyn Verifier>,
 ) -> Result<Compiled, CompileError> {
-    let kind = task::kind_of(&task.text, &task.origin)?;
+    let kind = task_file::kind_of(&task.text, &task.origin)?;
     if kind == "walk" {
         return compile_walk(task);
     }

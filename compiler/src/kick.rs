@@ -16,7 +16,8 @@ use serde::{Deserialize, Serialize};
 use crate::plan::PlanError;
 use crate::preview::{CartTable, PreviewGains};
 use crate::robot::RobotDescription;
-use crate::task::{G, TaskError, check};
+use crate::task::G;
+use crate::task_file::{TaskError, check};
 pub use crate::trajectory::FootRef;
 use crate::trajectory::{ComRef, Phase};
 
@@ -105,7 +106,7 @@ fn default_key() -> String {
 impl KickSpec {
     /// Parses and validates TOML text (`path` for messages).
     pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
-        let spec: KickSpec = crate::task::parse_toml(text, path)?;
+        let spec: KickSpec = crate::task_file::parse_toml(text, path)?;
         let k = &spec.kick;
         check(
             "dt_s",

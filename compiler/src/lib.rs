@@ -3,6 +3,8 @@
 //! - [`compile()`]: a task → a compiled plan, the entry point (`wbc compile`, benches, probe).
 //! - [`bundled`]: the bundled task files, compiled into the binary.
 //! - [`task`]: task specs (TOML) — what the user knows about the object and the motion.
+//! - [`task_file`]: what every task file shares: its `kind`, TOML with line and column, range
+//!   checks, [`task_file::TaskError`].
 //! - [`preview`]: preview control of the cart-table model (thesis Eqs. 59–62).
 //! - [`qp`]: the same plan as a constrained QP over the whole horizon (clarabel).
 //! - [`plan`]: spec → reference trajectories: force profile, CoM, hands (thesis §4).
@@ -32,6 +34,7 @@ pub mod qp;
 pub mod robot;
 pub mod stream;
 pub mod task;
+pub mod task_file;
 pub mod trajectory;
 pub mod verify;
 pub mod walk;

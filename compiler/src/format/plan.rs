@@ -122,7 +122,7 @@ impl PlanKind {
         self,
         source: &str,
         name: &str,
-    ) -> Result<String, crate::task::TaskError> {
+    ) -> Result<String, crate::task_file::TaskError> {
         Ok(match self {
             Self::Walk => crate::walk::WalkSpec::from_toml(source, name)?.initial_key,
             _ => crate::kick::KickSpec::from_toml(source, name)?.initial_key,

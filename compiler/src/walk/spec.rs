@@ -5,7 +5,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::kick::Foot;
-use crate::task::{TaskError, check};
+use crate::task_file::{TaskError, check};
 
 /// One footstep given by the task: which foot, and where its sole frame lands (x, y) [m].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -233,7 +233,7 @@ fn default_dt() -> f64 {
     0.005
 }
 fn default_model() -> std::path::PathBuf {
-    crate::task::DEFAULT_MODEL.into()
+    crate::task_file::DEFAULT_MODEL.into()
 }
 fn default_key() -> String {
     "half_sitting".into()
@@ -242,7 +242,7 @@ fn default_key() -> String {
 impl WalkSpec {
     /// Parses and validates TOML text (`path` for messages).
     pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
-        let spec: WalkSpec = crate::task::parse_toml(text, path)?;
+        let spec: WalkSpec = crate::task_file::parse_toml(text, path)?;
         check(
             "dt_s",
             spec.dt_s,

@@ -13,7 +13,7 @@
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
-use wbc_compiler::task::parse_toml;
+use wbc_compiler::task_file::parse_toml;
 
 use super::SweepError;
 use crate::sim::scene::MAX_OBJECT_MASS_KG;
