@@ -7,12 +7,13 @@ use std::path::{Path, PathBuf};
 
 use wbc_model::{RobotModel, assets, mjcf};
 
+use crate::feet::KickTrajectory;
 use crate::format::FormatError;
 use crate::format::PlanKind;
 use crate::format::kick::{kick_bytes, steps_bytes};
 use crate::format::plan::plan_bytes;
 use crate::format::writer::Compression;
-use crate::kick::{self, KickSpec, KickTrajectory};
+use crate::kick::{self, KickSpec};
 use crate::motion_plan::{MotionPlan, PlanView};
 use crate::plan::{self, PlanError, PlanOptions, Solver};
 use crate::robot::{self, DescribeError, RobotDescription};

@@ -13,6 +13,7 @@ use nalgebra::{Vector2, Vector3};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use crate::feet::{KickSample, KickTrajectory};
 use crate::plan::PlanError;
 use crate::preview::{CartTable, PreviewGains};
 use crate::robot::RobotDescription;
@@ -21,15 +22,8 @@ use crate::task_file::{TaskError, check};
 pub use crate::trajectory::FootRef;
 use crate::trajectory::{ComRef, Phase};
 
-/// Which foot stands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum Foot {
-    /// The right foot.
-    Right,
-    /// The left foot.
-    Left,
-}
+// Which foot stands: the player names it `kick::Foot`.
+pub use crate::feet::Foot;
 
 /// A kick task (`kind = "kick"`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -166,32 +160,6 @@ pub struct KickZmp {
     /// written).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<[f64; 2]>,
-}
-
-/// One sample of the kick.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct KickSample {
-    /// Time [s].
-    pub t: f64,
-    /// CoM.
-    pub com: ComRef,
-    /// ZMP of the cart-table model, (x, y) [m].
-    pub zmp: [f64; 2],
-    /// The ZMP reference (x, y) [m] (a walk's).
-    pub zmp_ref: Option<[f64; 2]>,
-    /// Right, left foot.
-    pub feet: [FootRef; 2],
-}
-
-/// The planned kick.
-#[derive(Debug, Clone, PartialEq)]
-pub struct KickTrajectory {
-    /// Control period [s].
-    pub dt: f64,
-    /// Samples from t = 0.
-    pub samples: Vec<KickSample>,
-    /// Phases.
-    pub phases: Vec<Phase>,
 }
 
 fn blend(t: f64, d: f64) -> (f64, f64, f64) {

@@ -8,6 +8,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector2, Vector3};
 
 use crate::balance::{BalanceError, ConvexPolygon};
 use crate::preview::{self, CartTable, PreviewError, PreviewGains};
+use crate::profile::min_jerk;
 use crate::robot::RobotDescription;
 use crate::task::{ActiveHands, G, TaskSpec};
 use crate::trajectory::{
@@ -146,19 +147,6 @@ pub enum PlanError {
 /// and it keeps the bundled push_box_20kg (0.182 m), which plays against 10–30 kg and a fixed
 /// box (`docs/results/contract.md`).
 pub const FORCE_FRACTION_RANGE: (f64, f64) = (0.4, 1.5);
-
-/// Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ over `duration`: (s, ds/dt, d²s/dt²).
-pub fn min_jerk(t: f64, duration: f64) -> (f64, f64, f64) {
-    let tau = (t / duration).clamp(0.0, 1.0);
-    if t <= 0.0 || t >= duration {
-        return (tau, 0.0, 0.0);
-    }
-    let (t2, t3) = (tau * tau, tau * tau * tau);
-    let s = 10.0 * t3 - 15.0 * t3 * tau + 6.0 * t3 * t2;
-    let ds = (30.0 * t2 - 60.0 * t3 + 30.0 * t3 * tau) / duration;
-    let dds = (60.0 * tau - 180.0 * t2 + 120.0 * t3) / (duration * duration);
-    (s, ds, dds)
-}
 
 /// The planned object acceleration along its direction of motion during the move: a smooth
 /// speed-up over the first quarter, then constant speed, covering `cruise_m` in `duration`

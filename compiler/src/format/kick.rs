@@ -10,7 +10,8 @@ use super::channel::file_channels;
 use super::plan::{PlanKind, PlanMetadata, plan_metadata};
 use super::reader::{ChannelInfo, RawFile};
 use super::writer::{Compression, Output, Writer};
-use crate::kick::{FootRef, KickSpec, KickTrajectory, KickZmp};
+use crate::feet::KickTrajectory;
+use crate::kick::{FootRef, KickSpec, KickZmp};
 use crate::robot::RobotDescription;
 use crate::trajectory::{ComRef, Phase};
 

@@ -3,7 +3,7 @@
 use nalgebra::Vector2;
 
 use super::spec::WalkMotion;
-use crate::kick::Foot;
+use crate::feet::Foot;
 
 /// Index of a foot in the (right, left) arrays.
 pub fn index(foot: Foot) -> usize {

@@ -6,8 +6,8 @@ use nalgebra::{Vector2, Vector3};
 
 use super::footsteps::{Footstep, FootstepError, footsteps};
 use super::spec::WalkMotion;
-use crate::plan::min_jerk;
 use crate::preview::{self, CartTable, PreviewError, PreviewGains};
+use crate::profile::min_jerk;
 use crate::robot::RobotDescription;
 use crate::task::G;
 use crate::trajectory::{ComRef, FootRef, Phase};
@@ -409,13 +409,13 @@ fn phases(steps: &[Step], walk: &WalkMotion, end_s: f64) -> Vec<Phase> {
 impl Gait {
     /// The walk as a file's samples: the CoM, the cart-table ZMP with its reference, the feet
     /// (the channels of a kick).
-    pub fn trajectory(&self) -> crate::kick::KickTrajectory {
-        crate::kick::KickTrajectory {
+    pub fn trajectory(&self) -> crate::feet::KickTrajectory {
+        crate::feet::KickTrajectory {
             dt: self.dt,
             samples: self
                 .samples
                 .iter()
-                .map(|s| crate::kick::KickSample {
+                .map(|s| crate::feet::KickSample {
                     t: s.t,
                     com: s.com,
                     zmp: s.zmp,
@@ -511,7 +511,7 @@ mod tests {
         spec.walk.distance_m = None;
         spec.walk.step_length_m = None;
         spec.walk.footsteps = Some(vec![crate::walk::FootstepSpec {
-            foot: crate::kick::Foot::Right,
+            foot: crate::feet::Foot::Right,
             x_m: 0.1,
             y_m: 0.1,
         }]);

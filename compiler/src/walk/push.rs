@@ -18,9 +18,10 @@ use super::gait::{self, Step, feet_at, initial_feet, support_polygon, zmp_at};
 use crate::balance::ConvexPolygon;
 use crate::plan::{
     FORCE_FRACTION_RANGE, HandPlan, ObjectState, PlanError, PlanOptions, Solver, Timeline,
-    balanced_force, force_reference, min_jerk, stance, withdraw_hands,
+    balanced_force, force_reference, stance, withdraw_hands,
 };
 use crate::preview::{self, CartTable, PreviewGains};
+use crate::profile::min_jerk;
 use crate::robot::RobotDescription;
 use crate::task::{G, TaskSpec};
 use crate::trajectory::{ComRef, ForceRef, Gains, Sample, Trajectory, ZmpRef};

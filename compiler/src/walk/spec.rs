@@ -4,7 +4,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::kick::Foot;
+use crate::feet::Foot;
 use crate::task_file::{TaskError, check};
 
 /// One footstep given by the task: which foot, and where its sole frame lands (x, y) [m].

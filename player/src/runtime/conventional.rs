@@ -4,7 +4,7 @@
 //! then held there; its y and z (the stance centre and the task's height, which do not depend
 //! on the force) and everything else stay the plan's.
 
-use wbc_compiler::plan::min_jerk;
+use wbc_compiler::profile::min_jerk;
 use wbc_compiler::trajectory::Sample;
 
 use super::{Cycle, References, RunError};

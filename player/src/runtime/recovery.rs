@@ -9,7 +9,7 @@
 //! force falls with the lean and the ZMP stays where it was. The duration keeps the CoM's
 //! acceleration under [`COM_ACC_MAX`] (the ZMP swings by z/g times it).
 
-use wbc_compiler::plan::min_jerk;
+use wbc_compiler::profile::min_jerk;
 use wbc_compiler::trajectory::Sample;
 
 use super::balance::zmp_reading;
