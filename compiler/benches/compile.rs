@@ -5,7 +5,8 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use wbc_compiler::bundled;
-use wbc_compiler::plan::{self, Solver};
+use wbc_compiler::options::Solver;
+use wbc_compiler::plan;
 
 fn planning(c: &mut Criterion) {
     for (dt, solver, label) in [

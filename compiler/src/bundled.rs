@@ -8,7 +8,7 @@ pub const PUSH_BOX_10KG: &str = include_str!("../../tasks/push_box_10kg.toml");
 pub const KICK: &str = include_str!("../../tasks/kick.toml");
 
 use crate::compile::{CompileOptions, Compiled, Robot, compile_spec};
-use crate::plan::PlanOptions;
+use crate::options::PlanOptions;
 use crate::robot::RobotDescription;
 use crate::task::TaskSpec;
 

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use wbc_model::{RobotModel, assets, mjcf};
 
+use crate::error::PlanError;
 use crate::feet::KickTrajectory;
 use crate::format::FormatError;
 use crate::format::PlanKind;
@@ -15,8 +16,10 @@ use crate::format::plan::plan_bytes;
 use crate::format::writer::Compression;
 use crate::kick::{self, KickSpec};
 use crate::motion_plan::{MotionPlan, PlanView};
-use crate::plan::{self, PlanError, PlanOptions, Solver};
+use crate::options::{PlanOptions, Solver};
+use crate::plan;
 use crate::robot::{self, DescribeError, RobotDescription};
+use crate::stance;
 use crate::task::TaskSpec;
 use crate::task_file::{self, TaskError};
 use crate::trajectory::Trajectory;
@@ -388,7 +391,7 @@ pub fn compile_spec(
     verifier: Option<&dyn Verifier>,
 ) -> Result<Compiled, CompileError> {
     let desc = robot.describe(&spec.initial_key)?;
-    let feet = plan::stance_feet(spec, &desc);
+    let feet = stance::stance_feet(spec, &desc);
     let range = robot::lean_available(&robot.model, &spec.initial_key, feet, spec.com.height_m)
         .map_err(|error| CompileError::Stance {
             task: origin.to_string(),

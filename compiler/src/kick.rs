@@ -13,8 +13,8 @@ use nalgebra::{Vector2, Vector3};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use crate::error::PlanError;
 use crate::feet::{KickSample, KickTrajectory};
-use crate::plan::PlanError;
 use crate::preview::{CartTable, PreviewGains};
 use crate::robot::RobotDescription;
 use crate::task::G;

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use wbc_compiler::motion_plan::MotionPlan;
-use wbc_compiler::plan::Solver;
+use wbc_compiler::options::Solver;
 use wbc_compiler::robot::RobotDescription;
 use wbc_compiler::task::{G, TaskSpec};
 use wbc_compiler::trajectory::Trajectory;

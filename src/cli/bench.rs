@@ -406,7 +406,7 @@ fn qp_split(
 }
 
 fn compile_bench(rounds: usize) -> CompileBench {
-    use wbc_compiler::plan::{PlanOptions, Solver};
+    use wbc_compiler::options::{PlanOptions, Solver};
     let time_plan = |spec: &wbc_compiler::task::TaskSpec,
                      desc: &wbc_compiler::robot::RobotDescription,
                      opts: &PlanOptions| {

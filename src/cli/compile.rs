@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use serde::Serialize;
-use wbc_compiler::plan::Solver;
+use wbc_compiler::options::Solver;
 use wbc_compiler::{CompileOptions, TaskSource, format};
 
 use super::{Outcome, emit, emit_json};

@@ -4,6 +4,7 @@
 //! - [`spec`]: the `[walk]` section and the walking-only task (`kind = "walk"`).
 //! - [`footsteps`]: where the feet land.
 //! - [`gait`]: the references: ZMP, CoM, feet.
+//! - [`push`]: pushing or pulling while walking.
 
 pub mod footsteps;
 pub mod gait;

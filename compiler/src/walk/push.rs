@@ -16,49 +16,18 @@ use nalgebra::{Vector2, Vector3};
 
 use super::gait::{self, Step, feet_at, initial_feet, support_polygon, zmp_at};
 use crate::balance::ConvexPolygon;
-use crate::plan::{
-    FORCE_FRACTION_RANGE, HandPlan, ObjectState, PlanError, PlanOptions, Solver, Timeline,
-    balanced_force, force_reference, stance, withdraw_hands,
-};
+use crate::error::{PlanError, WalkPushError};
+use crate::force::{balanced_force, force_reference};
+use crate::hands::{HandPlan, withdraw_hands};
+use crate::object::ObjectState;
+use crate::options::{FORCE_FRACTION_RANGE, PlanOptions, Solver};
 use crate::preview::{self, CartTable, PreviewGains};
 use crate::profile::min_jerk;
 use crate::robot::RobotDescription;
+use crate::stance::stance;
 use crate::task::{G, TaskSpec};
+use crate::timeline::Timeline;
 use crate::trajectory::{ComRef, ForceRef, Gains, Sample, Trajectory, ZmpRef};
-
-/// Why a walking push was refused, beyond [`PlanError`]'s push reasons.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum WalkPushError {
-    /// Keeping up with the object needs longer steps than allowed.
-    #[error(
-        "step {step} (lifting off at {t_s:.3} s) would land {lead_m:.3} m ahead of the other foot to keep up with the object, beyond walk.step_length_m = {limit_m} m; give the move more time (phases.move_s), shorten walk.step_s, or allow longer steps"
-    )]
-    StepTooLong {
-        /// Footstep number, from 1.
-        step: usize,
-        /// Its lift-off [s].
-        t_s: f64,
-        /// How far ahead of the other foot it lands [m].
-        lead_m: f64,
-        /// walk.step_length_m [m].
-        limit_m: f64,
-    },
-    /// The steps do not end before the plan does.
-    #[error(
-        "the walk ends at {walk_end_s:.3} s, after the plan's end at {end_s:.3} s; give phases.hold_s more time"
-    )]
-    EndsLate {
-        /// When the ZMP is back between the feet [s].
-        walk_end_s: f64,
-        /// The plan's end [s].
-        end_s: f64,
-    },
-    /// The QP solver plans pushes with the feet planted only.
-    #[error(
-        "--solver qp plans pushes with the feet planted; a push with [walk] is planned by preview control (--solver lq)"
-    )]
-    Solver,
-}
 
 /// The walk inside a push: its steps and the ZMP reference through them.
 struct PushWalk {
