@@ -7,15 +7,21 @@ use std::path::{Path, PathBuf};
 
 use wbc_model::{RobotModel, assets, mjcf};
 
+use crate::error::PlanError;
+use crate::feet::KickTrajectory;
 use crate::format::FormatError;
 use crate::format::PlanKind;
 use crate::format::kick::{kick_bytes, steps_bytes};
 use crate::format::plan::plan_bytes;
 use crate::format::writer::Compression;
-use crate::kick::{self, KickSpec, KickTrajectory};
-use crate::plan::{self, PlanError, PlanOptions, Solver};
+use crate::kick::{self, KickSpec};
+use crate::motion_plan::{MotionPlan, PlanView};
+use crate::options::{PlanOptions, Solver};
+use crate::plan;
 use crate::robot::{self, DescribeError, RobotDescription};
-use crate::task::{self, TaskError, TaskSpec};
+use crate::stance;
+use crate::task::TaskSpec;
+use crate::task_file::{self, TaskError};
 use crate::trajectory::Trajectory;
 use crate::verify::Verifier;
 use crate::walk::{self, WalkSpec};
@@ -95,7 +101,7 @@ impl Robot {
         let path = dir.join(model);
         let text = match wbc_model::input::read_to_string(&path, wbc_model::input::MODEL) {
             Ok(t) => t,
-            Err(e) if e.is_not_found() && model == Path::new(task::DEFAULT_MODEL) => {
+            Err(e) if e.is_not_found() && model == Path::new(task_file::DEFAULT_MODEL) => {
                 // The path as the task writes it, not as resolved from the working folder:
                 // the note is stored in the plan, which must not depend on where `wbc compile`
                 // ran.
@@ -211,31 +217,6 @@ pub enum CompileError {
     Encode(FormatError),
 }
 
-/// A compiled push or pull plan and what it was made from.
-#[derive(Debug, Clone)]
-pub struct MotionPlan {
-    /// The spec.
-    pub spec: TaskSpec,
-    /// The plan.
-    pub traj: Trajectory,
-    /// The CoM x range the legs reach (min, max) [m].
-    pub com_x_range: (f64, f64),
-    /// With the QP solver: the LQ plan of the same task, to compare with.
-    pub lq: Option<Trajectory>,
-    /// The robot as the verifier's controller commands it, for the file's 3D view (none
-    /// without a verifier, or for a plan it refused).
-    pub view: Option<PlanView>,
-}
-
-/// The robot of a plan's 3D view: its model and the commanded configurations.
-#[derive(Debug, Clone)]
-pub struct PlanView {
-    /// The robot model.
-    pub model: wbc_model::RobotModel,
-    /// (time [s], configuration), every [`crate::format::view3d::VIEW_PERIOD_S`].
-    pub postures: Vec<(f64, wbc_model::RobotState)>,
-}
-
 /// What a task compiled to.
 #[derive(Debug, Clone)]
 pub enum Plan {
@@ -345,7 +326,7 @@ pub fn compile_with(
     opts: &CompileOptions,
     verifier: Option<&dyn Verifier>,
 ) -> Result<Compiled, CompileError> {
-    let kind = task::kind_of(&task.text, &task.origin)?;
+    let kind = task_file::kind_of(&task.text, &task.origin)?;
     if kind == "walk" {
         return compile_walk(task);
     }
@@ -410,7 +391,7 @@ pub fn compile_spec(
     verifier: Option<&dyn Verifier>,
 ) -> Result<Compiled, CompileError> {
     let desc = robot.describe(&spec.initial_key)?;
-    let feet = plan::stance_feet(spec, &desc);
+    let feet = stance::stance_feet(spec, &desc);
     let range = robot::lean_available(&robot.model, &spec.initial_key, feet, spec.com.height_m)
         .map_err(|error| CompileError::Stance {
             task: origin.to_string(),

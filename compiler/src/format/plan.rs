@@ -19,7 +19,7 @@ use super::reader::{ChannelInfo, RawFile};
 use super::view3d::{Markers, View3d};
 use super::writer::{Compression, Output, Writer};
 use super::{FormatError, PLAN_METADATA, sha256_hex};
-use crate::compile::MotionPlan;
+use crate::motion_plan::MotionPlan;
 use crate::robot::RobotDescription;
 use crate::task::{PreviewSpec, TaskKind, TaskSpec};
 use crate::trajectory::{
@@ -122,7 +122,7 @@ impl PlanKind {
         self,
         source: &str,
         name: &str,
-    ) -> Result<String, crate::task::TaskError> {
+    ) -> Result<String, crate::task_file::TaskError> {
         Ok(match self {
             Self::Walk => crate::walk::WalkSpec::from_toml(source, name)?.initial_key,
             _ => crate::kick::KickSpec::from_toml(source, name)?.initial_key,
