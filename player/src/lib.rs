@@ -5,7 +5,7 @@
 //! - [`plant`]: the seam to the robot or its simulation ([`plant::Plant`]).
 //! - [`runtime`]: the one play loop over a plant, for `wbc play` and `wbc probe`.
 //! - [`probe`]: the probe's phases and the mass/friction fit.
-//! - [`bench`]: workloads for `wbc bench`.
+//! - [`bench`]: `wbc bench`'s benchmarks, one module each: workloads, timing and results.
 //! - [`sim`] (feature `mujoco`, on by default): the MuJoCo adapter. It is the only module that
 //!   touches mujoco-rs; everything else in this crate is pure Rust so that it can run on a
 //!   real robot.
