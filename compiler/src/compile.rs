@@ -33,6 +33,9 @@ pub struct CompileOptions {
     pub solver: Solver,
     /// A lean beyond what the legs reach is a warning in the plan instead of an error.
     pub allow_infeasible: bool,
+    /// The plan will be played in MuJoCo against the ends of its mass tolerance, which
+    /// replaces the blanket force-range check ([`crate::options::FORCE_FRACTION_RANGE`]).
+    pub played_tolerance: bool,
 }
 
 /// A task file's text and where it came from.
@@ -402,8 +405,7 @@ pub fn compile_spec(
         task: origin.to_string(),
         error,
     };
-    let mut traj =
-        plan_within(spec, &desc, opts.solver, range, opts.allow_infeasible).map_err(plan_err)?;
+    let mut traj = plan_within(spec, &desc, opts, range).map_err(plan_err)?;
     if let Some((field, t_s)) = first_non_finite(&traj) {
         return Err(CompileError::NonFinite {
             task: origin.to_string(),
@@ -436,7 +438,19 @@ pub fn compile_spec(
     // The QP plan is compared with the thesis's LQ plan of the same task.
     let lq = match opts.solver {
         Solver::Lq => None,
-        Solver::Qp => Some(plan_within(spec, &desc, Solver::Lq, range, true).map_err(plan_err)?),
+        Solver::Qp => Some(
+            plan_within(
+                spec,
+                &desc,
+                &CompileOptions {
+                    solver: Solver::Lq,
+                    allow_infeasible: true,
+                    ..*opts
+                },
+                range,
+            )
+            .map_err(plan_err)?,
+        ),
     };
     let warnings = traj.warnings.clone();
     Ok(Compiled {
@@ -487,15 +501,16 @@ fn first_non_finite(traj: &Trajectory) -> Option<(&'static str, f64)> {
 fn plan_within(
     spec: &TaskSpec,
     desc: &RobotDescription,
-    solver: Solver,
+    opts: &CompileOptions,
     range: (f64, f64),
-    allow_infeasible: bool,
 ) -> Result<Trajectory, PlanError> {
-    let opts = PlanOptions {
+    let (solver, allow_infeasible) = (opts.solver, opts.allow_infeasible);
+    let plan_opts = PlanOptions {
         solver,
         com_x_range_m: Some(range),
+        played_tolerance: opts.played_tolerance,
     };
-    match plan::plan(spec, desc, &opts) {
+    match plan::plan(spec, desc, &plan_opts) {
         Err(
             e @ (PlanError::InfeasibleLean { .. }
             | PlanError::ForceSensitive { .. }
@@ -508,6 +523,7 @@ fn plan_within(
                 &PlanOptions {
                     solver,
                     com_x_range_m: None,
+                    played_tolerance: opts.played_tolerance,
                 },
             )?;
             t.warnings

@@ -22,8 +22,7 @@ use crate::task_file::{TaskError, check};
 pub use crate::trajectory::FootRef;
 use crate::trajectory::{ComRef, Phase};
 
-// Which foot stands: the player names it `kick::Foot`.
-pub use crate::feet::Foot;
+use crate::feet::Foot;
 
 /// A kick task (`kind = "kick"`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

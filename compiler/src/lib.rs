@@ -53,6 +53,7 @@ pub mod stream;
 pub mod task;
 pub mod task_file;
 pub(crate) mod timeline;
+pub mod timing;
 pub mod trajectory;
 pub mod verify;
 pub mod walk;

@@ -22,6 +22,9 @@ pub struct PlanOptions {
     /// The range of CoM x (min, max) the legs reach with the feet at the stance and the CoM
     /// at its height [m] (from the robot's kinematics and joint limits). `None`: not checked.
     pub com_x_range_m: Option<(f64, f64)>,
+    /// Leave out the blanket force-range check ([`FORCE_FRACTION_RANGE`]): the plan will be
+    /// played in MuJoCo against the ends of its mass tolerance instead (issue 32).
+    pub played_tolerance: bool,
 }
 
 /// The fraction of the planned force that the player's hands may deliver, (low, high) [1]:

@@ -23,8 +23,7 @@ use crate::task::{G, TaskSpec};
 use crate::timeline::{Timeline, rest_after_cruise};
 use crate::trajectory::{ComRef, ForceRef, Gains, Sample, Trajectory, ZmpRef};
 
-// Reached at these paths from outside the crate (`wbc bench`, `wbc check`).
-pub use crate::options::{FORCE_FRACTION_RANGE, PlanOptions};
+use crate::options::{FORCE_FRACTION_RANGE, PlanOptions};
 
 /// What the CoM plan is made from.
 struct ComProblem<'a> {
@@ -390,7 +389,7 @@ pub fn plan_timed(
     {
         return Err(PlanError::ZmpOutside { t_s, margin_m });
     }
-    if opts.com_x_range_m.is_some() {
+    if opts.com_x_range_m.is_some() && !opts.played_tolerance {
         check_force_range(spec, &polygon, &samples, m)?;
     }
     let trajectory = Trajectory {

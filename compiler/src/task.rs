@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::task_file::TaskError;
 use crate::task_file::{DEFAULT_MODEL, check, parse_toml};
+use crate::timing::{Duration, FreeTiming, NOMINAL};
 
 /// Standard gravity [m/s²].
 pub use wbc_model::G;
@@ -90,6 +91,11 @@ pub struct TaskSpec {
     /// walk's distance defaults to `phases.distance_m`.
     #[serde(default)]
     pub walk: Option<crate::walk::WalkMotion>,
+    /// The durations the file leaves out, for `wbc compile` to choose (not part of the format:
+    /// read from which keys the file has; [`crate::timing`]).
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub free: FreeTiming,
 }
 
 fn default_dt() -> f64 {
@@ -156,14 +162,43 @@ pub struct ObjectSpec {
     /// for a latch that gives way, as on the fridge door.
     #[serde(default)]
     pub force_n: Option<f64>,
-    /// Rise time t_max of the force ramp F_max sin(π t / (2 t_max)) (Eq. 66) [s], > 0.
+    /// Rise time t_max of the force ramp F_max sin(π t / (2 t_max)) (Eq. 66) [s], in (0, 30];
+    /// left out, `wbc compile` chooses it.
+    #[serde(default = "nominal_t_max")]
     pub t_max_s: f64,
+    /// The object masses the plan must stand against, as multiples of `mass_kg` (low, high)
+    /// [1], low in [0.1, 1], high in [1, 10]; default [`MASS_TOLERANCE`]. `wbc compile` plays
+    /// the plan against both ends in MuJoCo and refuses it if the robot falls.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_tolerance: Option<[f64; 2]>,
+}
+
+/// The default of `object.mass_tolerance`: a box 0.6 to 1.5 times the mass the robot knows
+/// (thesis §6.3.2 plays a 20 kg plan against 10–30 kg).
+pub const MASS_TOLERANCE: [f64; 2] = [0.6, 1.5];
+
+fn nominal_t_max() -> f64 {
+    NOMINAL.t_max_s
+}
+fn nominal_approach() -> f64 {
+    NOMINAL.approach_s
+}
+fn nominal_move() -> f64 {
+    NOMINAL.move_s
+}
+fn nominal_arc() -> f64 {
+    NOMINAL.arc_s
 }
 
 impl ObjectSpec {
     /// F_max [N].
     pub fn breakaway_force(&self) -> f64 {
         self.force_n.unwrap_or(self.friction * self.mass_kg * G)
+    }
+
+    /// `mass_tolerance`, or its default [`MASS_TOLERANCE`].
+    pub fn mass_tolerance(&self) -> [f64; 2] {
+        self.mass_tolerance.unwrap_or(MASS_TOLERANCE)
     }
 
     /// μ M g: what the object resists with while sliding [N].
@@ -177,9 +212,13 @@ impl ObjectSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PhaseSpec {
-    /// Approach: CoM and hands from the initial posture to the start pose [s], in [0.1, 30].
+    /// Approach: CoM and hands from the initial posture to the start pose [s], in [0.1, 30];
+    /// left out, `wbc compile` chooses it.
+    #[serde(default = "nominal_approach")]
     pub approach_s: f64,
-    /// Move: the object is pushed (or pulled) for this time [s], in [0.1, 30].
+    /// Move: the object is pushed (or pulled) for this time [s], in [0.1, 30]; left out,
+    /// `wbc compile` chooses it.
+    #[serde(default = "nominal_move")]
     pub move_s: f64,
     /// Distance the object travels [m], in (0, 1]: where it comes to rest after the release's
     /// slide (a door: the straight part, to the unlatching).
@@ -204,7 +243,8 @@ pub struct ArcSpec {
     pub hinge_m: [f64; 2],
     /// Angle swept about the hinge [rad], in (−π, π], positive counter-clockwise seen from above.
     pub angle_rad: f64,
-    /// Duration [s], in [0.1, 30].
+    /// Duration [s], in [0.1, 30]; left out, `wbc compile` chooses it.
+    #[serde(default = "nominal_arc")]
     pub duration_s: f64,
 }
 
@@ -304,9 +344,26 @@ impl Default for PreviewSpec {
 impl TaskSpec {
     /// Parses and validates TOML text; `path` is only used in messages.
     pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
-        let spec: TaskSpec = parse_toml(text, path)?;
+        let mut spec: TaskSpec = parse_toml(text, path)?;
+        spec.free = FreeTiming::of_toml(text);
         spec.validate()?;
         Ok(spec)
+    }
+
+    /// Sets the duration `d` [s] (a task without an `[arc]` has no arc duration to set).
+    pub fn set_duration(&mut self, d: Duration, v: f64) {
+        match d {
+            Duration::Approach => self.phases.approach_s = v,
+            Duration::TMax => self.object.t_max_s = v,
+            Duration::Move => self.phases.move_s = v,
+            Duration::Release => self.phases.release_s = v,
+            Duration::Hold => self.phases.hold_s = v,
+            Duration::Arc => {
+                if let Some(a) = &mut self.arc {
+                    a.duration_s = v;
+                }
+            }
+        }
     }
 
     /// The limiter's horizon t of Eq. (70) [s]: the task's, or the move's time times
@@ -406,6 +463,20 @@ impl TaskSpec {
             o.t_max_s > 0.0 && o.t_max_s <= 30.0,
             "(0, 30] s",
         )?;
+        if let Some([low, high]) = o.mass_tolerance {
+            check(
+                "object.mass_tolerance[0]",
+                low,
+                (0.1..=1.0).contains(&low),
+                "[0.1, 1]",
+            )?;
+            check(
+                "object.mass_tolerance[1]",
+                high,
+                (1.0..=10.0).contains(&high),
+                "[1, 10]",
+            )?;
+        }
         Ok(())
     }
 

@@ -170,6 +170,7 @@ fn qp_keeps_the_zmp_inside_the_margin_and_stays_close_to_lq() {
         &CompileOptions {
             solver: Solver::Qp,
             allow_infeasible: false,
+            ..CompileOptions::default()
         },
     );
     let (spec, range, qp) = (m.spec, m.com_x_range, m.traj);

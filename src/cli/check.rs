@@ -2,7 +2,7 @@
 //! from the first contact on, and the plan-to-play contract that `wbc compile` checks: the
 //! plan through the player's own controller against an ideal robot (every limb in reach),
 //! and the ZMP inside the feet for any force the hands may really deliver
-//! (`wbc_compiler::plan::FORCE_FRACTION_RANGE`).
+//! (`wbc_compiler::options::FORCE_FRACTION_RANGE`).
 //! The contacts: the support polygon's corners on the floor, and each active hand while it
 //! touches the object, with the object's face normal (−x when pushing, +x when pulling).
 
@@ -321,8 +321,8 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
             (Some(_), _) => w!(
                 o,
                 "contract      every limb follows the plan; the ZMP stays inside for {:.0}–{:.0} % of the planned force",
-                wbc_compiler::plan::FORCE_FRACTION_RANGE.0 * 100.0,
-                wbc_compiler::plan::FORCE_FRACTION_RANGE.1 * 100.0
+                wbc_compiler::options::FORCE_FRACTION_RANGE.0 * 100.0,
+                wbc_compiler::options::FORCE_FRACTION_RANGE.1 * 100.0
             ),
             _ => w!(
                 o,

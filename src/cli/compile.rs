@@ -6,6 +6,7 @@ use anyhow::Result;
 use serde::Serialize;
 use wbc_compiler::options::Solver;
 use wbc_compiler::{CompileOptions, TaskSource, format};
+use wbc_player::sim::trial::MujocoTrial;
 
 use super::{Outcome, emit, emit_json};
 
@@ -28,6 +29,10 @@ pub struct CompileArgs {
     /// Write the file's chunks uncompressed (default: zstd).
     #[arg(long)]
     pub uncompressed: bool,
+    /// Also write the task with the durations `wbc compile` chose written in (each marked
+    /// `# chosen by wbc compile`), to review, diff or reuse; written atomically.
+    #[arg(long, value_name = "OUT.toml")]
+    pub write_task: Option<PathBuf>,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -68,6 +73,39 @@ struct Summary {
     solver: String,
     qp_vs_lq: Option<QpVsLq>,
     warnings: Vec<String>,
+    /// The durations chosen, in the timeline's order, when the task left some out.
+    timing_chosen: Option<Vec<ChosenDuration>>,
+    /// The search: candidates compiled and played, and its wall-clock time [s].
+    timing_search: Option<TimingSearch>,
+    /// The plays in MuJoCo that accepted the plan.
+    plays: Vec<PlayLine>,
+}
+
+/// One chosen duration.
+#[derive(Serialize)]
+struct ChosenDuration {
+    field: &'static str,
+    value_s: f64,
+}
+
+#[derive(Serialize)]
+struct TimingSearch {
+    candidates: usize,
+    played: usize,
+    scale: f64,
+    search_s: f64,
+}
+
+/// One play of the verdict.
+#[derive(Serialize)]
+struct PlayLine {
+    mass_ratio: f64,
+    object_mass_kg: f64,
+    fell: bool,
+    aborted_at_s: Option<f64>,
+    distance_ratio: Option<f64>,
+    zmp_margin_min_m: f64,
+    done_at_s: Option<f64>,
 }
 
 fn min_margin(t: &wbc_compiler::trajectory::Trajectory) -> f64 {
@@ -80,15 +118,24 @@ fn min_margin(t: &wbc_compiler::trajectory::Trajectory) -> f64 {
 pub fn run(args: CompileArgs) -> Result<Outcome> {
     super::args::not_the_input("-o", &args.output, &args.task)?;
     let task = TaskSource::read(&args.task)?;
+    if let Some(out) = &args.write_task {
+        super::args::not_the_input("--write-task", out, &args.task)?;
+    }
     let opts = CompileOptions {
         solver: match args.solver {
             SolverArg::Lq => Solver::Lq,
             SolverArg::Qp => Solver::Qp,
         },
         allow_infeasible: args.allow_infeasible,
+        played_tolerance: false,
     };
-    let compiled = wbc_player::contract::compile(&task, &opts)?;
+    let outcome = wbc_player::fastest::compile(&task, &opts, Some(&MujocoTrial))?;
+    let compiled = &outcome.compiled;
     let bytes = compiled.to_bytes_with(super::args::compression(args.uncompressed))?;
+    if let Some(out) = &args.write_task {
+        let text = outcome.completed_source.as_deref().unwrap_or(&task.text);
+        format::write_atomic(out, text.as_bytes())?;
+    }
     format::write_atomic(&args.output, &bytes)?;
     for w in &compiled.warnings {
         eprintln!("wbc: warning: {w}");
@@ -133,6 +180,34 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
             zmp_margin_min_qp_m: min_margin(traj),
         }),
         warnings: compiled.warnings.clone(),
+        timing_chosen: outcome.chosen.as_ref().map(|c| {
+            c.durations
+                .iter()
+                .map(|(d, v)| ChosenDuration {
+                    field: d.field(),
+                    value_s: *v,
+                })
+                .collect()
+        }),
+        timing_search: outcome.chosen.as_ref().map(|c| TimingSearch {
+            candidates: c.candidates,
+            played: c.played,
+            scale: c.scale,
+            search_s: c.search_s,
+        }),
+        plays: outcome
+            .plays
+            .iter()
+            .map(|p| PlayLine {
+                mass_ratio: p.mass_ratio,
+                object_mass_kg: m.spec.object.mass_kg * p.mass_ratio,
+                fell: p.fell,
+                aborted_at_s: p.aborted_at_s,
+                distance_ratio: p.distance_ratio,
+                zmp_margin_min_m: p.zmp_margin_min_m,
+                done_at_s: p.done_at_s,
+            })
+            .collect(),
     };
     if args.json {
         return emit_json(&summary).map(|()| Outcome::Success);
@@ -179,8 +254,45 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
             d.zmp_margin_min_lq_m
         );
     }
+    timing_lines(&mut o, &summary);
     emit(&o)?;
     Ok(Outcome::Success)
+}
+
+/// The chosen timing and the plays, as text.
+fn timing_lines(o: &mut String, summary: &Summary) {
+    if let (Some(chosen), Some(search)) = (&summary.timing_chosen, &summary.timing_search) {
+        let list: Vec<String> = chosen
+            .iter()
+            .map(|c| format!("{} = {} s", c.field, c.value_s))
+            .collect();
+        w!(o, "timing        chosen: {}", list.join(", "));
+        w!(
+            o,
+            "search        {} candidates, {} played in MuJoCo, {:.2} s",
+            search.candidates,
+            search.played,
+            search.search_s
+        );
+    }
+    for p in &summary.plays {
+        let done = p
+            .done_at_s
+            .map_or("not done".to_string(), |t| format!("done at {t:.2} s"));
+        let aborted = p
+            .aborted_at_s
+            .map_or(String::new(), |t| format!(", guard aborts at {t:.2} s"));
+        let moved = p
+            .distance_ratio
+            .map_or(String::new(), |d| format!(", moved {d:.2}× the distance"));
+        w!(
+            o,
+            "played        {:.1} kg ({}× planned): stands{aborted}, ZMP margin {:.4} m min{moved}, {done}",
+            p.object_mass_kg,
+            p.mass_ratio,
+            p.zmp_margin_min_m
+        );
+    }
 }
 
 /// The summary of a compiled kick task (CoM and feet references, no object).

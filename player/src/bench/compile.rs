@@ -43,7 +43,7 @@ pub struct CompileBench {
 fn qp_split(
     spec: &wbc_compiler::task::TaskSpec,
     desc: &wbc_compiler::robot::RobotDescription,
-    opts: &wbc_compiler::plan::PlanOptions,
+    opts: &wbc_compiler::options::PlanOptions,
     rounds: usize,
 ) -> wbc_compiler::qp::QpTimes {
     let mut runs: Vec<wbc_compiler::qp::QpTimes> = (0..rounds.max(1))
@@ -58,7 +58,7 @@ fn qp_split(
 /// Runs `wbc bench compile`: plans push_box_10kg with the LQ preview at 5 ms and 1 ms, with the
 /// QP at 5 ms, non-binding and binding, the QP's time split, and the peak memory.
 pub fn compile_bench(rounds: usize) -> CompileBench {
-    use wbc_compiler::plan::{PlanOptions, Solver};
+    use wbc_compiler::options::{PlanOptions, Solver};
     let time_plan = |spec: &wbc_compiler::task::TaskSpec,
                      desc: &wbc_compiler::robot::RobotDescription,
                      opts: &PlanOptions| {

@@ -90,8 +90,8 @@ pub fn kick_experiment(method: RmcMethod, feedback: KickFeedback) -> KickResult 
     let z_base_ref = state.base_pos.z;
     let (dt, k_fb, look) = (traj.dt, feedback.gain_per_s, feedback.against_next);
     let swing = match spec.kick.stance_foot {
-        wbc_compiler::kick::Foot::Right => 1,
-        wbc_compiler::kick::Foot::Left => 0,
+        wbc_compiler::feet::Foot::Right => 1,
+        wbc_compiler::feet::Foot::Left => 0,
     };
     let sole_site = model
         .site_id(if swing == 0 { "r_sole" } else { "l_sole" })

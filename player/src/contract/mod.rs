@@ -7,7 +7,7 @@
 //!
 //! What the dry run cannot see is dynamics: how much of the planned force the hands really
 //! deliver, the servos' lag, the feet's compliance. The planner's force-range check
-//! (`wbc_compiler::plan::FORCE_FRACTION_RANGE`) and the GZMP of `wbc check` cover those.
+//! (`wbc_compiler::options::FORCE_FRACTION_RANGE`) and the GZMP of `wbc check` cover those.
 
 pub mod effort;
 pub mod plant;

@@ -33,6 +33,7 @@ pub mod robot;
 pub mod scene;
 pub mod scenery;
 pub mod stand;
+pub mod trial;
 
 pub use mujoco_rs::prelude::{MjData, MjModel};
 pub use plant::MujocoPlant;

@@ -1,0 +1,281 @@
+//! `wbc compile` with the player in the loop (issue 32): the fastest timing that plays, chosen
+//! for the durations a task leaves out, and every planted push proved against its declared
+//! mass tolerance by playing it, instead of the blanket force-range rule.
+//!
+//! - [`trial`]: the plays (the seam [`trial::Trial`], which MuJoCo implements in
+//!   `crate::sim::trial`) and their verdict.
+//! - [`search`]: the candidates, from a fast human push to five times slower.
+//! - [`completed`]: the task with the chosen durations written in, the source the plan file
+//!   records and `--write-task` writes.
+//!
+//! Kicks, walks and walking pushes compile as before ([`crate::contract::compile`]).
+
+pub mod completed;
+pub mod search;
+pub mod trial;
+
+use std::time::Instant;
+
+use wbc_compiler::compile::{CompileError, CompileOptions, Compiled, TaskSource};
+use wbc_compiler::task::{TaskKind, TaskSpec};
+use wbc_compiler::task_file;
+use wbc_model::number::Short;
+
+use completed::{Choice, completed};
+use trial::{Refused, Trial, TrialPlay, verdict};
+
+/// What the search chose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chosen {
+    /// The durations chosen, in the timeline's order [s].
+    pub durations: Vec<Choice>,
+    /// The candidate's scale of the search's shape [1].
+    pub scale: f64,
+    /// Candidates compiled, and how many of them were played.
+    pub candidates: usize,
+    /// Candidates played.
+    pub played: usize,
+    /// Wall-clock time of the search [s].
+    pub search_s: f64,
+}
+
+/// A compiled task, with what its plays showed and what was chosen.
+pub struct Outcome {
+    /// The plan (its recorded source is the completed task when timing was chosen).
+    pub compiled: Compiled,
+    /// The plays that accepted it (empty when none ran: a kick, a walk, a walking push, or no
+    /// MuJoCo).
+    pub plays: Vec<TrialPlay>,
+    /// The timing chosen, when the task left some out.
+    pub chosen: Option<Chosen>,
+    /// The completed task's text, when timing was chosen.
+    pub completed_source: Option<String>,
+}
+
+/// Why a task was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum FastestError {
+    /// The task, the planner or the contract's dry run.
+    #[error(transparent)]
+    Compile(#[from] CompileError),
+    /// The plan compiles, and its plays refuse it.
+    #[error(
+        "{task}: refused: {refused}; give the task more time (or leave its timing out for wbc compile to choose), lower the force or narrow object.mass_tolerance (--allow-infeasible compiles it anyway)"
+    )]
+    Played {
+        /// The task.
+        task: String,
+        /// The play that refused it.
+        refused: Box<Refused>,
+    },
+    /// No candidate timing compiles and plays.
+    #[error(
+        "{task}: no timing plays: {tried} candidates up to {slowest}× the fastest ({played} played); the last: {last}"
+    )]
+    NoTiming {
+        /// The task.
+        task: String,
+        /// Candidates tried.
+        tried: usize,
+        /// Candidates played.
+        played: usize,
+        /// The slowest scale tried [1].
+        slowest: Short,
+        /// Why the last one was refused.
+        last: String,
+    },
+    /// Timing left out where it cannot be chosen.
+    #[error("{task}: {what}")]
+    CannotChoose {
+        /// The task.
+        task: String,
+        /// Why, and what to give.
+        what: String,
+    },
+}
+
+/// Compiles `task` as `wbc compile` does: the contract's dry run, then, for a planted push or
+/// pull and with a `trial`, the plays; a task that leaves durations out gets the fastest
+/// timing that passes both.
+pub fn compile(
+    task: &TaskSource,
+    opts: &CompileOptions,
+    trial: Option<&dyn Trial>,
+) -> Result<Outcome, FastestError> {
+    let plain = |c| Outcome {
+        compiled: c,
+        plays: Vec::new(),
+        chosen: None,
+        completed_source: None,
+    };
+    let kind = task_file::kind_of(&task.text, &task.origin).map_err(CompileError::from)?;
+    if kind == "walk" || kind == "kick" {
+        return Ok(plain(crate::contract::compile(task, opts)?));
+    }
+    let spec = TaskSpec::from_toml(&task.text, &task.origin).map_err(CompileError::from)?;
+    let cannot = |what: String| FastestError::CannotChoose {
+        task: task.origin.clone(),
+        what,
+    };
+    let free: Vec<_> = spec.free.fields().collect();
+    let trial = match trial {
+        Some(t) if spec.walk.is_none() => t,
+        _ => {
+            if !free.is_empty() {
+                let why = if spec.walk.is_some() {
+                    "a push that walks does not choose its timing yet"
+                } else {
+                    "choosing timing plays candidates in MuJoCo, and this build has none"
+                };
+                return Err(cannot(format!("{why}: give {}", free.join(", "))));
+            }
+            return Ok(plain(crate::contract::compile(task, opts)?));
+        }
+    };
+    let opts = CompileOptions {
+        played_tolerance: spec.kind == TaskKind::Push,
+        ..*opts
+    };
+    if free.is_empty() {
+        return given(task, &spec, &opts, trial);
+    }
+    choose(task, &spec, &opts, trial)
+}
+
+/// A task whose timing is all given: compiled, then played.
+fn given(
+    task: &TaskSource,
+    spec: &TaskSpec,
+    opts: &CompileOptions,
+    trial: &dyn Trial,
+) -> Result<Outcome, FastestError> {
+    let mut compiled = crate::contract::compile(task, opts)?;
+    let plays = match verdict(spec, &compiled, trial) {
+        Ok(p) => p,
+        Err(refused) if opts.allow_infeasible => {
+            compiled
+                .warnings
+                .push(format!("compiled with --allow-infeasible: {refused}"));
+            Vec::new()
+        }
+        Err(refused) => {
+            return Err(FastestError::Played {
+                task: task.origin.clone(),
+                refused,
+            });
+        }
+    };
+    Ok(Outcome {
+        compiled,
+        plays,
+        chosen: None,
+        completed_source: None,
+    })
+}
+
+/// `task` with `durations` written in.
+fn completed_source(task: &TaskSource, durations: &[Choice]) -> Result<TaskSource, FastestError> {
+    let text = completed(&task.text, durations).ok_or_else(|| {
+        CompileError::from(wbc_compiler::task::TaskError::Range {
+            field: "task",
+            value: "not TOML".into(),
+            allowed: "a TOML task file",
+        })
+    })?;
+    Ok(TaskSource {
+        text,
+        ..task.clone()
+    })
+}
+
+/// The search: the first candidate, fast to slow, that compiles and plays.
+fn choose(
+    task: &TaskSource,
+    spec: &TaskSpec,
+    opts: &CompileOptions,
+    trial: &dyn Trial,
+) -> Result<Outcome, FastestError> {
+    let t0 = Instant::now();
+    let strict = CompileOptions {
+        allow_infeasible: false,
+        ..*opts
+    };
+    let (mut tried, mut played, mut last) = (0, 0, String::new());
+    let mut slowest = search::SCALES[0];
+    let mut fallback = None;
+    'scales: for scale in search::SCALES {
+        slowest = scale;
+        // The shortest approach the contract accepts at this scale (one try when the task
+        // gives its approach).
+        let approaches: &[f64] = if spec.free.approach {
+            &search::APPROACHES
+        } else {
+            &[0.0]
+        };
+        let mut accepted = None;
+        for &approach_s in approaches {
+            let durations = search::candidate(spec, &spec.free, scale, approach_s);
+            let source = completed_source(task, &durations)?;
+            tried += 1;
+            fallback.get_or_insert_with(|| source.clone());
+            match crate::contract::compile(&source, &strict) {
+                Ok(c) => {
+                    accepted = Some((durations, source, c));
+                    break;
+                }
+                Err(e @ (CompileError::Plan { .. } | CompileError::Infeasible { .. })) => {
+                    last = e.to_string();
+                }
+                Err(e) => return Err(e.into()),
+            }
+        }
+        let Some((durations, source, compiled)) = accepted else {
+            continue 'scales;
+        };
+        played += 1;
+        let candidate = search::apply(spec, &durations);
+        match verdict(&candidate, &compiled, trial) {
+            Ok(plays) => {
+                let chosen = Chosen {
+                    durations,
+                    scale,
+                    candidates: tried,
+                    played,
+                    search_s: t0.elapsed().as_secs_f64(),
+                };
+                return Ok(Outcome {
+                    compiled,
+                    plays,
+                    chosen: Some(chosen),
+                    completed_source: Some(source.text),
+                });
+            }
+            Err(refused) => last = refused.to_string(),
+        }
+        if played >= search::MAX_PLAYED {
+            break;
+        }
+    }
+    let refusal = FastestError::NoTiming {
+        task: task.origin.clone(),
+        tried,
+        played,
+        slowest: Short(slowest),
+        last,
+    };
+    match fallback {
+        Some(source) if opts.allow_infeasible => {
+            let mut compiled = crate::contract::compile(&source, opts)?;
+            compiled
+                .warnings
+                .push(format!("compiled with --allow-infeasible: {refusal}"));
+            Ok(Outcome {
+                compiled,
+                plays: Vec::new(),
+                chosen: None,
+                completed_source: Some(source.text),
+            })
+        }
+        _ => Err(refusal),
+    }
+}

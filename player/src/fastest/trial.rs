@@ -1,0 +1,178 @@
+//! The plays that decide whether a plan is safe against what its prior knowledge may have got
+//! wrong (issue 32): the plan played against the object it was planned for, then against
+//! the ends of the task's `object.mass_tolerance`. [`Trial`] is the seam: MuJoCo implements
+//! it (`crate::sim::trial`), a test can too; [`verdict`] turns the plays into accept or refuse.
+
+use wbc_compiler::compile::Compiled;
+use wbc_compiler::task::{TaskKind, TaskSpec};
+use wbc_model::number::Short;
+
+/// What one play of a plan showed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialPlay {
+    /// The object's mass over the planned mass [1].
+    pub mass_ratio: f64,
+    /// The robot fell.
+    pub fell: bool,
+    /// The guard aborted the plan, and when [s].
+    pub aborted_at_s: Option<f64>,
+    /// The object's travel over the task's distance [1] (`None`: a door).
+    pub distance_ratio: Option<f64>,
+    /// The smallest ZMP margin inside the support polygon [m].
+    pub zmp_margin_min_m: f64,
+    /// When the object came to rest (a box) or the door reached 30° [s].
+    pub done_at_s: Option<f64>,
+}
+
+/// Plays a compiled plan against an object `mass_ratio` times the planned mass.
+pub trait Trial {
+    /// One play; `Err` where the play could not run at all (a message).
+    fn play(&self, compiled: &Compiled, mass_ratio: f64) -> Result<TrialPlay, String>;
+}
+
+/// Against the planned object the robot must stand, not abort, move the object at least this
+/// share of the task's distance [1] …
+pub const MATCHED_DISTANCE_MIN: f64 = 0.9;
+/// … and keep the ZMP at least this far inside the support polygon [m].
+pub const MATCHED_MARGIN_MIN_M: f64 = 0.005;
+/// At the tolerance's ends the robot must stand (the guard may abort), its ZMP kept at least
+/// this far inside the polygon unless the guard aborted [m]: a ZMP on the sole's edge stands
+/// on a toe, and a mass between the ends may tip it.
+pub const END_MARGIN_MIN_M: f64 = 0.001;
+
+/// Why a plan is refused by its plays.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("played in MuJoCo against a {mass} kg object ({ratio}× the planned mass): {what}")]
+pub struct Refused {
+    /// The object's mass [kg].
+    pub mass: Short,
+    /// Its ratio to the planned mass [1].
+    pub ratio: Short,
+    /// What went wrong, with the amount.
+    pub what: String,
+    /// The play.
+    pub play: TrialPlay,
+}
+
+/// The mass ratios a plan of `spec` is played at, in order: the tolerance's high and low
+/// ends (the likelier to refuse, so played first), then the planned object. A pull (the
+/// fridge door) plays only its own door.
+pub fn ratios(spec: &TaskSpec) -> Vec<f64> {
+    match spec.kind {
+        TaskKind::Pull => vec![1.0],
+        TaskKind::Push => {
+            let [low, high] = spec.object.mass_tolerance();
+            let mut r: Vec<f64> = [high, low].into_iter().filter(|x| *x != 1.0).collect();
+            r.push(1.0);
+            r
+        }
+    }
+}
+
+/// Plays `compiled` (a plan of `spec`) at every one of [`ratios`], stopping at the first play
+/// that refuses it: `Ok` with the plays, or the refusal.
+pub fn verdict(
+    spec: &TaskSpec,
+    compiled: &Compiled,
+    trial: &dyn Trial,
+) -> Result<Vec<TrialPlay>, Box<Refused>> {
+    let mut plays = Vec::new();
+    for ratio in ratios(spec) {
+        let refused = |what: String, play: TrialPlay| {
+            Box::new(Refused {
+                mass: Short(spec.object.mass_kg * ratio),
+                ratio: Short(ratio),
+                what,
+                play,
+            })
+        };
+        let play = trial.play(compiled, ratio).map_err(|message| {
+            let none = TrialPlay {
+                mass_ratio: ratio,
+                fell: false,
+                aborted_at_s: None,
+                distance_ratio: None,
+                zmp_margin_min_m: 0.0,
+                done_at_s: None,
+            };
+            refused(format!("the play could not run: {message}"), none)
+        })?;
+        if let Some(what) = trouble(&play) {
+            return Err(refused(what, play));
+        }
+        plays.push(play);
+    }
+    Ok(plays)
+}
+
+/// What is wrong with `play`, if anything.
+fn trouble(play: &TrialPlay) -> Option<String> {
+    if play.fell {
+        return Some("the robot falls".into());
+    }
+    if play.mass_ratio == 1.0 {
+        if let Some(t) = play.aborted_at_s {
+            return Some(format!("the guard aborts the plan at {t:.3} s"));
+        }
+        if let Some(d) = play.distance_ratio.filter(|d| *d < MATCHED_DISTANCE_MIN) {
+            return Some(format!(
+                "the object moves {:.2} of the distance (at least {MATCHED_DISTANCE_MIN} wanted)",
+                d
+            ));
+        }
+        if play.zmp_margin_min_m < MATCHED_MARGIN_MIN_M {
+            return Some(format!(
+                "the ZMP comes within {:.4} m of the feet's edge (at least {MATCHED_MARGIN_MIN_M} m wanted)",
+                play.zmp_margin_min_m
+            ));
+        }
+    } else if play.aborted_at_s.is_none() && play.zmp_margin_min_m < END_MARGIN_MIN_M {
+        return Some(format!(
+            "the ZMP reaches the feet's edge (margin {:.4} m; at least {END_MARGIN_MIN_M} m wanted)",
+            play.zmp_margin_min_m
+        ));
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn play(ratio: f64) -> TrialPlay {
+        TrialPlay {
+            mass_ratio: ratio,
+            fell: false,
+            aborted_at_s: None,
+            distance_ratio: Some(1.0),
+            zmp_margin_min_m: 0.03,
+            done_at_s: Some(1.8),
+        }
+    }
+
+    #[test]
+    fn a_matched_play_must_finish_the_task_and_the_ends_must_stand() {
+        assert_eq!(trouble(&play(1.0)), None);
+        let short = TrialPlay {
+            distance_ratio: Some(0.8),
+            ..play(1.0)
+        };
+        assert!(trouble(&short).unwrap().contains("0.80 of the distance"));
+        let aborted_end = TrialPlay {
+            aborted_at_s: Some(1.2),
+            zmp_margin_min_m: 0.0,
+            ..play(0.6)
+        };
+        assert_eq!(trouble(&aborted_end), None, "aborting is fine at an end");
+        let fell = TrialPlay {
+            fell: true,
+            ..play(1.5)
+        };
+        assert_eq!(trouble(&fell).as_deref(), Some("the robot falls"));
+        let toe = TrialPlay {
+            zmp_margin_min_m: 0.0,
+            ..play(0.6)
+        };
+        assert!(trouble(&toe).unwrap().contains("feet's edge"));
+    }
+}

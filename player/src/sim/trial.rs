@@ -1,0 +1,46 @@
+//! [`Trial`] in MuJoCo: a compiled plan played headless, as `wbc play` plays it, against the
+//! scene's object at a multiple of the planned mass (the fridge door: its own). The plan goes
+//! through a temporary file, the one way a plan streams.
+
+use wbc_compiler::compile::Compiled;
+use wbc_compiler::format::Compression;
+use wbc_compiler::stream::ReferenceStream;
+
+use super::play::{ObjectMass, PlayConfig, play};
+use crate::fastest::trial::{Trial, TrialPlay};
+
+/// Plays plans in MuJoCo with `wbc play`'s defaults.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MujocoTrial;
+
+impl Trial for MujocoTrial {
+    fn play(&self, compiled: &Compiled, mass_ratio: f64) -> Result<TrialPlay, String> {
+        let bytes = compiled
+            .to_bytes_with(Compression::None)
+            .map_err(|e| e.to_string())?;
+        let file = tempfile::Builder::new()
+            .prefix("wbc-trial-")
+            .suffix(".mcap")
+            .tempfile()
+            .map_err(|e| format!("a temporary plan file: {e}"))?;
+        std::fs::write(file.path(), &bytes).map_err(|e| format!("a temporary plan file: {e}"))?;
+        let mut stream = ReferenceStream::open(file.path()).map_err(|e| e.to_string())?;
+        let spec = stream.plan().spec().map_err(|e| e.to_string())?.clone();
+        let cfg = PlayConfig {
+            object_mass: (spec.arc.is_none())
+                .then_some(ObjectMass::Kg(spec.object.mass_kg * mass_ratio)),
+            ..PlayConfig::default()
+        };
+        let s = play(&mut stream, &cfg, &mut |_, _| {})
+            .map_err(|e| e.to_string())?
+            .summary;
+        Ok(TrialPlay {
+            mass_ratio,
+            fell: s.fell,
+            aborted_at_s: s.aborted_at_s,
+            distance_ratio: s.distance_ratio,
+            zmp_margin_min_m: s.zmp_margin_min_m.unwrap_or(0.0),
+            done_at_s: s.door_open_30deg_at_s.or(s.object_settled_at_s),
+        })
+    }
+}
