@@ -35,10 +35,22 @@ pub trait Trial {
 pub const MATCHED_DISTANCE_MIN: f64 = 0.9;
 /// … and keep the ZMP at least this far inside the support polygon [m].
 pub const MATCHED_MARGIN_MIN_M: f64 = 0.005;
-/// At the tolerance's ends the robot must stand (the guard may abort), its ZMP kept at least
-/// this far inside the polygon unless the guard aborted [m]: a ZMP on the sole's edge stands
-/// on a toe, and a mass between the ends may tip it.
+/// At the tolerance's ends the robot must stand (the guard may abort). A timing the compiler
+/// chooses must also keep the ZMP at least this far inside the polygon there unless the
+/// guard aborted [m]: a ZMP on the sole's edge stands on a toe, and a mass between the ends
+/// may tip it. (A task's own timing is held to standing only: the bundled push_box_10kg,
+/// the thesis's, rides the edge against 15 kg, margin 0.1 mm, and stands.)
 pub const END_MARGIN_MIN_M: f64 = 0.001;
+
+/// How much the tolerance's ends must show.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ends {
+    /// The robot stands.
+    Stand,
+    /// The robot stands with the ZMP off the feet's edge ([`END_MARGIN_MIN_M`]), or the
+    /// guard aborts: for timing the compiler chooses.
+    Margin,
+}
 
 /// Why a plan is refused by its plays.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -75,6 +87,7 @@ pub fn verdict(
     spec: &TaskSpec,
     compiled: &Compiled,
     trial: &dyn Trial,
+    ends: Ends,
 ) -> Result<Vec<TrialPlay>, Box<Refused>> {
     let mut plays = Vec::new();
     for ratio in ratios(spec) {
@@ -97,7 +110,7 @@ pub fn verdict(
             };
             refused(format!("the play could not run: {message}"), none)
         })?;
-        if let Some(what) = trouble(&play) {
+        if let Some(what) = trouble(&play, ends) {
             return Err(refused(what, play));
         }
         plays.push(play);
@@ -106,7 +119,7 @@ pub fn verdict(
 }
 
 /// What is wrong with `play`, if anything.
-fn trouble(play: &TrialPlay) -> Option<String> {
+fn trouble(play: &TrialPlay, ends: Ends) -> Option<String> {
     if play.fell {
         return Some("the robot falls".into());
     }
@@ -126,7 +139,10 @@ fn trouble(play: &TrialPlay) -> Option<String> {
                 play.zmp_margin_min_m
             ));
         }
-    } else if play.aborted_at_s.is_none() && play.zmp_margin_min_m < END_MARGIN_MIN_M {
+    } else if ends == Ends::Margin
+        && play.aborted_at_s.is_none()
+        && play.zmp_margin_min_m < END_MARGIN_MIN_M
+    {
         return Some(format!(
             "the ZMP reaches the feet's edge (margin {:.4} m; at least {END_MARGIN_MIN_M} m wanted)",
             play.zmp_margin_min_m
@@ -152,27 +168,43 @@ mod tests {
 
     #[test]
     fn a_matched_play_must_finish_the_task_and_the_ends_must_stand() {
-        assert_eq!(trouble(&play(1.0)), None);
+        assert_eq!(trouble(&play(1.0), Ends::Margin), None);
         let short = TrialPlay {
             distance_ratio: Some(0.8),
             ..play(1.0)
         };
-        assert!(trouble(&short).unwrap().contains("0.80 of the distance"));
+        assert!(
+            trouble(&short, Ends::Margin)
+                .unwrap()
+                .contains("0.80 of the distance")
+        );
         let aborted_end = TrialPlay {
             aborted_at_s: Some(1.2),
             zmp_margin_min_m: 0.0,
             ..play(0.6)
         };
-        assert_eq!(trouble(&aborted_end), None, "aborting is fine at an end");
+        assert_eq!(
+            trouble(&aborted_end, Ends::Margin),
+            None,
+            "aborting is fine at an end"
+        );
         let fell = TrialPlay {
             fell: true,
             ..play(1.5)
         };
-        assert_eq!(trouble(&fell).as_deref(), Some("the robot falls"));
+        assert_eq!(
+            trouble(&fell, Ends::Stand).as_deref(),
+            Some("the robot falls")
+        );
         let toe = TrialPlay {
             zmp_margin_min_m: 0.0,
             ..play(0.6)
         };
-        assert!(trouble(&toe).unwrap().contains("feet's edge"));
+        assert!(trouble(&toe, Ends::Margin).unwrap().contains("feet's edge"));
+        assert_eq!(
+            trouble(&toe, Ends::Stand),
+            None,
+            "a task's own timing need only stand"
+        );
     }
 }
