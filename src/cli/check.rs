@@ -1,20 +1,25 @@
 //! `wbc check`: the generalized ZMP and its region (Harada et al. 2006) along a compiled plan,
 //! from the first contact on, and the plan-to-play contract that `wbc compile` checks: the
 //! plan through the player's own controller against an ideal robot (every limb in reach),
-//! and the ZMP inside the feet for any force the hands may really deliver
-//! (`wbc_compiler::options::FORCE_FRACTION_RANGE`).
+//! then, for a planted push, its plays in MuJoCo against the ends of its mass tolerance
+//! (`wbc_player::fastest::trial`); for other plans the ZMP inside the feet for any force the
+//! hands may really deliver (`wbc_compiler::options::FORCE_FRACTION_RANGE`), and a door's play.
 //! The contacts: the support polygon's corners on the floor, and each active hand while it
 //! touches the object, with the object's face normal (−x when pushing, +x when pulling).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 use wbc_compiler::balance::{Contact, GzmpInput, RegionOptions, STANDARD_GRAVITY, analyze};
 use wbc_compiler::format::{PlanFile, PlanKind, WbcFile};
+use wbc_compiler::task::{TaskKind, TaskSpec};
+use wbc_model::number::Short;
 use wbc_player::contract::{DryRunPlan, dry_run};
 use wbc_player::control::ControllerOptions;
+use wbc_player::fastest::trial::{self, Ends};
+use wbc_player::sim::trial::MujocoTrial;
 
 use super::{Outcome, emit, emit_json};
 
@@ -45,6 +50,9 @@ struct CheckReport {
     feasible: Option<bool>,
     /// Where a limb cannot, with the joint and the amount.
     infeasible: Option<String>,
+    /// What the contract checked, when it was kept.
+    #[serde(skip)]
+    contract_kept: String,
     /// What the robot will do differently from the plan without breaking the contract.
     warnings: Vec<String>,
     /// The joint nearest its effort limit (static: gravity and the planned hand force).
@@ -191,10 +199,12 @@ pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
     })
 }
 
-/// The contract's verdict on `plan`, as `wbc compile` gives it: the plan through the player's
-/// controller (the dry run) and the planner's force-range check, when it was made for the
-/// bundled HRP-4 (`None` otherwise). `Ok` carries the verifier's warnings.
-fn contract(plan: &PlanFile, polygon: &[Vector2<f64>]) -> Result<Option<Contract>> {
+/// The contract's verdict on `plan` (the file `path`), as `wbc compile` gives it: the plan
+/// through the player's controller (the dry run), then, for a planted push, its plays in
+/// MuJoCo against the ends of its mass tolerance; otherwise the planner's force-range check
+/// (and a door's play against its door). `None` for a plan made for another model than the
+/// bundled HRP-4. `Ok` carries the verifier's warnings.
+fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Option<Contract>> {
     let meta = &plan.metadata;
     let robot = wbc_compiler::compile::Robot::hrp4();
     if meta.model_sha256 != wbc_compiler::format::sha256_hex(robot.text.as_bytes()) {
@@ -208,15 +218,22 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>]) -> Result<Option<Contract
     let run = dry_run(&robot.model, &dry, ControllerOptions::default())?;
     // A plan that walks had its force range checked against each sample's support polygon
     // by the planner; the stance's polygon is not its support once it steps.
-    let range = if spec.walk.is_some() {
+    let planted_push = spec.walk.is_none() && spec.kind == TaskKind::Push;
+    let range = if spec.walk.is_some() || planted_push {
         Ok(())
     } else {
         wbc_compiler::plan::check_force_range(spec, &feet, &samples, meta.robot_mass_kg)
     };
-    let verdict = match range {
+    let mut verdict = match range {
         Err(e) => Err(e.to_string()),
         Ok(()) => run.verdict().map(|v| v.warnings).map_err(|e| e.to_string()),
     };
+    if verdict.is_ok()
+        && spec.walk.is_none()
+        && let Err(refused) = trial::verdict(spec, path, &MujocoTrial, Ends::Stand)
+    {
+        verdict = Err(refused.to_string());
+    }
     let torque = run
         .effort
         .iter()
@@ -227,6 +244,29 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>]) -> Result<Option<Contract
             at_s: e.at_s,
         });
     Ok(Some(Contract { verdict, torque }))
+}
+
+/// What the contract checks of a plan of `spec`, for the verdict's line.
+fn kept(spec: &TaskSpec) -> String {
+    let limbs = "every limb follows the plan";
+    if spec.walk.is_some() {
+        return format!("{limbs}; the ZMP stays inside the feet while walking");
+    }
+    match spec.kind {
+        TaskKind::Push => {
+            let [low, high] = spec.object.mass_tolerance();
+            format!(
+                "{limbs}; it stands in MuJoCo against {}–{}× the planned mass",
+                Short(low),
+                Short(high)
+            )
+        }
+        TaskKind::Pull => format!(
+            "{limbs}; the ZMP stays inside for {:.0}–{:.0} % of the planned force; it stands in MuJoCo against its door",
+            wbc_compiler::options::FORCE_FRACTION_RANGE.0 * 100.0,
+            wbc_compiler::options::FORCE_FRACTION_RANGE.1 * 100.0
+        ),
+    }
 }
 
 /// The contract's verdict on a plan: `Ok` with the verifier's warnings, or why not.
@@ -254,7 +294,8 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         .filter(|(_, h)| h.active && h.contact)
         .map(|(t, _)| *t)
         .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.min(t))));
-    let contract = contract(&plan, along.feet.vertices())?;
+    let contract = contract(&plan, along.feet.vertices(), &args.file)?;
+    let contract_kept = kept(plan.metadata.spec()?);
     let torque = contract.as_ref().and_then(|c| c.torque.clone());
     let verdict = contract.map(|c| c.verdict);
     let mut report = CheckReport {
@@ -265,6 +306,7 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         margin_min_m: f64::INFINITY,
         margin_min_at_s: 0.0,
         feasible: verdict.as_ref().map(Result::is_ok),
+        contract_kept,
         infeasible: verdict.clone().and_then(Result::err),
         warnings: verdict.and_then(Result::ok).unwrap_or_default(),
         torque_max: torque,
@@ -318,12 +360,7 @@ pub fn run(args: CheckArgs) -> Result<Outcome> {
         }
         match (&report.feasible, &report.infeasible) {
             (Some(false), Some(why)) => w!(o, "contract      REFUSED: {why}"),
-            (Some(_), _) => w!(
-                o,
-                "contract      every limb follows the plan; the ZMP stays inside for {:.0}–{:.0} % of the planned force",
-                wbc_compiler::options::FORCE_FRACTION_RANGE.0 * 100.0,
-                wbc_compiler::options::FORCE_FRACTION_RANGE.1 * 100.0
-            ),
+            (Some(_), _) => w!(o, "contract      {}", report.contract_kept),
             _ => w!(
                 o,
                 "contract      not checked (a plan for another robot model)"

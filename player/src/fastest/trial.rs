@@ -3,7 +3,9 @@
 //! the ends of the task's `object.mass_tolerance`. [`Trial`] is the seam: MuJoCo implements
 //! it (`crate::sim::trial`), a test can too; [`verdict`] turns the plays into accept or refuse.
 
-use wbc_compiler::compile::Compiled;
+use std::path::Path;
+
+use wbc_compiler::compile::{CompileError, Compiled};
 use wbc_compiler::task::{TaskKind, TaskSpec};
 use wbc_model::number::Short;
 
@@ -24,10 +26,10 @@ pub struct TrialPlay {
     pub done_at_s: Option<f64>,
 }
 
-/// Plays a compiled plan against an object `mass_ratio` times the planned mass.
+/// Plays a plan file against an object `mass_ratio` times the planned mass.
 pub trait Trial {
-    /// One play; `Err` where the play could not run at all (a message).
-    fn play(&self, compiled: &Compiled, mass_ratio: f64) -> Result<TrialPlay, String>;
+    /// One play of the plan in `plan`; `Err` where the play could not run at all (a message).
+    fn play(&self, plan: &Path, mass_ratio: f64) -> Result<TrialPlay, String>;
 }
 
 /// Against the planned object the robot must stand, not abort, move the object at least this
@@ -81,11 +83,11 @@ pub fn ratios(spec: &TaskSpec) -> Vec<f64> {
     }
 }
 
-/// Plays `compiled` (a plan of `spec`) at every one of [`ratios`], stopping at the first play
-/// that refuses it: `Ok` with the plays, or the refusal.
+/// Plays the plan file `plan` (a plan of `spec`) at every one of [`ratios`], stopping at the
+/// first play that refuses it: `Ok` with the plays, or the refusal.
 pub fn verdict(
     spec: &TaskSpec,
-    compiled: &Compiled,
+    plan: &Path,
     trial: &dyn Trial,
     ends: Ends,
 ) -> Result<Vec<TrialPlay>, Box<Refused>> {
@@ -99,7 +101,7 @@ pub fn verdict(
                 play,
             })
         };
-        let play = trial.play(compiled, ratio).map_err(|message| {
+        let play = trial.play(plan, ratio).map_err(|message| {
             let none = TrialPlay {
                 mass_ratio: ratio,
                 fell: false,
@@ -116,6 +118,30 @@ pub fn verdict(
         plays.push(play);
     }
     Ok(plays)
+}
+
+/// [`verdict`] on a compiled plan, written to a temporary file for the plays (uncompressed:
+/// the bytes differ from the written plan's only in their compression).
+pub fn verdict_of(
+    spec: &TaskSpec,
+    compiled: &Compiled,
+    trial: &dyn Trial,
+    ends: Ends,
+) -> Result<Result<Vec<TrialPlay>, Box<Refused>>, CompileError> {
+    let bytes = compiled.to_bytes_with(wbc_compiler::format::Compression::None)?;
+    let io = |e: std::io::Error| {
+        CompileError::Encode(wbc_compiler::format::FormatError::Io {
+            path: "a temporary plan file for the plays".into(),
+            message: e.to_string(),
+        })
+    };
+    let file = tempfile::Builder::new()
+        .prefix("wbc-trial-")
+        .suffix(".mcap")
+        .tempfile()
+        .map_err(io)?;
+    std::fs::write(file.path(), &bytes).map_err(io)?;
+    Ok(verdict(spec, file.path(), trial, ends))
 }
 
 /// What is wrong with `play`, if anything.

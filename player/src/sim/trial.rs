@@ -1,9 +1,8 @@
 //! [`Trial`] in MuJoCo: a compiled plan played headless, as `wbc play` plays it, against the
-//! scene's object at a multiple of the planned mass (the fridge door: its own). The plan goes
-//! through a temporary file, the one way a plan streams.
+//! scene's object at a multiple of the planned mass (the fridge door: its own).
 
-use wbc_compiler::compile::Compiled;
-use wbc_compiler::format::Compression;
+use std::path::Path;
+
 use wbc_compiler::stream::ReferenceStream;
 
 use super::play::{ObjectMass, PlayConfig, play};
@@ -14,17 +13,8 @@ use crate::fastest::trial::{Trial, TrialPlay};
 pub struct MujocoTrial;
 
 impl Trial for MujocoTrial {
-    fn play(&self, compiled: &Compiled, mass_ratio: f64) -> Result<TrialPlay, String> {
-        let bytes = compiled
-            .to_bytes_with(Compression::None)
-            .map_err(|e| e.to_string())?;
-        let file = tempfile::Builder::new()
-            .prefix("wbc-trial-")
-            .suffix(".mcap")
-            .tempfile()
-            .map_err(|e| format!("a temporary plan file: {e}"))?;
-        std::fs::write(file.path(), &bytes).map_err(|e| format!("a temporary plan file: {e}"))?;
-        let mut stream = ReferenceStream::open(file.path()).map_err(|e| e.to_string())?;
+    fn play(&self, plan: &Path, mass_ratio: f64) -> Result<TrialPlay, String> {
+        let mut stream = ReferenceStream::open(plan).map_err(|e| e.to_string())?;
         let spec = stream.plan().spec().map_err(|e| e.to_string())?.clone();
         let cfg = PlayConfig {
             object_mass: (spec.arc.is_none())
