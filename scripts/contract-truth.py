@@ -1,29 +1,41 @@
 #!/usr/bin/env python3
-"""The plan-to-play contract's truth table (issue 21).
+"""The plan-to-play contract's truth table (issues 21 and 32).
 
-    scripts/contract-truth.py N SEED OUT_DIR     (WBC=./target/release/wbc by default)
+    scripts/contract-truth.py N SEED OUT_DIR [timed|untimed]     (WBC=./target/release/wbc)
 
 Draws N push tasks inside the documented ranges (mass 3-30 kg, friction 0.15-0.6, hands
 0.95-1.30 m high, contact 0.36-0.44 m, distance 0.05-0.15 m, move 1.0-2.5 s, t_max 1.5-3.0 s,
-CoM 0.72-0.78 m),
-records whether `wbc compile` and `wbc check` accept each, then plays every plan (a refused
-one compiled with --allow-infeasible) against the box it was planned for and 0.6x and 1.5x
-its mass. Prints per task whether it fell (upper case) or stood on a toe for more than
-0.25 s (lower case), and the totals; OUT_DIR/rows.json keeps everything.
+CoM 0.72-0.78 m). `timed` (the default) writes each with an approach of 2 s, its move and
+t_max, a 0.4 s release and a 1 s hold; `untimed` leaves all of those out, for `wbc compile` to
+choose (the same draws: task i untimed is task i timed without its timing lines).
+
+Records whether `wbc compile` and `wbc check` accept each, then plays every plan against the
+box it was planned for and 0.6x and 1.5x its mass. A refused task is forced: its timed
+variant compiled with --allow-infeasible and played, so that we know whether refusing it was
+right. A false reject is a refused task whose forced plan, against the matched box, stands,
+moves >= 0.9 of the distance and keeps a ZMP margin >= 5 mm, and stands (the guard may abort)
+at 0.6x and 1.5x. Prints one line per task, then the totals; OUT_DIR/rows.json keeps
+everything.
 """
-import json,subprocess,sys,random,os
+import json, os, random, subprocess, sys
 from concurrent.futures import ThreadPoolExecutor
-W=os.environ.get('WBC','./target/release/wbc'); N=int(sys.argv[1]); seed=int(sys.argv[2]); out=sys.argv[3]
-os.makedirs(out,exist_ok=True)
-rng=random.Random(seed)
-tasks=[]
-for i in range(N):
-    t=dict(mass=rng.uniform(3,30), mu=rng.uniform(0.15,0.6), zh=rng.uniform(0.95,1.30), cx=rng.uniform(0.36,0.44),
-           dist=rng.uniform(0.05,0.15), move=rng.uniform(1.0,2.5), tmax=rng.uniform(1.5,3.0), zc=rng.uniform(0.72,0.78))
-    tasks.append(t)
-def one(i):
-    t=tasks[i]
-    toml=f'''name = "rand_{i}"
+
+W = os.environ.get('WBC', './target/release/wbc')
+N, seed, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+mode = sys.argv[4] if len(sys.argv) > 4 else 'timed'
+assert mode in ('timed', 'untimed'), mode
+os.makedirs(out, exist_ok=True)
+rng = random.Random(seed)
+tasks = [dict(mass=rng.uniform(3, 30), mu=rng.uniform(0.15, 0.6), zh=rng.uniform(0.95, 1.30),
+              cx=rng.uniform(0.36, 0.44), dist=rng.uniform(0.05, 0.15), move=rng.uniform(1.0, 2.5),
+              tmax=rng.uniform(1.5, 3.0), zc=rng.uniform(0.72, 0.78)) for _ in range(N)]
+
+
+def toml(i, t, timed):
+    obj_t = f"t_max_s = {t['tmax']:.3f}\n" if timed else ''
+    ph_t = (f"approach_s = 2.0\nmove_s = {t['move']:.3f}\nrelease_s = 0.4\nhold_s = 1.0\n"
+            if timed else '')
+    return f'''name = "rand_{i}"
 kind = "push"
 [com]
 height_m = {t['zc']:.4f}
@@ -33,35 +45,73 @@ contact_x_m = {t['cx']:.4f}
 [object]
 mass_kg = {t['mass']:.3f}
 friction = {t['mu']:.4f}
-t_max_s = {t['tmax']:.3f}
-[phases]
-approach_s = 2.0
-move_s = {t['move']:.3f}
+{obj_t}[phases]
 distance_m = {t['dist']:.4f}
-release_s = 0.4
-hold_s = 1.0
-'''
-    p=f"{out}/rand_{i}.toml"; open(p,'w').write(toml); plan=f"{out}/rand_{i}.mcap"
-    c=subprocess.run([W,'compile',p,'-o',plan,'--json'],capture_output=True,text=True)
-    row=dict(i=i,**t,force=t['mu']*t['mass']*9.80665,compiled=c.returncode==0,compile_err=c.stderr.strip()[-300:])
-    if c.returncode!=0: subprocess.run([W,'compile',p,'-o',plan,'--allow-infeasible'],capture_output=True)
-    k=subprocess.run([W,'check',plan,'--json'],capture_output=True,text=True)
-    row['checked']=k.returncode==0
-    try: row['check']=json.loads(k.stdout)
-    except Exception: row['check']=None
-    for label,extra in [('matched',[]),('light',['--object-mass',f"{0.6*t['mass']:.3f}"]),('heavy',['--object-mass',f"{1.5*t['mass']:.3f}"])]:
-        r=subprocess.run([W,'play',plan,'--json']+extra,capture_output=True,text=True)
-        try: s=json.loads(r.stdout)
-        except Exception: s={'error':r.stderr.strip()[-200:]}
-        row[label]=dict(exit=r.returncode,fell=s.get('fell'),aborted=s.get('aborted_at_s'),zmp=s.get('zmp_margin_min_m'),moved=s.get('object_displacement_m'),unreach=s.get('unreachable_cycles'),edge=s.get('zmp_at_edge_s'),fpeak=s.get('hand_force_peak_n'),err=s.get('error'),reason=s.get('fall_reason') or s.get('abort_reason'))
+{ph_t}'''
+
+
+def plays(plan, t):
+    rows = {}
+    for label, extra in [('matched', []), ('light', ['--object-mass', f"{0.6 * t['mass']:.3f}"]),
+                         ('heavy', ['--object-mass', f"{1.5 * t['mass']:.3f}"])]:
+        r = subprocess.run([W, 'play', plan, '--json'] + extra, capture_output=True, text=True)
+        try:
+            s = json.loads(r.stdout)
+        except Exception:
+            s = {'error': r.stderr.strip()[-200:]}
+        rows[label] = dict(exit=r.returncode, fell=s.get('fell'), aborted=s.get('aborted_at_s'),
+                           zmp=s.get('zmp_margin_min_m'), ratio=s.get('distance_ratio'),
+                           rest=s.get('object_settled_at_s'), edge=s.get('zmp_at_edge_s'),
+                           err=s.get('error'), reason=s.get('fall_reason') or s.get('abort_reason'))
+    return rows
+
+
+def one(i):
+    t = tasks[i]
+    p = f"{out}/rand_{i}.toml"
+    open(p, 'w').write(toml(i, t, mode == 'timed'))
+    plan = f"{out}/rand_{i}.mcap"
+    c = subprocess.run([W, 'compile', p, '-o', plan, '--json'], capture_output=True, text=True)
+    row = dict(i=i, **t, force=t['mu'] * t['mass'] * 9.80665, compiled=c.returncode == 0,
+               compile_err=c.stderr.strip()[-300:])
+    try:
+        row['timing'] = json.loads(c.stdout).get('timing_chosen')
+    except Exception:
+        row['timing'] = None
+    if c.returncode != 0:
+        # Forced: the timed variant, --allow-infeasible.
+        q = f"{out}/rand_{i}.forced.toml"
+        open(q, 'w').write(toml(i, t, True))
+        subprocess.run([W, 'compile', q, '-o', plan, '--allow-infeasible'], capture_output=True)
+    k = subprocess.run([W, 'check', plan, '--json'], capture_output=True, text=True)
+    row['checked'] = k.returncode == 0
+    row.update(plays(plan, t))
     return row
-with ThreadPoolExecutor(2) as ex: rows=list(ex.map(one,range(N)))
-json.dump(rows,open(f"{out}/rows.json",'w'),indent=1)
+
+
+with ThreadPoolExecutor(2) as ex:
+    rows = list(ex.map(one, range(N)))
+json.dump(rows, open(f"{out}/rows.json", 'w'), indent=1)
+K = ('matched', 'light', 'heavy')
+fell = lambda x: any(x[k]['fell'] for k in K)
+good = lambda x: (not fell(x) and x['matched']['aborted'] is None
+                  and (x['matched']['ratio'] or 0) >= 0.9 and (x['matched']['zmp'] or 0) >= 0.005)
 for x in rows:
-    f=''.join(k[0].upper() if x[k]['fell'] else k[0] for k in ('matched','light','heavy') if x[k]['fell'] or (x[k]['edge'] or 0)>0.02)
-    print(f"{x['i']:2d} {'ACC' if x['compiled'] and x['checked'] else 'rej'} fell={f or '-':3s} "+' '.join(f"{k[0]}:abort@{x[k]['aborted']:.2f}" for k in ('matched','light','heavy') if x[k]['aborted'] is not None)+' '+' '.join(f"{k[0]}:{'F' if x[k]['fell'] else ''}e{x[k]['edge']:.2f}" for k in ('matched','light','heavy'))+' '+(x['compile_err'][-160:] if not x['compiled'] else ''))
-acc=[x for x in rows if x['compiled'] and x['checked']]; rej=[x for x in rows if not (x['compiled'] and x['checked'])]
-F=lambda x: any(x[k]['fell'] for k in ('matched','light','heavy'))
-E=lambda x: any((x[k]['edge'] or 0)>0.25 for k in ('matched','light','heavy'))
-A=lambda x: any(x[k]['aborted'] is not None for k in ('matched','light','heavy'))
-print(f"accepted {len(acc)}/{len(rows)}; accepted that fell {sum(map(F,acc))}; accepted that aborted {sum(map(A,acc))}; refused that aborted {sum(map(A,rej))} (of which fell {sum(A(x) and F(x) for x in rej)}); accepted on a toe >0.25 s {sum(E(x) and not F(x) for x in acc)}; refused that play fine (no fall, no toe) {sum(not F(x) and not E(x) for x in rej)}/{len(rej)}; refused that do not fall {sum(not F(x) for x in rej)}/{len(rej)}")
+    acc = x['compiled'] and x['checked']
+    f = ''.join(k[0].upper() for k in K if x[k]['fell']) or '-'
+    rest = x['matched']['rest']
+    print(f"{x['i']:2d} {'ACC' if acc else 'rej'} fell={f:3s} good={'y' if good(x) else 'n'} "
+          f"rest={rest if rest is None else round(rest, 2)} "
+          + ' '.join(f"{k[0]}:abort@{x[k]['aborted']:.2f}" for k in K if x[k]['aborted'] is not None)
+          + ('' if x['compiled'] else ' ' + x['compile_err'][-150:]))
+acc = [x for x in rows if x['compiled'] and x['checked']]
+rej = [x for x in rows if not (x['compiled'] and x['checked'])]
+false_rej = [x for x in rej if good(x)]
+doable = [x for x in acc if good(x)] + false_rej
+rests = sorted(x['matched']['rest'] for x in acc if x['matched']['rest'] is not None)
+med = rests[len(rests) // 2] if rests else None
+print(f"{mode}, seed {seed}: accepted {len(acc)}/{len(rows)}; accepted that fell {sum(map(fell, acc))}; "
+      f"accepted that aborted {sum(any(x[k]['aborted'] is not None for k in K) for x in acc)}; "
+      f"false rejects {len(false_rej)} of {len(doable)} doable ({100 * len(false_rej) / max(len(doable), 1):.0f} %); "
+      f"refused that fell forced {sum(map(fell, rej))}; compile/check disagree "
+      f"{sum(x['compiled'] != x['checked'] for x in rows)}; box at rest (accepted, matched) median {med} s")

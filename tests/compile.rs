@@ -180,7 +180,7 @@ fn bad_task_files_are_refused_with_the_field_and_range() {
             "friction = 0.3\ncolour = \"red\"",
             &["unknown field", "colour"],
         ),
-        ("missing", "t_max_s = 2.0\n", "\n", &["t_max_s"]),
+        ("missing", "mass_kg = 10.0\n", "\n", &["mass_kg"]),
         (
             "mass0",
             "mass_kg = 10.0",
@@ -586,8 +586,8 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     assert!(v["margin_min_at_s"].as_f64().unwrap() >= contact, "{v}");
     assert_eq!(v["feasible"], true, "{v}");
 
-    // The 30 kg push keeps its GZMP inside the region, but its feet cannot hold the lean if
-    // the hands deliver less than planned: the verdict compile gives, exit 1.
+    // The 30 kg push keeps its GZMP inside the region, but its legs cannot follow the lean it
+    // needs: the verdict compile gives, exit 1.
     let h30 = d.join("heavy30.mcap");
     let o = wbc(&[
         "compile",
@@ -603,7 +603,7 @@ fn check_passes_the_bundled_push_and_flags_the_heavy_one() {
     assert_eq!(v["balanced"], true, "{v}");
     assert_eq!(v["feasible"], false, "{v}");
     assert!(
-        v["infeasible"].as_str().unwrap().contains("the ZMP moves"),
+        v["infeasible"].as_str().unwrap().contains("out of reach"),
         "{v}"
     );
 

@@ -18,7 +18,7 @@ use wbc_compiler::task::{TaskKind, TaskSpec};
 use wbc_model::number::Short;
 use wbc_player::contract::{DryRunPlan, dry_run};
 use wbc_player::control::ControllerOptions;
-use wbc_player::fastest::trial::{self, Ends};
+use wbc_player::fastest::trial;
 use wbc_player::sim::trial::MujocoTrial;
 
 use super::{Outcome, emit, emit_json};
@@ -230,7 +230,7 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Op
     };
     if verdict.is_ok()
         && spec.walk.is_none()
-        && let Err(refused) = trial::verdict(spec, path, &MujocoTrial, Ends::Stand)
+        && let Err(refused) = trial::verdict(spec, path, &MujocoTrial, trial::MATCHED_DISTANCE_MIN)
     {
         verdict = Err(refused.to_string());
     }

@@ -22,7 +22,7 @@ use wbc_compiler::task_file;
 use wbc_model::number::Short;
 
 use completed::{Choice, completed};
-use trial::{Ends, Refused, Trial, TrialPlay, verdict_of};
+use trial::{Refused, Trial, TrialPlay, verdict_of};
 
 /// What the search chose.
 #[derive(Debug, Clone, PartialEq)]
@@ -150,7 +150,7 @@ fn given(
     trial: &dyn Trial,
 ) -> Result<Outcome, FastestError> {
     let mut compiled = crate::contract::compile(task, opts)?;
-    let plays = match verdict_of(spec, &compiled, trial, Ends::Stand)? {
+    let plays = match verdict_of(spec, &compiled, trial, trial::MATCHED_DISTANCE_MIN)? {
         Ok(p) => p,
         Err(refused) if opts.allow_infeasible => {
             compiled
@@ -234,7 +234,7 @@ fn choose(
         };
         played += 1;
         let candidate = search::apply(spec, &durations);
-        match verdict_of(&candidate, &compiled, trial, Ends::Margin)? {
+        match verdict_of(&candidate, &compiled, trial, trial::CHOSEN_DISTANCE_MIN)? {
             Ok(plays) => {
                 let chosen = Chosen {
                     durations,

@@ -33,26 +33,17 @@ pub trait Trial {
 }
 
 /// Against the planned object the robot must stand, not abort, move the object at least this
-/// share of the task's distance [1] …
+/// share of the task's distance [1] (a task's own timing; [`CHOSEN_DISTANCE_MIN`] for timing
+/// the compiler chooses) …
 pub const MATCHED_DISTANCE_MIN: f64 = 0.9;
+/// … the share a timing the compiler chooses must move the planned object [1]: the fastest
+/// candidates cut the hands' last approach short under the hand-speed limiter.
+pub const CHOSEN_DISTANCE_MIN: f64 = 0.95;
 /// … and keep the ZMP at least this far inside the support polygon [m].
 pub const MATCHED_MARGIN_MIN_M: f64 = 0.005;
-/// At the tolerance's ends the robot must stand (the guard may abort). A timing the compiler
-/// chooses must also keep the ZMP at least this far inside the polygon there unless the
-/// guard aborted [m]: a ZMP on the sole's edge stands on a toe, and a mass between the ends
-/// may tip it. (A task's own timing is held to standing only: the bundled push_box_10kg,
-/// the thesis's, rides the edge against 15 kg, margin 0.1 mm, and stands.)
-pub const END_MARGIN_MIN_M: f64 = 0.001;
-
-/// How much the tolerance's ends must show.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Ends {
-    /// The robot stands.
-    Stand,
-    /// The robot stands with the ZMP off the feet's edge ([`END_MARGIN_MIN_M`]), or the
-    /// guard aborts: for timing the compiler chooses.
-    Margin,
-}
+// At the tolerance's ends the robot must stand; the guard may abort (the bundled
+// push_box_10kg, the thesis's, rides the feet's edge against 15 kg, margin 0.1 mm, and
+// stands).
 
 /// Why a plan is refused by its plays.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -89,7 +80,7 @@ pub fn verdict(
     spec: &TaskSpec,
     plan: &Path,
     trial: &dyn Trial,
-    ends: Ends,
+    distance_min: f64,
 ) -> Result<Vec<TrialPlay>, Box<Refused>> {
     let mut plays = Vec::new();
     for ratio in ratios(spec) {
@@ -112,7 +103,7 @@ pub fn verdict(
             };
             refused(format!("the play could not run: {message}"), none)
         })?;
-        if let Some(what) = trouble(&play, ends) {
+        if let Some(what) = trouble(&play, distance_min) {
             return Err(refused(what, play));
         }
         plays.push(play);
@@ -126,7 +117,7 @@ pub fn verdict_of(
     spec: &TaskSpec,
     compiled: &Compiled,
     trial: &dyn Trial,
-    ends: Ends,
+    distance_min: f64,
 ) -> Result<Result<Vec<TrialPlay>, Box<Refused>>, CompileError> {
     let bytes = compiled.to_bytes_with(wbc_compiler::format::Compression::None)?;
     let io = |e: std::io::Error| {
@@ -141,11 +132,11 @@ pub fn verdict_of(
         .tempfile()
         .map_err(io)?;
     std::fs::write(file.path(), &bytes).map_err(io)?;
-    Ok(verdict(spec, file.path(), trial, ends))
+    Ok(verdict(spec, file.path(), trial, distance_min))
 }
 
 /// What is wrong with `play`, if anything.
-fn trouble(play: &TrialPlay, ends: Ends) -> Option<String> {
+fn trouble(play: &TrialPlay, distance_min: f64) -> Option<String> {
     if play.fell {
         return Some("the robot falls".into());
     }
@@ -153,10 +144,9 @@ fn trouble(play: &TrialPlay, ends: Ends) -> Option<String> {
         if let Some(t) = play.aborted_at_s {
             return Some(format!("the guard aborts the plan at {t:.3} s"));
         }
-        if let Some(d) = play.distance_ratio.filter(|d| *d < MATCHED_DISTANCE_MIN) {
+        if let Some(d) = play.distance_ratio.filter(|d| *d < distance_min) {
             return Some(format!(
-                "the object moves {:.2} of the distance (at least {MATCHED_DISTANCE_MIN} wanted)",
-                d
+                "the object moves {d:.2} of the distance (at least {distance_min} wanted)"
             ));
         }
         if play.zmp_margin_min_m < MATCHED_MARGIN_MIN_M {
@@ -165,14 +155,6 @@ fn trouble(play: &TrialPlay, ends: Ends) -> Option<String> {
                 play.zmp_margin_min_m
             ));
         }
-    } else if ends == Ends::Margin
-        && play.aborted_at_s.is_none()
-        && play.zmp_margin_min_m < END_MARGIN_MIN_M
-    {
-        return Some(format!(
-            "the ZMP reaches the feet's edge (margin {:.4} m; at least {END_MARGIN_MIN_M} m wanted)",
-            play.zmp_margin_min_m
-        ));
     }
     None
 }
@@ -194,13 +176,13 @@ mod tests {
 
     #[test]
     fn a_matched_play_must_finish_the_task_and_the_ends_must_stand() {
-        assert_eq!(trouble(&play(1.0), Ends::Margin), None);
+        assert_eq!(trouble(&play(1.0), MATCHED_DISTANCE_MIN), None);
         let short = TrialPlay {
             distance_ratio: Some(0.8),
             ..play(1.0)
         };
         assert!(
-            trouble(&short, Ends::Margin)
+            trouble(&short, MATCHED_DISTANCE_MIN)
                 .unwrap()
                 .contains("0.80 of the distance")
         );
@@ -210,7 +192,7 @@ mod tests {
             ..play(0.6)
         };
         assert_eq!(
-            trouble(&aborted_end, Ends::Margin),
+            trouble(&aborted_end, MATCHED_DISTANCE_MIN),
             None,
             "aborting is fine at an end"
         );
@@ -219,18 +201,17 @@ mod tests {
             ..play(1.5)
         };
         assert_eq!(
-            trouble(&fell, Ends::Stand).as_deref(),
+            trouble(&fell, MATCHED_DISTANCE_MIN).as_deref(),
             Some("the robot falls")
         );
         let toe = TrialPlay {
             zmp_margin_min_m: 0.0,
             ..play(0.6)
         };
-        assert!(trouble(&toe, Ends::Margin).unwrap().contains("feet's edge"));
         assert_eq!(
-            trouble(&toe, Ends::Stand),
+            trouble(&toe, MATCHED_DISTANCE_MIN),
             None,
-            "a task's own timing need only stand"
+            "an end need only stand"
         );
     }
 }
