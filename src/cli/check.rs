@@ -218,22 +218,28 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Op
     let run = dry_run(&robot.model, &dry, ControllerOptions::default())?;
     // A plan that walks had its force range checked against each sample's support polygon
     // by the planner; the stance's polygon is not its support once it steps.
-    let planted_push = spec.walk.is_none() && spec.kind == TaskKind::Push;
-    let range = if spec.walk.is_some() || planted_push {
+    // A planted push is played against its mass tolerance; the rest (and a plan MuJoCo cannot
+    // play) is held to the force range. A plan that walks had its force range checked against
+    // each sample's support polygon by the planner; the stance's polygon is not its support
+    // once it steps.
+    let plays = if spec.walk.is_none() {
+        Some(trial::verdict(spec, path, &MujocoTrial, trial::GIVEN))
+    } else {
+        None
+    };
+    let played_push = spec.kind == TaskKind::Push
+        && matches!(plays, Some(Ok(_)) | Some(Err(trial::NotPlayed::Refused(_))));
+    let range = if spec.walk.is_some() || played_push {
         Ok(())
     } else {
         wbc_compiler::plan::check_force_range(spec, &feet, &samples, meta.robot_mass_kg)
     };
-    let mut verdict = match range {
-        Err(e) => Err(e.to_string()),
-        Ok(()) => run.verdict().map(|v| v.warnings).map_err(|e| e.to_string()),
+    let verdict = match (range, run.verdict(), plays) {
+        (Err(e), _, _) => Err(e.to_string()),
+        (Ok(()), Err(e), _) => Err(e.to_string()),
+        (Ok(()), Ok(_), Some(Err(trial::NotPlayed::Refused(r)))) => Err(r.to_string()),
+        (Ok(()), Ok(v), _) => Ok(v.warnings),
     };
-    if verdict.is_ok()
-        && spec.walk.is_none()
-        && let Err(refused) = trial::verdict(spec, path, &MujocoTrial, trial::MATCHED_DISTANCE_MIN)
-    {
-        verdict = Err(refused.to_string());
-    }
     let torque = run
         .effort
         .iter()

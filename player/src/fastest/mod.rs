@@ -16,13 +16,13 @@ pub mod trial;
 
 use std::time::Instant;
 
-use wbc_compiler::compile::{CompileError, CompileOptions, Compiled, TaskSource};
+use wbc_compiler::compile::{CompileError, CompileOptions, Compiled, Robot, TaskSource};
 use wbc_compiler::task::{TaskKind, TaskSpec};
 use wbc_compiler::task_file;
 use wbc_model::number::Short;
 
 use completed::{Choice, completed};
-use trial::{Refused, Trial, TrialPlay, verdict_of};
+use trial::{NotPlayed, Refused, Trial, TrialPlay, verdict_of};
 
 /// What the search chose.
 #[derive(Debug, Clone, PartialEq)]
@@ -119,11 +119,13 @@ pub fn compile(
     };
     let free: Vec<_> = spec.free.fields().collect();
     let trial = match trial {
-        Some(t) if spec.walk.is_none() => t,
+        Some(t) if spec.walk.is_none() && bundled_robot(task, &spec)? => t,
         _ => {
             if !free.is_empty() {
                 let why = if spec.walk.is_some() {
                     "a push that walks does not choose its timing yet"
+                } else if trial.is_some() {
+                    "choosing timing plays candidates in MuJoCo's scenes, which hold the bundled HRP-4 only"
                 } else {
                     "choosing timing plays candidates in MuJoCo, and this build has none"
                 };
@@ -142,6 +144,12 @@ pub fn compile(
     choose(task, &spec, &opts, trial)
 }
 
+/// Whether `spec` is for the bundled HRP-4, the robot of the scenes the plays use.
+fn bundled_robot(task: &TaskSource, spec: &TaskSpec) -> Result<bool, FastestError> {
+    let (robot, _) = Robot::for_task(&spec.model, &task.dir)?;
+    Ok(robot.text == Robot::hrp4().text)
+}
+
 /// A task whose timing is all given: compiled, then played.
 fn given(
     task: &TaskSource,
@@ -150,15 +158,27 @@ fn given(
     trial: &dyn Trial,
 ) -> Result<Outcome, FastestError> {
     let mut compiled = crate::contract::compile(task, opts)?;
-    let plays = match verdict_of(spec, &compiled, trial, trial::MATCHED_DISTANCE_MIN)? {
+    let plays = match verdict_of(spec, &compiled, trial, trial::GIVEN)? {
         Ok(p) => p,
-        Err(refused) if opts.allow_infeasible => {
+        Err(NotPlayed::CannotPlay(why)) => {
+            // Held to the force-range rule instead, as before the plays.
+            let unplayed = CompileOptions {
+                played_tolerance: false,
+                ..*opts
+            };
+            compiled = crate::contract::compile(task, &unplayed)?;
+            compiled.warnings.push(format!(
+                "not played against the mass tolerance ({why}): the force-range rule held instead"
+            ));
+            Vec::new()
+        }
+        Err(NotPlayed::Refused(refused)) if opts.allow_infeasible => {
             compiled
                 .warnings
                 .push(format!("compiled with --allow-infeasible: {refused}"));
             Vec::new()
         }
-        Err(refused) => {
+        Err(NotPlayed::Refused(refused)) => {
             return Err(FastestError::Played {
                 task: task.origin.clone(),
                 refused,
@@ -234,7 +254,7 @@ fn choose(
         };
         played += 1;
         let candidate = search::apply(spec, &durations);
-        match verdict_of(&candidate, &compiled, trial, trial::CHOSEN_DISTANCE_MIN)? {
+        match verdict_of(&candidate, &compiled, trial, trial::CHOSEN)? {
             Ok(plays) => {
                 let chosen = Chosen {
                     durations,
@@ -250,7 +270,15 @@ fn choose(
                     completed_source: Some(source.text),
                 });
             }
-            Err(refused) => last = refused.to_string(),
+            Err(NotPlayed::Refused(refused)) => last = refused.to_string(),
+            Err(NotPlayed::CannotPlay(why)) => {
+                return Err(FastestError::CannotChoose {
+                    task: task.origin.clone(),
+                    what: format!(
+                        "choosing timing plays candidates in MuJoCo, and this plan cannot be played there: {why}"
+                    ),
+                });
+            }
         }
         if played >= search::MAX_PLAYED {
             break;

@@ -32,15 +32,29 @@ pub trait Trial {
     fn play(&self, plan: &Path, mass_ratio: f64) -> Result<TrialPlay, String>;
 }
 
-/// Against the planned object the robot must stand, not abort, move the object at least this
-/// share of the task's distance [1] (a task's own timing; [`CHOSEN_DISTANCE_MIN`] for timing
-/// the compiler chooses) …
-pub const MATCHED_DISTANCE_MIN: f64 = 0.9;
-/// … the share a timing the compiler chooses must move the planned object [1]: the fastest
-/// candidates cut the hands' last approach short under the hand-speed limiter.
-pub const CHOSEN_DISTANCE_MIN: f64 = 0.95;
-/// … and keep the ZMP at least this far inside the support polygon [m].
-pub const MATCHED_MARGIN_MIN_M: f64 = 0.005;
+/// What the play against the planned object must show beyond standing without an abort.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Demands {
+    /// The least share of the task's distance the object moves [1].
+    pub distance_min: Option<f64>,
+    /// The least ZMP margin inside the support polygon [m].
+    pub margin_min_m: Option<f64>,
+}
+
+/// A task's own timing: standing is enough (a short travel under the hand-speed limiter is
+/// the dry run's warning, as before the plays).
+pub const GIVEN: Demands = Demands {
+    distance_min: None,
+    margin_min_m: None,
+};
+
+/// A timing the compiler chooses: the object at least 0.95 of the way (the fastest
+/// candidates cut the hands' last approach short under the limiter) and the ZMP 5 mm inside
+/// the feet.
+pub const CHOSEN: Demands = Demands {
+    distance_min: Some(0.95),
+    margin_min_m: Some(0.005),
+};
 // At the tolerance's ends the robot must stand; the guard may abort (the bundled
 // push_box_10kg, the thesis's, rides the feet's edge against 15 kg, margin 0.1 mm, and
 // stands).
@@ -59,6 +73,18 @@ pub struct Refused {
     pub play: TrialPlay,
 }
 
+/// Why the plays did not accept a plan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NotPlayed {
+    /// A play refused it.
+    #[error(transparent)]
+    Refused(Box<Refused>),
+    /// It cannot be played here (a control period MuJoCo's step does not divide, a scene
+    /// that does not take it…): the message.
+    #[error("it cannot be played in MuJoCo: {0}")]
+    CannotPlay(String),
+}
+
 /// The mass ratios a plan of `spec` is played at, in order: the tolerance's high and low
 /// ends (the likelier to refuse, so played first), then the planned object. A pull (the
 /// fridge door) plays only its own door.
@@ -75,36 +101,23 @@ pub fn ratios(spec: &TaskSpec) -> Vec<f64> {
 }
 
 /// Plays the plan file `plan` (a plan of `spec`) at every one of [`ratios`], stopping at the
-/// first play that refuses it: `Ok` with the plays, or the refusal.
+/// first play that refuses it: `Ok` with the plays, or why not.
 pub fn verdict(
     spec: &TaskSpec,
     plan: &Path,
     trial: &dyn Trial,
-    distance_min: f64,
-) -> Result<Vec<TrialPlay>, Box<Refused>> {
+    demands: Demands,
+) -> Result<Vec<TrialPlay>, NotPlayed> {
     let mut plays = Vec::new();
     for ratio in ratios(spec) {
-        let refused = |what: String, play: TrialPlay| {
-            Box::new(Refused {
+        let play = trial.play(plan, ratio).map_err(NotPlayed::CannotPlay)?;
+        if let Some(what) = trouble(&play, demands) {
+            return Err(NotPlayed::Refused(Box::new(Refused {
                 mass: Short(spec.object.mass_kg * ratio),
                 ratio: Short(ratio),
                 what,
                 play,
-            })
-        };
-        let play = trial.play(plan, ratio).map_err(|message| {
-            let none = TrialPlay {
-                mass_ratio: ratio,
-                fell: false,
-                aborted_at_s: None,
-                distance_ratio: None,
-                zmp_margin_min_m: 0.0,
-                done_at_s: None,
-            };
-            refused(format!("the play could not run: {message}"), none)
-        })?;
-        if let Some(what) = trouble(&play, distance_min) {
-            return Err(refused(what, play));
+            })));
         }
         plays.push(play);
     }
@@ -117,8 +130,8 @@ pub fn verdict_of(
     spec: &TaskSpec,
     compiled: &Compiled,
     trial: &dyn Trial,
-    distance_min: f64,
-) -> Result<Result<Vec<TrialPlay>, Box<Refused>>, CompileError> {
+    demands: Demands,
+) -> Result<Result<Vec<TrialPlay>, NotPlayed>, CompileError> {
     let bytes = compiled.to_bytes_with(wbc_compiler::format::Compression::None)?;
     let io = |e: std::io::Error| {
         CompileError::Encode(wbc_compiler::format::FormatError::Io {
@@ -132,11 +145,11 @@ pub fn verdict_of(
         .tempfile()
         .map_err(io)?;
     std::fs::write(file.path(), &bytes).map_err(io)?;
-    Ok(verdict(spec, file.path(), trial, distance_min))
+    Ok(verdict(spec, file.path(), trial, demands))
 }
 
 /// What is wrong with `play`, if anything.
-fn trouble(play: &TrialPlay, distance_min: f64) -> Option<String> {
+fn trouble(play: &TrialPlay, demands: Demands) -> Option<String> {
     if play.fell {
         return Some("the robot falls".into());
     }
@@ -144,14 +157,18 @@ fn trouble(play: &TrialPlay, distance_min: f64) -> Option<String> {
         if let Some(t) = play.aborted_at_s {
             return Some(format!("the guard aborts the plan at {t:.3} s"));
         }
-        if let Some(d) = play.distance_ratio.filter(|d| *d < distance_min) {
+        if let (Some(d), Some(min)) = (play.distance_ratio, demands.distance_min)
+            && d < min
+        {
             return Some(format!(
-                "the object moves {d:.2} of the distance (at least {distance_min} wanted)"
+                "the object moves {d:.2} of the distance (at least {min} wanted)"
             ));
         }
-        if play.zmp_margin_min_m < MATCHED_MARGIN_MIN_M {
+        if let Some(min) = demands.margin_min_m
+            && play.zmp_margin_min_m < min
+        {
             return Some(format!(
-                "the ZMP comes within {:.4} m of the feet's edge (at least {MATCHED_MARGIN_MIN_M} m wanted)",
+                "the ZMP comes within {:.4} m of the feet's edge (at least {min} m wanted)",
                 play.zmp_margin_min_m
             ));
         }
@@ -176,15 +193,20 @@ mod tests {
 
     #[test]
     fn a_matched_play_must_finish_the_task_and_the_ends_must_stand() {
-        assert_eq!(trouble(&play(1.0), MATCHED_DISTANCE_MIN), None);
+        assert_eq!(trouble(&play(1.0), CHOSEN), None);
         let short = TrialPlay {
             distance_ratio: Some(0.8),
             ..play(1.0)
         };
         assert!(
-            trouble(&short, MATCHED_DISTANCE_MIN)
+            trouble(&short, CHOSEN)
                 .unwrap()
                 .contains("0.80 of the distance")
+        );
+        assert_eq!(
+            trouble(&short, GIVEN),
+            None,
+            "a task's own timing need only stand"
         );
         let aborted_end = TrialPlay {
             aborted_at_s: Some(1.2),
@@ -192,7 +214,7 @@ mod tests {
             ..play(0.6)
         };
         assert_eq!(
-            trouble(&aborted_end, MATCHED_DISTANCE_MIN),
+            trouble(&aborted_end, CHOSEN),
             None,
             "aborting is fine at an end"
         );
@@ -200,18 +222,11 @@ mod tests {
             fell: true,
             ..play(1.5)
         };
-        assert_eq!(
-            trouble(&fell, MATCHED_DISTANCE_MIN).as_deref(),
-            Some("the robot falls")
-        );
+        assert_eq!(trouble(&fell, GIVEN).as_deref(), Some("the robot falls"));
         let toe = TrialPlay {
             zmp_margin_min_m: 0.0,
             ..play(0.6)
         };
-        assert_eq!(
-            trouble(&toe, MATCHED_DISTANCE_MIN),
-            None,
-            "an end need only stand"
-        );
+        assert_eq!(trouble(&toe, CHOSEN), None, "an end need only stand");
     }
 }
