@@ -216,9 +216,12 @@ fn every_bundled_task_spec_reads_back_exactly() {
     let mut n = 0;
     for e in std::fs::read_dir(repo("tasks")).unwrap().flatten() {
         let text = std::fs::read_to_string(e.path()).unwrap();
-        let Ok(spec) = TaskSpec::from_toml(&text, "t") else {
+        let Ok(mut spec) = TaskSpec::from_toml(&text, "t") else {
             continue; // the kick
         };
+        // Which durations the file left out is not part of the record: a plan records the
+        // spec with every duration chosen.
+        spec.free = Default::default();
         let meta = PlanMetadata {
             task_spec: Some(spec.clone()),
             ..PlanMetadata::new(spec.kind.into(), &spec.name, &text, 0.005, 1.0, &robot)
