@@ -4,6 +4,10 @@
 /// `tasks/push_box_10kg.toml`: the thesis's 10 kg box (§6.2.1).
 pub const PUSH_BOX_10KG: &str = include_str!("../../tasks/push_box_10kg.toml");
 
+/// `tasks/push_box_10kg_fastest.toml`: the same box with its timing left out, for `wbc
+/// compile` to choose (issue 32).
+pub const PUSH_BOX_10KG_FASTEST: &str = include_str!("../../tasks/push_box_10kg_fastest.toml");
+
 /// `tasks/kick.toml`: the RMC experiment's kick (§6.1).
 pub const KICK: &str = include_str!("../../tasks/kick.toml");
 

@@ -91,11 +91,11 @@ pub fn run(cmd: BenchCommand) -> Result<Outcome> {
             Ok(Outcome::Success)
         }
         BenchCommand::Compile { rounds, json } => {
-            print(
-                &compile::compile_bench(rounds),
-                json,
-                compile::CompileBench::text,
-            )?;
+            let mut r = compile::compile_bench(rounds);
+            // The search plays candidates in MuJoCo: a few runs, not `rounds`.
+            let search = wbc_player::bench::fastest::timing_search(rounds.min(5))?;
+            r.timing_search = Some(search);
+            print(&r, json, compile::CompileBench::text)?;
             Ok(Outcome::Success)
         }
         BenchCommand::Sweep { runs, json } => {

@@ -37,6 +37,21 @@ pub struct CompileBench {
     pub samples: [usize; 2],
     /// Peak resident memory of this process [MB].
     pub peak_memory_mb: Option<f64>,
+    /// `wbc compile` of push_box_10kg with its timing left out, the search and its plays in
+    /// MuJoCo included (set where MuJoCo is: `super::fastest`).
+    pub timing_search: Option<TimingSearchBench>,
+}
+
+/// The timing search's cost (`super::fastest`, with MuJoCo).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TimingSearchBench {
+    /// Runs timed.
+    pub runs: usize,
+    /// Median wall-clock time of the whole compile [ms].
+    pub compile_ms: f64,
+    /// Candidates compiled, and of those played in MuJoCo (each against 3 boxes).
+    pub candidates: usize,
+    pub played: usize,
 }
 
 /// The QP's times in the plan of median total QP time over `rounds` plans.
@@ -101,6 +116,7 @@ pub fn compile_bench(rounds: usize) -> CompileBench {
         qp_5ms_solve_ms: plain.solve_s * 1e3,
         samples: [n5, n1],
         peak_memory_mb: peak_memory_mb(),
+        timing_search: None,
     }
 }
 
@@ -140,6 +156,16 @@ impl CompileBench {
             self.qp_binding_setup_ms,
             self.qp_binding_solve_ms
         );
+        if let Some(t) = &self.timing_search {
+            w!(
+                o,
+                "timing search            {:>8.1} ms   (push_box_10kg_fastest: wbc compile, {} candidates, {} played in MuJoCo; median of {} runs)",
+                t.compile_ms,
+                t.candidates,
+                t.played,
+                t.runs
+            );
+        }
         w!(
             o,
             "peak memory               {}",

@@ -7,6 +7,7 @@
 //! - [`rmc`]: `wbc bench rmc`, one RMC cycle by method, and the kick.
 //! - [`kick`]: the kicking experiment (thesis §6.1), its rows and their markdown.
 //! - [`compile`]: `wbc bench compile`, planning push_box_10kg, and the peak memory.
+//! - [`fastest`] (feature `mujoco`): the timing search's cost, in `wbc bench compile`.
 //! - [`play`] (feature `mujoco`): `wbc bench play`, the realtime factor of `wbc play` against
 //!   MuJoCo's alone.
 //! - [`sweep`] (feature `mujoco`): `wbc bench sweep`, a sweep on one thread and on every core.
@@ -15,6 +16,8 @@
 mod text;
 
 pub mod compile;
+#[cfg(feature = "mujoco")]
+pub mod fastest;
 pub mod ik;
 pub mod kick;
 #[cfg(feature = "mujoco")]
