@@ -113,5 +113,5 @@ med = rests[len(rests) // 2] if rests else None
 print(f"{mode}, seed {seed}: accepted {len(acc)}/{len(rows)}; accepted that fell {sum(map(fell, acc))}; "
       f"accepted that aborted {sum(any(x[k]['aborted'] is not None for k in K) for x in acc)}; "
       f"false rejects {len(false_rej)} of {len(doable)} doable ({100 * len(false_rej) / max(len(doable), 1):.0f} %); "
-      f"refused that fell forced {sum(map(fell, rej))}; compile/check disagree "
-      f"{sum(x['compiled'] != x['checked'] for x in rows)}; box at rest (accepted, matched) median {med} s")
+      f"refused that fell forced {sum(map(fell, rej))}; compiled but refused by check "
+      f"{sum(x['compiled'] and not x['checked'] for x in rows)}; box at rest (accepted, matched) median {med} s")

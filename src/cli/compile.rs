@@ -29,6 +29,11 @@ pub struct CompileArgs {
     /// Write the file's chunks uncompressed (default: zstd).
     #[arg(long)]
     pub uncompressed: bool,
+    /// When the task is refused, also try its nearest variants (the timing left to the
+    /// compiler, a shorter distance, a lighter object, the hands lower or higher; each compiled
+    /// and played as this command does) and print those that compile as TOML snippets.
+    #[arg(long)]
+    pub suggest: bool,
     /// Also write the task with the durations `wbc compile` chose written in (each marked
     /// `# chosen by wbc compile`), to review, diff or reuse; written atomically.
     #[arg(long, value_name = "OUT.toml")]
@@ -129,7 +134,17 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
         allow_infeasible: args.allow_infeasible,
         played_tolerance: false,
     };
-    let outcome = wbc_player::fastest::compile(&task, &opts, Some(&MujocoTrial))?;
+    let outcome = match wbc_player::fastest::compile(&task, &opts, Some(&MujocoTrial)) {
+        Ok(o) => o,
+        Err(e) => {
+            if args.suggest
+                && let Ok(spec) = wbc_compiler::task::TaskSpec::from_toml(&task.text, &task.origin)
+            {
+                suggestions(&task, &spec, &opts);
+            }
+            return Err(e.into());
+        }
+    };
     let compiled = &outcome.compiled;
     let bytes = compiled.to_bytes_with(super::args::compression(args.uncompressed))?;
     if let Some(out) = &args.write_task {
@@ -257,6 +272,17 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
     timing_lines(&mut o, &summary);
     emit(&o)?;
     Ok(Outcome::Success)
+}
+
+/// `--suggest`: the refused task's variants that compile, on stderr (the refusal follows).
+fn suggestions(task: &TaskSource, spec: &wbc_compiler::task::TaskSpec, opts: &CompileOptions) {
+    let found = wbc_player::fastest::suggest::suggest(task, spec, opts, &MujocoTrial);
+    if found.is_empty() {
+        eprintln!("wbc: --suggest: none of the variants tried compiles");
+    }
+    for s in found {
+        eprintln!("wbc: would compile with {}:\n{}\n", s.what, s.snippet);
+    }
 }
 
 /// The chosen timing and the plays, as text.

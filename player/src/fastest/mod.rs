@@ -7,11 +7,13 @@
 //! - [`search`]: the candidates, from a fast human push to five times slower.
 //! - [`completed`]: the task with the chosen durations written in, the source the plan file
 //!   records and `--write-task` writes.
+//! - [`suggest`]: what would compile when a task is refused (`--suggest`).
 //!
 //! Kicks, walks and walking pushes compile as before ([`crate::contract::compile`]).
 
 pub mod completed;
 pub mod search;
+pub mod suggest;
 pub mod trial;
 
 use std::time::Instant;
