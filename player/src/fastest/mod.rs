@@ -195,6 +195,17 @@ fn given(
     })
 }
 
+/// The smallest planned ZMP margin inside the support polygon [m] (∞ without samples).
+fn planned_margin(c: &Compiled) -> f64 {
+    c.motion().map_or(f64::INFINITY, |m| {
+        m.traj
+            .samples
+            .iter()
+            .map(|s| s.zmp.support_margin)
+            .fold(f64::INFINITY, f64::min)
+    })
+}
+
 /// `task` with `durations` written in.
 fn completed_source(task: &TaskSource, durations: &[Choice]) -> Result<TaskSource, FastestError> {
     let text = completed(&task.text, durations).ok_or_else(|| {
@@ -241,6 +252,13 @@ fn choose(
             tried += 1;
             fallback.get_or_insert_with(|| source.clone());
             match crate::contract::compile(&source, &strict) {
+                Ok(c) if planned_margin(&c) < search::PLANNED_MARGIN_MIN_M => {
+                    last = format!(
+                        "the planned ZMP comes within {:.4} m of the feet's edge (at least {} m wanted)",
+                        planned_margin(&c),
+                        search::PLANNED_MARGIN_MIN_M
+                    );
+                }
                 Ok(c) => {
                     accepted = Some((durations, source, c));
                     break;

@@ -2,10 +2,11 @@
 //! follows one shape, a fast human push (the thesis's authors chose by hand, §6.3: "moving
 //! the target object quickly and avoid falling"): the force rises in 0.4 s, the object moves
 //! at 0.25 m/s (at least 0.4 s), the force is released in 0.2 s (a door's arc: 1 s), then a
-//! 1 s hold lets the CoM settle. That shape is scaled from 0.75 to 5 ([`SCALES`]). At each
+//! 1 s hold lets the CoM settle. That shape is scaled from 0.75 to 6 ([`SCALES`]). At each
 //! scale the approach is the shortest of [`APPROACHES`] that the contract accepts (the
 //! planner and the dry run through the controller: the preview servo leans the CoM ahead of
-//! the force, and too short an approach kicks the planned ZMP off the feet at the start);
+//! the force, and too short an approach kicks the planned ZMP off the feet at the start)
+//! with the planned ZMP [`PLANNED_MARGIN_MIN_M`] inside the feet;
 //! that candidate is played against its mass tolerance ([`super::trial`]). The first to pass
 //! both is the choice. Given durations are kept as they are.
 
@@ -27,8 +28,9 @@ const ARC_S: f64 = 1.0;
 /// the force ends). A door's arc comes after the hold: it gets none.
 pub const HOLD_S: f64 = 1.0;
 
-/// The scales tried, fast to slow [1].
-pub const SCALES: [f64; 9] = [0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0];
+/// The scales tried, fast to slow [1]: finer where the fastest plans are, then coarser, so
+/// that a task needing the thesis's slow timing is reached within [`MAX_PLAYED`] plays.
+pub const SCALES: [f64; 6] = [0.75, 1.0, 1.5, 2.5, 4.0, 6.0];
 
 /// The approaches tried at each scale, short to long [s].
 pub const APPROACHES: [f64; 16] = [
@@ -37,7 +39,12 @@ pub const APPROACHES: [f64; 16] = [
 
 /// At most this many candidates that compile are played (each costs a few plays in MuJoCo):
 /// past them the task is refused with the last one's reason.
-pub const MAX_PLAYED: usize = 4;
+pub const MAX_PLAYED: usize = 5;
+
+/// A candidate's planned ZMP must keep at least this far inside the support polygon [m]: a
+/// short approach that puts it on the edge at the start (the preview servo leaning the CoM
+/// ahead of the force) leaves the GZMP region of `wbc check` by a fraction of a millimetre.
+pub const PLANNED_MARGIN_MIN_M: f64 = 0.005;
 
 /// The durations of the candidate at `scale` with an approach of `approach_s` [s] for `spec`,
 /// whose free durations are `free`, in the timeline's order [s].
