@@ -1,0 +1,134 @@
+//! The fastest plan that plays (issue 32), through the real `wbc compile` and `wbc play`
+//! against headless MuJoCo: a task that leaves its timing out gets a timing chosen, printed,
+//! recorded and written, that plays fast and stands across the mass tolerance; a refused
+//! task's `--suggest` names variants that compile.
+
+mod common;
+
+use common::{compile_bundled, repo, scratch_dir, stderr, wbc};
+use serde_json::Value;
+
+fn play(plan: &std::path::Path, extra: &[&str]) -> Value {
+    let mut args = vec!["play", plan.to_str().unwrap(), "--json"];
+    args.extend(extra);
+    let o = wbc(&args);
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|_| panic!("play: {}", stderr(&o)))
+}
+
+#[test]
+fn push_box_10kg_without_its_timing_is_at_rest_within_2_s_and_stands_at_6_and_15_kg() {
+    let d = scratch_dir("fastest", "push");
+    let plan = d.join("fast.mcap");
+    let written = d.join("fast.toml");
+    let task = repo("tasks/push_box_10kg_fastest.toml");
+    let o = wbc(&[
+        "compile",
+        &task,
+        "-o",
+        plan.to_str().unwrap(),
+        "--write-task",
+        written.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let chosen = v["timing_chosen"]
+        .as_array()
+        .expect("the timing is reported");
+    let fields: Vec<&str> = chosen
+        .iter()
+        .map(|c| c["field"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        fields,
+        [
+            "phases.approach_s",
+            "object.t_max_s",
+            "phases.move_s",
+            "phases.release_s",
+            "phases.hold_s"
+        ],
+        "{v}"
+    );
+    assert_eq!(v["plays"].as_array().unwrap().len(), 3, "{v}");
+
+    // The completed task: every chosen value marked, and it compiles as it is, to the same
+    // bytes every time.
+    let text = std::fs::read_to_string(&written).unwrap();
+    assert_eq!(text.matches("# chosen by wbc compile").count(), 5, "{text}");
+    let again = d.join("again.toml");
+    std::fs::write(
+        &again,
+        text.replace(
+            "model = \"../models/hrp4.xml\"",
+            &format!("model = {:?}", repo("models/hrp4.xml")),
+        ),
+    )
+    .unwrap();
+    let (a, b) = (d.join("a.mcap"), d.join("b.mcap"));
+    for (src, out) in [(&again, &a), (&again, &b)] {
+        let o = wbc(&[
+            "compile",
+            src.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+
+    // Same task, same bytes.
+    let plan2 = d.join("fast2.mcap");
+    compile_bundled("push_box_10kg_fastest", &plan2, &[]);
+    assert_eq!(
+        std::fs::read(&plan).unwrap(),
+        std::fs::read(&plan2).unwrap()
+    );
+
+    let matched = play(&plan, &[]);
+    assert_eq!(matched["fell"], false, "{matched}");
+    let rest = matched["object_settled_at_s"].as_f64().expect("at rest");
+    assert!(
+        rest <= 2.0,
+        "the box at rest at {rest} s (the thesis's timing: 5.73 s)"
+    );
+    let ratio = matched["distance_ratio"].as_f64().unwrap();
+    assert!(ratio >= 0.95, "moved {ratio} of the distance");
+    for kg in ["6", "15"] {
+        let s = play(&plan, &["--object-mass", kg]);
+        assert_eq!(s["fell"], false, "{kg} kg: {s}");
+    }
+}
+
+#[test]
+fn the_fridge_door_without_its_timing_opens_to_30_degrees_within_5_s() {
+    let d = scratch_dir("fastest", "door");
+    let plan = d.join("door.mcap");
+    compile_bundled("pull_fridge_door_fastest", &plan, &[]);
+    let s = play(&plan, &[]);
+    assert_eq!(s["fell"], false, "{s}");
+    let t = s["door_open_30deg_at_s"].as_f64().expect("the door opens");
+    assert!(t <= 5.0, "30° at {t} s (the thesis: 12 s)");
+}
+
+#[test]
+fn a_refused_task_suggests_what_compiles() {
+    let d = scratch_dir("fastest", "suggest");
+    let out = d.join("heavy.mcap");
+    let o = wbc(&[
+        "compile",
+        &repo("tasks/push_heavy_30kg.toml"),
+        "-o",
+        out.to_str().unwrap(),
+        "--suggest",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!out.exists(), "no plan is written");
+    assert!(err.contains("infeasible lean"), "{err}");
+    assert!(
+        err.contains("would compile with the largest mass tried: object.mass_kg = ")
+            && err.contains("[object]\nmass_kg = "),
+        "{err}"
+    );
+}
