@@ -195,39 +195,52 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
             zmp_margin_min_qp_m: min_margin(traj),
         }),
         warnings: compiled.warnings.clone(),
-        timing_chosen: outcome.chosen.as_ref().map(|c| {
-            c.durations
-                .iter()
-                .map(|(d, v)| ChosenDuration {
-                    field: d.field(),
-                    value_s: *v,
-                })
-                .collect()
-        }),
+        timing_chosen: outcome.chosen.as_ref().map(chosen_durations),
         timing_search: outcome.chosen.as_ref().map(|c| TimingSearch {
             candidates: c.candidates,
             played: c.played,
             scale: c.scale,
             search_s: c.search_s,
         }),
-        plays: outcome
-            .plays
-            .iter()
-            .map(|p| PlayLine {
-                mass_ratio: p.mass_ratio,
-                object_mass_kg: m.spec.object.mass_kg * p.mass_ratio,
-                fell: p.fell,
-                aborted_at_s: p.aborted_at_s,
-                distance_ratio: p.distance_ratio,
-                zmp_margin_min_m: p.zmp_margin_min_m,
-                done_at_s: p.done_at_s,
-            })
-            .collect(),
+        plays: play_lines(&outcome.plays, m.spec.object.mass_kg),
     };
     if args.json {
         return emit_json(&summary).map(|()| Outcome::Success);
     }
-    let range = m.com_x_range;
+    emit(&text(&summary))?;
+    Ok(Outcome::Success)
+}
+
+/// The chosen durations, in the timeline's order.
+fn chosen_durations(c: &wbc_player::fastest::Chosen) -> Vec<ChosenDuration> {
+    c.durations
+        .iter()
+        .map(|(d, v)| ChosenDuration {
+            field: d.field(),
+            value_s: *v,
+        })
+        .collect()
+}
+
+/// The verdict's plays, against an object planned at `mass_kg` [kg].
+fn play_lines(plays: &[wbc_player::fastest::trial::TrialPlay], mass_kg: f64) -> Vec<PlayLine> {
+    plays
+        .iter()
+        .map(|p| PlayLine {
+            mass_ratio: p.mass_ratio,
+            object_mass_kg: mass_kg * p.mass_ratio,
+            fell: p.fell,
+            aborted_at_s: p.aborted_at_s,
+            distance_ratio: p.distance_ratio,
+            zmp_margin_min_m: p.zmp_margin_min_m,
+            done_at_s: p.done_at_s,
+        })
+        .collect()
+}
+
+/// The summary as text.
+fn text(summary: &Summary) -> String {
+    let range = summary.com_x_range_m;
     let mut o = String::new();
     w!(
         o,
@@ -269,9 +282,8 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
             d.zmp_margin_min_lq_m
         );
     }
-    timing_lines(&mut o, &summary);
-    emit(&o)?;
-    Ok(Outcome::Success)
+    timing_lines(&mut o, summary);
+    o
 }
 
 /// `--suggest`: the refused task's variants that compile, on stderr (the refusal follows).
