@@ -79,6 +79,18 @@ fn margin_colour(r: &Row) -> RGBColor {
     }
 }
 
+/// The time-to-done's colour: green at 2 s or sooner to red at 8 s or later.
+fn done_colour(r: &Row) -> RGBColor {
+    match (r.outcome(), r.done_at_s) {
+        ("fell" | "error", _) | (_, None) => RGBColor(180, 180, 180),
+        (_, Some(t)) => {
+            let s = ((8.0 - t) / 6.0).clamp(0.0, 1.0);
+            let lerp = |a: f64, b: f64| (a + (b - a) * s).round() as u8;
+            RGBColor(lerp(215.0, 26.0), lerp(48.0, 152.0), lerp(39.0, 80.0))
+        }
+    }
+}
+
 /// One map: each cell coloured by `colour`, labelled by `text`.
 fn draw(
     results: &SweepResults,
@@ -207,8 +219,21 @@ pub fn maps(results: &SweepResults) -> Result<Vec<(String, String)>> {
             _ => "—".into(),
         },
     )?;
+    let done = draw(
+        results,
+        &g,
+        &format!("{name}: time until the task is done (the box at rest, the door at 30°) [s]"),
+        "green: 2 s or sooner · red: 8 s or later · grey: not done, fell or not played · black frame: refused plan · dot: marked",
+        done_colour,
+        |r| match (r.outcome(), r.done_at_s) {
+            ("fell", _) => "fell".into(),
+            (_, Some(t)) => format!("{t:.2}"),
+            _ => "—".into(),
+        },
+    )?;
     Ok(vec![
         ("outcome.svg".into(), outcome),
         ("zmp_margin.svg".into(), margin),
+        ("time_to_done.svg".into(), done),
     ])
 }

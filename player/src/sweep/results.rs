@@ -54,6 +54,9 @@ pub struct Row {
     pub object_displacement_m: Option<f64>,
     /// That over the task's distance.
     pub distance_ratio: Option<f64>,
+    /// When the task was done: the object at rest, or the door at 30° [s] (time-to-done).
+    #[serde(default)]
+    pub done_at_s: Option<f64>,
     /// Largest force of the working hands [N].
     pub hand_force_peak_n: Option<f64>,
     /// Delivered over planned force.
@@ -150,6 +153,7 @@ impl Row {
         self.zmp_at_edge_s = Some(s.zmp_at_edge_s);
         self.object_displacement_m = Some(s.object_displacement_m);
         self.distance_ratio = s.distance_ratio;
+        self.done_at_s = s.door_open_30deg_at_s.or(s.object_settled_at_s);
         self.hand_force_peak_n = Some(s.hand_force_peak_n);
         self.force_ratio = s.force_ratio;
         self.force_tracking_rms_n = s.force_tracking_rms_n;

@@ -1,7 +1,7 @@
-//! Running a sweep's cells: every distinct plan compiled once (as `wbc compile` does, with the
-//! player's contract), then every cell played headless, in parallel over `jobs` threads, each
-//! play with its own MuJoCo model and data. The rows come back in cell order whatever the
-//! number of threads.
+//! Running a sweep's cells: every distinct plan compiled once (as `wbc compile` does: the
+//! timing a task leaves out chosen, the player's contract and the plays), then every cell
+//! played headless, in parallel over `jobs` threads, each play with its own MuJoCo model and
+//! data. The rows come back in cell order whatever the number of threads.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -15,7 +15,9 @@ use super::SweepError;
 use super::cells::{Cell, PlanVariant};
 use super::results::Row;
 use crate::control::ControllerOptions;
+use crate::fastest::FastestError;
 use crate::sim::play::{ObjectMass, PlayConfig, play};
+use crate::sim::trial::MujocoTrial;
 
 /// A compiled plan: where its file is, and whether the contract accepted it.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,19 +35,27 @@ fn compile_one(plan: &PlanVariant, dir: &Path) -> Result<CompiledPlan, SweepErro
     let path = dir.join(format!("plan-{:04}.mcap", plan.index));
     let source = TaskSource::from_text(plan.text.clone(), plan.task.clone(), &plan.dir);
     let mut refusal = None;
-    let compiled = match crate::contract::compile(&source, &CompileOptions::default()) {
+    // As `wbc compile` compiles it: the timing a task leaves out chosen, a planted push played
+    // against its mass tolerance.
+    let compile = |opts: &CompileOptions| {
+        crate::fastest::compile(&source, opts, Some(&MujocoTrial)).map(|o| o.compiled)
+    };
+    let compiled = match compile(&CompileOptions::default()) {
         Ok(c) => Ok(c),
-        Err(e @ (CompileError::Infeasible { .. } | CompileError::Plan { .. })) => {
+        Err(
+            e @ (FastestError::Compile(CompileError::Infeasible { .. } | CompileError::Plan { .. })
+            | FastestError::Played { .. }
+            | FastestError::NoTiming { .. }),
+        ) => {
             refusal = Some(e.to_string());
-            let opts = CompileOptions {
+            compile(&CompileOptions {
                 allow_infeasible: true,
                 ..CompileOptions::default()
-            };
-            crate::contract::compile(&source, &opts)
+            })
         }
         Err(e) => Err(e),
     };
-    let bytes = match compiled.and_then(|c| c.to_bytes()) {
+    let bytes = match compiled.and_then(|c| c.to_bytes().map_err(FastestError::from)) {
         Ok(b) => b,
         Err(e) => {
             return Ok(CompiledPlan {
@@ -120,6 +130,7 @@ fn inputs(cell: &Cell, plan: &PlanVariant, compiled: &CompiledPlan, out: &Path) 
         zmp_at_edge_s: None,
         object_displacement_m: None,
         distance_ratio: None,
+        done_at_s: None,
         hand_force_peak_n: None,
         force_ratio: None,
         force_tracking_rms_n: None,
