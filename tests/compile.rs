@@ -217,6 +217,12 @@ fn bad_task_files_are_refused_with_the_field_and_range() {
             "dt_s = 0.1",
             &["dt_s", "[1e-5, 0.05] s"],
         ),
+        (
+            "tolerance",
+            "friction = 0.3",
+            "friction = 0.3\nmass_tolerance = [0.05, 1.5]",
+            &["object.mass_tolerance[0] = 0.05", "[0.1, 1]"],
+        ),
         ("dt0", "dt_s = 0.005", "dt_s = 0.0", &["dt_s"]),
         (
             // Issue 35: accepted, then a 411-character error with a 300-digit number.

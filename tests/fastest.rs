@@ -132,3 +132,28 @@ fn a_refused_task_suggests_what_compiles() {
         "{err}"
     );
 }
+
+#[test]
+fn a_walking_push_without_its_timing_is_refused_naming_what_to_give() {
+    let d = scratch_dir("fastest", "walk");
+    let task = d.join("walk.toml");
+    let text = std::fs::read_to_string(repo("tasks/push_walk_10kg.toml"))
+        .unwrap()
+        .replace("move_s = 8.0\n", "")
+        .replace(
+            "model = \"../models/hrp4.xml\"",
+            &format!("model = {:?}", repo("models/hrp4.xml")),
+        );
+    std::fs::write(&task, text).unwrap();
+    let out = d.join("walk.mcap");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("give phases.move_s"), "{err}");
+    assert!(!out.exists());
+}
