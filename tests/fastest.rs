@@ -157,3 +157,59 @@ fn a_walking_push_without_its_timing_is_refused_naming_what_to_give() {
     assert!(err.contains("give phases.move_s"), "{err}");
     assert!(!out.exists());
 }
+
+#[test]
+fn walks_are_played_a_gait_that_falls_is_refused_naming_its_step_and_check_agrees() {
+    let d = scratch_dir("fastest", "gait");
+    let plan = d.join("walk_1m.mcap");
+    let o = wbc(&[
+        "compile",
+        &repo("tasks/walk_1m.toml"),
+        "-o",
+        plan.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.contains("played        on the floor: stands"), "{out}");
+    let o = wbc(&["check", plan.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    // Steps of 0.30 m in 0.6 s: the gait falls.
+    let task = d.join("long.toml");
+    let text = std::fs::read_to_string(repo("tasks/walk_1m.toml"))
+        .unwrap()
+        .replace("step_length_m = 0.15", "step_length_m = 0.30")
+        .replace("step_s = 0.8", "step_s = 0.6")
+        .replace("double_support_s = 0.2", "double_support_s = 0.15")
+        .replace(
+            "model = \"../models/hrp4.xml\"",
+            &format!("model = {:?}", repo("models/hrp4.xml")),
+        );
+    std::fs::write(&task, text).unwrap();
+    let long = d.join("long.mcap");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        long.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("the gait falls in MuJoCo at") && err.contains("in step"),
+        "{err}"
+    );
+    assert!(!long.exists(), "no plan is written");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        long.to_str().unwrap(),
+        "--allow-infeasible",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = wbc(&["check", long.to_str().unwrap()]);
+    let report = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(o.status.code(), Some(1), "{report}");
+    assert!(report.contains("REFUSED: it falls"), "{report}");
+}

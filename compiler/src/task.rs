@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-pub use crate::task_file::TaskError;
 use crate::task_file::{DEFAULT_MODEL, check, parse_toml};
+pub use crate::task_file::{MIN_DT_S, TaskError};
 use crate::timing::{Duration, FreeTiming, NOMINAL};
 
 /// Standard gravity [m/s²].
@@ -104,10 +104,6 @@ fn default_dt() -> f64 {
 fn default_key() -> String {
     "half_sitting".to_string()
 }
-/// The shortest control period a task may have [s]: the preview servo's Riccati solve is
-/// stabilising down to it for every weight tried, and first fails at 1e-6 s (Q = 1, R = 1e-6).
-/// Planning is O(samples × preview samples): push_box_10kg takes about 90 s and 650 MB at it.
-pub const MIN_DT_S: f64 = 1e-5;
 
 fn default_model() -> PathBuf {
     PathBuf::from(DEFAULT_MODEL)

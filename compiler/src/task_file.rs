@@ -5,6 +5,11 @@
 /// The model a task names when it names none: the repository's HRP-4, relative to the task.
 pub const DEFAULT_MODEL: &str = "../models/hrp4.xml";
 
+/// The shortest control period a task may have [s]: the preview servo's Riccati solve is
+/// stabilising down to it for every weight tried, and first fails at 1e-6 s (Q = 1, R = 1e-6).
+/// Planning is O(samples × preview samples): push_box_10kg takes about 90 s and 650 MB at it.
+pub const MIN_DT_S: f64 = 1e-5;
+
 /// Why a task spec is refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TaskError {

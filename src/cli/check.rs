@@ -26,7 +26,7 @@ use super::{Outcome, emit, emit_json};
 /// `wbc check` arguments.
 #[derive(clap::Args)]
 pub struct CheckArgs {
-    /// A push or pull plan written by `wbc compile`.
+    /// A push, pull or walk plan written by `wbc compile`.
     pub file: PathBuf,
     /// Print JSON instead of text.
     #[arg(long)]
@@ -252,6 +252,48 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Op
     Ok(Some(Contract { verdict, torque }))
 }
 
+/// `wbc check` of a walk: the contract `wbc compile` gives it, its play on the floor in
+/// headless MuJoCo (exit 1 when it falls).
+fn check_walk(args: &CheckArgs) -> Result<Outcome> {
+    use wbc_player::fastest::trial::Trial;
+    let w = MujocoTrial
+        .play_walk(&args.file)
+        .map_err(|e| anyhow::anyhow!("{}: the walk cannot be played: {e}", args.file.display()))?;
+    let fell = w.fell.as_ref().map(|(t, why)| (*t, why.clone()));
+    if args.json {
+        emit_json(&serde_json::json!({
+            "file": args.file.display().to_string(),
+            "kind": "walk",
+            "feasible": fell.is_none(),
+            "fell_at_s": fell.as_ref().map(|f| f.0),
+            "fall_reason": fell.as_ref().map(|f| f.1.clone()),
+            "zmp_margin_min_m": w.zmp_margin_min_m,
+            "distance_m": w.distance_m,
+        }))?;
+    } else {
+        let mut o = String::new();
+        w!(o, "{}: a walk", args.file.display());
+        match &fell {
+            Some((t, why)) => w!(
+                o,
+                "contract      REFUSED: it falls in MuJoCo at {t:.2} s: {why}"
+            ),
+            None => w!(
+                o,
+                "contract      it walks in MuJoCo without a fall: ZMP margin {:.4} m min, {:.3} m walked",
+                w.zmp_margin_min_m,
+                w.distance_m
+            ),
+        }
+        emit(&o)?;
+    }
+    Ok(if fell.is_none() {
+        Outcome::Success
+    } else {
+        Outcome::CheckFailed
+    })
+}
+
 /// What the contract checks of a plan of `spec`, for the verdict's line.
 fn kept(spec: &TaskSpec) -> String {
     let limbs = "every limb follows the plan";
@@ -292,7 +334,13 @@ struct TorqueMax {
 }
 
 pub fn run(args: CheckArgs) -> Result<Outcome> {
-    let plan = plan_of(WbcFile::read(&args.file)?, &args.file)?;
+    let file = WbcFile::read(&args.file)?;
+    if let WbcFile::Kick(k) = &file
+        && k.metadata.task_kind == PlanKind::Walk
+    {
+        return check_walk(&args);
+    }
+    let plan = plan_of(file, &args.file)?;
     let along = gzmp_along(&args.file, &plan)?;
     let first_contact = plan.hands[0]
         .iter()

@@ -160,10 +160,9 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
         return kick_summary(
             &args,
             compiled.name(),
-            samples,
-            dt_s,
-            duration_s,
+            (samples, dt_s, duration_s),
             bytes.len(),
+            outcome.walk.as_ref(),
         );
     };
     let traj = &m.traj;
@@ -333,14 +332,14 @@ fn timing_lines(o: &mut String, summary: &Summary) {
     }
 }
 
-/// The summary of a compiled kick task (CoM and feet references, no object).
+/// The summary of a compiled kick or walk task (CoM and feet references, no object):
+/// `(samples, dt [s], duration [s])`, and a walk's play on the floor.
 fn kick_summary(
     args: &CompileArgs,
     name: &str,
-    samples: usize,
-    dt_s: f64,
-    duration_s: f64,
+    (samples, dt_s, duration_s): (usize, f64, f64),
     bytes: usize,
+    walk: Option<&wbc_player::fastest::trial::WalkPlay>,
 ) -> Result<Outcome> {
     if args.json {
         emit_json(&serde_json::json!({
@@ -350,6 +349,11 @@ fn kick_summary(
             "dt_s": dt_s,
             "duration_s": duration_s,
             "bytes": bytes,
+            "walk_play": walk.map(|w| serde_json::json!({
+                "fell": w.fell.is_some(),
+                "zmp_margin_min_m": w.zmp_margin_min_m,
+                "distance_m": w.distance_m,
+            })),
         }))?;
     } else {
         let mut o = String::new();
@@ -359,6 +363,18 @@ fn kick_summary(
             args.output.display()
         );
         w!(o, "samples       {samples} × {dt_s} s = {duration_s:.3} s");
+        if let Some(w) = walk {
+            let stands = match &w.fell {
+                Some((t, _)) => format!("falls at {t:.2} s"),
+                None => "stands".into(),
+            };
+            w!(
+                o,
+                "played        on the floor: {stands}, ZMP margin {:.4} m min, walked {:.3} m",
+                w.zmp_margin_min_m,
+                w.distance_m
+            );
+        }
         emit(&o)?;
     }
     Ok(Outcome::Success)

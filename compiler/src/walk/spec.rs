@@ -246,8 +246,8 @@ impl WalkSpec {
         check(
             "dt_s",
             spec.dt_s,
-            spec.dt_s > 0.0 && spec.dt_s <= 0.05,
-            "(0, 0.05] s",
+            (crate::task_file::MIN_DT_S..=0.05).contains(&spec.dt_s),
+            "[1e-5, 0.05] s",
         )?;
         if spec.kind != "walk" {
             return Err(TaskError::Range {

@@ -9,12 +9,15 @@
 //!   records and `--write-task` writes.
 //! - [`suggest`]: what would compile when a task is refused (`--suggest`).
 //!
-//! Kicks, walks and walking pushes compile as before ([`crate::contract::compile`]).
+//! - [`walk`]: a walk (`kind = "walk"`) played on the floor, refused if it falls.
+//!
+//! Kicks and walking pushes compile as before ([`crate::contract::compile`]).
 
 pub mod completed;
 pub mod search;
 pub mod suggest;
 pub mod trial;
+pub mod walk;
 
 use std::time::Instant;
 
@@ -52,6 +55,8 @@ pub struct Outcome {
     pub chosen: Option<Chosen>,
     /// The completed task's text, when timing was chosen.
     pub completed_source: Option<String>,
+    /// A walk's play on the floor, when it ran.
+    pub walk: Option<trial::WalkPlay>,
 }
 
 /// Why a task was refused.
@@ -86,6 +91,17 @@ pub enum FastestError {
         /// Why the last one was refused.
         last: String,
     },
+    /// A walk falls when played.
+    #[error(
+        "{task}: the gait falls in MuJoCo at {:.2} s, in step {} of {} (the foot travels {:.3} m in {:.2} s): {}; shorten the steps (walk.step_length_m) or give them more time (walk.step_s) (--allow-infeasible compiles it anyway)",
+        fall.t_s, fall.step, fall.steps, fall.length_m, fall.swing_s, fall.reason
+    )]
+    WalkFalls {
+        /// The task.
+        task: String,
+        /// Where and why.
+        fall: Box<walk::WalkFall>,
+    },
     /// Timing left out where it cannot be chosen.
     #[error("{task}: {what}")]
     CannotChoose {
@@ -109,10 +125,13 @@ pub fn compile(
         plays: Vec::new(),
         chosen: None,
         completed_source: None,
+        walk: None,
     };
     let kind = task_file::kind_of(&task.text, &task.origin).map_err(CompileError::from)?;
-    if kind == "walk" || kind == "kick" {
-        return Ok(plain(crate::contract::compile(task, opts)?));
+    match (kind.as_str(), trial) {
+        ("walk", Some(trial)) => return walk::compile(task, opts, trial),
+        ("walk" | "kick", _) => return Ok(plain(crate::contract::compile(task, opts)?)),
+        _ => {}
     }
     let spec = TaskSpec::from_toml(&task.text, &task.origin).map_err(CompileError::from)?;
     let cannot = |what: String| FastestError::CannotChoose {
@@ -192,6 +211,7 @@ fn given(
         plays,
         chosen: None,
         completed_source: None,
+        walk: None,
     })
 }
 
@@ -288,6 +308,7 @@ fn choose(
                     plays,
                     chosen: Some(chosen),
                     completed_source: Some(source.text),
+                    walk: None,
                 });
             }
             Err(NotPlayed::Refused(refused)) => last = refused.to_string(),
@@ -322,6 +343,7 @@ fn choose(
                 plays: Vec::new(),
                 chosen: None,
                 completed_source: Some(source.text),
+                walk: None,
             })
         }
         _ => Err(refusal),

@@ -26,10 +26,24 @@ pub struct TrialPlay {
     pub done_at_s: Option<f64>,
 }
 
-/// Plays a plan file against an object `mass_ratio` times the planned mass.
+/// What a walk's play showed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkPlay {
+    /// The robot fell, when [s] and why.
+    pub fell: Option<(f64, String)>,
+    /// The smallest ZMP margin inside the support polygon [m].
+    pub zmp_margin_min_m: f64,
+    /// How far the base walked [m].
+    pub distance_m: f64,
+}
+
+/// Plays a plan file against an object `mass_ratio` times the planned mass, or a walk.
 pub trait Trial {
-    /// One play of the plan in `plan`; `Err` where the play could not run at all (a message).
+    /// One play of the push or pull plan in `plan`; `Err` where the play could not run at all
+    /// (a message).
     fn play(&self, plan: &Path, mass_ratio: f64) -> Result<TrialPlay, String>;
+    /// One play of the walk plan in `plan` (`kind = "walk"`), on the floor.
+    fn play_walk(&self, plan: &Path) -> Result<WalkPlay, String>;
 }
 
 /// What the play against the planned object must show beyond standing without an abort.

@@ -5,8 +5,12 @@ use std::path::Path;
 
 use wbc_compiler::stream::ReferenceStream;
 
+use wbc_compiler::format::KickFile;
+
+use super::kick::{KickConfig, play_kick};
 use super::play::{ObjectMass, PlayConfig, play};
-use crate::fastest::trial::{Trial, TrialPlay};
+use crate::control::Method;
+use crate::fastest::trial::{Trial, TrialPlay, WalkPlay};
 
 /// Plays plans in MuJoCo with `wbc play`'s defaults.
 #[derive(Debug, Clone, Copy, Default)]
@@ -31,6 +35,23 @@ impl Trial for MujocoTrial {
             distance_ratio: s.distance_ratio,
             zmp_margin_min_m: s.zmp_margin_min_m.unwrap_or(0.0),
             done_at_s: s.door_open_30deg_at_s.or(s.object_settled_at_s),
+        })
+    }
+
+    fn play_walk(&self, plan: &Path) -> Result<WalkPlay, String> {
+        let kick = KickFile::read(plan).map_err(|e| e.to_string())?;
+        let mut cfg = KickConfig::new(Method::Rmc);
+        cfg.controller = cfg.controller.walking();
+        let s = play_kick(&kick, &cfg, &mut |_, _| {})
+            .map_err(|e| e.to_string())?
+            .summary;
+        Ok(WalkPlay {
+            fell: s
+                .fall_time_s
+                .filter(|_| s.fell)
+                .map(|t| (t, s.fall_reason.clone().unwrap_or_else(|| "it fell".into()))),
+            zmp_margin_min_m: s.zmp_margin_min_m.unwrap_or(0.0),
+            distance_m: s.walk.as_ref().map_or(0.0, |w| w.walk_distance_m),
         })
     }
 }
