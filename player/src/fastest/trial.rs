@@ -146,6 +146,13 @@ pub fn verdict_of(
     trial: &dyn Trial,
     demands: Demands,
 ) -> Result<Result<Vec<TrialPlay>, NotPlayed>, CompileError> {
+    let file = plan_file(compiled)?;
+    Ok(verdict(spec, file.path(), trial, demands))
+}
+
+/// `compiled` written to a temporary plan file (uncompressed), the one way a plan streams into
+/// a play; the file goes when the handle drops.
+pub fn plan_file(compiled: &Compiled) -> Result<tempfile::NamedTempFile, CompileError> {
     let bytes = compiled.to_bytes_with(wbc_compiler::format::Compression::None)?;
     let io = |e: std::io::Error| {
         CompileError::Encode(wbc_compiler::format::FormatError::Io {
@@ -159,7 +166,7 @@ pub fn verdict_of(
         .tempfile()
         .map_err(io)?;
     std::fs::write(file.path(), &bytes).map_err(io)?;
-    Ok(verdict(spec, file.path(), trial, demands))
+    Ok(file)
 }
 
 /// What is wrong with `play`, if anything.

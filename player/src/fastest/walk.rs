@@ -68,19 +68,7 @@ fn play(
     compiled: &wbc_compiler::compile::Compiled,
     trial: &dyn Trial,
 ) -> Result<WalkPlay, FastestError> {
-    let bytes = compiled.to_bytes_with(wbc_compiler::format::Compression::None)?;
-    let io = |e: std::io::Error| {
-        CompileError::Encode(wbc_compiler::format::FormatError::Io {
-            path: "a temporary plan file for the walk's play".into(),
-            message: e.to_string(),
-        })
-    };
-    let file = tempfile::Builder::new()
-        .prefix("wbc-walk-")
-        .suffix(".mcap")
-        .tempfile()
-        .map_err(io)?;
-    std::fs::write(file.path(), &bytes).map_err(io)?;
+    let file = super::trial::plan_file(compiled)?;
     trial
         .play_walk(file.path())
         .map_err(|why| FastestError::CannotChoose {
