@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{compile_bundled, repo, scratch_dir, stderr, wbc};
+use common::{compile_bundled, repo, scratch_dir, stderr, task_variant, wbc};
 use serde_json::Value;
 
 fn play(plan: &std::path::Path, extra: &[&str]) -> Value {
@@ -137,14 +137,7 @@ fn a_refused_task_suggests_what_compiles() {
 fn a_walking_push_without_its_timing_is_refused_naming_what_to_give() {
     let d = scratch_dir("fastest", "walk");
     let task = d.join("walk.toml");
-    let text = std::fs::read_to_string(repo("tasks/push_walk_10kg.toml"))
-        .unwrap()
-        .replace("move_s = 8.0\n", "")
-        .replace(
-            "model = \"../models/hrp4.xml\"",
-            &format!("model = {:?}", repo("models/hrp4.xml")),
-        );
-    std::fs::write(&task, text).unwrap();
+    task_variant("push_walk_10kg", &[("move_s = 8.0\n", "")], &task);
     let out = d.join("walk.mcap");
     let o = wbc(&[
         "compile",
@@ -176,16 +169,15 @@ fn walks_are_played_a_gait_that_falls_is_refused_naming_its_step_and_check_agree
 
     // Steps of 0.30 m in 0.6 s: the gait falls.
     let task = d.join("long.toml");
-    let text = std::fs::read_to_string(repo("tasks/walk_1m.toml"))
-        .unwrap()
-        .replace("step_length_m = 0.15", "step_length_m = 0.30")
-        .replace("step_s = 0.8", "step_s = 0.6")
-        .replace("double_support_s = 0.2", "double_support_s = 0.15")
-        .replace(
-            "model = \"../models/hrp4.xml\"",
-            &format!("model = {:?}", repo("models/hrp4.xml")),
-        );
-    std::fs::write(&task, text).unwrap();
+    task_variant(
+        "walk_1m",
+        &[
+            ("step_length_m = 0.15", "step_length_m = 0.30"),
+            ("step_s = 0.8", "step_s = 0.6"),
+            ("double_support_s = 0.2", "double_support_s = 0.15"),
+        ],
+        &task,
+    );
     let long = d.join("long.mcap");
     let o = wbc(&[
         "compile",
