@@ -9,6 +9,8 @@
 //! not have the assumed structure is refused with a [`GeometryError`].
 
 pub mod arm;
+mod arm_family;
+pub mod arm_geometry;
 pub mod leg;
 pub mod numeric;
 mod psi_roots;
