@@ -222,23 +222,26 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Op
     // play) is held to the force range. A plan that walks had its force range checked against
     // each sample's support polygon by the planner; the stance's polygon is not its support
     // once it steps.
-    let plays = if spec.walk.is_none() {
-        Some(trial::verdict(spec, path, &MujocoTrial, trial::GIVEN))
-    } else {
-        None
+    let dry = run.verdict().map(|v| v.warnings).map_err(|e| e.to_string());
+    // The plays cost seconds: only for a plan the dry run accepts, as compile plays them.
+    let plays = match &dry {
+        Ok(_) if spec.walk.is_none() => {
+            Some(trial::verdict(spec, path, &MujocoTrial, trial::GIVEN))
+        }
+        _ => None,
     };
     let played_push = spec.kind == TaskKind::Push
         && matches!(plays, Some(Ok(_)) | Some(Err(trial::NotPlayed::Refused(_))));
-    let range = if spec.walk.is_some() || played_push {
+    let range = if spec.walk.is_some() || played_push || dry.is_err() {
         Ok(())
     } else {
         wbc_compiler::plan::check_force_range(spec, &feet, &samples, meta.robot_mass_kg)
     };
-    let verdict = match (range, run.verdict(), plays) {
+    let verdict = match (range, dry, plays) {
         (Err(e), _, _) => Err(e.to_string()),
-        (Ok(()), Err(e), _) => Err(e.to_string()),
+        (Ok(()), Err(e), _) => Err(e),
         (Ok(()), Ok(_), Some(Err(trial::NotPlayed::Refused(r)))) => Err(r.to_string()),
-        (Ok(()), Ok(v), _) => Ok(v.warnings),
+        (Ok(()), Ok(warnings), _) => Ok(warnings),
     };
     let torque = run
         .effort
