@@ -134,21 +134,70 @@ fn a_refused_task_suggests_what_compiles() {
 }
 
 #[test]
-fn a_walking_push_without_its_timing_is_refused_naming_what_to_give() {
+fn push_walk_10kg_without_its_timing_moves_the_box_1_15_m_within_8_s_and_stands_at_6_and_15_kg() {
     let d = scratch_dir("fastest", "walk");
-    let task = d.join("walk.toml");
-    task_variant("push_walk_10kg", &[("move_s = 8.0\n", "")], &task);
-    let out = d.join("walk.mcap");
+    let plan = d.join("walk.mcap");
     let o = wbc(&[
         "compile",
-        task.to_str().unwrap(),
+        &repo("tasks/push_walk_10kg_fastest.toml"),
         "-o",
-        out.to_str().unwrap(),
+        plan.to_str().unwrap(),
+        "--json",
     ]);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("give phases.move_s"), "{err}");
-    assert!(!out.exists());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let fields: Vec<&str> = v["timing_chosen"]
+        .as_array()
+        .expect("the timing is reported")
+        .iter()
+        .map(|c| c["field"].as_str().unwrap())
+        .collect();
+    assert!(
+        fields.contains(&"walk.step_s") && fields.contains(&"phases.move_s"),
+        "{v}"
+    );
+    assert_eq!(v["plays"].as_array().unwrap().len(), 3, "{v}");
+
+    let matched = play(&plan, &[]);
+    assert_eq!(matched["fell"], false, "{matched}");
+    let rest = matched["object_settled_at_s"].as_f64().expect("at rest");
+    assert!(
+        rest <= 8.0,
+        "the box at rest at {rest} s (push_walk_10kg's hand timing: 12.5 s)"
+    );
+    let moved = matched["distance_ratio"].as_f64().unwrap() * 1.2;
+    assert!(moved >= 1.15, "the box moved {moved} m");
+    for kg in ["6", "15"] {
+        let s = play(&plan, &["--object-mass", kg]);
+        assert_eq!(s["fell"], false, "{kg} kg: {s}");
+    }
+}
+
+#[test]
+fn walk_1m_without_its_step_timing_gets_a_faster_gait_that_stands() {
+    let d = scratch_dir("fastest", "gait_free");
+    let (fast, hand) = (d.join("fast.mcap"), d.join("hand.mcap"));
+    let o = wbc(&[
+        "compile",
+        &repo("tasks/walk_1m_fastest.toml"),
+        "-o",
+        fast.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let step = v["timing_chosen"][0]["value_s"].as_f64().expect("a step");
+    assert_eq!(v["timing_chosen"][0]["field"], "walk.step_s", "{v}");
+    assert!(step < 0.8, "a step of {step} s (walk_1m's: 0.8 s)");
+    assert_eq!(v["walk_play"]["fell"], false, "{v}");
+    compile_bundled("walk_1m", &hand, &[]);
+    let (f, h) = (play(&fast, &[]), play(&hand, &[]));
+    assert_eq!(f["fell"], false, "{f}");
+    let (tf, th) = (
+        f["duration_s"].as_f64().unwrap(),
+        h["duration_s"].as_f64().unwrap(),
+    );
+    assert!(tf < th, "the chosen gait takes {tf} s, walk_1m {th} s");
 }
 
 #[test]

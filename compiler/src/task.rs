@@ -342,6 +342,9 @@ impl TaskSpec {
     pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
         let mut spec: TaskSpec = parse_toml(text, path)?;
         spec.free = FreeTiming::of_toml(text);
+        if let Some(w) = &mut spec.walk {
+            w.fit_free(&spec.free);
+        }
         spec.validate()?;
         Ok(spec)
     }
@@ -357,6 +360,11 @@ impl TaskSpec {
             Duration::Arc => {
                 if let Some(a) = &mut self.arc {
                     a.duration_s = v;
+                }
+            }
+            Duration::Step | Duration::DoubleSupport => {
+                if let Some(w) = &mut self.walk {
+                    w.set_duration(d, v);
                 }
             }
         }

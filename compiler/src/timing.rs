@@ -2,6 +2,9 @@
 //! which ones a file leaves out ([`FreeTiming`]), and the values a spec carries for them until
 //! they are chosen ([`NOMINAL`]: the thesis's push_box_10kg).
 //!
+//! A `[walk]` (a walking push, or a walk) may leave out `walk.step_s` and
+//! `walk.double_support_s` too.
+//!
 //! A task that gives its move's timing (`phases.approach_s`, `phases.move_s` and
 //! `object.t_max_s`, required before timing was optional) keeps the old defaults for the rest
 //! (`release_s` 0.4 s, `hold_s` 0 s) and compiles as before. A task that leaves any of those
@@ -27,6 +30,10 @@ pub struct Nominal {
     pub hold_s: f64,
     /// `arc.duration_s` [s].
     pub arc_s: f64,
+    /// `walk.step_s` [s]: walk_1m's step.
+    pub step_s: f64,
+    /// `walk.double_support_s` [s]: walk_1m's.
+    pub double_support_s: f64,
 }
 
 /// See [`Nominal`].
@@ -37,7 +44,29 @@ pub const NOMINAL: Nominal = Nominal {
     release_s: 0.4,
     hold_s: 0.0,
     arc_s: 4.0,
+    step_s: 0.8,
+    double_support_s: 0.2,
 };
+
+impl Nominal {
+    /// The double support a step of `step_s` [s] carries when the task leaves it out [s]:
+    /// [`NOMINAL`]'s, shortened to leave 0.2 s on one foot, at least 0.05 s (the ranges of
+    /// `walk.double_support_s`).
+    pub fn double_support_for(&self, step_s: f64) -> f64 {
+        ms(self.double_support_s.min(step_s - 0.2).max(0.05))
+    }
+
+    /// The step a double support of `double_support_s` [s] gets when the task leaves the step
+    /// out [s]: [`NOMINAL`]'s, at least 0.2 s more than the double support.
+    pub fn step_for(&self, double_support_s: f64) -> f64 {
+        ms(self.step_s.max(double_support_s + 0.2))
+    }
+}
+
+/// `v` [s] rounded to the millisecond.
+fn ms(v: f64) -> f64 {
+    (v * 1000.0).round() / 1000.0
+}
 
 /// One of the durations a push or pull task may leave out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -54,17 +83,23 @@ pub enum Duration {
     Hold,
     /// `arc.duration_s`.
     Arc,
+    /// `walk.step_s`.
+    Step,
+    /// `walk.double_support_s`.
+    DoubleSupport,
 }
 
 impl Duration {
-    /// Every one, in the timeline's order.
-    pub const ALL: [Duration; 6] = [
+    /// Every one, in the timeline's order (the gait's last: it runs through the move).
+    pub const ALL: [Duration; 8] = [
         Self::Approach,
         Self::TMax,
         Self::Move,
         Self::Release,
         Self::Hold,
         Self::Arc,
+        Self::Step,
+        Self::DoubleSupport,
     ];
 
     /// Its dotted field name in the task file.
@@ -76,6 +111,8 @@ impl Duration {
             Self::Release => "phases.release_s",
             Self::Hold => "phases.hold_s",
             Self::Arc => "arc.duration_s",
+            Self::Step => "walk.step_s",
+            Self::DoubleSupport => "walk.double_support_s",
         }
     }
 }
@@ -95,6 +132,10 @@ pub struct FreeTiming {
     pub hold: bool,
     /// `arc.duration_s` (a task with an `[arc]`).
     pub arc: bool,
+    /// `walk.step_s` (a task with a `[walk]`).
+    pub step: bool,
+    /// `walk.double_support_s` (a task with a `[walk]`).
+    pub double_support: bool,
 }
 
 impl FreeTiming {
@@ -112,6 +153,8 @@ impl FreeTiming {
             Duration::Release => self.release,
             Duration::Hold => self.hold,
             Duration::Arc => self.arc,
+            Duration::Step => self.step,
+            Duration::DoubleSupport => self.double_support,
         }
     }
 
@@ -139,6 +182,24 @@ impl FreeTiming {
             release: !old_format && !given(&p.phases.release_s),
             hold: !old_format && !given(&p.phases.hold_s),
             arc: p.arc.is_some_and(|a| !given(&a.duration_s)),
+            ..Self::of_gait(p.walk.as_ref())
+        }
+    }
+
+    /// Which of a walk's (`kind = "walk"`) durations the task file `text` leaves out: its
+    /// step timing only.
+    pub fn of_walk_toml(text: &str) -> Self {
+        toml::from_str::<Presence>(text)
+            .map(|p| Self::of_gait(p.walk.as_ref()))
+            .unwrap_or_default()
+    }
+
+    /// The gait's durations a `[walk]` leaves out (none without one).
+    fn of_gait(walk: Option<&WalkPresence>) -> Self {
+        Self {
+            step: walk.is_some_and(|w| w.step_s.is_none()),
+            double_support: walk.is_some_and(|w| w.double_support_s.is_none()),
+            ..Self::default()
         }
     }
 }
@@ -152,6 +213,16 @@ struct Presence {
     phases: PhasePresence,
     #[serde(default)]
     arc: Option<ArcPresence>,
+    #[serde(default)]
+    walk: Option<WalkPresence>,
+}
+
+#[derive(Deserialize)]
+struct WalkPresence {
+    #[serde(default)]
+    step_s: Option<IgnoredAny>,
+    #[serde(default)]
+    double_support_s: Option<IgnoredAny>,
 }
 
 #[derive(Deserialize, Default)]
@@ -204,5 +275,21 @@ mod tests {
                 "arc.duration_s"
             ]
         );
+    }
+
+    #[test]
+    fn a_walk_leaves_out_its_step_timing() {
+        let t = "[walk]\nstep_length_m = 0.15\ndouble_support_s = 0.1\n";
+        let f = FreeTiming::of_walk_toml(t);
+        assert_eq!(f.fields().collect::<Vec<_>>(), ["walk.step_s"]);
+        let push = "[object]\nt_max_s = 2.0\n[phases]\napproach_s = 2.0\nmove_s = 1.6\n\
+                    [walk]\nstep_length_m = 0.15\n";
+        assert_eq!(
+            FreeTiming::of_toml(push).fields().collect::<Vec<_>>(),
+            ["walk.step_s", "walk.double_support_s"]
+        );
+        assert_eq!(NOMINAL.double_support_for(0.3), 0.1);
+        assert_eq!(NOMINAL.double_support_for(1.0), 0.2);
+        assert_eq!(NOMINAL.step_for(0.7), 0.9);
     }
 }

@@ -162,7 +162,7 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
             compiled.name(),
             (samples, dt_s, duration_s),
             bytes.len(),
-            outcome.walk.as_ref(),
+            (outcome.walk.as_ref(), outcome.chosen.as_ref()),
         );
     };
     let traj = &m.traj;
@@ -195,12 +195,7 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
         }),
         warnings: compiled.warnings.clone(),
         timing_chosen: outcome.chosen.as_ref().map(chosen_durations),
-        timing_search: outcome.chosen.as_ref().map(|c| TimingSearch {
-            candidates: c.candidates,
-            played: c.played,
-            scale: c.scale,
-            search_s: c.search_s,
-        }),
+        timing_search: outcome.chosen.as_ref().map(timing_search),
         plays: play_lines(&outcome.plays, m.spec.object.mass_kg),
     };
     if args.json {
@@ -208,6 +203,16 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
     }
     emit(&text(&summary))?;
     Ok(Outcome::Success)
+}
+
+/// The search that chose the timing.
+fn timing_search(c: &wbc_player::fastest::Chosen) -> TimingSearch {
+    TimingSearch {
+        candidates: c.candidates,
+        played: c.played,
+        scale: c.scale,
+        search_s: c.search_s,
+    }
 }
 
 /// The chosen durations, in the timeline's order.
@@ -296,9 +301,9 @@ fn suggestions(task: &TaskSource, spec: &wbc_compiler::task::TaskSpec, opts: &Co
     }
 }
 
-/// The chosen timing and the plays, as text.
-fn timing_lines(o: &mut String, summary: &Summary) {
-    if let (Some(chosen), Some(search)) = (&summary.timing_chosen, &summary.timing_search) {
+/// The chosen timing and its search, as text.
+fn chosen_lines(o: &mut String, chosen: Option<&[ChosenDuration]>, search: Option<&TimingSearch>) {
+    if let (Some(chosen), Some(search)) = (chosen, search) {
         let list: Vec<String> = chosen
             .iter()
             .map(|c| format!("{} = {} s", c.field, c.value_s))
@@ -312,6 +317,15 @@ fn timing_lines(o: &mut String, summary: &Summary) {
             search.search_s
         );
     }
+}
+
+/// The chosen timing and the plays, as text.
+fn timing_lines(o: &mut String, summary: &Summary) {
+    chosen_lines(
+        o,
+        summary.timing_chosen.as_deref(),
+        summary.timing_search.as_ref(),
+    );
     for p in &summary.plays {
         let done = p
             .done_at_s
@@ -339,8 +353,13 @@ fn kick_summary(
     name: &str,
     (samples, dt_s, duration_s): (usize, f64, f64),
     bytes: usize,
-    walk: Option<&wbc_player::fastest::trial::WalkPlay>,
+    (walk, chosen): (
+        Option<&wbc_player::fastest::trial::WalkPlay>,
+        Option<&wbc_player::fastest::Chosen>,
+    ),
 ) -> Result<Outcome> {
+    let timing_chosen = chosen.map(chosen_durations);
+    let timing_search = chosen.map(timing_search);
     if args.json {
         emit_json(&serde_json::json!({
             "task": name,
@@ -354,6 +373,8 @@ fn kick_summary(
                 "zmp_margin_min_m": w.zmp_margin_min_m,
                 "distance_m": w.distance_m,
             })),
+            "timing_chosen": timing_chosen,
+            "timing_search": timing_search,
         }))?;
     } else {
         let mut o = String::new();
@@ -363,6 +384,7 @@ fn kick_summary(
             args.output.display()
         );
         w!(o, "samples       {samples} × {dt_s} s = {duration_s:.3} s");
+        chosen_lines(&mut o, timing_chosen.as_deref(), timing_search.as_ref());
         if let Some(w) = walk {
             let stands = match &w.fell {
                 Some((t, _)) => format!("falls at {t:.2} s"),

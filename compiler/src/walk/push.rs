@@ -10,7 +10,8 @@
 //! y_ref = ZMP_ref,x(t) + z_hand F_ref(t) / (m g) (Eq. 59), its y tracks ZMP_ref,y(t), both by
 //! the preview servo; every sample's ZMP is checked inside the support polygon of the feet
 //! the plan has on the floor then, and so is the ZMP when the hands deliver any fraction of
-//! the planned force in [`FORCE_FRACTION_RANGE`].
+//! the planned force in [`FORCE_FRACTION_RANGE`] (unless the plan is to be played against its
+//! mass tolerance instead, [`PlanOptions::played_tolerance`]).
 
 use nalgebra::{Vector2, Vector3};
 
@@ -198,14 +199,16 @@ pub fn plan(
         if worst.is_none_or(|(_, w)| margin < w) {
             worst = Some((t, margin));
         }
-        check_fraction(
-            &polygon,
-            zmp_ref[k],
-            z_h * f_planned / (m * G),
-            t,
-            f_planned,
-            z_h,
-        )?;
+        if !opts.played_tolerance {
+            check_fraction(
+                &polygon,
+                zmp_ref[k],
+                z_h * f_planned / (m * G),
+                t,
+                f_planned,
+                z_h,
+            )?;
+        }
         lean_max = lean_max.max(sign * (x.x - zmp_ref[k].x));
         let a = obj.acceleration(spec, &tl, t, if in_contact { force_ref[k] } else { 0.0 });
         let (hands, hinge_angle) = hand_plan.at(spec, &tl, t, (b, db, ddb), &obj, a);

@@ -38,9 +38,13 @@ pub struct WalkMotion {
     /// The foot that steps first (with `distance_m`): `right` (default) or `left`.
     #[serde(default = "default_first")]
     pub first_foot: Foot,
-    /// One step: single support then double support [s], in [0.3, 4].
+    /// One step: single support then double support [s], in [0.3, 4]; left out, `wbc
+    /// compile` chooses it (0.8 s until then).
+    #[serde(default = "default_step")]
     pub step_s: f64,
-    /// The double-support part of each step [s], in [0.05, step_s − 0.2].
+    /// The double-support part of each step [s], in [0.05, step_s − 0.2]; left out, `wbc
+    /// compile` chooses it (0.2 s until then, shortened to fit the step).
+    #[serde(default = "default_double_support")]
     pub double_support_s: f64,
     /// How high the swing foot rises [m], in [0.01, 0.15].
     #[serde(default = "default_height")]
@@ -59,6 +63,12 @@ pub struct WalkMotion {
 fn default_first() -> Foot {
     Foot::Right
 }
+fn default_step() -> f64 {
+    crate::timing::NOMINAL.step_s
+}
+fn default_double_support() -> f64 {
+    crate::timing::NOMINAL.double_support_s
+}
 fn default_height() -> f64 {
     0.04
 }
@@ -73,6 +83,27 @@ fn default_end() -> f64 {
 pub const MAX_FOOTSTEPS: usize = 100;
 
 impl WalkMotion {
+    /// Fits the placeholder of a step timing left out (`free`) to the one given: a double
+    /// support left out shrinks to fit a short step, a step left out grows to hold a long
+    /// double support ([`crate::timing::Nominal`]).
+    pub fn fit_free(&mut self, free: &crate::timing::FreeTiming) {
+        let n = crate::timing::NOMINAL;
+        match (free.step, free.double_support) {
+            (false, true) => self.double_support_s = n.double_support_for(self.step_s),
+            (true, false) => self.step_s = n.step_for(self.double_support_s),
+            _ => {}
+        }
+    }
+
+    /// Sets `walk.step_s` or `walk.double_support_s` (other durations are not the walk's).
+    pub fn set_duration(&mut self, d: crate::timing::Duration, v: f64) {
+        match d {
+            crate::timing::Duration::Step => self.step_s = v,
+            crate::timing::Duration::DoubleSupport => self.double_support_s = v,
+            _ => {}
+        }
+    }
+
     /// This walk, covering `distance` [m] when it gives neither a distance nor footsteps (a
     /// push's walk follows the object).
     pub fn with_distance(&self, distance: f64) -> Self {
@@ -136,7 +167,7 @@ impl WalkMotion {
         check(
             "walk.double_support_s",
             ds,
-            ds >= 0.05 && ds <= self.step_s - 0.2,
+            ds >= 0.05 && ds <= self.step_s - 0.2 + 1e-9,
             "[0.05, walk.step_s − 0.2] s",
         )?;
         check(
@@ -227,6 +258,11 @@ pub struct WalkSpec {
     pub initial_key: String,
     /// The steps.
     pub walk: WalkMotion,
+    /// Which step durations the file leaves out, for `wbc compile` to choose (not a field of
+    /// the file).
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub free: crate::timing::FreeTiming,
 }
 
 fn default_dt() -> f64 {
@@ -242,7 +278,9 @@ fn default_key() -> String {
 impl WalkSpec {
     /// Parses and validates TOML text (`path` for messages).
     pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
-        let spec: WalkSpec = crate::task_file::parse_toml(text, path)?;
+        let mut spec: WalkSpec = crate::task_file::parse_toml(text, path)?;
+        spec.free = crate::timing::FreeTiming::of_walk_toml(text);
+        spec.walk.fit_free(&spec.free);
         check(
             "dt_s",
             spec.dt_s,

@@ -3,6 +3,7 @@
 //! value marked with a comment so that a reader sees what the compiler chose.
 
 use toml_edit::{DocumentMut, Item, Table, value};
+use wbc_compiler::compile::{CompileError, TaskSource};
 use wbc_compiler::timing::Duration;
 
 /// The comment after each chosen value.
@@ -28,6 +29,21 @@ pub fn completed(text: &str, chosen: &[Choice]) -> Option<String> {
         t.insert(key, item);
     }
     Some(doc.to_string())
+}
+
+/// `task` with `durations` written in ([`completed`]).
+pub fn source_with(task: &TaskSource, durations: &[Choice]) -> Result<TaskSource, CompileError> {
+    let text = completed(&task.text, durations).ok_or_else(|| {
+        CompileError::from(wbc_compiler::task::TaskError::Range {
+            field: "task",
+            value: "not TOML".into(),
+            allowed: "a TOML task file",
+        })
+    })?;
+    Ok(TaskSource {
+        text,
+        ..task.clone()
+    })
 }
 
 /// A duration rounded to the millisecond, as written into the completed task [s].

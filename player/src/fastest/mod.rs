@@ -11,13 +11,16 @@
 //!
 //! - [`walk`]: a walk (`kind = "walk"`) played on the floor, refused if it falls.
 //!
-//! Kicks and walking pushes compile as before ([`crate::contract::compile`]).
+//! - [`walk_push`]: a push that walks, its move and hold fitted to its steps.
+//!
+//! Kicks compile as before ([`crate::contract::compile`]).
 
 pub mod completed;
 pub mod search;
 pub mod suggest;
 pub mod trial;
 pub mod walk;
+pub mod walk_push;
 
 use std::time::Instant;
 
@@ -26,7 +29,7 @@ use wbc_compiler::task::{TaskKind, TaskSpec};
 use wbc_compiler::task_file;
 use wbc_model::number::Short;
 
-use completed::{Choice, completed};
+use completed::Choice;
 use trial::{NotPlayed, Refused, Trial, TrialPlay, verdict_of};
 
 /// What the search chose.
@@ -140,12 +143,10 @@ pub fn compile(
     };
     let free: Vec<_> = spec.free.fields().collect();
     let trial = match trial {
-        Some(t) if spec.walk.is_none() && bundled_robot(task, &spec)? => t,
+        Some(t) if bundled_robot(task, &spec)? => t,
         _ => {
             if !free.is_empty() {
-                let why = if spec.walk.is_some() {
-                    "a push that walks does not choose its timing yet"
-                } else if trial.is_some() {
+                let why = if trial.is_some() {
                     "choosing timing plays candidates in MuJoCo's scenes, which hold the bundled HRP-4 only"
                 } else {
                     "choosing timing plays candidates in MuJoCo, and this build has none"
@@ -226,21 +227,6 @@ fn planned_margin(c: &Compiled) -> f64 {
     })
 }
 
-/// `task` with `durations` written in.
-fn completed_source(task: &TaskSource, durations: &[Choice]) -> Result<TaskSource, FastestError> {
-    let text = completed(&task.text, durations).ok_or_else(|| {
-        CompileError::from(wbc_compiler::task::TaskError::Range {
-            field: "task",
-            value: "not TOML".into(),
-            allowed: "a TOML task file",
-        })
-    })?;
-    Ok(TaskSource {
-        text,
-        ..task.clone()
-    })
-}
-
 /// The search: the first candidate, fast to slow, that compiles and plays.
 fn choose(
     task: &TaskSource,
@@ -254,9 +240,10 @@ fn choose(
         ..*opts
     };
     let (mut tried, mut played, mut last) = (0, 0, String::new());
-    let mut slowest = search::SCALES[0];
+    let scales = search::scales(spec);
+    let mut slowest = scales[0];
     let mut fallback = None;
-    'scales: for scale in search::SCALES {
+    'scales: for &scale in scales {
         slowest = scale;
         // The shortest approach the contract accepts at this scale (one try when the task
         // gives its approach).
@@ -268,10 +255,10 @@ fn choose(
         let mut accepted = None;
         for &approach_s in approaches {
             let durations = search::candidate(spec, &spec.free, scale, approach_s);
-            let source = completed_source(task, &durations)?;
+            let (durations, source, compiled) = walk_push::fit(task, spec, durations, &strict)?;
             tried += 1;
             fallback.get_or_insert_with(|| source.clone());
-            match crate::contract::compile(&source, &strict) {
+            match compiled {
                 Ok(c) if planned_margin(&c) < search::PLANNED_MARGIN_MIN_M => {
                     last = format!(
                         "the planned ZMP comes within {:.4} m of the feet's edge (at least {} m wanted)",

@@ -9,9 +9,13 @@
 //! with the planned ZMP [`PLANNED_MARGIN_MIN_M`] inside the feet;
 //! that candidate is played against its mass tolerance ([`super::trial`]). The first to pass
 //! both is the choice. Given durations are kept as they are.
+//!
+//! A push that walks ([`super::walk_push`]) scales its steps instead ([`WALK_SCALES`]): its
+//! move is as short as the steps' length allows at their pace, and its hold lasts until the
+//! walk has ended.
 
 use wbc_compiler::task::TaskSpec;
-use wbc_compiler::timing::{Duration, FreeTiming};
+use wbc_compiler::timing::{Duration, FreeTiming, NOMINAL};
 
 use super::completed::{Choice, to_ms};
 
@@ -32,6 +36,23 @@ pub const HOLD_S: f64 = 1.0;
 /// that a task needing the thesis's slow timing is reached within [`MAX_PLAYED`] plays.
 pub const SCALES: [f64; 6] = [0.75, 1.0, 1.5, 2.5, 4.0, 6.0];
 
+/// A walking push's scales [1]: its step at scale 1 is [`STEP_S`], and the fastest steps
+/// that stand are within a tenth of it (steps of 0.6–0.65 s drift 0.1 m off their landings
+/// in MuJoCo on push_walk_10kg; 0.7 s stays within 25 mm).
+pub const WALK_SCALES: [f64; 6] = [0.75, 0.875, 1.0, 1.25, 1.5, 2.5];
+
+/// A step at scale 1, when a walk leaves its timing out [s] (walk_1m's).
+pub const STEP_S: f64 = 0.8;
+
+/// The scales for `spec`: a push that walks takes [`WALK_SCALES`].
+pub fn scales(spec: &TaskSpec) -> &'static [f64] {
+    if spec.walk.is_some() {
+        &WALK_SCALES
+    } else {
+        &SCALES
+    }
+}
+
 /// The approaches tried at each scale, short to long [s].
 pub const APPROACHES: [f64; 16] = [
     0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.4, 1.7, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0,
@@ -50,6 +71,14 @@ pub const PLANNED_MARGIN_MIN_M: f64 = 0.005;
 /// whose free durations are `free`, in the timeline's order [s].
 pub fn candidate(spec: &TaskSpec, free: &FreeTiming, scale: f64, approach_s: f64) -> Vec<Choice> {
     let distance = spec.phases.distance_m.abs();
+    let walk = spec.walk.as_ref();
+    let step_s = walk.map(|w| {
+        if free.step {
+            to_ms((STEP_S * scale).clamp(0.3, 4.0))
+        } else {
+            w.step_s
+        }
+    });
     Duration::ALL
         .into_iter()
         .filter(|d| free.is_free(*d))
@@ -57,10 +86,22 @@ pub fn candidate(spec: &TaskSpec, free: &FreeTiming, scale: f64, approach_s: f64
             let (v, lo, hi) = match d {
                 Duration::Approach => (approach_s, 0.1, 30.0),
                 Duration::TMax => (T_MAX_S * scale, 0.05, 30.0),
+                // A walking push: as slow as its steps' length and time allow.
+                Duration::Move if walk.is_some() => (
+                    super::walk_push::move_for_steps(spec, step_s.unwrap_or(STEP_S)),
+                    0.1,
+                    30.0,
+                ),
                 Duration::Move => (
                     (distance / MOVE_SPEED_MPS).max(MOVE_MIN_S) * scale,
                     0.1,
                     30.0,
+                ),
+                Duration::Step => (step_s.unwrap_or(STEP_S), 0.3, 4.0),
+                Duration::DoubleSupport => (
+                    NOMINAL.double_support_for(step_s.unwrap_or(STEP_S)),
+                    0.05,
+                    3.8,
                 ),
                 Duration::Release => (RELEASE_S * scale, 0.05, 10.0),
                 // A door's arc follows the hold: no hold before it.
@@ -101,7 +142,7 @@ mod tests {
             move_: true,
             release: true,
             hold: true,
-            arc: false,
+            ..FreeTiming::default()
         };
         let c = candidate(&spec, &free, 1.0, 0.8);
         assert_eq!(

@@ -1,12 +1,20 @@
 //! A walk (`kind = "walk"`) under the contract (issue 32): compiled, then played in headless
 //! MuJoCo on the floor with the walking feedback, as `wbc play` plays it; a gait that falls
-//! is refused, naming the step it falls in, its length and its time.
+//! is refused, naming the step it falls in, its length and its time. A walk that leaves out
+//! `walk.step_s` or `walk.double_support_s` gets the fastest gait that stands.
 
 use wbc_compiler::compile::{CompileError, CompileOptions, Plan, Robot, TaskSource};
 use wbc_compiler::walk::WalkSpec;
 
-use super::trial::{Trial, WalkPlay};
-use super::{FastestError, Outcome};
+use std::time::Instant;
+
+use wbc_compiler::timing::{Duration, NOMINAL};
+use wbc_model::number::Short;
+
+use super::completed::{Choice, source_with, to_ms};
+use super::search;
+use super::trial::{self, Trial, WalkPlay};
+use super::{Chosen, FastestError, Outcome};
 
 /// Where a walk fell.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,15 +33,29 @@ pub struct WalkFall {
     pub reason: String,
 }
 
-/// Compiles the walk `task` and plays it with `trial`.
+/// Compiles the walk `task` and plays it with `trial`; a walk that leaves its step timing
+/// out gets the fastest gait that stands ([`choose`]).
 pub fn compile(
     task: &TaskSource,
     opts: &CompileOptions,
     trial: &dyn Trial,
 ) -> Result<Outcome, FastestError> {
-    let mut compiled = crate::contract::compile(task, opts)?;
     let spec = WalkSpec::from_toml(&task.text, &task.origin).map_err(CompileError::from)?;
     let (robot, _) = Robot::for_task(&spec.model, &task.dir)?;
+    let bundled = robot.text == Robot::hrp4().text;
+    if spec.free.any() {
+        if !bundled {
+            return Err(FastestError::CannotChoose {
+                task: task.origin.clone(),
+                what: format!(
+                    "choosing a gait plays it in MuJoCo's floor scene, which holds the bundled HRP-4 only: give {}",
+                    spec.free.fields().collect::<Vec<_>>().join(", ")
+                ),
+            });
+        }
+        return choose(task, &spec, opts, trial);
+    }
+    let mut compiled = crate::contract::compile(task, opts)?;
     let mut outcome = Outcome {
         compiled: compiled.clone(),
         plays: Vec::new(),
@@ -41,7 +63,7 @@ pub fn compile(
         completed_source: None,
         walk: None,
     };
-    if robot.text != Robot::hrp4().text {
+    if !bundled {
         return Ok(outcome);
     }
     let play = play(&compiled, trial)?;
@@ -61,6 +83,96 @@ pub fn compile(
     }
     outcome.walk = Some(play);
     Ok(outcome)
+}
+
+/// The fastest gait that stands: the free step durations from fast to slow
+/// ([`search::WALK_SCALES`] of [`search::STEP_S`], the double support
+/// [`NOMINAL`]'s fitted to the step), each compiled and played on the floor; the first that
+/// stands with the ZMP [`trial::CHOSEN`]'s margin inside the feet is the choice.
+fn choose(
+    task: &TaskSource,
+    spec: &WalkSpec,
+    opts: &CompileOptions,
+    trial: &dyn Trial,
+) -> Result<Outcome, FastestError> {
+    let t0 = Instant::now();
+    let strict = CompileOptions {
+        allow_infeasible: false,
+        ..*opts
+    };
+    let margin_min = trial::CHOSEN.margin_min_m.unwrap_or(0.0);
+    let (mut tried, mut played, mut last) = (0, 0, String::new());
+    let mut seen: Vec<Vec<Choice>> = Vec::new();
+    for &scale in &search::WALK_SCALES {
+        let durations = gait(spec, scale);
+        if seen.contains(&durations) {
+            continue;
+        }
+        seen.push(durations.clone());
+        let source = source_with(task, &durations)?;
+        tried += 1;
+        let compiled = match crate::contract::compile(&source, &strict) {
+            Ok(c) => c,
+            Err(e @ (CompileError::Plan { .. } | CompileError::Task(_))) => {
+                last = e.to_string();
+                continue;
+            }
+            Err(e) => return Err(e.into()),
+        };
+        played += 1;
+        let walk = play(&compiled, trial)?;
+        last = match &walk.fell {
+            Some((t, why)) => format!("the gait falls at {t:.2} s: {why}"),
+            None if walk.zmp_margin_min_m < margin_min => format!(
+                "the ZMP comes within {:.4} m of the feet's edge (at least {margin_min} m wanted)",
+                walk.zmp_margin_min_m
+            ),
+            None => {
+                let chosen = Chosen {
+                    durations,
+                    scale,
+                    candidates: tried,
+                    played,
+                    search_s: t0.elapsed().as_secs_f64(),
+                };
+                return Ok(Outcome {
+                    compiled,
+                    plays: Vec::new(),
+                    chosen: Some(chosen),
+                    completed_source: Some(source.text),
+                    walk: Some(walk),
+                });
+            }
+        };
+    }
+    Err(FastestError::NoTiming {
+        task: task.origin.clone(),
+        tried,
+        played,
+        slowest: Short(search::WALK_SCALES[search::WALK_SCALES.len() - 1]),
+        last,
+    })
+}
+
+/// The free step durations of `spec` at `scale` [s].
+fn gait(spec: &WalkSpec, scale: f64) -> Vec<Choice> {
+    let w = &spec.walk;
+    let step_s = if spec.free.step {
+        to_ms((search::STEP_S * scale).clamp(0.3, 4.0))
+    } else {
+        w.step_s
+    };
+    let mut out = Vec::new();
+    if spec.free.step {
+        out.push((Duration::Step, step_s));
+    }
+    if spec.free.double_support {
+        out.push((
+            Duration::DoubleSupport,
+            to_ms(NOMINAL.double_support_for(step_s)),
+        ));
+    }
+    out
 }
 
 /// Plays the compiled walk through a temporary plan file.

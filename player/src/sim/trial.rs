@@ -20,11 +20,15 @@ impl Trial for MujocoTrial {
     fn play(&self, plan: &Path, mass_ratio: f64) -> Result<TrialPlay, String> {
         let mut stream = ReferenceStream::open(plan).map_err(|e| e.to_string())?;
         let spec = stream.plan().spec().map_err(|e| e.to_string())?.clone();
-        let cfg = PlayConfig {
+        let mut cfg = PlayConfig {
             object_mass: (spec.arc.is_none())
                 .then_some(ObjectMass::Kg(spec.object.mass_kg * mass_ratio)),
             ..PlayConfig::default()
         };
+        // A push that walks plays with the walking feedback, as `wbc play` plays it.
+        if stream.plan().walks() {
+            cfg.controller = cfg.controller.walking();
+        }
         let s = play(&mut stream, &cfg, &mut |_, _| {})
             .map_err(|e| e.to_string())?
             .summary;
