@@ -2,11 +2,11 @@
 //! nearest variants along the limits that usually bind — the timing left to the compiler, a
 //! shorter distance, a lighter object, the hands lower or higher — each compiled as `wbc
 //! compile` compiles it (the dry run and the plays), the first that compiles on each ladder
-//! given as a TOML snippet to paste into the task.
+//! given as a TOML snippet to paste into the task; and a planted push walking instead.
 
 use toml_edit::{DocumentMut, value};
 use wbc_compiler::compile::{CompileOptions, TaskSource};
-use wbc_compiler::task::TaskSpec;
+use wbc_compiler::task::{TaskKind, TaskSpec};
 use wbc_compiler::timing::Duration;
 use wbc_model::number::Short;
 
@@ -79,6 +79,9 @@ pub fn suggest(
             snippet: snippet(&chosen.durations),
         });
     }
+    if let Some(s) = walking(task, spec, &compile) {
+        out.push(s);
+    }
     for (name, ladder) in ladders(spec) {
         for (table, key, v) in ladder {
             let v = (v * 1000.0).round() / 1000.0;
@@ -95,6 +98,56 @@ pub fn suggest(
         }
     }
     out
+}
+
+/// The step lengths a planted push is tried walking with, nearest a human's first [m].
+const WALK_STEPS_M: [f64; 2] = [0.15, 0.10];
+
+/// A planted push walking instead (a `[walk]`, its timing left to the compiler), when one
+/// of [`WALK_STEPS_M`] compiles.
+fn walking(
+    task: &TaskSource,
+    spec: &TaskSpec,
+    compile: &dyn Fn(String) -> Option<super::Outcome>,
+) -> Option<Suggestion> {
+    if spec.walk.is_some() || spec.arc.is_some() || spec.kind != TaskKind::Push {
+        return None;
+    }
+    let untimed = without_timing(&task.text)?;
+    WALK_STEPS_M.into_iter().find_map(|l| {
+        let mut doc: DocumentMut = untimed.parse().ok()?;
+        let mut walk = toml_edit::Table::new();
+        walk.insert("step_length_m", value(l));
+        doc.insert("walk", toml_edit::Item::Table(walk));
+        compile(doc.to_string())?;
+        let given = timed_fields(&task.text);
+        let leave_out = if given.is_empty() {
+            String::new()
+        } else {
+            format!(" (leave out {})", given.join(", "))
+        };
+        Some(Suggestion {
+            what: format!(
+                "walking instead of standing tried: steps of {l} m, the timing left to wbc compile{leave_out}"
+            ),
+            snippet: format!("[walk]\nstep_length_m = {l:?}"),
+        })
+    })
+}
+
+/// The durations the task file `text` gives.
+fn timed_fields(text: &str) -> Vec<&'static str> {
+    let Ok(doc) = text.parse::<DocumentMut>() else {
+        return Vec::new();
+    };
+    Duration::ALL
+        .into_iter()
+        .map(Duration::field)
+        .filter(|f| {
+            f.split_once('.')
+                .is_some_and(|(t, k)| doc.get(t).and_then(|t| t.get(k)).is_some())
+        })
+        .collect()
 }
 
 /// Durations as TOML lines, table by table.
@@ -129,4 +182,69 @@ fn without_timing(text: &str) -> Option<String> {
         }
     }
     Some(doc.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::fastest::trial::{TrialPlay, WalkPlay};
+
+    /// Plays that always stand, finishing the task (the dry run still judges).
+    struct Stands;
+
+    impl Trial for Stands {
+        fn play(&self, _: &Path, mass_ratio: f64) -> Result<TrialPlay, String> {
+            Ok(TrialPlay {
+                mass_ratio,
+                fell: false,
+                aborted_at_s: None,
+                distance_ratio: Some(1.0),
+                zmp_margin_min_m: 0.03,
+                done_at_s: Some(1.0),
+            })
+        }
+        fn play_walk(&self, _: &Path) -> Result<WalkPlay, String> {
+            Ok(WalkPlay {
+                fell: None,
+                zmp_margin_min_m: 0.03,
+                distance_m: 1.0,
+            })
+        }
+    }
+
+    #[test]
+    fn a_planted_push_too_far_for_the_arms_is_suggested_walking() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tasks");
+        let text = std::fs::read_to_string(dir.join("push_box_10kg.toml"))
+            .unwrap()
+            .replace("distance_m = 0.10", "distance_m = 0.5");
+        let task = TaskSource {
+            text,
+            origin: "far".into(),
+            dir,
+        };
+        let spec = TaskSpec::from_toml(&task.text, "far").unwrap();
+        let opts = CompileOptions::default();
+        let compile = |text: String| {
+            let source = TaskSource {
+                text,
+                ..task.clone()
+            };
+            crate::fastest::compile(&source, &opts, Some(&Stands)).ok()
+        };
+        assert!(
+            compile(task.text.clone()).is_none(),
+            "0.5 m standing is refused"
+        );
+        let s = walking(&task, &spec, &compile).expect("walking compiles");
+        assert_eq!(s.snippet, "[walk]\nstep_length_m = 0.15");
+        assert!(
+            s.what
+                .contains("leave out phases.approach_s, object.t_max_s, phases.move_s"),
+            "{}",
+            s.what
+        );
+    }
 }
