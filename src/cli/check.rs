@@ -200,9 +200,9 @@ pub fn gzmp_along(file: &std::path::Path, plan: &PlanFile) -> Result<Along> {
 }
 
 /// The contract's verdict on `plan` (the file `path`), as `wbc compile` gives it: the plan
-/// through the player's controller (the dry run), then, for a planted push, its plays in
-/// MuJoCo against the ends of its mass tolerance; otherwise the planner's force-range check
-/// (and a door's play against its door). `None` for a plan made for another model than the
+/// through the player's controller (the dry run), then, for a push (planted or walking), its
+/// plays in MuJoCo against the ends of its mass tolerance; otherwise the planner's
+/// force-range check (and a pull's play against its own object). `None` for a plan made for another model than the
 /// bundled HRP-4. `Ok` carries the verifier's warnings.
 fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Option<Contract>> {
     let meta = &plan.metadata;
@@ -216,18 +216,14 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Op
     let support: Vec<[f64; 2]> = polygon.iter().map(|p| [p.x, p.y]).collect();
     let dry = DryRunPlan::new(spec, &samples, meta.dt_s, &support, meta.hand_goal_x_m);
     let run = dry_run(&robot.model, &dry, ControllerOptions::default())?;
-    // A plan that walks had its force range checked against each sample's support polygon
-    // by the planner; the stance's polygon is not its support once it steps.
-    // A planted push is played against its mass tolerance; the rest (and a plan MuJoCo cannot
-    // play) is held to the force range. A plan that walks had its force range checked against
-    // each sample's support polygon by the planner; the stance's polygon is not its support
-    // once it steps.
+    // A push, planted or walking, is played against its mass tolerance; the rest (and a plan
+    // MuJoCo cannot play) is held to the force range. A plan that walks had its force range
+    // checked against each sample's support polygon by the planner, if at all; the stance's
+    // polygon is not its support once it steps.
     let dry = run.verdict().map(|v| v.warnings).map_err(|e| e.to_string());
     // The plays cost seconds: only for a plan the dry run accepts, as compile plays them.
     let plays = match &dry {
-        Ok(_) if spec.walk.is_none() => {
-            Some(trial::verdict(spec, path, &MujocoTrial, trial::GIVEN))
-        }
+        Ok(_) => Some(trial::verdict(spec, path, &MujocoTrial, trial::GIVEN)),
         _ => None,
     };
     let played_push = spec.kind == TaskKind::Push
