@@ -9,10 +9,9 @@
 //! them has that optimum). [`solve`] takes it when it is within every bound, and runs the
 //! interior-point solver only when a bound binds.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+mod clarabel;
+mod interior;
+
 use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
 use crate::preview::CartTable;
@@ -118,7 +117,15 @@ pub fn solve_timed(
     let result = if ok {
         Ok((xs, QpMethod::Riccati))
     } else {
-        interior_point(p, &mut t).map(|xs| (xs, QpMethod::InteriorPoint))
+        // The interior point on the problem's own structure; clarabel should it not converge.
+        let t1 = std::time::Instant::now();
+        let structured = interior::solve(p, &xs);
+        t.solve_s += t1.elapsed().as_secs_f64();
+        match structured {
+            Ok(Some(xs)) => Ok((xs, QpMethod::InteriorPoint)),
+            Ok(None) => clarabel::solve(p, &mut t).map(|xs| (xs, QpMethod::InteriorPoint)),
+            Err(e) => Err(e),
+        }
     };
     times.add(t);
     result
@@ -178,128 +185,6 @@ fn riccati(p: &QpProblem) -> Vec<Vector3<f64>> {
     xs
 }
 
-/// The QP by clarabel's interior-point method.
-fn interior_point(p: &QpProblem, times: &mut QpTimes) -> Result<Vec<Vector3<f64>>, QpError> {
-    let t0 = std::time::Instant::now();
-    let k_n = p.y_ref.len();
-    let (a, b, c) = (p.model.a, p.model.b, p.model.c);
-    let xi = |k: usize, j: usize| 3 * k + j;
-    let ui = |k: usize| 3 * k_n + k;
-    let nv = 3 * k_n + (k_n - 1);
-
-    // Cost ½ zᵀ P z + qᵀ z (P upper triangular).
-    let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
-    let mut q = vec![0.0; nv];
-    for k in 0..k_n {
-        for (r, s) in [(0, 0), (0, 2), (2, 2)] {
-            let v = 2.0 * p.q * c[r] * c[s];
-            if v != 0.0 {
-                pi.push(xi(k, r));
-                pj.push(xi(k, s));
-                pv.push(v);
-            }
-        }
-        q[xi(k, 0)] = -2.0 * p.q * p.y_ref[k] * c[0];
-        q[xi(k, 2)] = -2.0 * p.q * p.y_ref[k] * c[2];
-    }
-    for k in 0..k_n - 1 {
-        // Σ R (u_k − u_{k−1})², u_{−1} = 0.
-        let diag = if k + 1 < k_n - 1 { 2.0 } else { 1.0 };
-        pi.push(ui(k));
-        pj.push(ui(k));
-        pv.push(2.0 * p.r * diag);
-        if k + 1 < k_n - 1 {
-            pi.push(ui(k));
-            pj.push(ui(k + 1));
-            pv.push(-2.0 * p.r);
-        }
-    }
-    let pm = CscMatrix::new_from_triplets(nv, nv, pi, pj, pv);
-
-    // Constraints A z + s = b: equalities (s = 0), then inequalities (s ≥ 0).
-    let (mut ai, mut aj, mut av, mut bv) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut row = 0;
-    for j in 0..3 {
-        ai.push(row);
-        aj.push(xi(0, j));
-        av.push(1.0);
-        bv.push(p.x0[j]);
-        row += 1;
-    }
-    for k in 0..k_n - 1 {
-        for i in 0..3 {
-            // x_{k+1} − A x_k − b u_k = 0 (Eq. 61).
-            ai.push(row);
-            aj.push(xi(k + 1, i));
-            av.push(1.0);
-            for j in 0..3 {
-                if a[(i, j)] != 0.0 {
-                    ai.push(row);
-                    aj.push(xi(k, j));
-                    av.push(-a[(i, j)]);
-                }
-            }
-            ai.push(row);
-            aj.push(ui(k));
-            av.push(-b[i]);
-            bv.push(0.0);
-            row += 1;
-        }
-    }
-    let n_eq = row;
-    for (k, (lo, hi)) in p.y_bounds.iter().enumerate() {
-        for (sign, bound) in [(1.0, *hi), (-1.0, -*lo)] {
-            for j in [0, 2] {
-                ai.push(row);
-                aj.push(xi(k, j));
-                av.push(sign * c[j]);
-            }
-            bv.push(bound);
-            row += 1;
-        }
-        if let Some((lo, hi)) = p.com_bounds {
-            for (sign, bound) in [(1.0, hi), (-1.0, -lo)] {
-                ai.push(row);
-                aj.push(xi(k, 0));
-                av.push(sign);
-                bv.push(bound);
-                row += 1;
-            }
-        }
-    }
-    let am = CscMatrix::new_from_triplets(row, nv, ai, aj, av);
-    let cones = [
-        SupportedConeT::ZeroConeT(n_eq),
-        SupportedConeT::NonnegativeConeT(row - n_eq),
-    ];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .map_err(|e| QpError::Solver(e.to_string()))?;
-    let t1 = std::time::Instant::now();
-    let mut solver = DefaultSolver::new(&pm, &q, &am, &bv, &cones, settings)
-        .map_err(|e| QpError::Solver(e.to_string()))?;
-    let t2 = std::time::Instant::now();
-    solver.solve();
-    times.build_s += (t1 - t0).as_secs_f64();
-    times.setup_s += (t2 - t1).as_secs_f64();
-    times.solve_s += t2.elapsed().as_secs_f64();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            return Err(QpError::Infeasible {
-                status: format!("{:?}", solver.solution.status),
-            });
-        }
-        other => return Err(QpError::Solver(format!("{other:?}"))),
-    }
-    let z = &solver.solution.x;
-
-    Ok((0..k_n)
-        .map(|k| Vector3::new(z[xi(k, 0)], z[xi(k, 1)], z[xi(k, 2)]))
-        .collect())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -336,7 +221,7 @@ mod tests {
         let p = problem(&model, &y_ref, &bounds);
         let (xs, method) = solve_with(&p).unwrap();
         assert_eq!(method, QpMethod::Riccati);
-        let ip = interior_point(&p, &mut QpTimes::default()).unwrap();
+        let ip = clarabel::solve(&p, &mut QpTimes::default()).unwrap();
         let cost = |xs: &[Vector3<f64>]| {
             // u_k from the states: x_{k+1} − A x_k = b u_k, read off the last row (b[2] = dt).
             let mut prev = 0.0;
@@ -373,5 +258,38 @@ mod tests {
         assert_eq!(method, QpMethod::InteriorPoint);
         let y_max = xs.iter().map(|x| (model.c * x)[0]).fold(f64::MIN, f64::max);
         assert!(y_max <= 0.04 + 1e-6 && y_max > 0.035, "{y_max}");
+    }
+
+    /// The largest difference of the CoM's x between two solutions [m].
+    fn apart(a: &[Vector3<f64>], b: &[Vector3<f64>]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(a, b)| (a.x - b.x).abs())
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn the_structured_interior_point_is_clarabels_optimum_within_a_micrometre() {
+        let (model, y_ref) = reference();
+        for (bounds, com) in [
+            ((-0.1, 0.04), Some((-0.2, 0.2))),
+            ((-0.1, 0.05), Some((-0.2, 0.045))),
+            ((0.0, 0.03), None),
+        ] {
+            let b = vec![bounds; y_ref.len()];
+            let p = QpProblem {
+                com_bounds: com,
+                ..problem(&model, &y_ref, &b)
+            };
+            let free = riccati(&p);
+            let ours = interior::solve(&p, &free).unwrap().expect("converges");
+            let exact = clarabel::solve_to(&p, &mut QpTimes::default(), Some(1e-12)).unwrap();
+            let d = apart(&ours, &exact);
+            assert!(d < 1e-6, "{bounds:?} {com:?}: the CoM differs by {d} m");
+            assert!(ours.iter().zip(&b).all(|(x, (lo, hi))| {
+                let y = (model.c * x)[0];
+                y >= lo - 1e-9 && y <= hi + 1e-9
+            }));
+        }
     }
 }
