@@ -37,8 +37,9 @@ pub struct WalkPlay {
     pub distance_m: f64,
 }
 
-/// Plays a plan file against an object `mass_ratio` times the planned mass, or a walk.
-pub trait Trial {
+/// Plays a plan file against an object `mass_ratio` times the planned mass, or a walk. `Sync`:
+/// [`verdict`] runs a plan's plays side by side.
+pub trait Trial: Sync {
     /// One play of the push or pull plan in `plan`; `Err` where the play could not run at all
     /// (a message).
     fn play(&self, plan: &Path, mass_ratio: f64) -> Result<TrialPlay, String>;
@@ -114,17 +115,24 @@ pub fn ratios(spec: &TaskSpec) -> Vec<f64> {
     }
 }
 
-/// Plays the plan file `plan` (a plan of `spec`) at every one of [`ratios`], stopping at the
-/// first play that refuses it: `Ok` with the plays, or why not.
+/// Plays the plan file `plan` (a plan of `spec`) at every one of [`ratios`], side by side on
+/// the threads of the current rayon pool (the plays are deterministic, so the verdict does not
+/// depend on how they are spread), and judges them in order: `Ok` with the plays, or why the
+/// first that refuses it does.
 pub fn verdict(
     spec: &TaskSpec,
     plan: &Path,
     trial: &dyn Trial,
     demands: Demands,
 ) -> Result<Vec<TrialPlay>, NotPlayed> {
+    use rayon::prelude::*;
+    let played: Vec<Result<TrialPlay, String>> = ratios(spec)
+        .into_par_iter()
+        .map(|ratio| trial.play(plan, ratio))
+        .collect();
     let mut plays = Vec::new();
-    for ratio in ratios(spec) {
-        let play = trial.play(plan, ratio).map_err(NotPlayed::CannotPlay)?;
+    for (ratio, play) in ratios(spec).into_iter().zip(played) {
+        let play = play.map_err(NotPlayed::CannotPlay)?;
         if let Some(what) = trouble(&play, demands) {
             return Err(NotPlayed::Refused(Box::new(Refused {
                 mass: Short(spec.object.mass_kg * ratio),
