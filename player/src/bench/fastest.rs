@@ -22,8 +22,13 @@ pub fn timing_search(runs: usize) -> Result<TimingSearchBench, FastestError> {
     let mut times = Vec::with_capacity(runs);
     let mut counts = (0, 0);
     for _ in 0..runs.max(1) {
+        let run = || compile(&task, &CompileOptions::default(), Some(&MujocoTrial));
         let t0 = Instant::now();
-        let o = compile(&task, &CompileOptions::default(), Some(&MujocoTrial))?;
+        // One thread: the plays of a candidate would otherwise run side by side.
+        let o = match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+            Ok(pool) => pool.install(run),
+            Err(_) => run(),
+        }?;
         times.push(t0.elapsed().as_secs_f64() * 1e3);
         if let Some(c) = o.chosen {
             counts = (c.candidates, c.played);
