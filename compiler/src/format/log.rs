@@ -282,6 +282,9 @@ impl PlayLogWriter {
         w.set_encoding(EncodeOptions {
             json_decimals: Some(LOG_DECIMALS),
         });
+        // A play's loop hands its records to a writer thread (zstd costs it a quarter of its
+        // speed in line).
+        w.write_on_thread();
         Ok(Self { w })
     }
 

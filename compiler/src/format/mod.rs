@@ -33,6 +33,7 @@ pub(crate) mod reader;
 pub mod summary;
 pub mod view3d;
 pub mod writer;
+mod writer_thread;
 
 pub use atomic::write_atomic;
 pub use channel::{ChannelSchema, Codec, FileChannel, Json, Protobuf, Typed};

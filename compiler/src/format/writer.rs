@@ -9,6 +9,7 @@ use std::marker::PhantomData;
 
 use super::FormatError;
 use super::channel::{ChannelSchema, Codec, EncodeOptions, FileChannel, Typed};
+use super::writer_thread::RawThread;
 
 /// How a file's chunks are compressed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -23,6 +24,12 @@ pub enum Compression {
 /// The zstd level: 9 compresses a play log within 1 % of what 15 does, eight times faster
 /// (0.2 s for push_box_10kg's; 16 and above are 17 % smaller and ten times slower).
 pub const ZSTD_LEVEL: u32 = 9;
+
+/// zstd's worker threads per file: one. zstd's output is the same for any number of workers
+/// from one up, so this changes no file's bytes; `mcap`'s default, one per physical core, put
+/// two compressing threads beside a play's loop on a 2-core machine, where they took a
+/// quarter of its speed.
+pub const ZSTD_WORKERS: u32 = 1;
 
 fn write_err(e: impl std::fmt::Display) -> FormatError {
     FormatError::Write(e.to_string())
@@ -47,6 +54,7 @@ impl RawWriter {
                 Compression::None => None,
             })
             .compression_level(ZSTD_LEVEL)
+            .compression_threads(ZSTD_WORKERS)
             .profile("")
             .library(format!("wbc-compiler {}", env!("CARGO_PKG_VERSION")))
             .create(Cursor::new(Vec::new()))
@@ -113,6 +121,35 @@ impl RawWriter {
     }
 }
 
+/// Where a [`Writer`]'s file records go: a [`RawWriter`] here, or one on its own thread.
+enum Sink {
+    Here(Box<RawWriter>),
+    Thread(RawThread),
+}
+
+impl Sink {
+    fn message(&mut self, id: u16, t: f64, data: &[u8]) -> Result<(), FormatError> {
+        match self {
+            Self::Here(r) => r.message(id, t, data),
+            Self::Thread(r) => r.message(id, t, data),
+        }
+    }
+
+    fn metadata(&mut self, name: &str, m: BTreeMap<String, String>) -> Result<(), FormatError> {
+        match self {
+            Self::Here(r) => r.metadata(name, m),
+            Self::Thread(r) => r.metadata(name, m),
+        }
+    }
+
+    fn finish(self) -> Result<Vec<u8>, FormatError> {
+        match self {
+            Self::Here(r) => r.finish(),
+            Self::Thread(r) => r.finish(),
+        }
+    }
+}
+
 /// One channel as a [`Mirror`] sees it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ChannelDecl {
@@ -159,7 +196,7 @@ impl Mirror for SharedMirror {
 
 /// A file of the channels `C`, written in memory, and its [`Mirror`] if it has one.
 pub struct Writer<C> {
-    raw: Option<RawWriter>,
+    raw: Option<Sink>,
     ids: Vec<Option<(usize, u16)>>,
     mirror: Option<Box<dyn Mirror>>,
     buf: Vec<u8>,
@@ -232,7 +269,7 @@ impl<C: FileChannel> Writer<C> {
                     ids[c.index()] = Some((k, id));
                 }
                 raw.metadata(record, metadata)?;
-                Some(raw)
+                Some(Sink::Here(Box::new(raw)))
             }
             None => {
                 for (k, c) in kept.iter().enumerate() {
@@ -258,6 +295,18 @@ impl<C: FileChannel> Writer<C> {
     /// Numbers encoded so from now on.
     pub(crate) fn set_encoding(&mut self, encode: EncodeOptions) {
         self.encode = encode;
+    }
+
+    /// From now on, the file's records are chunked and compressed on a thread of their own
+    /// (the same bytes; see [`RawThread`]). Stays in line if no thread can be had.
+    pub(crate) fn write_on_thread(&mut self) {
+        self.raw = match self.raw.take() {
+            Some(Sink::Here(raw)) => Some(match RawThread::spawn(raw) {
+                Ok(thread) => Sink::Thread(thread),
+                Err(raw) => Sink::Here(raw),
+            }),
+            other => other,
+        };
     }
 
     /// Writes `msg` on its channel at trajectory time `t` [s].

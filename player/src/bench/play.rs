@@ -57,6 +57,11 @@ pub struct PlayBench {
     /// references, the controller, clamping/sending/fall test/guard, the physics, the
     /// observers (statistics, progress).
     pub cycle_us: BTreeMap<&'static str, f64>,
+    /// Medians over the runs of a plain play's realtime factor without `--log` and with it,
+    /// back to back, and of their ratio per run (1: the log costs nothing).
+    pub unlogged_realtime_factor_median: f64,
+    pub logged_realtime_factor_median: f64,
+    pub logged_ratio: f64,
     /// Whether any run fell (it should not).
     pub fell: bool,
 }
@@ -85,12 +90,20 @@ pub fn play_bench(runs: usize) -> Result<PlayBench, PlayBenchError> {
             .unwrap_or_default();
         let log = wbc_compiler::format::PlayLog::from_bytes(&bytes, "bench log")?;
         let targets: Vec<Vec<f64>> = log.joints.into_iter().map(|(_, j)| j.target).collect();
-        (0..runs)
+        let interleaved = (0..runs)
             .map(|_| Ok(interleaved_play(&mut open()?, &targets)?))
-            .collect::<Result<Vec<_>, PlayBenchError>>()
+            .collect::<Result<Vec<_>, PlayBenchError>>()?;
+        // The log's cost: a plain play without it and with it, back to back, per run.
+        let rtf = |cfg: &PlayConfig| -> Result<f64, PlayBenchError> {
+            Ok(play(&mut open()?, cfg, &mut |_, _| {})?.summary.realtime_factor)
+        };
+        let logged = (0..runs)
+            .map(|_| Ok([rtf(&PlayConfig::default())?, rtf(&logged)?]))
+            .collect::<Result<Vec<_>, PlayBenchError>>()?;
+        Ok((interleaved, logged))
     })();
     let _ = std::fs::remove_file(&path);
-    let runs_out = r?;
+    let (runs_out, logged) = r?;
     let col = |f: &dyn Fn(&InterleavedRun) -> f64| median(runs_out.iter().map(f).collect());
     let play_rtf = col(&|r| r.play_rtf);
     let [bare, plant, replay] = [0, 1, 2].map(|i| col(&|r| r.baseline_rtf[i]));
@@ -118,6 +131,9 @@ pub fn play_bench(runs: usize) -> Result<PlayBench, PlayBenchError> {
         replay_realtime_factor_median: replay,
         ratio_to_replay: col(&|r| r.play_rtf / r.baseline_rtf[2]),
         cycle_us,
+        unlogged_realtime_factor_median: median(logged.iter().map(|l| l[0]).collect()),
+        logged_realtime_factor_median: median(logged.iter().map(|l| l[1]).collect()),
+        logged_ratio: median(logged.iter().map(|l| l[1] / l[0].max(1e-9)).collect()),
         fell: runs_out.iter().any(|r| r.summary.fell),
     })
 }
@@ -231,6 +247,13 @@ impl PlayBench {
             self.controller_us_p50,
             self.controller_us_p99,
             self.controller_us_max
+        );
+        w!(
+            o,
+            "  with --log          {:.1}× against {:.1}× without, back to back; logged / unlogged {:.2}",
+            self.logged_realtime_factor_median,
+            self.unlogged_realtime_factor_median,
+            self.logged_ratio
         );
         if self.fell {
             w!(o, "  a run FELL");
