@@ -29,6 +29,7 @@ pub mod kick;
 pub mod log;
 pub mod metadata;
 pub mod plan;
+mod raw_writer;
 pub(crate) mod reader;
 pub mod summary;
 pub mod view3d;

@@ -87,7 +87,7 @@ pub struct View3d {
 }
 
 fn ts(t: f64) -> Timestamp {
-    let ns = super::writer::ns(t);
+    let ns = super::raw_writer::ns(t);
     Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
 }
 

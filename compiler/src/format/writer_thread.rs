@@ -8,7 +8,7 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
 use super::FormatError;
-use super::writer::RawWriter;
+use super::raw_writer::RawWriter;
 
 /// Messages in flight before the caller waits for the thread (about 4 s of a play's log).
 const IN_FLIGHT: usize = 8192;
@@ -100,7 +100,7 @@ fn run(mut raw: RawWriter, rx: Receiver<Job>) -> Result<Vec<u8>, FormatError> {
 mod tests {
     use super::*;
     use crate::format::channel::ChannelSchema;
-    use crate::format::writer::Compression;
+    use crate::format::raw_writer::Compression;
 
     /// A file of `n` messages (about 1 MB, several chunks), written in line or on the thread.
     fn file(n: usize, thread: bool) -> Vec<u8> {

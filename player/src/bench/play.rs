@@ -95,7 +95,9 @@ pub fn play_bench(runs: usize) -> Result<PlayBench, PlayBenchError> {
             .collect::<Result<Vec<_>, PlayBenchError>>()?;
         // The log's cost: a plain play without it and with it, back to back, per run.
         let rtf = |cfg: &PlayConfig| -> Result<f64, PlayBenchError> {
-            Ok(play(&mut open()?, cfg, &mut |_, _| {})?.summary.realtime_factor)
+            Ok(play(&mut open()?, cfg, &mut |_, _| {})?
+                .summary
+                .realtime_factor)
         };
         let logged = (0..runs)
             .map(|_| Ok([rtf(&PlayConfig::default())?, rtf(&logged)?]))
