@@ -26,6 +26,9 @@ const MOVE_QUANTUM_S: f64 = 0.05;
 /// Standing on both feet after the walk's last shift before the plan ends [s].
 const SETTLE_AFTER_WALK_S: f64 = 0.5;
 
+/// The longest move or hold a task may have (`phases.move_s`, `phases.hold_s`) [s].
+const MAX_DURATION_S: f64 = 30.0;
+
 /// How many times a candidate is refitted before it is given up.
 const FITS: usize = 6;
 
@@ -84,7 +87,10 @@ pub fn fit(
             }
             _ => None,
         };
-        let Some((d, v)) = change.filter(|_| spec.walk.is_some() && tries < FITS) else {
+        // Past the field's range (30 s) the planner's refusal stands.
+        let Some((d, v)) =
+            change.filter(|(_, v)| spec.walk.is_some() && tries < FITS && *v <= MAX_DURATION_S)
+        else {
             return Ok((durations, source, compiled));
         };
         for c in durations.iter_mut().filter(|c| c.0 == d) {
