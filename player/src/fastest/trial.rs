@@ -101,7 +101,7 @@ pub enum NotPlayed {
 }
 
 /// The mass ratios a plan of `spec` is played at, in order: the tolerance's high and low
-/// ends (the likelier to refuse, so played first), then the planned object. A pull (the
+/// ends (the likelier to refuse, so judged first), then the planned object. A pull (the
 /// fridge door) plays only its own door.
 pub fn ratios(spec: &TaskSpec) -> Vec<f64> {
     match spec.kind {
