@@ -18,9 +18,11 @@ enum Job {
     Metadata(String, BTreeMap<String, String>),
 }
 
-/// The thread, and the way to it.
+/// The thread, and the way to it; its written messages' buffers come back to be filled
+/// again, so that a play's loop does not allocate one per message.
 pub(crate) struct RawThread {
     tx: SyncSender<Job>,
+    spare: Receiver<Vec<u8>>,
     handle: JoinHandle<Result<Vec<u8>, FormatError>>,
 }
 
@@ -33,11 +35,12 @@ impl RawThread {
     /// then writes in line).
     pub(crate) fn spawn(raw: Box<RawWriter>) -> Result<Self, Box<RawWriter>> {
         let (tx, rx) = sync_channel(IN_FLIGHT);
+        let (back, spare) = sync_channel(IN_FLIGHT);
         let (give, take) = std::sync::mpsc::channel::<Box<RawWriter>>();
         let spawned = std::thread::Builder::new()
             .name("wbc-log-writer".into())
             .spawn(move || match take.recv() {
-                Ok(raw) => run(*raw, rx),
+                Ok(raw) => run(*raw, rx, back),
                 Err(_) => Err(stopped()),
             });
         let Ok(handle) = spawned else {
@@ -45,13 +48,16 @@ impl RawThread {
         };
         // The thread waits for the writer; were it gone, the writer comes back.
         give.send(raw).map_err(|e| e.0)?;
-        Ok(Self { tx, handle })
+        Ok(Self { tx, spare, handle })
     }
 
     /// Hands over encoded `data` on channel `id` at trajectory time `t` [s].
     pub(crate) fn message(&mut self, id: u16, t: f64, data: &[u8]) -> Result<(), FormatError> {
+        let mut buf = self.spare.try_recv().unwrap_or_default();
+        buf.clear();
+        buf.extend_from_slice(data);
         self.tx
-            .send(Job::Message(id, t, data.to_vec()))
+            .send(Job::Message(id, t, buf))
             .map_err(|_| stopped())
     }
 
@@ -74,16 +80,26 @@ impl RawThread {
     }
 }
 
-/// The thread: every job in order, then the file's end. After an error, the rest is drained
+/// The thread: every job in order (each message's buffer handed `back`), then the file's
+/// end. After an error, the rest is drained
 /// and the error returned.
-fn run(mut raw: RawWriter, rx: Receiver<Job>) -> Result<Vec<u8>, FormatError> {
+fn run(
+    mut raw: RawWriter,
+    rx: Receiver<Job>,
+    back: SyncSender<Vec<u8>>,
+) -> Result<Vec<u8>, FormatError> {
     let mut failed = None;
     for job in rx {
         if failed.is_some() {
             continue;
         }
         let r = match job {
-            Job::Message(id, t, data) => raw.message(id, t, &data),
+            Job::Message(id, t, data) => {
+                let r = raw.message(id, t, &data);
+                // Back for the next message; dropped when enough are waiting.
+                let _ = back.try_send(data);
+                r
+            }
             Job::Metadata(name, m) => raw.metadata(&name, m),
         };
         if let Err(e) = r {

@@ -18,7 +18,7 @@
 
 use nalgebra::{Matrix4, RowVector4, Vector3, Vector4};
 
-use super::{QpError, QpProblem};
+use super::{Augmented, LqPath, QpError, QpProblem};
 
 /// Bounds per sample: the output's upper and lower, the CoM's upper and lower.
 const M: usize = 4;
@@ -62,22 +62,17 @@ struct Factors {
 }
 
 /// Solves the QP; `None` when it does not converge (the caller falls back on clarabel).
-pub fn solve(p: &QpProblem, z0: &[Vector3<f64>]) -> Result<Option<Vec<Vector3<f64>>>, QpError> {
+pub fn solve(p: &QpProblem, free: &LqPath) -> Result<Option<Vec<Vector3<f64>>>, QpError> {
     let k_n = p.y_ref.len();
-    let (a, b, c) = (p.model.a, p.model.b, p.model.c);
-    let mut at = Matrix4::zeros();
-    at.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
-    at.fixed_view_mut::<3, 1>(0, 3).copy_from(&b);
-    at[(3, 3)] = 1.0;
-    let ct = RowVector4::new(c[0], c[1], c[2], 0.0);
+    let Augmented { at, bt, ct } = Augmented::of(p.model);
     let e1 = RowVector4::new(1.0, 0.0, 0.0, 0.0);
     let blk = Blocks {
         at,
-        bt: Vector4::new(b[0], b[1], b[2], 1.0),
+        bt,
         ct,
         d: [ct, -ct, e1, -e1],
     };
-    let mut it = start(p, &blk, z0)?;
+    let mut it = start(p, &blk, free)?;
     let m_total: usize = it.h.iter().flatten().filter(|h| h.is_some()).count();
     if m_total == 0 {
         return Ok(Some(states(&it)));
@@ -161,26 +156,11 @@ pub fn solve(p: &QpProblem, z0: &[Vector3<f64>]) -> Result<Option<Vec<Vector3<f6
     Ok(None)
 }
 
-/// The first iterate: the dynamics-feasible states `z0` (the Riccati optimum without the
+/// The first iterate: the dynamics-feasible path `free` (the Riccati optimum without the
 /// bounds), slacks at least a centimetre's share, multipliers from a common complementarity.
-fn start(p: &QpProblem, blk: &Blocks, xs: &[Vector3<f64>]) -> Result<Iterate, QpError> {
+fn start(p: &QpProblem, blk: &Blocks, free: &LqPath) -> Result<Iterate, QpError> {
     let k_n = p.y_ref.len();
-    let mut z = Vec::with_capacity(k_n);
-    let mut w = Vec::with_capacity(k_n - 1);
-    // u_k from the states: x_{k+1} − A x_k = b u_k, read off the last row (b[2] = dt).
-    let mut u_prev = 0.0;
-    for k in 0..k_n {
-        z.push(Vector4::new(xs[k][0], xs[k][1], xs[k][2], u_prev));
-        if k + 1 < k_n {
-            let u = (xs[k + 1] - p.model.a * xs[k])[2] / p.model.b[2];
-            w.push(u - u_prev);
-            u_prev = u;
-        }
-    }
-    // Rebuild the states from w so that the dynamics hold to rounding.
-    for k in 0..k_n - 1 {
-        z[k + 1] = blk.at * z[k] + blk.bt * w[k];
-    }
+    let (z, w) = (free.z.clone(), free.w.clone());
     let mut h = vec![[None; M]; k_n];
     for (k, (lo, hi)) in p.y_bounds.iter().enumerate() {
         let com = p.com_bounds.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));

@@ -107,7 +107,8 @@ pub fn solve_timed(
         ));
     }
     let t0 = std::time::Instant::now();
-    let xs = riccati(p);
+    let path = riccati_path(p);
+    let xs = states(&path);
     let ok = within_bounds(p, &xs);
     let mut t = QpTimes {
         solves: 1,
@@ -119,7 +120,7 @@ pub fn solve_timed(
     } else {
         // The interior point on the problem's own structure; clarabel should it not converge.
         let t1 = std::time::Instant::now();
-        let structured = interior::solve(p, &xs);
+        let structured = interior::solve(p, &path);
         t.solve_s += t1.elapsed().as_secs_f64();
         match structured {
             Ok(Some(xs)) => Ok((xs, QpMethod::InteriorPoint)),
@@ -149,15 +150,9 @@ fn within_bounds(p: &QpProblem, xs: &[Vector3<f64>]) -> bool {
 /// with g = Ãᵀ S_{k+1} b̃ and d = R + b̃ᵀ S_{k+1} b̃,
 /// S_k = Q c̃ᵀ c̃ + Ãᵀ S_{k+1} Ã − g gᵀ / d, s_k = Q y_k c̃ᵀ + Ãᵀ s_{k+1} − g (b̃ᵀ s_{k+1}) / d,
 /// and w_k = −(gᵀ z_k − b̃ᵀ s_{k+1}) / d.
-fn riccati(p: &QpProblem) -> Vec<Vector3<f64>> {
+fn riccati_path(p: &QpProblem) -> LqPath {
     let k_n = p.y_ref.len();
-    let (a, b, c) = (p.model.a, p.model.b, p.model.c);
-    let mut at = Matrix4::zeros();
-    at.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
-    at.fixed_view_mut::<3, 1>(0, 3).copy_from(&b);
-    at[(3, 3)] = 1.0;
-    let bt = Vector4::new(b[0], b[1], b[2], 1.0);
-    let ct = RowVector4::new(c[0], c[1], c[2], 0.0);
+    let Augmented { at, bt, ct } = Augmented::of(p.model);
     let qcc = p.q * ct.transpose() * ct;
     // Feedback (gᵀ / d) and feed-forward (b̃ᵀ s / d) of each step k = 0 … K−2.
     let mut gains = vec![(RowVector4::zeros(), 0.0); k_n - 1];
@@ -175,14 +170,56 @@ fn riccati(p: &QpProblem) -> Vec<Vector3<f64>> {
         big_s = 0.5 * (big_s + big_s.transpose());
     }
     let mut z = Vector4::new(p.x0[0], p.x0[1], p.x0[2], 0.0);
-    let mut xs = Vec::with_capacity(k_n);
+    let mut path = LqPath {
+        z: Vec::with_capacity(k_n),
+        w: Vec::with_capacity(k_n - 1),
+    };
     for (k_fb, f) in &gains {
-        xs.push(z.fixed_rows::<3>(0).into_owned());
+        path.z.push(z);
         let w = -(k_fb * z)[0] + f;
+        path.w.push(w);
         z = at * z + bt * w;
     }
-    xs.push(z.fixed_rows::<3>(0).into_owned());
-    xs
+    path.z.push(z);
+    path
+}
+
+/// The states x_k of `path`.
+fn states(path: &LqPath) -> Vec<Vector3<f64>> {
+    path.z
+        .iter()
+        .map(|z| z.fixed_rows::<3>(0).into_owned())
+        .collect()
+}
+
+/// A path on the augmented state: z_k = [x_k; u_{k−1}] for k = 0 … K−1 and the inputs
+/// w_k = u_k − u_{k−1} for k = 0 … K−2.
+struct LqPath {
+    z: Vec<Vector4<f64>>,
+    w: Vec<f64>,
+}
+
+/// The cart-table model on the augmented state z = [x; u_{k−1}] with input w = Δu:
+/// z_{k+1} = Ã z_k + b̃ w_k, y = c̃ z.
+struct Augmented {
+    at: Matrix4<f64>,
+    bt: Vector4<f64>,
+    ct: RowVector4<f64>,
+}
+
+impl Augmented {
+    fn of(model: &CartTable) -> Self {
+        let (a, b, c) = (model.a, model.b, model.c);
+        let mut at = Matrix4::zeros();
+        at.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
+        at.fixed_view_mut::<3, 1>(0, 3).copy_from(&b);
+        at[(3, 3)] = 1.0;
+        Self {
+            at,
+            bt: Vector4::new(b[0], b[1], b[2], 1.0),
+            ct: RowVector4::new(c[0], c[1], c[2], 0.0),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -281,8 +318,9 @@ mod tests {
                 com_bounds: com,
                 ..problem(&model, &y_ref, &b)
             };
-            let free = riccati(&p);
-            let ours = interior::solve(&p, &free).unwrap().expect("converges");
+            let ours = interior::solve(&p, &riccati_path(&p))
+                .unwrap()
+                .expect("converges");
             let exact = clarabel::solve_to(&p, &mut QpTimes::default(), Some(1e-12)).unwrap();
             let d = apart(&ours, &exact);
             assert!(d < 1e-6, "{bounds:?} {com:?}: the CoM differs by {d} m");

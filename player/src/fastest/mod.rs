@@ -227,6 +227,15 @@ fn planned_margin(c: &Compiled) -> f64 {
     })
 }
 
+/// `opts` refusing what the contract refuses: a candidate is judged, never forced
+/// (`--allow-infeasible` applies to the choice only).
+fn strict(opts: &CompileOptions) -> CompileOptions {
+    CompileOptions {
+        allow_infeasible: false,
+        ..*opts
+    }
+}
+
 /// The search: the first candidate, fast to slow, that compiles and plays.
 fn choose(
     task: &TaskSource,
@@ -235,10 +244,7 @@ fn choose(
     trial: &dyn Trial,
 ) -> Result<Outcome, FastestError> {
     let t0 = Instant::now();
-    let strict = CompileOptions {
-        allow_infeasible: false,
-        ..*opts
-    };
+    let strict = strict(opts);
     let (mut tried, mut played, mut last) = (0, 0, String::new());
     let scales = search::scales(spec);
     let mut slowest = scales[0];

@@ -58,10 +58,7 @@ pub fn suggest(
     opts: &CompileOptions,
     trial: &dyn Trial,
 ) -> Vec<Suggestion> {
-    let strict = CompileOptions {
-        allow_infeasible: false,
-        ..*opts
-    };
+    let strict = super::strict(opts);
     let compile = |text: String| {
         let source = TaskSource {
             text,

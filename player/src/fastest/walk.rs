@@ -96,10 +96,7 @@ fn choose(
     trial: &dyn Trial,
 ) -> Result<Outcome, FastestError> {
     let t0 = Instant::now();
-    let strict = CompileOptions {
-        allow_infeasible: false,
-        ..*opts
-    };
+    let strict = super::strict(opts);
     let margin_min = trial::CHOSEN.margin_min_m.unwrap_or(0.0);
     let (mut tried, mut played, mut last) = (0, 0, String::new());
     let mut seen: Vec<Vec<Choice>> = Vec::new();
