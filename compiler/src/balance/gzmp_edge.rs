@@ -87,10 +87,7 @@ impl EdgeAnalysis {
     /// so contacts pushing (k > 0 in Eq. 12) can supply it — or the edge cannot tip at all
     /// ([`Mobility::Blocked`], [`Mobility::Free`]).
     pub fn holds(&self) -> bool {
-        match self.mobility {
-            Mobility::Blocked | Mobility::Free => true,
-            Mobility::Rotates(s) => s.sign() * self.moment > 0.0,
-        }
+        holds(self.mobility, self.moment)
     }
 
     /// Proposition 2: the hull might rotate about this edge and, once it does, the turning
@@ -99,6 +96,84 @@ impl EdgeAnalysis {
     pub fn accelerates(&self) -> bool {
         self.may_rotate() && self.l < 0.0
     }
+}
+
+/// What decides whether the hull holds about one edge: its axis, Proposition 1 and the moment
+/// (Eqs. 10–13), without d^(XY)'s rows, L^(XY) or the virtual plane's GZMP ([`analyze_edge`]
+/// has them). Allocation-free, for a control loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeMoment {
+    /// The unit axis u = (p_X − p_Y)/‖p_X − p_Y‖ (Eq. 10).
+    pub axis: Vector3<f64>,
+    /// Proposition 1.
+    pub mobility: Mobility,
+    /// Eqs. (12)–(13): m^(XY) = u · τ_E(p_rot) [N m].
+    pub moment: f64,
+}
+
+impl EdgeMoment {
+    /// As [`EdgeAnalysis::holds`].
+    pub fn holds(&self) -> bool {
+        holds(self.mobility, self.moment)
+    }
+}
+
+fn holds(mobility: Mobility, moment: f64) -> bool {
+    match mobility {
+        Mobility::Blocked | Mobility::Free => true,
+        Mobility::Rotates(s) => s.sign() * moment > 0.0,
+    }
+}
+
+/// Eq. (11): (j, d_j) for each contact j off the line through `p_rot` along `u`.
+fn d_rows<'a>(
+    contacts: &'a [Contact],
+    p_rot: Vector3<f64>,
+    u: Vector3<f64>,
+) -> impl Iterator<Item = (usize, f64)> + 'a {
+    contacts.iter().enumerate().filter_map(move |(j, c)| {
+        let r = c.point - p_rot;
+        let off_line = (r - u * r.dot(&u)).norm();
+        // Eq. (11): the j-th row of d^(XY).
+        (off_line > HULL_TOLERANCE_M).then(|| (j, r.cross(&c.normal).dot(&u)))
+    })
+}
+
+/// The axis, mobility and moment of the edge between contacts `x` and `y` ([`analyze_edge`]
+/// without the rest). Fails and panics as [`analyze_edge`] does.
+pub fn edge_moment(
+    contacts: &[Contact],
+    x: usize,
+    y: usize,
+    input: &GzmpInput,
+) -> Result<EdgeMoment, BalanceError> {
+    let (p_x, p_y) = (contacts[x].point, contacts[y].point);
+    let length = (p_x - p_y).norm();
+    if !length.is_finite() || length <= HULL_TOLERANCE_M {
+        return Err(BalanceError::DegenerateHull { n: 2 });
+    }
+    let u = (p_x - p_y) / length;
+    let p_rot = p_y; // any point of the edge's line (Eq. 8)
+    let (mut positive, mut negative) = (false, false);
+    for (_, dj) in d_rows(contacts, p_rot, u) {
+        positive |= dj > D_TOLERANCE_M;
+        negative |= dj < -D_TOLERANCE_M;
+    }
+    let mobility = match (positive, negative) {
+        (true, true) => Mobility::Blocked,
+        (true, false) => Mobility::Rotates(Sense::Positive),
+        (false, true) => Mobility::Rotates(Sense::Negative),
+        (false, false) => Mobility::Free,
+    };
+    // Eqs. (12)–(13): the moment about the edge's line, taken at a point of it. Eq. (13) takes
+    // it at the GZMP of a plane containing the edge, where it is u · ((p_E − p_rot) × f_E);
+    // moving the reference point along the wrench gives the same number (see the tests).
+    let moment = u.dot(&input.moment_about(&p_rot));
+    Ok(EdgeMoment {
+        axis: u,
+        mobility,
+        moment,
+    })
 }
 
 /// Analyses the edge between contacts `x` and `y` of `contacts` for the motion `input`.
@@ -114,35 +189,14 @@ pub fn analyze_edge(
     y: usize,
     input: &GzmpInput,
 ) -> Result<EdgeAnalysis, BalanceError> {
+    let EdgeMoment {
+        axis: u,
+        mobility,
+        moment,
+    } = edge_moment(contacts, x, y, input)?;
     let (p_x, p_y) = (contacts[x].point, contacts[y].point);
-    let length = (p_x - p_y).norm();
-    if !length.is_finite() || length <= HULL_TOLERANCE_M {
-        return Err(BalanceError::DegenerateHull { n: 2 });
-    }
-    let u = (p_x - p_y) / length;
-    let p_rot = p_y; // any point of the edge's line (Eq. 8)
-    let d: Vec<(usize, f64)> = contacts
-        .iter()
-        .enumerate()
-        .filter_map(|(j, c)| {
-            let r = c.point - p_rot;
-            let off_line = (r - u * r.dot(&u)).norm();
-            // Eq. (11): the j-th row of d^(XY).
-            (off_line > HULL_TOLERANCE_M).then(|| (j, r.cross(&c.normal).dot(&u)))
-        })
-        .collect();
-    let positive = d.iter().any(|&(_, dj)| dj > D_TOLERANCE_M);
-    let negative = d.iter().any(|&(_, dj)| dj < -D_TOLERANCE_M);
-    let mobility = match (positive, negative) {
-        (true, true) => Mobility::Blocked,
-        (true, false) => Mobility::Rotates(Sense::Positive),
-        (false, true) => Mobility::Rotates(Sense::Negative),
-        (false, false) => Mobility::Free,
-    };
-    // Eqs. (12)–(13): the moment about the edge's line, taken at a point of it. Eq. (13) takes
-    // it at the GZMP of a plane containing the edge, where it is u · ((p_E − p_rot) × f_E);
-    // moving the reference point along the wrench gives the same number (see the tests).
-    let moment = u.dot(&input.moment_about(&p_rot));
+    let p_rot = p_y;
+    let d: Vec<(usize, f64)> = d_rows(contacts, p_rot, u).collect();
     // Eq. (15), with ‖p_X − p_Y‖ divided out: L = M u · (r × (u × g)).
     let g = Vector3::new(0.0, 0.0, -input.gravity);
     let l = input.mass * u.dot(&(input.p_g - p_rot).cross(&u.cross(&g)));

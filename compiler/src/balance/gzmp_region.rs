@@ -33,7 +33,7 @@
 use nalgebra::{Vector2, Vector3};
 
 use super::gzmp::{Contact, GzmpInput, gzmp_on_floor};
-use super::gzmp_edge::{EdgeAnalysis, Mobility, analyze_edge};
+use super::gzmp_edge::{EdgeAnalysis, Mobility, analyze_edge, edge_moment};
 use super::hull3d::ConvexHull3;
 use super::{BalanceError, ConvexPolygon};
 
@@ -133,6 +133,28 @@ pub struct GzmpAnalysis {
     pub margin: f64,
 }
 
+/// The part of [`GzmpAnalysis`] a control loop reads every cycle: the GZMP, whether the
+/// hull holds, the margin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GzmpMargin {
+    /// As [`GzmpAnalysis::gzmp`] [m].
+    pub gzmp: Vector2<f64>,
+    /// As [`GzmpAnalysis::balanced`].
+    pub balanced: bool,
+    /// As [`GzmpAnalysis::margin`] [m].
+    pub margin: f64,
+}
+
+/// The buffers of [`gzmp_margin`], kept from one call to the next so that a control loop does
+/// not allocate.
+#[derive(Debug, Clone, Default)]
+pub struct MarginScratch {
+    unit: Vec<Contact>,
+    points: Vec<Vector3<f64>>,
+    hull: ConvexHull3,
+    lines: Vec<BoundaryLine>,
+}
+
 /// Analyses the balance of a robot with the given `contacts` moving as `input` (Sec. IV).
 ///
 /// Contact normals need not be unit vectors. Fails with a [`BalanceError`] naming the value
@@ -144,85 +166,26 @@ pub fn analyze(
     input: &GzmpInput,
     options: &RegionOptions,
 ) -> Result<GzmpAnalysis, BalanceError> {
-    if !(options.floor_z.is_finite() && options.clip_half_width.is_finite()) {
-        return Err(BalanceError::NonFinite {
-            what: "region options",
-        });
-    }
-    if options.clip_half_width <= 0.0 {
-        return Err(BalanceError::NotPositive {
-            what: "clip box half width [m]",
-            value: options.clip_half_width,
-        });
-    }
-    input.validate(options.min_vertical_force)?;
     let mut unit = Vec::with_capacity(contacts.len());
-    for (index, c) in contacts.iter().enumerate() {
-        if !c.point.iter().all(|x| x.is_finite()) {
-            return Err(BalanceError::NonFinite {
-                what: "contact point",
-            });
-        }
-        if !c.normal.iter().all(|x| x.is_finite()) {
-            return Err(BalanceError::NonFinite {
-                what: "contact normal",
-            });
-        }
-        let norm = c.normal.norm();
-        if norm <= 1e-9 {
-            return Err(BalanceError::ZeroNormal { index, norm });
-        }
-        unit.push(Contact {
-            point: c.point,
-            normal: c.normal / norm,
-        });
-    }
-    let height = input.p_g.z - options.floor_z;
-    if height <= 1e-6 {
-        return Err(BalanceError::CogNotAboveFloor { height_m: height });
-    }
-    let points: Vec<Vector3<f64>> = unit.iter().map(|c| c.point).collect();
+    let mut points = Vec::with_capacity(contacts.len());
+    let frame = Frame::of(contacts, input, options, &mut unit, &mut points)?;
     let hull = ConvexHull3::of(&points)?;
     let edges: Vec<EdgeAnalysis> = hull
         .edges()
         .iter()
         .map(|&[a, b]| analyze_edge(&unit, a, b, input))
         .collect::<Result<_, _>>()?;
-    let gzmp = gzmp_on_floor(input, options.floor_z, options.min_vertical_force)?;
-    let p_g_tilde = input.p_g_tilde()?;
-
     // Theorem 1: one half-plane per rotatable edge.
-    let k = input.reaction_force().z / height; // M (z̈_G + g) / (z_G − z_floor) [N/m]
-    let floor_point = |q: Vector2<f64>| Vector3::new(q.x, q.y, options.floor_z);
     let mut lines = Vec::new();
     let mut empty = false;
     for (i, e) in edges.iter().enumerate() {
-        let Mobility::Rotates(sense) = e.mobility else {
-            continue; // blocked, or a sliding motion: no bound on the GZMP
-        };
-        let s = sense.sign();
-        // m(q) = u · L̇_G + k w · (p̃_G − q), w = u × (p_G − p_rot), q on the floor.
-        let w = e.axis.cross(&(input.p_g - unit[e.y].point));
-        let w_xy = w.xy();
-        let len = w_xy.norm();
-        if len <= 1e-12 {
-            // The edge's plane through the CoG is horizontal: m does not depend on the GZMP.
-            empty |= !e.holds();
-            continue;
+        match frame.bound(i, &e.axis, e.mobility, &unit[e.y].point, input, options) {
+            Bound::None => {}
+            Bound::Line(line) => lines.push(line),
+            Bound::Constant => empty |= !e.holds(),
         }
-        let c = s
-            * (e.axis.dot(&input.l_dot_g) / k
-                + w.dot(&(p_g_tilde - floor_point(Vector2::zeros()))));
-        lines.push(BoundaryLine {
-            edge: i,
-            normal: -s * w_xy / len,
-            offset: -c / len,
-        });
     }
-
-    let centre = input.p_g.xy();
-    let half = Vector2::new(options.clip_half_width, options.clip_half_width);
-    let clip_box = [centre - half, centre + half];
+    let clip_box = frame.clip_box(input, options);
     let (polygon, sides) = if empty {
         (None, Vec::new())
     } else {
@@ -233,21 +196,11 @@ pub fn analyze(
         Side::Edge(e) => edges[*e].accelerates(),
         Side::ClipBox => false,
     });
-
     let balanced = edges.iter().all(EdgeAnalysis::holds);
-    let margin = if balanced {
-        lines
-            .iter()
-            .map(|l| l.signed_distance(&gzmp))
-            .fold(f64::INFINITY, f64::min)
-    } else {
-        polygon
-            .as_ref()
-            .map_or(f64::NEG_INFINITY, |p| p.signed_distance(&gzmp).min(0.0))
-    };
+    let margin = margin(balanced, &lines, frame.gzmp, || polygon.clone());
     Ok(GzmpAnalysis {
-        gzmp,
-        p_g_tilde,
+        gzmp: frame.gzmp,
+        p_g_tilde: frame.p_g_tilde,
         hull,
         edges,
         region: GzmpRegion {
@@ -261,6 +214,181 @@ pub fn analyze(
         balanced,
         margin,
     })
+}
+
+/// The GZMP, whether the hull holds and the margin, as [`analyze`] finds them (the same
+/// numbers, bit for bit), without the edges' details and — while the robot is balanced — the
+/// region's polygon. Allocation-free once `scratch` has grown, unless unbalanced. Fails as
+/// [`analyze`] does.
+pub fn gzmp_margin(
+    contacts: &[Contact],
+    input: &GzmpInput,
+    options: &RegionOptions,
+    scratch: &mut MarginScratch,
+) -> Result<GzmpMargin, BalanceError> {
+    let MarginScratch {
+        unit,
+        points,
+        hull,
+        lines,
+    } = scratch;
+    let frame = Frame::of(contacts, input, options, unit, points)?;
+    hull.rebuild(points)?;
+    lines.clear();
+    let (mut balanced, mut empty) = (true, false);
+    for (i, &[a, b]) in hull.edges().iter().enumerate() {
+        let e = edge_moment(unit, a, b, input)?;
+        balanced &= e.holds();
+        match frame.bound(i, &e.axis, e.mobility, &unit[b].point, input, options) {
+            Bound::None => {}
+            Bound::Line(line) => lines.push(line),
+            Bound::Constant => empty |= !e.holds(),
+        }
+    }
+    let margin = margin(balanced, lines, frame.gzmp, || {
+        if empty {
+            None
+        } else {
+            clip(lines, &frame.clip_box(input, options)).0
+        }
+    });
+    Ok(GzmpMargin {
+        gzmp: frame.gzmp,
+        balanced,
+        margin,
+    })
+}
+
+/// What every edge's half-plane is drawn in: the GZMP, p̃_G and the scale of the moment.
+struct Frame {
+    gzmp: Vector2<f64>,
+    p_g_tilde: Vector3<f64>,
+    /// M (z̈_G + g) / (z_G − z_floor) [N/m].
+    k: f64,
+}
+
+/// What one edge makes of the region (Theorem 1).
+enum Bound {
+    /// Blocked or sliding: no bound on the GZMP.
+    None,
+    /// A half-plane.
+    Line(BoundaryLine),
+    /// The edge's plane through the CoG is horizontal: whether it holds does not depend on the
+    /// GZMP, and when it does not, the region is empty.
+    Constant,
+}
+
+impl Frame {
+    /// Validates the inputs, writes the contacts with unit normals into `unit` and their
+    /// points into `points`.
+    fn of(
+        contacts: &[Contact],
+        input: &GzmpInput,
+        options: &RegionOptions,
+        unit: &mut Vec<Contact>,
+        points: &mut Vec<Vector3<f64>>,
+    ) -> Result<Self, BalanceError> {
+        if !(options.floor_z.is_finite() && options.clip_half_width.is_finite()) {
+            return Err(BalanceError::NonFinite {
+                what: "region options",
+            });
+        }
+        if options.clip_half_width <= 0.0 {
+            return Err(BalanceError::NotPositive {
+                what: "clip box half width [m]",
+                value: options.clip_half_width,
+            });
+        }
+        input.validate(options.min_vertical_force)?;
+        unit.clear();
+        for (index, c) in contacts.iter().enumerate() {
+            if !c.point.iter().all(|x| x.is_finite()) {
+                return Err(BalanceError::NonFinite {
+                    what: "contact point",
+                });
+            }
+            if !c.normal.iter().all(|x| x.is_finite()) {
+                return Err(BalanceError::NonFinite {
+                    what: "contact normal",
+                });
+            }
+            let norm = c.normal.norm();
+            if norm <= 1e-9 {
+                return Err(BalanceError::ZeroNormal { index, norm });
+            }
+            unit.push(Contact {
+                point: c.point,
+                normal: c.normal / norm,
+            });
+        }
+        let height = input.p_g.z - options.floor_z;
+        if height <= 1e-6 {
+            return Err(BalanceError::CogNotAboveFloor { height_m: height });
+        }
+        points.clear();
+        points.extend(unit.iter().map(|c| c.point));
+        Ok(Self {
+            gzmp: gzmp_on_floor(input, options.floor_z, options.min_vertical_force)?,
+            p_g_tilde: input.p_g_tilde()?,
+            k: input.reaction_force().z / height,
+        })
+    }
+
+    /// The half-plane that the edge `edge` (index in the edge list) with unit `axis`, through
+    /// `p_y`, allows the GZMP.
+    fn bound(
+        &self,
+        edge: usize,
+        axis: &Vector3<f64>,
+        mobility: Mobility,
+        p_y: &Vector3<f64>,
+        input: &GzmpInput,
+        options: &RegionOptions,
+    ) -> Bound {
+        let Mobility::Rotates(sense) = mobility else {
+            return Bound::None; // blocked, or a sliding motion: no bound on the GZMP
+        };
+        let s = sense.sign();
+        // m(q) = u · L̇_G + k w · (p̃_G − q), w = u × (p_G − p_rot), q on the floor.
+        let w = axis.cross(&(input.p_g - p_y));
+        let w_xy = w.xy();
+        let len = w_xy.norm();
+        if len <= 1e-12 {
+            return Bound::Constant;
+        }
+        let origin = Vector3::new(0.0, 0.0, options.floor_z);
+        let c = s * (axis.dot(&input.l_dot_g) / self.k + w.dot(&(self.p_g_tilde - origin)));
+        Bound::Line(BoundaryLine {
+            edge,
+            normal: -s * w_xy / len,
+            offset: -c / len,
+        })
+    }
+
+    /// The clip box around the CoG's floor projection.
+    fn clip_box(&self, input: &GzmpInput, options: &RegionOptions) -> [Vector2<f64>; 2] {
+        let centre = input.p_g.xy();
+        let half = Vector2::new(options.clip_half_width, options.clip_half_width);
+        [centre - half, centre + half]
+    }
+}
+
+/// The GZMP's signed margin: balanced, the distance to the nearest line (+∞ without one);
+/// not, minus the distance to the clipped region (`polygon`), −∞ when it is empty.
+fn margin(
+    balanced: bool,
+    lines: &[BoundaryLine],
+    gzmp: Vector2<f64>,
+    polygon: impl FnOnce() -> Option<ConvexPolygon>,
+) -> f64 {
+    if balanced {
+        lines
+            .iter()
+            .map(|l| l.signed_distance(&gzmp))
+            .fold(f64::INFINITY, f64::min)
+    } else {
+        polygon().map_or(f64::NEG_INFINITY, |p| p.signed_distance(&gzmp).min(0.0))
+    }
 }
 
 /// Points closer than this are one vertex of the region [m].
@@ -559,6 +687,44 @@ mod tests {
                     prop_assert!(poly.vertices().iter().all(|q| q.iter().all(|x| x.is_finite())));
                     prop_assert_eq!(poly.vertices().len(), r.region.sides.len());
                 }
+            }
+        }
+    }
+
+    proptest! {
+        // A fixed seed: the same cases on every run and in CI (failures reproduce).
+        #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_2026), ..ProptestConfig::default() })]
+        /// The control loop's lean analysis gives the full analysis's GZMP, verdict and margin
+        /// bit for bit — balanced or not, with a scratch that held another case before — and
+        /// the same error on degenerate contacts.
+        #[test]
+        fn the_lean_margin_is_the_full_analysis_margin(
+            c in feet_and_hands(),
+            before in feet_and_hands(),
+            p in (-0.3f64..0.3, -0.3f64..0.3, 0.3f64..1.0),
+            a in (-20.0f64..20.0, -20.0f64..20.0, -5.0f64..5.0),
+            ld in (-6.0f64..6.0, -6.0f64..6.0, -6.0f64..6.0),
+            grid in proptest::collection::vec((-1i8..=1, -1i8..=1, 0i8..=2), 0..6),
+        ) {
+            let i = motion(p, a, ld);
+            let opt = RegionOptions::default();
+            let mut scratch = MarginScratch::default();
+            let _ = gzmp_margin(&before, &i, &opt, &mut scratch);
+            let lean = gzmp_margin(&c, &i, &opt, &mut scratch).unwrap();
+            let full = analyze(&c, &i, &opt).unwrap();
+            prop_assert_eq!(lean.gzmp, full.gzmp);
+            prop_assert_eq!(lean.balanced, full.balanced);
+            prop_assert_eq!(lean.margin.to_bits(), full.margin.to_bits());
+            let degenerate: Vec<Contact> = grid
+                .iter()
+                .map(|&(x, y, z)| Contact::floor(v(0.1 * x as f64, 0.1 * y as f64, 0.5 * z as f64)))
+                .collect();
+            let lean = gzmp_margin(&degenerate, &i, &opt, &mut scratch);
+            let full = analyze(&degenerate, &i, &opt);
+            match (lean, full) {
+                (Ok(l), Ok(f)) => prop_assert_eq!(l.margin.to_bits(), f.margin.to_bits()),
+                (Err(l), Err(f)) => prop_assert_eq!(l, f),
+                (l, f) => prop_assert!(false, "lean {:?}, full {:?}", l, f),
             }
         }
     }

@@ -1,7 +1,8 @@
 //! The 3-D convex hull of a few dozen contact points (Harada et al. 2006, Sec. IV-A: "the
 //! convex hull of the supporting points forms the 3-D convex polyhedron").
 //!
-//! Brute force, O(n⁴): every non-collinear triple of points whose plane has all points on one
+//! Brute force, O(n⁴): every non-collinear triple of points (not all on a face found before)
+//! whose plane has all points on one
 //! side spans a face; the points on a face are ordered by the 2-D hull of [`ConvexPolygon`]
 //! in the face's plane, and the hull's edges are the sides of its faces. For the 8 sole corners
 //! and a few hand points of a humanoid this is a few thousand plane tests.
@@ -29,13 +30,43 @@ pub struct HullFace {
 }
 
 /// The convex hull of a point set in 3-D.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Built by [`ConvexHull3::of`]; [`ConvexHull3::rebuild`] reuses its storage, so a control loop
+/// that rebuilds the hull every cycle does not allocate once the buffers have grown.
+#[derive(Debug, Clone, Default)]
 pub struct ConvexHull3 {
     points: Vec<Vector3<f64>>,
     vertices: Vec<usize>,
     edges: Vec<[usize; 2]>,
+    /// The faces are `faces[..face_count]`; the rest keep their buffers for the next build.
     faces: Vec<HullFace>,
+    face_count: usize,
     flat: bool,
+    scratch: Scratch,
+}
+
+impl PartialEq for ConvexHull3 {
+    fn eq(&self, other: &Self) -> bool {
+        self.points == other.points
+            && self.vertices == other.vertices
+            && self.edges == other.edges
+            && self.faces() == other.faces()
+            && self.flat == other.flat
+    }
+}
+
+/// Buffers of one build: the distinct points, the members of each face found so far, the
+/// points of a face in its plane and their 2-D hull.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    distinct: Vec<usize>,
+    /// Per face, its members as bits (points with index < 64; 0 when some member is beyond).
+    member_bits: Vec<u64>,
+    members: Vec<usize>,
+    flat: Vec<Vector2<f64>>,
+    polygon: ConvexPolygon,
+    /// A face's ordered vertices before they are swapped into the face.
+    ring: Vec<usize>,
 }
 
 /// A right-handed orthonormal pair (e1, e2) spanning the plane with unit normal `n`.
@@ -52,30 +83,35 @@ fn plane_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (e1, n.cross(&e1))
 }
 
-/// The points `members` (indices into `points`) of the plane with unit normal `n`, ordered as
-/// the 2-D hull in that plane, counter-clockwise seen from the side `n` points to.
-fn polygon_in_plane(
-    points: &[Vector3<f64>],
-    members: &[usize],
-    n: &Vector3<f64>,
-) -> Result<Vec<usize>, BalanceError> {
-    let (e1, e2) = plane_basis(n);
-    let flat: Vec<Vector2<f64>> = members
-        .iter()
-        .map(|&i| Vector2::new(points[i].dot(&e1), points[i].dot(&e2)))
-        .collect();
-    let polygon = ConvexPolygon::hull_of(&flat)?;
-    // The 2-D hull returns copies of its input points: map them back to the nearest member.
-    Ok(polygon
-        .vertices()
-        .iter()
-        .map(|v| {
+impl Scratch {
+    /// Writes into `out` the points `self.members` (indices into `points`) of the plane with
+    /// unit normal `n`, ordered as the 2-D hull in that plane, counter-clockwise seen from the
+    /// side `n` points to.
+    fn polygon_in_plane(
+        &mut self,
+        points: &[Vector3<f64>],
+        n: &Vector3<f64>,
+        out: &mut Vec<usize>,
+    ) -> Result<(), BalanceError> {
+        let (e1, e2) = plane_basis(n);
+        self.flat.clear();
+        self.flat.extend(
+            self.members
+                .iter()
+                .map(|&i| Vector2::new(points[i].dot(&e1), points[i].dot(&e2))),
+        );
+        self.polygon.set_hull(&self.flat)?;
+        // The 2-D hull returns copies of its input points: map them back to the nearest member.
+        let flat = &self.flat;
+        out.clear();
+        out.extend(self.polygon.vertices().iter().map(|v| {
             let k = (0..flat.len())
                 .min_by(|&a, &b| (flat[a] - v).norm().total_cmp(&(flat[b] - v).norm()))
                 .unwrap_or(0);
-            members[k]
-        })
-        .collect())
+            self.members[k]
+        }));
+        Ok(())
+    }
 }
 
 impl ConvexHull3 {
@@ -86,6 +122,19 @@ impl ConvexHull3 {
     /// infinite coordinate and [`BalanceError::DegenerateHull`] when the points are fewer than
     /// three distinct ones or all collinear.
     pub fn of(points: &[Vector3<f64>]) -> Result<Self, BalanceError> {
+        let mut hull = Self::default();
+        hull.rebuild(points)?;
+        Ok(hull)
+    }
+
+    /// Replaces this hull by the hull of `points`, as [`ConvexHull3::of`] builds it, reusing
+    /// its storage. On an error the hull is left empty.
+    pub fn rebuild(&mut self, points: &[Vector3<f64>]) -> Result<(), BalanceError> {
+        self.points.clear();
+        self.vertices.clear();
+        self.edges.clear();
+        self.face_count = 0;
+        self.flat = false;
         if points.iter().any(|p| p.iter().any(|x| !x.is_finite())) {
             return Err(BalanceError::NonFinite { what: "hull point" });
         }
@@ -93,7 +142,8 @@ impl ConvexHull3 {
         let degenerate = Err(BalanceError::DegenerateHull { n });
         let tol = HULL_TOLERANCE_M;
         // Distinct points: the first of each cluster of coincident ones.
-        let mut distinct: Vec<usize> = Vec::with_capacity(n);
+        let distinct = &mut self.scratch.distinct;
+        distinct.clear();
         for (i, p) in points.iter().enumerate() {
             if distinct.iter().all(|&j| (points[j] - p).norm() > tol) {
                 distinct.push(i);
@@ -135,47 +185,73 @@ impl ConvexHull3 {
             .max_by(|&a, &b| off_plane(a).abs().total_cmp(&off_plane(b).abs()))
             .unwrap_or(i0);
 
-        let mut hull = Self {
-            points: points.to_vec(),
-            vertices: Vec::new(),
-            edges: Vec::new(),
-            faces: Vec::new(),
-            flat: off_plane(i3).abs() <= tol,
-        };
-        if hull.flat {
-            let ring = polygon_in_plane(points, &distinct, &normal)?;
-            let mut back = ring.clone();
-            back.reverse();
+        self.points.extend_from_slice(points);
+        self.flat = off_plane(i3).abs() <= tol;
+        let built = if self.flat {
             let offset = normal.dot(&p(i0));
-            hull.faces.push(HullFace {
-                vertices: ring,
-                normal,
-                offset,
-            });
-            hull.faces.push(HullFace {
-                vertices: back,
-                normal: -normal,
-                offset: -offset,
-            });
+            self.scratch.members.clone_from(&self.scratch.distinct);
+            self.push_face(normal, offset).map(|()| {
+                // The back side: the same ring reversed.
+                let (front, back) = self.new_face(-normal, -offset);
+                back.extend(front.iter().rev());
+            })
         } else {
-            hull.faces = solid_faces(points, &distinct)?;
+            self.solid_faces()
+        };
+        if let Err(e) = built {
+            self.points.clear();
+            self.face_count = 0;
+            return Err(e);
         }
-        for face in &hull.faces {
+        for face in &self.faces[..self.face_count] {
             let v = &face.vertices;
             for k in 0..v.len() {
                 let (a, b) = (v[k], v[(k + 1) % v.len()]);
                 let e = [a.min(b), a.max(b)];
-                if !hull.edges.contains(&e) {
-                    hull.edges.push(e);
+                if !self.edges.contains(&e) {
+                    self.edges.push(e);
                 }
-                if !hull.vertices.contains(&a) {
-                    hull.vertices.push(a);
+                if !self.vertices.contains(&a) {
+                    self.vertices.push(a);
                 }
             }
         }
-        hull.vertices.sort_unstable();
-        hull.edges.sort_unstable();
-        Ok(hull)
+        self.vertices.sort_unstable();
+        self.edges.sort_unstable();
+        Ok(())
+    }
+
+    /// A new face with this plane, its vertex buffer cleared; also the first face's vertices.
+    fn new_face(&mut self, normal: Vector3<f64>, offset: f64) -> (&[usize], &mut Vec<usize>) {
+        if self.face_count == self.faces.len() {
+            self.faces.push(HullFace {
+                vertices: Vec::new(),
+                normal,
+                offset,
+            });
+        }
+        let (done, rest) = self.faces.split_at_mut(self.face_count);
+        let face = &mut rest[0];
+        face.normal = normal;
+        face.offset = offset;
+        face.vertices.clear();
+        self.face_count += 1;
+        let first = done.first().map_or(&[][..], |f| &f.vertices[..]);
+        (first, &mut face.vertices)
+    }
+
+    /// Adds the face of this plane whose members are `scratch.members`.
+    fn push_face(&mut self, normal: Vector3<f64>, offset: f64) -> Result<(), BalanceError> {
+        let mut ring = std::mem::take(&mut self.scratch.ring);
+        let ordered = self
+            .scratch
+            .polygon_in_plane(&self.points, &normal, &mut ring);
+        if ordered.is_ok() {
+            let (_, vertices) = self.new_face(normal, offset);
+            std::mem::swap(vertices, &mut ring);
+        }
+        self.scratch.ring = ring;
+        ordered
     }
 
     /// The points the hull was built from, as given [m].
@@ -195,7 +271,7 @@ impl ConvexHull3 {
 
     /// The faces (for a flat hull, the polygon's two sides).
     pub fn faces(&self) -> &[HullFace] {
-        &self.faces
+        &self.faces[..self.face_count]
     }
 
     /// Whether all points lie in one plane (the hull is a polygon, not a solid).
@@ -206,60 +282,81 @@ impl ConvexHull3 {
     /// Largest distance of `q` outside a face plane [m]: ≤ 0 inside or on a solid hull (for a
     /// flat hull, the distance from its plane, never negative, when q projects into it).
     pub fn distance_outside(&self, q: &Vector3<f64>) -> f64 {
-        self.faces
+        self.faces()
             .iter()
             .map(|f| f.normal.dot(q) - f.offset)
             .fold(f64::NEG_INFINITY, f64::max)
     }
-}
 
-/// The faces of a hull that is not flat, from every supporting plane of three distinct points.
-fn solid_faces(points: &[Vector3<f64>], distinct: &[usize]) -> Result<Vec<HullFace>, BalanceError> {
-    let tol = HULL_TOLERANCE_M;
-    let mut faces: Vec<HullFace> = Vec::new();
-    for (a, &i) in distinct.iter().enumerate() {
-        for (b, &j) in distinct.iter().enumerate().skip(a + 1) {
-            for &k in &distinct[b + 1..] {
-                let (u, v) = (points[j] - points[i], points[k] - points[i]);
-                let cross = u.cross(&v);
-                // The triangle's height over its longer side must exceed the tolerance.
-                if cross.norm() <= tol * u.norm().max(v.norm()) {
-                    continue;
+    /// The faces of a hull that is not flat, from every supporting plane of three distinct
+    /// points. A triple whose points all lie on a face found before spans that face again and
+    /// is skipped.
+    fn solid_faces(&mut self) -> Result<(), BalanceError> {
+        let tol = HULL_TOLERANCE_M;
+        let bit = |i: usize| if i < 64 { 1u64 << i } else { 0 };
+        let distinct = std::mem::take(&mut self.scratch.distinct);
+        self.scratch.member_bits.clear();
+        let result = (|| {
+            for (a, &i) in distinct.iter().enumerate() {
+                for (b, &j) in distinct.iter().enumerate().skip(a + 1) {
+                    for &k in &distinct[b + 1..] {
+                        let triple = bit(i) | bit(j) | bit(k);
+                        if triple.count_ones() == 3
+                            && self
+                                .scratch
+                                .member_bits
+                                .iter()
+                                .any(|m| m & triple == triple)
+                        {
+                            continue; // on a face already found
+                        }
+                        let points = &self.points;
+                        let (u, v) = (points[j] - points[i], points[k] - points[i]);
+                        let cross = u.cross(&v);
+                        // The triangle's height over its longer side must exceed the tolerance.
+                        if cross.norm() <= tol * u.norm().max(v.norm()) {
+                            continue;
+                        }
+                        let n = cross.normalize();
+                        let (mut above, mut below) = (false, false);
+                        for &l in &distinct {
+                            let s = n.dot(&(points[l] - points[i]));
+                            above |= s > tol;
+                            below |= s < -tol;
+                        }
+                        let outward = match (above, below) {
+                            (false, true) => n,
+                            (true, false) => -n,
+                            _ => continue, // points on both sides: not a supporting plane
+                        };
+                        let offset = outward.dot(&points[i]);
+                        if self.faces().iter().any(|f| {
+                            (f.normal - outward).norm() <= 1e-6 && (f.offset - offset).abs() <= tol
+                        }) {
+                            continue; // the same face, from another triple of its points
+                        }
+                        let members = &mut self.scratch.members;
+                        members.clear();
+                        members.extend(
+                            distinct
+                                .iter()
+                                .copied()
+                                .filter(|&l| (outward.dot(&points[l]) - offset).abs() <= tol),
+                        );
+                        let bits = members
+                            .iter()
+                            .try_fold(0u64, |m, &l| (l < 64).then_some(m | bit(l)));
+                        self.scratch.member_bits.push(bits.unwrap_or(0));
+                        // Counter-clockwise seen from outside: about the outward normal.
+                        self.push_face(outward, offset)?;
+                    }
                 }
-                let n = cross.normalize();
-                let (mut above, mut below) = (false, false);
-                for &l in distinct {
-                    let s = n.dot(&(points[l] - points[i]));
-                    above |= s > tol;
-                    below |= s < -tol;
-                }
-                let outward = match (above, below) {
-                    (false, true) => n,
-                    (true, false) => -n,
-                    _ => continue, // points on both sides: not a supporting plane
-                };
-                let offset = outward.dot(&points[i]);
-                if faces.iter().any(|f| {
-                    (f.normal - outward).norm() <= 1e-6 && (f.offset - offset).abs() <= tol
-                }) {
-                    continue; // the same face, from another triple of its points
-                }
-                let members: Vec<usize> = distinct
-                    .iter()
-                    .copied()
-                    .filter(|&l| (outward.dot(&points[l]) - offset).abs() <= tol)
-                    .collect();
-                // Counter-clockwise seen from outside: about the outward normal.
-                let vertices = polygon_in_plane(points, &members, &outward)?;
-                faces.push(HullFace {
-                    vertices,
-                    normal: outward,
-                    offset,
-                });
             }
-        }
+            Ok(())
+        })();
+        self.scratch.distinct = distinct;
+        result
     }
-    Ok(faces)
 }
 
 #[cfg(test)]
@@ -382,6 +479,10 @@ mod tests {
         ) {
             let pts: Vec<_> = pts.into_iter().map(|(x, y, z)| v(x, y, z)).collect();
             let h = ConvexHull3::of(&pts).unwrap();
+            // Rebuilt in storage that held another hull: the same hull.
+            let mut again = ConvexHull3::of(&cube()).unwrap();
+            again.rebuild(&pts).unwrap();
+            prop_assert_eq!(&again, &h);
             prop_assume!(!h.is_flat());
             for q in &pts {
                 prop_assert!(h.distance_outside(q) <= 1e-9);

@@ -16,8 +16,11 @@ pub mod polygon;
 pub mod zmp;
 
 pub use gzmp::{Contact, GzmpInput, Plane, STANDARD_GRAVITY, gzmp_on_floor, gzmp_on_plane};
-pub use gzmp_edge::{EdgeAnalysis, Mobility, Sense, analyze_edge};
-pub use gzmp_region::{BoundaryLine, GzmpAnalysis, GzmpRegion, RegionOptions, Side, analyze};
+pub use gzmp_edge::{EdgeAnalysis, EdgeMoment, Mobility, Sense, analyze_edge, edge_moment};
+pub use gzmp_region::{
+    BoundaryLine, GzmpAnalysis, GzmpMargin, GzmpRegion, MarginScratch, RegionOptions, Side,
+    analyze, gzmp_margin,
+};
 pub use hull3d::{ConvexHull3, HullFace};
 pub use polygon::ConvexPolygon;
 pub use zmp::{Wrench, zmp_on_plane};

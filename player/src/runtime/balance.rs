@@ -6,7 +6,8 @@ use std::collections::VecDeque;
 
 use nalgebra::{Vector2, Vector3};
 use wbc_compiler::balance::{
-    Contact, ConvexPolygon, GzmpAnalysis, GzmpInput, RegionOptions, analyze, zmp_on_plane,
+    Contact, ConvexPolygon, GzmpInput, GzmpMargin, MarginScratch, RegionOptions, gzmp_margin,
+    zmp_on_plane,
 };
 
 use crate::plant::Plant;
@@ -119,6 +120,7 @@ pub fn measured_zmp(plant: &dyn Plant, min_support_n: f64) -> Option<Vector2<f64
 pub struct GzmpTracker {
     com: SecondDifference<Vector3<f64>>,
     contacts: Vec<Contact>,
+    scratch: MarginScratch,
 }
 
 impl GzmpTracker {
@@ -127,6 +129,7 @@ impl GzmpTracker {
         Self {
             com: SecondDifference::spanning(0.025, dt),
             contacts: Vec::with_capacity(12),
+            scratch: MarginScratch::default(),
         }
     }
 
@@ -140,7 +143,7 @@ impl GzmpTracker {
         self.com.acceleration().is_some()
     }
 
-    /// The GZMP and its region, once the CoM's acceleration is known: the support polygon's
+    /// The GZMP, whether the robot is balanced and its margin ([`gzmp_margin`]), once the CoM's acceleration is known: the support polygon's
     /// vertices on the floor at `floor_z` [m] and `hands` (point, inward normal of the surface
     /// they press on) as the contacts; the robot of `mass` [kg] at its CoM `p_g` [m], L̇_G
     /// taken as 0, gravity `g` [m/s²]. `None` when the analysis fails (a degenerate hull).
@@ -152,7 +155,7 @@ impl GzmpTracker {
         mass: f64,
         p_g: Vector3<f64>,
         g: f64,
-    ) -> Option<GzmpAnalysis> {
+    ) -> Option<GzmpMargin> {
         let p_g_ddot = self.com.acceleration()?;
         self.contacts.clear();
         self.contacts.extend(
@@ -174,7 +177,7 @@ impl GzmpTracker {
             floor_z,
             ..RegionOptions::default()
         };
-        analyze(&self.contacts, &input, &opts).ok()
+        gzmp_margin(&self.contacts, &input, &opts, &mut self.scratch).ok()
     }
 }
 

@@ -4,7 +4,7 @@
 use foxglove::schemas::FrameTransforms;
 use nalgebra::{UnitQuaternion, Vector3};
 use wbc_compiler::balance::ConvexPolygon;
-use wbc_compiler::balance::GzmpAnalysis;
+use wbc_compiler::balance::GzmpMargin;
 use wbc_compiler::format::channel::rounded;
 use wbc_compiler::format::log::LOG_DECIMALS;
 use wbc_compiler::format::log::{
@@ -390,7 +390,7 @@ pub(super) struct CycleLog<'a> {
     pub imu: &'a nalgebra::Matrix3<f64>,
     pub force: &'a [Vector3<f64>; 2],
     pub acc_x: [f64; 2],
-    pub gzmp: Option<&'a GzmpAnalysis>,
+    pub gzmp: Option<&'a GzmpMargin>,
     pub gzmp_hands: usize,
     pub object: &'a ObjectTruth,
     /// The feet's support polygon.
