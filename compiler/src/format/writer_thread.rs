@@ -2,27 +2,46 @@
 //! hands its bytes over; the thread chunks them and compresses the chunks with zstd, which
 //! costs a play's loop about a quarter of its speed when done in line. The records reach the
 //! file in the order they were handed over, so the bytes are the same as in line.
+//!
+//! Messages travel in batches of about [`BATCH_BYTES`]: one hand-over per message woke the
+//! thread ten times a cycle, and the futex calls and context switches cost the loop more than
+//! the encoding itself.
 
 use std::collections::BTreeMap;
+use std::ops::Range;
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
 use super::FormatError;
 use super::raw_writer::RawWriter;
 
-/// Messages in flight before the caller waits for the thread (about 4 s of a play's log).
-const IN_FLIGHT: usize = 8192;
+/// A batch is handed over once its messages hold this many bytes (a play's log: a few dozen
+/// cycles).
+const BATCH_BYTES: usize = 64 * 1024;
 
-enum Job {
-    Message(u16, f64, Vec<u8>),
+/// Batches in flight before the caller waits for the thread (about 8 MiB of messages).
+const IN_FLIGHT: usize = 128;
+
+/// One record of a batch.
+enum Record {
+    /// On channel id, at trajectory time t [s], the bytes `range` of the batch's `bytes`.
+    Message(u16, f64, Range<usize>),
     Metadata(String, BTreeMap<String, String>),
 }
 
-/// The thread, and the way to it; its written messages' buffers come back to be filled
-/// again, so that a play's loop does not allocate one per message.
+/// Records in the order they were handed over, and the messages' bytes back to back.
+#[derive(Default)]
+struct Batch {
+    records: Vec<Record>,
+    bytes: Vec<u8>,
+}
+
+/// The thread, and the way to it; written batches come back to be filled again, so that a
+/// play's loop does not allocate once a few are in use.
 pub(crate) struct RawThread {
-    tx: SyncSender<Job>,
-    spare: Receiver<Vec<u8>>,
+    tx: SyncSender<Batch>,
+    spare: Receiver<Batch>,
+    filling: Batch,
     handle: JoinHandle<Result<Vec<u8>, FormatError>>,
 }
 
@@ -48,17 +67,24 @@ impl RawThread {
         };
         // The thread waits for the writer; were it gone, the writer comes back.
         give.send(raw).map_err(|e| e.0)?;
-        Ok(Self { tx, spare, handle })
+        Ok(Self {
+            tx,
+            spare,
+            filling: Batch::default(),
+            handle,
+        })
     }
 
     /// Hands over encoded `data` on channel `id` at trajectory time `t` [s].
     pub(crate) fn message(&mut self, id: u16, t: f64, data: &[u8]) -> Result<(), FormatError> {
-        let mut buf = self.spare.try_recv().unwrap_or_default();
-        buf.clear();
-        buf.extend_from_slice(data);
-        self.tx
-            .send(Job::Message(id, t, buf))
-            .map_err(|_| stopped())
+        let b = &mut self.filling;
+        let start = b.bytes.len();
+        b.bytes.extend_from_slice(data);
+        b.records.push(Record::Message(id, t, start..b.bytes.len()));
+        if b.bytes.len() >= BATCH_BYTES {
+            self.send()?;
+        }
+        Ok(())
     }
 
     /// Hands over a metadata record.
@@ -67,44 +93,55 @@ impl RawThread {
         name: &str,
         metadata: BTreeMap<String, String>,
     ) -> Result<(), FormatError> {
-        self.tx
-            .send(Job::Metadata(name.to_string(), metadata))
-            .map_err(|_| stopped())
+        self.filling
+            .records
+            .push(Record::Metadata(name.to_string(), metadata));
+        Ok(())
+    }
+
+    /// Sends the batch being filled and starts the next in a written one, if one is back.
+    fn send(&mut self) -> Result<(), FormatError> {
+        let next = self.spare.try_recv().unwrap_or_default();
+        let full = std::mem::replace(&mut self.filling, next);
+        self.tx.send(full).map_err(|_| stopped())
     }
 
     /// Waits for the thread to write everything and end the file: its bytes, or the first
     /// error it met.
-    pub(crate) fn finish(self) -> Result<Vec<u8>, FormatError> {
+    pub(crate) fn finish(mut self) -> Result<Vec<u8>, FormatError> {
+        if !self.filling.records.is_empty() {
+            self.send()?;
+        }
         drop(self.tx);
         self.handle.join().map_err(|_| stopped())?
     }
 }
 
-/// The thread: every job in order (each message's buffer handed `back`), then the file's
-/// end. After an error, the rest is drained
-/// and the error returned.
+/// The thread: every batch's records in order (each batch handed `back` cleared), then the
+/// file's end. After an error, the rest is drained and the error returned.
 fn run(
     mut raw: RawWriter,
-    rx: Receiver<Job>,
-    back: SyncSender<Vec<u8>>,
+    rx: Receiver<Batch>,
+    back: SyncSender<Batch>,
 ) -> Result<Vec<u8>, FormatError> {
     let mut failed = None;
-    for job in rx {
-        if failed.is_some() {
-            continue;
-        }
-        let r = match job {
-            Job::Message(id, t, data) => {
-                let r = raw.message(id, t, &data);
-                // Back for the next message; dropped when enough are waiting.
-                let _ = back.try_send(data);
-                r
+    for mut batch in rx {
+        for record in batch.records.drain(..) {
+            if failed.is_some() {
+                break;
             }
-            Job::Metadata(name, m) => raw.metadata(&name, m),
-        };
-        if let Err(e) = r {
-            failed = Some(e);
+            let r = match record {
+                Record::Message(id, t, range) => raw.message(id, t, &batch.bytes[range]),
+                Record::Metadata(name, m) => raw.metadata(&name, m),
+            };
+            if let Err(e) = r {
+                failed = Some(e);
+            }
         }
+        batch.records.clear();
+        batch.bytes.clear();
+        // Back for the next batch; dropped when enough are waiting.
+        let _ = back.try_send(batch);
     }
     match failed {
         Some(e) => Err(e),
