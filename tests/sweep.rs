@@ -112,6 +112,72 @@ fn one_table_serial_parallel_and_sharded() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Issue 33: a plan's cells are played on the plan its plays would accept while those plays
+/// run. A plan the plays refuse (22 kg: the guard aborts) is compiled with
+/// `--allow-infeasible` and its cells are played on that; a plan the contract refuses before
+/// any play (30 kg: the lean) has no plan to guess. Serial and parallel give one table, and no
+/// provisional plan is left behind.
+#[test]
+fn refused_plans_give_the_same_table_on_one_and_two_threads() {
+    let d = scratch_dir("sweep", "refused");
+    let heavy = read(Path::new(&repo("tasks/push_heavy_30kg.toml")));
+    let light = d.join("push_heavy_22kg.toml");
+    std::fs::write(
+        &light,
+        heavy
+            .replace("mass_kg = 30.0", "mass_kg = 22.0")
+            .replace("push_heavy_30kg", "push_heavy_22kg"),
+    )
+    .unwrap();
+    assert!(read(&light).contains("mass_kg = 22.0"));
+    let spec = d.join("refused.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"refused\"\ntasks = [{:?}, {:?}]\n[axes]\nmass_ratio = [1.0]\n",
+            light,
+            repo("tasks/push_heavy_30kg.toml")
+        ),
+    )
+    .unwrap();
+    let s = spec.to_str().unwrap();
+    let (serial, parallel) = (d.join("serial"), d.join("parallel"));
+    sweep(&[s, "-o", serial.to_str().unwrap(), "--jobs", "1"]);
+    sweep(&[s, "-o", parallel.to_str().unwrap(), "--jobs", "2"]);
+    let want = read(&serial.join("results.json"));
+    assert_eq!(read(&parallel.join("results.json")), want);
+    let r: Value = serde_json::from_str(&want).unwrap();
+    let rows = r["rows"].as_array().unwrap();
+    assert_eq!(rows[0]["accepted"], false, "{}", rows[0]);
+    assert!(
+        rows[0]["refusal"].as_str().unwrap().contains("aborts"),
+        "{}",
+        rows[0]
+    );
+    assert!(rows[0]["error"].is_null(), "{}", rows[0]);
+    assert!(rows[0]["aborted_at_s"].as_f64().is_some(), "{}", rows[0]);
+    assert_eq!(rows[1]["accepted"], false, "{}", rows[1]);
+    assert!(
+        rows[1]["refusal"].as_str().unwrap().contains("lean"),
+        "{}",
+        rows[1]
+    );
+    for out in [&serial, &parallel] {
+        let mut plans: Vec<String> = std::fs::read_dir(out.join("plans"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        plans.sort();
+        assert_eq!(
+            plans,
+            ["plan-0000.mcap", "plan-0001.mcap"],
+            "{}",
+            out.display()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn bad_sweeps_are_refused_and_write_nothing() {
     let d = scratch_dir("sweep", "bad");

@@ -166,6 +166,32 @@ pub fn compile(
     choose(task, &spec, &opts, trial)
 }
 
+/// The plan [`compile`] gives `task` if its plays accept it, when that plan does not depend on
+/// the plays (its timing is all given): a sweep plays its cells on it while the plays judge
+/// it. `None` when the plays choose the plan (timing left out, walks) or it cannot be made.
+/// A guess: the caller compares it with [`compile`]'s plan.
+pub fn provisional(task: &TaskSource, opts: &CompileOptions) -> Option<Compiled> {
+    let kind = task_file::kind_of(&task.text, &task.origin).ok()?;
+    match kind.as_str() {
+        "walk" => return None,
+        "kick" => return crate::contract::compile(task, opts).ok(),
+        _ => {}
+    }
+    let spec = TaskSpec::from_toml(&task.text, &task.origin).ok()?;
+    if spec.free.fields().next().is_some() {
+        return None;
+    }
+    let opts = if bundled_robot(task, &spec).ok()? {
+        CompileOptions {
+            played_tolerance: spec.kind == TaskKind::Push,
+            ..*opts
+        }
+    } else {
+        *opts
+    };
+    crate::contract::compile(task, &opts).ok()
+}
+
 /// Whether `spec` is for the bundled HRP-4, the robot of the scenes the plays use.
 fn bundled_robot(task: &TaskSource, spec: &TaskSpec) -> Result<bool, FastestError> {
     let (robot, _) = Robot::for_task(&spec.model, &task.dir)?;

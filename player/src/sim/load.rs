@@ -1,5 +1,6 @@
 //! Loading MJCF models into MuJoCo.
 
+use std::cell::RefCell;
 use std::path::Path;
 
 use mujoco_rs::mujoco_c::{mj_deleteModel, mj_loadXML};
@@ -67,9 +68,28 @@ pub fn load_file(path: &Path) -> Result<MjModel, SimError> {
     })
 }
 
+thread_local! {
+    /// Each bundled scene this thread has compiled. A sweep's worker, or a search's, plays
+    /// many plans in the same scene: each play gets a copy (`mj_copyModel`, a copy of its
+    /// arrays) instead of parsing and compiling the MJCF again (about 35 ms of a 0.5 s play).
+    static BUNDLED: RefCell<Vec<(&'static str, MjModel)>> = const { RefCell::new(Vec::new()) };
+}
+
 /// Loads a bundled scene (see [`wbc_model::assets`]) from memory, with the other bundled files
-/// available to its `<include>`s.
+/// available to its `<include>`s: compiled once per thread, copied after.
 pub fn load_bundled(scene: Asset) -> Result<MjModel, SimError> {
+    BUNDLED.with(|cache| {
+        if let Some((_, m)) = cache.borrow().iter().find(|(n, _)| *n == scene.name) {
+            return Ok(m.clone());
+        }
+        let model = compile_bundled(scene)?;
+        cache.borrow_mut().push((scene.name, model.clone()));
+        Ok(model)
+    })
+}
+
+/// Parses and compiles a bundled scene.
+fn compile_bundled(scene: Asset) -> Result<MjModel, SimError> {
     let err = |message: String| SimError::Load {
         path: format!("bundled {}", scene.name),
         message,

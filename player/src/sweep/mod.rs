@@ -105,11 +105,8 @@ pub fn run(
     let dir = out.join("plans");
     std::fs::create_dir_all(&dir)
         .map_err(|e| SweepError::Write(format!("{}: {e}", dir.display())))?;
-    let compiled = run::compile_plans(&plans, &mine, &dir, opts.jobs)?;
     let total = mine.len();
-    let rows = run::play_cells(&mine, &plans, &compiled, out, opts.jobs, &|n| {
-        done(n, total)
-    })?;
+    let rows = run::compile_and_play(&plans, &mine, &dir, out, opts.jobs, &|n| done(n, total))?;
     Ok(SweepResults {
         sweep: spec.name.clone(),
         spec_sha256: wbc_compiler::format::sha256_hex(spec.text.as_bytes()),

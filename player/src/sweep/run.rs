@@ -1,12 +1,19 @@
 //! Running a sweep's cells: every distinct plan compiled once (as `wbc compile` does: the
-//! timing a task leaves out chosen, the player's contract and the plays), then every cell
-//! played headless, in parallel over `jobs` threads, each play with its own MuJoCo model and
-//! data. The rows come back in cell order whatever the number of threads.
+//! timing a task leaves out chosen, the player's contract and the plays), every cell played
+//! headless, over `jobs` threads, each play with its own MuJoCo data (the model compiled once
+//! per thread, [`crate::sim::load::load_bundled`]). The rows come back in cell order whatever
+//! the number of threads.
+//!
+//! One queue, no phase boundary (issue 33: the compile's plays were a phase the cells waited
+//! behind, with a thread idle through its last play): a plan whose timing is given does not
+//! depend on its plays, so its cells are played on it ([`crate::fastest::provisional`]) while
+//! the compile's own plays judge it. Should the compiled plan differ from that one (the plays
+//! refused it and it was compiled with `--allow-infeasible`), its cells are played again.
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use rayon::prelude::*;
 use wbc_compiler::compile::CompileError;
 use wbc_compiler::stream::ReferenceStream;
 use wbc_compiler::{CompileOptions, TaskSource};
@@ -18,6 +25,7 @@ use crate::control::ControllerOptions;
 use crate::fastest::FastestError;
 use crate::sim::play::{ObjectMass, PlayConfig, play};
 use crate::sim::trial::MujocoTrial;
+use wbc_compiler::format::summary::PlaySummary;
 
 /// A compiled plan: where its file is, and whether the contract accepted it.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,8 +38,8 @@ pub struct CompiledPlan {
     pub error: Option<String>,
 }
 
-/// Compiles `plan` into `dir/plan-{index}.mcap`.
-fn compile_one(plan: &PlanVariant, dir: &Path) -> Result<CompiledPlan, SweepError> {
+/// Compiles `plan` into `dir/plan-{index}.mcap`: the plan, and the file's bytes when written.
+fn compile_one(plan: &PlanVariant, dir: &Path) -> Result<PlanAndBytes, SweepError> {
     let path = dir.join(format!("plan-{:04}.mcap", plan.index));
     let source = TaskSource::from_text(plan.text.clone(), plan.task.clone(), &plan.dir);
     let mut refusal = None;
@@ -58,40 +66,146 @@ fn compile_one(plan: &PlanVariant, dir: &Path) -> Result<CompiledPlan, SweepErro
     let bytes = match compiled.and_then(|c| c.to_bytes().map_err(FastestError::from)) {
         Ok(b) => b,
         Err(e) => {
-            return Ok(CompiledPlan {
+            let plan = CompiledPlan {
                 path,
                 refusal,
                 error: Some(e.to_string()),
-            });
+            };
+            return Ok((plan, None));
         }
     };
     wbc_compiler::format::write_atomic(&path, &bytes)
         .map_err(|e| SweepError::Write(e.to_string()))?;
-    Ok(CompiledPlan {
+    let plan = CompiledPlan {
         path,
         refusal,
         error: None,
-    })
+    };
+    Ok((plan, Some(bytes)))
 }
 
-/// Compiles the plans the `cells` need into `dir`, over `jobs` threads; `None` for the plans no
-/// cell needs.
-pub fn compile_plans(
+/// A compiled plan and the bytes of its file.
+type PlanAndBytes = (CompiledPlan, Option<Vec<u8>>);
+
+/// A provisional plan's file and its bytes.
+type Guess = (PathBuf, Vec<u8>);
+
+/// Results from the threads, one slot each.
+type Slots<T> = Vec<Mutex<Option<T>>>;
+
+/// Compiles the plans `cells` need into `dir` and plays `cells`, over `jobs` threads; `done`
+/// is called with the number of cells finished after each. The rows, in the cells' order.
+///
+/// Each plan is a job that writes its provisional plan, queues its cells on it, and compiles;
+/// cells without a provisional plan, or whose plan the compile changed, are queued on the
+/// compiled plan once it is written.
+pub fn compile_and_play(
     plans: &[PlanVariant],
     cells: &[Cell],
     dir: &Path,
+    out: &Path,
     jobs: usize,
-) -> Result<Vec<Option<CompiledPlan>>, SweepError> {
-    let mut needed = vec![false; plans.len()];
-    for c in cells {
-        needed[c.plan] = true;
-    }
+    done: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<Row>, SweepError> {
+    let of_plan: Vec<Vec<usize>> = (0..plans.len())
+        .map(|p| (0..cells.len()).filter(|&k| cells[k].plan == p).collect())
+        .collect();
+    let compiled: Slots<Result<CompiledPlan, SweepError>> = slots(plans.len());
+    let guessed: Slots<PathBuf> = slots(plans.len());
+    let speculative: Slots<Result<PlaySummary, String>> = slots(cells.len());
+    let rows: Slots<Row> = slots(cells.len());
+    let finished = AtomicUsize::new(0);
+    let tick = || done((finished.fetch_add(1, Ordering::Relaxed) + 1).min(cells.len()));
     pool(jobs)?.install(|| {
-        plans
-            .par_iter()
-            .map(|p| needed[p.index].then(|| compile_one(p, dir)).transpose())
-            .collect()
-    })
+        rayon::scope(|s| {
+            for (p, mine) in of_plan.iter().enumerate().filter(|(_, m)| !m.is_empty()) {
+                let (plan, compiled, guessed) = (&plans[p], &compiled[p], &guessed[p]);
+                let (speculative, rows, tick) = (&speculative, &rows, &tick);
+                s.spawn(move |s| {
+                    let guess = match provisional(plan, dir) {
+                        Some(Err(e)) => return put(compiled, Err(e)),
+                        Some(Ok(g)) => Some(g),
+                        None => None,
+                    };
+                    if let Some((path, _)) = &guess {
+                        for &k in mine {
+                            let path = path.clone();
+                            s.spawn(move |_| {
+                                put(&speculative[k], play_on(&cells[k], &path));
+                                tick();
+                            });
+                        }
+                    }
+                    let result = compile_one(plan, dir);
+                    let stands = matches!((&guess, &result),
+                        (Some((_, g)), Ok((_, Some(bytes)))) if g == bytes);
+                    if let (false, Ok((made, _))) = (stands, &result) {
+                        for &k in mine {
+                            let made = made.clone();
+                            s.spawn(move |_| {
+                                put(&rows[k], play_one(&cells[k], plan, &made, out));
+                                tick();
+                            });
+                        }
+                    }
+                    // (The bytes go: a sweep of many plans does not hold them all.)
+                    if let Some((path, _)) = guess {
+                        put(guessed, path);
+                    }
+                    put(compiled, result.map(|(plan, _)| plan));
+                });
+            }
+        })
+    });
+    for path in guessed.into_iter().filter_map(take) {
+        let _ = std::fs::remove_file(path);
+    }
+    let compiled: Vec<Option<CompiledPlan>> = compiled
+        .into_iter()
+        .map(|c| take(c).transpose())
+        .collect::<Result<_, _>>()?;
+    rows.into_iter()
+        .zip(speculative)
+        .zip(cells)
+        .map(|((row, played), c)| {
+            take(row)
+                .or_else(|| {
+                    let plan = compiled[c.plan].as_ref()?;
+                    let played = take(played)?;
+                    Some(row_of(c, &plans[c.plan], plan, out, played))
+                })
+                .ok_or_else(|| SweepError::Write(format!("cell {} was not played", c.index)))
+        })
+        .collect()
+}
+
+/// `n` empty slots for results from the threads.
+fn slots<T>(n: usize) -> Slots<T> {
+    (0..n).map(|_| Mutex::new(None)).collect()
+}
+
+fn put<T>(slot: &Mutex<Option<T>>, value: T) {
+    if let Ok(mut s) = slot.lock() {
+        *s = Some(value);
+    }
+}
+
+fn take<T>(slot: Mutex<Option<T>>) -> Option<T> {
+    slot.into_inner().ok().flatten()
+}
+
+/// The plan `plan` compiles to if its plays accept it, written to a file of its own in `dir`,
+/// with its bytes; `None` when its plays choose it.
+fn provisional(plan: &PlanVariant, dir: &Path) -> Option<Result<Guess, SweepError>> {
+    let source = TaskSource::from_text(plan.text.clone(), plan.task.clone(), &plan.dir);
+    let compiled = crate::fastest::provisional(&source, &CompileOptions::default())?;
+    let bytes = compiled.to_bytes().ok()?;
+    let path = dir.join(format!("plan-{:04}.provisional.mcap", plan.index));
+    Some(
+        wbc_compiler::format::write_atomic(&path, &bytes)
+            .map(|()| (path, bytes))
+            .map_err(|e| SweepError::Write(e.to_string())),
+    )
 }
 
 fn pool(jobs: usize) -> Result<rayon::ThreadPool, SweepError> {
@@ -140,12 +254,34 @@ fn inputs(cell: &Cell, plan: &PlanVariant, compiled: &CompiledPlan, out: &Path) 
     }
 }
 
-/// Plays one cell; a play that cannot run is the row's `error`.
+/// Plays one cell on its compiled plan; a play that cannot run is the row's `error`.
 fn play_one(cell: &Cell, plan: &PlanVariant, compiled: &CompiledPlan, out: &Path) -> Row {
-    let mut row = inputs(cell, plan, compiled, out);
-    if row.error.is_some() {
-        return row;
+    if compiled.error.is_some() {
+        return inputs(cell, plan, compiled, out);
     }
+    row_of(cell, plan, compiled, out, play_on(cell, &compiled.path))
+}
+
+/// The row of `cell`, played (or not) on `compiled`.
+fn row_of(
+    cell: &Cell,
+    plan: &PlanVariant,
+    compiled: &CompiledPlan,
+    out: &Path,
+    played: Result<PlaySummary, String>,
+) -> Row {
+    let mut row = inputs(cell, plan, compiled, out);
+    if row.error.is_none() {
+        match played {
+            Ok(summary) => row.set_play(&summary),
+            Err(e) => row.error = Some(e),
+        }
+    }
+    row
+}
+
+/// Plays the plan file `path` against what `cell` meets.
+fn play_on(cell: &Cell, path: &Path) -> Result<PlaySummary, String> {
     let mut cfg = PlayConfig {
         object_mass: Some(
             cell.actual
@@ -159,44 +295,12 @@ fn play_one(cell: &Cell, plan: &PlanVariant, compiled: &CompiledPlan, out: &Path
         },
         ..PlayConfig::default()
     };
-    let played = ReferenceStream::open(&compiled.path)
-        .map_err(|e| e.to_string())
-        .and_then(|mut s| {
-            // A plan that walks plays with the walking feedback, as `wbc play` plays it.
-            if s.plan().walks() {
-                cfg.controller = cfg.controller.walking();
-            }
-            play(&mut s, &cfg, &mut |_, _| {}).map_err(|e| e.to_string())
-        });
-    match played {
-        Ok(p) => row.set_play(&p.summary),
-        Err(e) => row.error = Some(e),
+    let mut s = ReferenceStream::open(path).map_err(|e| e.to_string())?;
+    // A plan that walks plays with the walking feedback, as `wbc play` plays it.
+    if s.plan().walks() {
+        cfg.controller = cfg.controller.walking();
     }
-    row
-}
-
-/// Plays `cells` over `jobs` threads; `done` is called with the number of cells finished
-/// after each. The rows are in the cells' order.
-pub fn play_cells(
-    cells: &[Cell],
-    plans: &[PlanVariant],
-    compiled: &[Option<CompiledPlan>],
-    out: &Path,
-    jobs: usize,
-    done: &(dyn Fn(usize) + Sync),
-) -> Result<Vec<Row>, SweepError> {
-    let finished = AtomicUsize::new(0);
-    pool(jobs)?.install(|| {
-        cells
-            .par_iter()
-            .map(|c| {
-                let compiled = compiled[c.plan].as_ref().ok_or_else(|| {
-                    SweepError::Write(format!("plan {} was not compiled", c.plan))
-                })?;
-                let row = play_one(c, &plans[c.plan], compiled, out);
-                done(finished.fetch_add(1, Ordering::Relaxed) + 1);
-                Ok(row)
-            })
-            .collect()
-    })
+    play(&mut s, &cfg, &mut |_, _| {})
+        .map(|p| p.summary)
+        .map_err(|e| e.to_string())
 }
