@@ -21,7 +21,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::psi_roots::Conditions;
+use super::psi_roots::{Conditions, JointTrig};
 use super::trig;
 use super::{IkError, Pose, all_finite, wrap};
 
@@ -51,38 +51,138 @@ pub struct ArmSolution {
 }
 
 /// Internal ψ at which the elbow comes nearest to the elbow of `current`.
+#[cfg(test)]
 fn psi_nearest_elbow(f: &Family, current: &[f64; 7]) -> f64 {
+    let (y, x) = elbow_swing(f, &elbow_of(current));
+    trig::atan2(y, x)
+}
+
+/// The elbow's direction at the angles `current`, less its length: both elbows' common
+/// factor −d_se in [`elbow_swing`] scales both arguments of its atan2 alike, so it is dropped.
+fn elbow_of(current: &[f64; 7]) -> Vector3<f64> {
     // R_y(θ1) R_x(θ2) R_z(θ3) (0, 0, −d_se) = −d_se (sin θ1 cos θ2, −sin θ2, cos θ1 cos θ2).
     let ((s1, c1), (s2, c2)) = (trig::sin_cos(current[0]), trig::sin_cos(current[1]));
-    let elbow = Vector3::new(s1 * c2, -s2, c1 * c2);
-    // The elbow at internal ψ = 0: (B_s + C_s)(0, 0, −d_se), R°'s third column scaled. Both
-    // elbows' common factor −d_se scales both arguments of the atan2 alike, so it is dropped.
+    Vector3::new(s1 * c2, -s2, c1 * c2)
+}
+
+/// The internal ψ at which the elbow comes nearest to `elbow` (from [`elbow_of`]), as
+/// (sin ψ, cos ψ) times the same positive factor (an atan2's arguments).
+fn elbow_swing(f: &Family, elbow: &Vector3<f64>) -> (f64, f64) {
+    // The elbow at internal ψ = 0: (B_s + C_s)(0, 0, −d_se), R°'s third column scaled.
     let e0 = f.b_s.column(2) + f.c_s.column(2);
     // The angle about u between their components across u, the components formed first: with
     // the arm near straight both are short, and a · b expanded as e0 · elbow − (u · e0)(u · elbow)
     // would lose them in the cancellation (2e-6 rad on the round-trip test).
     let u = &f.u;
     let a = e0 - u * u.dot(&e0);
-    let b = elbow - u * u.dot(&elbow);
-    trig::atan2(u.dot(&a.cross(&b)), a.dot(&b))
+    let b = elbow - u * u.dot(elbow);
+    (u.dot(&a.cross(&b)), a.dot(&b))
+}
+
+/// A family's preferred internal ψ: its sine and cosine, and its angle [rad] when the
+/// preference gave one; the elbow's swing ([`elbow_swing`]) is normalised instead, its angle
+/// made only when the search needs it (so that the fast path takes no atan2 and sin_cos).
+#[derive(Debug, Clone, Copy)]
+struct Preferred {
+    sin: f64,
+    cos: f64,
+    /// The angle [rad], or `None`: atan2 of `swing`.
+    psi: Option<f64>,
+    /// The elbow's swing, (sin ψ, cos ψ) times the same positive factor.
+    swing: (f64, f64),
+}
+
+impl Preferred {
+    /// At internal ψ 0, a placeholder.
+    const ZERO: Self = Self {
+        sin: 0.0,
+        cos: 1.0,
+        psi: Some(0.0),
+        swing: (0.0, 1.0),
+    };
+
+    /// At internal ψ `psi` [rad].
+    fn at(psi: f64) -> Self {
+        let (sin, cos) = trig::sin_cos(psi);
+        Self {
+            sin,
+            cos,
+            psi: Some(psi),
+            swing: (sin, cos),
+        }
+    }
+
+    /// As [`PsiPreference`] says: at the ψ nearest `elbow` (from [`elbow_of`]; the current
+    /// elbow) or at the given public ψ.
+    fn new(f: &Family, prefer: PsiPreference, elbow: &Vector3<f64>) -> Self {
+        match prefer {
+            PsiPreference::Current => {
+                let (y, x) = elbow_swing(f, elbow);
+                let r = (y * y + x * x).sqrt();
+                if r > 0.0 {
+                    Self {
+                        sin: y / r,
+                        cos: x / r,
+                        psi: None,
+                        swing: (y, x),
+                    }
+                } else {
+                    Self::at(trig::atan2(y, x))
+                }
+            }
+            PsiPreference::Value(p) => Self::at(wrap(p + f.psi0())),
+        }
+    }
+
+    /// The internal ψ [rad].
+    fn angle(&self) -> f64 {
+        self.psi
+            .unwrap_or_else(|| trig::atan2(self.swing.0, self.swing.1))
+    }
+
+    /// The public ψ [rad]: internal − psi0.
+    fn public(&self, f: &Family) -> f64 {
+        match self.psi {
+            Some(psi) => wrap(psi - f.psi0()),
+            None => {
+                // sin and cos of ψ − ψ0 from theirs, each pair times a positive factor: the
+                // difference in one atan2.
+                let ((y, x), (s0, c0)) = (self.swing, f.psi0_sin_cos());
+                trig::atan2(y * c0 - x * s0, x * c0 + y * s0)
+            }
+        }
+    }
 }
 
 fn distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
+/// An elbow angle θ4 [rad] with its (sine, cosine).
+type Elbow = (f64, (f64, f64));
+
 /// The elbow angles of the two families (Eq. 17, both signs) that are within the elbow's
-/// limits (up to the tolerance, then clamped onto them).
-fn elbow_angles(g: &ArmGeometry, x_sw: &Vector3<f64>) -> [Option<f64>; 2] {
+/// limits (up to the tolerance, then clamped onto them), with their sines and cosines.
+fn elbow_angles(g: &ArmGeometry, x_sw: &Vector3<f64>) -> [Option<Elbow>; 2] {
     let l = x_sw.norm();
     let c4 =
         ((l * l - g.d_se * g.d_se - g.d_ew * g.d_ew) / (2.0 * g.d_se * g.d_ew)).clamp(-1.0, 1.0);
-    let t4 = c4.acos(); // Eq. (17), both signs
+    // Eq. (17), both signs: θ4 = ±acos c4 = ±atan2(s4, c4), s4 = √((1 − c4)(1 + c4)), the
+    // sine of the positive one.
+    let s4 = ((1.0 - c4) * (1.0 + c4)).sqrt();
+    let t4 = trig::atan2(s4, c4);
     std::array::from_fn(|k| {
-        let theta4 = if k == 0 { -t4 } else { t4 };
+        let (theta4, sin) = if k == 0 { (-t4, -s4) } else { (t4, s4) };
         let within = theta4 >= g.lower[3] - LIMIT_TOLERANCE_RAD
             && theta4 <= g.upper[3] + LIMIT_TOLERANCE_RAD;
-        (within && !(k == 1 && t4 == 0.0)).then(|| theta4.clamp(g.lower[3], g.upper[3]))
+        (within && !(k == 1 && t4 == 0.0)).then(|| {
+            let clamped = theta4.clamp(g.lower[3], g.upper[3]);
+            if clamped == theta4 {
+                (theta4, (sin, c4))
+            } else {
+                (clamped, trig::sin_cos(clamped))
+            }
+        })
     })
 }
 
@@ -93,8 +193,9 @@ fn families(
     r7: &Matrix3<f64>,
     out: &mut [Option<Family>; 2],
 ) {
-    for (o, t4) in out.iter_mut().zip(elbow_angles(g, x_sw)) {
-        *o = t4.map(|t4| Family::new(x_sw, r7, g, t4));
+    let u = x_sw.normalize();
+    for (o, e) in out.iter_mut().zip(elbow_angles(g, x_sw)) {
+        *o = e.map(|(t4, sc)| Family::with_axis(&u, r7, g, t4, sc));
     }
 }
 
@@ -220,10 +321,12 @@ pub fn solve_tracking(
     let mut fams = [None, None];
     families_or_elbow_limit(g, &x_sw, &r7, &mut fams);
     let mut best: Option<(f64, [f64; 7], f64)> = None;
+    let elbow = elbow_of(current);
     for f in fams.iter().flatten() {
-        let psi = psi_nearest_elbow(f, current);
-        let public = wrap(psi - f.psi0());
-        for q in f.angles(psi).iter().flatten() {
+        // As the fast path takes it: a solution found there comes out the same here.
+        let pref = Preferred::new(f, PsiPreference::Current, &elbow);
+        let public = pref.public(f);
+        for q in f.angles_at(pref.sin, pref.cos).iter().flatten() {
             let mut q = *q;
             for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
                 *qi = qi.clamp(lo, hi);
@@ -254,35 +357,37 @@ fn solve_reachable(
     current: &[f64; 7],
     prefer: PsiPreference,
 ) -> Result<ArmSolution, (usize, f64)> {
-    let pref = |f: &Family| match prefer {
-        PsiPreference::Current => psi_nearest_elbow(f, current),
-        PsiPreference::Value(p) => wrap(p + f.psi0()),
-    };
     // Fast path: some branch is within the limits at the preferred ψ. The family whose elbow
     // is nearer the current one first: every solution of the other is at least its elbow's
     // difference away, so when the first has one nearer than that the other is not built.
     let elbows = elbow_angles(g, x_sw);
     let limits = g.limit_trig();
+    // What both families share: the swing axis, the current elbow.
+    let u = x_sw.normalize();
+    let elbow = match prefer {
+        PsiPreference::Current => elbow_of(current),
+        PsiPreference::Value(_) => Vector3::zeros(),
+    };
     let mut fams: [Option<Family>; 2] = [None, None];
-    let mut prefs = [0.0; 2];
-    let mut best: Option<(f64, ArmSolution)> = None;
-    let mut best_family = 0;
-    let gap = |k: usize| elbows[k].map_or(f64::INFINITY, |t4| (t4 - current[3]).powi(2));
+    let mut prefs = [Preferred::ZERO; 2];
+    let mut best: Option<(f64, [f64; 7], f64)> = None; // (joint distance, angles, public ψ)
+    let gap = |k: usize| elbows[k].map_or(f64::INFINITY, |(t4, _)| (t4 - current[3]).powi(2));
     let order = if gap(1) < gap(0) { [1, 0] } else { [0, 1] };
     for k in order {
-        let Some(t4) = elbows[k] else { continue };
-        if best.is_some_and(|(bd, _)| bd <= gap(k)) {
+        let Some((t4, sc4)) = elbows[k] else { continue };
+        if best.is_some_and(|(bd, _, _)| bd <= gap(k)) {
             continue;
         }
-        let f = fams[k].insert(Family::new(x_sw, r7, g, t4));
-        let psi = pref(f);
-        prefs[k] = psi;
-        let (s, c) = trig::sin_cos(psi);
-        let rotations = f.rotations(s, c);
+        let f = fams[k].insert(Family::with_axis(&u, r7, g, t4, sc4));
+        let pref = Preferred::new(f, prefer, &elbow);
+        prefs[k] = pref;
+        let rotations = f.rotations(pref.sin, pref.cos);
         // A preferred ψ that fails is found so, before the angles' six atan2.
         if !f.some_branch_may_hold(&rotations, &limits) {
             continue;
         }
+        // Likely needed now, and made alongside the angles rather than after them.
+        let psi = pref.public(f);
         for q in f
             .angles_of(&rotations)
             .iter()
@@ -291,39 +396,45 @@ fn solve_reachable(
         {
             let q = g.clamped(q);
             let d = distance(&q, current);
-            if best.is_none_or(|(bd, _)| d < bd) {
-                // ψ internal until the end (see below).
-                best = Some((d, ArmSolution { q, psi }));
-                best_family = k;
+            if best.is_none_or(|(bd, _, _)| d < bd) {
+                best = Some((d, q, psi));
             }
         }
     }
-    if let Some((_, s)) = best {
-        let f = fams[best_family]
-            .as_ref()
-            .expect("the best solution's family");
-        return Ok(ArmSolution {
-            psi: wrap(s.psi - f.psi0()),
-            ..s
-        });
+    if let Some((_, q, psi)) = best {
+        return Ok(ArmSolution { q, psi });
     }
-    // No branch at the preferred ψ: each branch's feasible ψ nearest the preferred one, from
-    // the roots of its joints' limit conditions (`psi_roots`).
+    let prefs = prefs.map(|p| (p.angle(), (p.sin, p.cos)));
+    search(g, &fams, &prefs, current, &limits)
+        .ok_or_else(|| least_violation(g, &fams, &prefs.map(|p| p.0)))
+}
+
+/// No branch at the preferred ψ: each branch's feasible ψ nearest the preferred one
+/// (`prefs`: each family's internal ψ [rad] and its (sin, cos)), from the roots of its
+/// joints' limit conditions (`psi_roots`).
+fn search(
+    g: &ArmGeometry,
+    fams: &[Option<Family>; 2],
+    prefs: &[(f64, (f64, f64)); 2],
+    current: &[f64; 7],
+    limits: &[JointTrig; 7],
+) -> Option<ArmSolution> {
     let mut conds = Conditions::new();
     let mut best: Option<(f64, f64, ArmSolution)> = None; // (|Δψ|, joint distance, solution)
-    for (fi, f) in fams.iter().enumerate() {
+    for (f, &(pref, pref_sc)) in fams.iter().zip(prefs) {
         let Some(f) = f else { continue };
-        let pref = trig::sin_cos(prefs[fi]);
         let wrist = f.wrist_coefficients();
+        // Made first, so that it overlaps the search rather than ending it.
+        let psi0 = f.psi0();
         for (bs, bw) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
             // A branch the asin joints' limits rule out (on HRP-4, every θ = π − asin).
             let possible = limits[1].asin_branch_possible(bs) && limits[5].asin_branch_possible(bw);
-            if !(possible && f.conditions(&wrist, &limits, bs, bw, &mut conds)) {
+            if !(possible && f.conditions(&wrist, limits, bs, bw, &mut conds)) {
                 continue;
             }
-            for (s, c) in conds.nearest_roots(pref) {
+            for (s, c) in conds.nearest_roots(pref_sc) {
                 let psi = trig::atan2(s, c);
-                if best.is_some_and(|(dp, _, _)| arc_distance(prefs[fi], psi) > dp + 1e-12) {
+                if best.is_some_and(|(dp, _, _)| arc_distance(pref, psi) > dp + 1e-12) {
                     break;
                 }
                 // At the root, or, should rounding put a joint past its tolerance there (a
@@ -337,11 +448,11 @@ fn solve_reachable(
                     g.within(&q).then(|| (psi + d, g.clamped(&q)))
                 });
                 let Some((at, q)) = found else { continue };
-                let key = (arc_distance(prefs[fi], at), distance(&q, current));
+                let key = (arc_distance(pref, at), distance(&q, current));
                 if best.is_none_or(|(dp, dq, _)| {
                     key.0 < dp - 1e-12 || (key.0 <= dp + 1e-12 && key.1 < dq)
                 }) {
-                    let psi = wrap(at - f.psi0());
+                    let psi = wrap(at - psi0);
                     best = Some((key.0, key.1, ArmSolution { q, psi }));
                 }
                 break;
@@ -349,7 +460,6 @@ fn solve_reachable(
         }
     }
     best.map(|(_, _, s)| s)
-        .ok_or_else(|| least_violation(g, &fams, &prefs))
 }
 
 /// The least bad violation among the branches at the preferred ψ: (joint, angle [rad]).
@@ -403,11 +513,12 @@ fn least_violating(
     families_or_elbow_limit(g, x_sw, r7, &mut fams);
     let mut crossings = [0.0; 2 + 6 * 2 * 2];
     let mut best = (f64::INFINITY, [0.0; 7], 0.0);
+    let elbow = elbow_of(current);
     for f in fams.iter().flatten() {
         let n = f.limit_crossings(g, &mut crossings);
         let psi0 = f.psi0();
-        let mut consider = |psi: f64| {
-            for q in f.angles(psi).iter().flatten() {
+        let mut consider = |psi: f64, (s, c): (f64, f64)| {
+            for q in f.angles_at(s, c).iter().flatten() {
                 let v = g.violation(q).1;
                 let key = v + 1e-6 * distance(q, current).sqrt();
                 if key < best.0 {
@@ -416,13 +527,16 @@ fn least_violating(
             }
         };
         for w in crossings[..n].windows(2) {
-            consider(w[0]);
-            consider(0.5 * (w[0] + w[1]));
+            for psi in [w[0], 0.5 * (w[0] + w[1])] {
+                consider(psi, trig::sin_cos(psi));
+            }
         }
         // The arm angle nearest the current elbow too: among equally bad candidates the
         // nearest wins, and without it the choice hops between the sampled angles from one
-        // cycle to the next (an arm folded at its elbow limit chattered so).
-        consider(psi_nearest_elbow(f, current));
+        // cycle to the next (an arm folded at its elbow limit chattered so). Taken as the
+        // fast path and `solve_tracking` take it, so that a tie with theirs stays one.
+        let pref = Preferred::new(f, PsiPreference::Current, &elbow);
+        consider(pref.angle(), (pref.sin, pref.cos));
     }
     let mut q = best.1;
     for ((qi, lo), hi) in q.iter_mut().zip(g.lower).zip(g.upper) {
@@ -436,7 +550,7 @@ pub fn arm_angle(g: &ArmGeometry, q: &[f64; 7]) -> f64 {
     let target = forward(g, q);
     let (x_sw, r7) = wrist_of(g, &target);
     let f = Family::new(&x_sw, &r7, g, q[3]);
-    wrap(psi_nearest_elbow(&f, q) - f.psi0())
+    Preferred::new(&f, PsiPreference::Current, &elbow_of(q)).public(&f)
 }
 
 #[cfg(test)]

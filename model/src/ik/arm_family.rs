@@ -14,7 +14,6 @@ use super::psi_roots::{Conditions, JointTrig, Sinusoid};
 use super::psi_set::{PsiSet, asin_joint, atan2_joint};
 use super::trig;
 use super::{Pose, wrap};
-use crate::kinematics::skew;
 
 /// Everything about one target and one elbow sign that does not depend on ψ.
 #[derive(Debug, Clone, Copy)]
@@ -42,11 +41,25 @@ pub(super) fn wrist_of(g: &ArmGeometry, target: &Pose) -> (Vector3<f64>, Matrix3
 /// The smallest rotation taking unit vector `a` to unit vector `b`.
 pub(super) fn rotation_between(a: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
     let c = a.dot(b);
-    let axis = a.cross(b);
+    let k = a.cross(b);
     if c > -1.0 + 1e-9 {
-        // Rodrigues with sinθ folded in: R = I + [k]× + [k]×² / (1 + c), k = a × b.
-        let k = skew(&axis);
-        Matrix3::identity() + k + k * k / (1.0 + c)
+        // Rodrigues with sinθ folded in: R = I + [k]× + [k]×² / (1 + c), k = a × b, written
+        // out with [k]×² = k kᵀ − |k|² I (off the diagonal k_i k_j, on it −(k_j² + k_l²)).
+        let d = 1.0 + c;
+        let (x, y, z) = (k.x, k.y, k.z);
+        let (xx, yy, zz) = (x * x, y * y, z * z);
+        let (xy, xz, yz) = (x * y / d, x * z / d, y * z / d);
+        Matrix3::new(
+            1.0 - (yy + zz) / d,
+            xy - z,
+            xz + y,
+            xy + z,
+            1.0 - (xx + zz) / d,
+            yz - x,
+            xz - y,
+            yz + x,
+            1.0 - (xx + yy) / d,
+        )
     } else {
         // Opposite: half a turn about any axis perpendicular to a.
         let p = if a.x.abs() < 0.9 {
@@ -77,11 +90,24 @@ impl Family {
         g: &ArmGeometry,
         theta4: f64,
     ) -> Self {
-        let (s4, c4) = trig::sin_cos(theta4);
-        // Shoulder-to-wrist in the shoulder-yaw frame (Eq. 15): (0,0,−d_se) + R_y(θ4)(0,0,−d_ew).
-        let v = Vector3::new(-g.d_ew * s4, 0.0, -g.d_se - g.d_ew * c4);
-        let u = x_sw.normalize();
-        let r0 = rotation_between(&v.normalize(), &u);
+        Self::with_axis(&x_sw.normalize(), r7, g, theta4, trig::sin_cos(theta4))
+    }
+
+    /// [`Self::new`] from the swing axis u = x_sw / |x_sw| and (sin θ4, cos θ4), which the
+    /// caller has at hand (the same u for both elbow signs, the sine from Eq. 17's cosine).
+    #[inline(always)]
+    pub(super) fn with_axis(
+        u: &Vector3<f64>,
+        r7: &Matrix3<f64>,
+        g: &ArmGeometry,
+        theta4: f64,
+        (s4, c4): (f64, f64),
+    ) -> Self {
+        // Shoulder-to-wrist in the shoulder-yaw frame (Eq. 15): (0,0,−d_se) + R_y(θ4)(0,0,−d_ew),
+        // normalised (its y is zero).
+        let (vx, vz) = (-g.d_ew * s4, -g.d_se - g.d_ew * c4);
+        let n = (vx * vx + vz * vz).sqrt();
+        let r0 = rotation_between(&Vector3::new(vx / n, 0.0, vz / n), u);
         // Eq. (30) with [u]×² = u uᵀ − I: A_s = [u]× R°, C_s = u (uᵀ R°), B_s = R° − C_s.
         let c_s = u * (u.transpose() * r0);
         let b_s = r0 - c_s;
@@ -94,7 +120,7 @@ impl Family {
         let r4t = Matrix3::new(c4, 0.0, -s4, 0.0, 1.0, 0.0, s4, 0.0, c4);
         Self {
             theta4,
-            u,
+            u: *u,
             a_s,
             b_s,
             c_s,
@@ -106,25 +132,29 @@ impl Family {
     /// Internal ψ of the reference plane (θ3 = 0): public ψ = internal − psi0 [rad].
     /// θ3 = atan2(R₁₀, R₁₁) = 0, i.e. R₁₀ = 0 with R₁₁ > 0.
     pub(super) fn psi0(&self) -> f64 {
+        let (s, c) = self.psi0_sin_cos();
+        trig::atan2(s, c)
+    }
+
+    /// [`Self::psi0`] as (sin ψ0, cos ψ0) times the same positive factor: (0, 1) where the
+    /// reference plane does not exist.
+    pub(super) fn psi0_sin_cos(&self) -> (f64, f64) {
         let (a, b, c) = (&self.a_s, &self.b_s, &self.c_s);
-        // The roots of α sinψ + β cosψ + γ = 0 as (sinψ, cosψ) · r: with φ = atan2(β, α) and
-        // σ = asin(−γ/r), ψ = σ − φ or π − σ − φ (see `roots`), expanded so that the sign of
-        // R₁₁ there needs no trigonometric call.
+        // The roots of α sinψ + β cosψ + γ = 0 as (sinψ, cosψ) · r²: with r cos φ = α,
+        // r sin φ = β and d = r cos σ = √(r² − γ²), ψ = σ − φ or π − σ − φ (see `roots`),
+        // expanded so that the sign of R₁₁ there needs no trigonometric call.
         let (alpha, beta, gamma) = (a[(1, 0)], b[(1, 0)], c[(1, 0)]);
-        let r = (alpha * alpha + beta * beta).sqrt();
-        if r < 1e-12 || gamma.abs() > r {
-            return 0.0;
+        let r2 = alpha * alpha + beta * beta;
+        if r2 < 1e-24 || gamma * gamma > r2 {
+            return (0.0, 1.0);
         }
-        let x = -gamma / r;
-        let cx = ((1.0 - x) * (1.0 + x)).sqrt();
-        let candidates = [
-            (x * alpha - cx * beta, cx * alpha + x * beta),
-            (x * alpha + cx * beta, x * beta - cx * alpha),
-        ];
+        let d = (r2 - gamma * gamma).sqrt();
+        let (ga, gb, da, db) = (gamma * alpha, gamma * beta, d * alpha, d * beta);
+        let candidates = [(-ga - db, da - gb), (db - ga, -gb - da)];
         candidates
             .into_iter()
-            .find(|&(s, co)| a[(1, 1)] * s + b[(1, 1)] * co + c[(1, 1)] * r > 0.0)
-            .map_or(0.0, |(s, co)| trig::atan2(s, co))
+            .find(|&(s, co)| a[(1, 1)] * s + b[(1, 1)] * co + c[(1, 1)] * r2 > 0.0)
+            .unwrap_or((0.0, 1.0))
     }
 
     /// All four branches' joint angles at internal ψ: [shoulder branch][wrist branch].
@@ -147,6 +177,25 @@ impl Family {
         let (n0, n2) = (n.row(0), n.row(2));
         let w = Matrix3::from_rows(&[c4 * n0 - s4 * n2, n.row(1).into_owned(), s4 * n0 + c4 * n2]);
         (r03, w)
+    }
+
+    /// R_y(θ4)ᵀ n, which mixes rows 0 and 2 of n only.
+    #[inline]
+    fn r4t_times(&self, n: &Matrix3<f64>) -> Matrix3<f64> {
+        let (c4, s4) = (self.r4t[(0, 0)], self.r4t[(2, 0)]);
+        let top = |j: usize| c4 * n[(0, j)] - s4 * n[(2, j)];
+        let bottom = |j: usize| s4 * n[(0, j)] + c4 * n[(2, j)];
+        Matrix3::new(
+            top(0),
+            top(1),
+            top(2),
+            n[(1, 0)],
+            n[(1, 1)],
+            n[(1, 2)],
+            bottom(0),
+            bottom(1),
+            bottom(2),
+        )
     }
 
     /// Whether some branch may be within the limits at these rotations (to
@@ -203,13 +252,8 @@ impl Family {
 
     /// Eq. (37): R_47(ψ) = A_w sinψ + B_w cosψ + C_w.
     pub(super) fn wrist_coefficients(&self) -> [Matrix3<f64>; 3] {
-        // R_y(θ4)ᵀ mixes rows 0 and 2 only.
-        let (c4, s4) = (self.r4t[(0, 0)], self.r4t[(2, 0)]);
-        [self.a_s, self.b_s, self.c_s].map(|m| {
-            let n = m.tr_mul(&self.r7);
-            let (r0, r1, r2) = (n.row(0), n.row(1), n.row(2));
-            Matrix3::from_rows(&[c4 * r0 - s4 * r2, r1.into_owned(), s4 * r0 + c4 * r2])
-        })
+        let w = |m: &Matrix3<f64>| self.r4t_times(&m.tr_mul(&self.r7));
+        [w(&self.a_s), w(&self.b_s), w(&self.c_s)]
     }
 
     /// Shoulder branch `bs`'s and wrist branch `bw`'s joint limits as sign conditions on
@@ -223,29 +267,21 @@ impl Family {
         bw: usize,
         out: &mut Conditions,
     ) -> bool {
-        let at = |m: &[Matrix3<f64>; 3], e: (usize, usize)| Sinusoid {
-            alpha: m[0][e],
-            beta: m[1][e],
-            gamma: m[2][e],
-        };
         out.clear();
-        // θa = atan2(e0, e1), θb = asin(−e2), θc = atan2(e3, e4); the asin joint first, as its
-        // limits alone may rule the branch out (on HRP-4, every θb = π − asin).
-        let mut spherical = |m: &[Matrix3<f64>; 3], j: [usize; 3], e: [(usize, usize); 5], k| {
-            limits[j[1]].asin_conditions(at(m, e[2]).scaled(-1.0), k, out);
-            if out.impossible() {
-                return false;
-            }
-            limits[j[0]].atan2_conditions(at(m, e[0]), at(m, e[1]), k, out);
-            limits[j[2]].atan2_conditions(at(m, e[3]), at(m, e[4]), k, out);
-            true
-        };
         // Eqs. (33)–(35): θ1 = atan2(R₀₂, R₂₂), θ2 = asin(−R₁₂), θ3 = atan2(R₁₀, R₁₁).
-        let shoulder = [self.a_s, self.b_s, self.c_s];
+        let shoulder = [&self.a_s, &self.b_s, &self.c_s];
         let e_s = [(0, 2), (2, 2), (1, 2), (1, 0), (1, 1)];
         // Eqs. (39)–(41): θ5 = atan2(W₁₀, W₀₀), θ6 = asin(−W₂₀), θ7 = atan2(W₂₁, W₂₂).
+        let [a_w, b_w, c_w] = wrist;
         let e_w = [(1, 0), (0, 0), (2, 0), (2, 1), (2, 2)];
-        spherical(&shoulder, [0, 1, 2], e_s, bs) && spherical(wrist, [4, 5, 6], e_w, bw)
+        spherical_conditions(shoulder, [&limits[0], &limits[1], &limits[2]], e_s, bs, out)
+            && spherical_conditions(
+                [a_w, b_w, c_w],
+                [&limits[4], &limits[5], &limits[6]],
+                e_w,
+                bw,
+                out,
+            )
     }
 
     /// The ψ at which each shoulder branch, and each wrist branch, is within its joints'
@@ -351,6 +387,33 @@ impl Family {
         out[..n].sort_unstable_by(f64::total_cmp);
         n
     }
+}
+
+/// One spherical joint's conditions ([`Family::conditions`]), for its branch `k`: with the
+/// rotation's coefficient matrices `m` (A, B, C of Eq. 30 or 37), θa = atan2(e0, e1),
+/// θb = asin(−e2), θc = atan2(e3, e4) for the entries `e` and the joints' `limits`. The asin
+/// joint first, as its limits alone may rule the branch out (on HRP-4, every θb = π − asin).
+/// Inlined, so that the entries are constants.
+#[inline(always)]
+fn spherical_conditions(
+    m: [&Matrix3<f64>; 3],
+    limits: [&JointTrig; 3],
+    e: [(usize, usize); 5],
+    k: usize,
+    out: &mut Conditions,
+) -> bool {
+    let at = |e: (usize, usize)| Sinusoid {
+        alpha: m[0][e],
+        beta: m[1][e],
+        gamma: m[2][e],
+    };
+    limits[1].asin_conditions(at(e[2]).scaled(-1.0), k, out);
+    if out.impossible() {
+        return false;
+    }
+    limits[0].atan2_conditions(at(e[0]), at(e[1]), k, out);
+    limits[2].atan2_conditions(at(e[3]), at(e[4]), k, out);
+    true
 }
 
 /// θ + π wrapped to (−π, π], for θ in (−π, π].

@@ -208,6 +208,10 @@ pub(super) struct Conditions {
     /// Each joint's terms: terms[start..end].
     joints: [(u8, u8); 6],
     n_joints: usize,
+    /// [`Self::nearest_roots`]'s roots that count, in the order found: cos Δψ from the
+    /// preferred ψ, and (sin ψ, cos ψ).
+    key: [f64; 2 * MAX_CONDS],
+    sc: [(f64, f64); 2 * MAX_CONDS],
 }
 
 impl Conditions {
@@ -219,6 +223,8 @@ impl Conditions {
             n_terms: 0,
             joints: [(0, 0); 6],
             n_joints: 0,
+            key: [0.0; 2 * MAX_CONDS],
+            sc: [(0.0, 0.0); 2 * MAX_CONDS],
         }
     }
 
@@ -267,80 +273,71 @@ impl Conditions {
 
     /// The root nearest `pref` = (sin, cos) of the preferred ψ at which every joint is
     /// within its limits, as (sin ψ, cos ψ), and then the next ones, nearest first.
-    pub(super) fn nearest_roots(&self, pref: (f64, f64)) -> Roots<'_> {
-        let mut roots = Roots {
-            conds: self,
-            key: [f64::NEG_INFINITY; 2 * MAX_CONDS],
-            sc: [(0.0, 0.0); 2 * MAX_CONDS],
-            n: 0,
-            next: 0,
-        };
+    pub(super) fn nearest_roots(&mut self, pref: (f64, f64)) -> Roots<'_> {
+        let mut n = 0;
+        // Without a branch, so that the conditions' square roots and divisions overlap and
+        // no mispredicted comparison stalls them: each root is written, and kept (counted)
+        // only when it counts.
         for &[alpha, beta, gamma, _] in &self.f[..self.n] {
             let r2 = alpha * alpha + beta * beta;
-            if r2 < 1e-24 || gamma * gamma > r2 {
-                continue;
-            }
+            let real = !(r2 < 1e-24 || gamma * gamma > r2);
             // α sinψ + β cosψ = r sin(ψ + φ) = −γ at ψ = σ − φ and π − σ − φ, σ = asin(−γ/r):
-            // with r cos φ = α, r sin φ = β, their sines and cosines are products.
-            let inv = 1.0 / r2.sqrt();
-            let x = -gamma * inv;
-            let cx = ((1.0 - x) * (1.0 + x)).max(0.0).sqrt();
-            let (xa, xb, ca, cb) = (
-                x * alpha * inv,
-                x * beta * inv,
-                cx * alpha * inv,
-                cx * beta * inv,
-            );
-            for (s, c) in [(xa - cb, ca + xb), (xa + cb, xb - ca)] {
+            // with r cos φ = α, r sin φ = β, r cos σ = d = √(r² − γ²), their sines and
+            // cosines are products over r² (one square root, one division).
+            let d = (r2 - gamma * gamma).max(0.0).sqrt();
+            let inv = 1.0 / r2;
+            let (ga, gb, da, db) = (gamma * alpha, gamma * beta, d * alpha, d * beta);
+            let found = [
+                ((-ga - db) * inv, (da - gb) * inv),
+                ((db - ga) * inv, (-gb - da) * inv),
+            ];
+            for (s, c) in found {
                 // Going counter-clockwise from an infeasible preferred ψ, the first feasible ψ
                 // is where a condition becomes true (f rising); clockwise, where one becomes
                 // false (f falling): only those roots can be the answer on their side. A
                 // double root (f only touches zero) is one of each.
                 let rising = alpha * c - beta * s; // f′(ψ)
                 let ccw = s * pref.1 - c * pref.0; // sin(ψ − ψ_pref)
-                if rising * ccw < 0.0 {
-                    continue;
-                }
-                // Insertion: nearest (largest cos Δψ) first.
-                let key = c * pref.1 + s * pref.0;
-                let mut i = roots.n;
-                while i > 0 && roots.key[i - 1] < key {
-                    roots.key[i] = roots.key[i - 1];
-                    roots.sc[i] = roots.sc[i - 1];
-                    i -= 1;
-                }
-                roots.key[i] = key;
-                roots.sc[i] = (s, c);
-                roots.n += 1;
+                let counts = real && rising * ccw >= 0.0;
+                // cos Δψ: the nearest has the largest.
+                self.key[n] = c * pref.1 + s * pref.0;
+                self.sc[n] = (s, c);
+                n += usize::from(counts);
             }
         }
-        roots
+        Roots { conds: self, n }
     }
 }
 
 /// The roots of a branch's conditions, nearest first (by cos Δψ).
 pub(super) struct Roots<'a> {
-    conds: &'a Conditions,
-    /// cos Δψ from the preferred ψ, sorted, largest first.
-    key: [f64; 2 * MAX_CONDS],
-    sc: [(f64, f64); 2 * MAX_CONDS],
+    /// With the roots that count in `key[..n]` and `sc[..n]`, a tried one's key −∞.
+    conds: &'a mut Conditions,
     n: usize,
-    /// The next root to try.
-    next: usize,
 }
 
 impl Iterator for Roots<'_> {
     type Item = (f64, f64);
 
-    /// The nearest root not yet taken at which every joint is within its limits.
+    /// The nearest root not yet tried at which every joint is within its limits (of equally
+    /// near ones, the first found). Picked from the unsorted roots: most searches try only a
+    /// few.
     fn next(&mut self) -> Option<(f64, f64)> {
-        while self.next < self.n {
-            let (s, c) = self.sc[self.next];
-            self.next += 1;
+        loop {
+            let (mut best, mut at) = (f64::NEG_INFINITY, 0);
+            for (i, &k) in self.conds.key[..self.n].iter().enumerate() {
+                if k > best {
+                    (best, at) = (k, i);
+                }
+            }
+            if best == f64::NEG_INFINITY {
+                return None;
+            }
+            self.conds.key[at] = f64::NEG_INFINITY;
+            let (s, c) = self.conds.sc[at];
             if self.conds.hold(s, c) {
                 return Some((s, c));
             }
         }
-        None
     }
 }

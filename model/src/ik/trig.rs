@@ -3,11 +3,11 @@
 //! path: the joint angles, the ends of the feasible-ψ arcs ([`super::psi_set`]), the elbow's
 //! swing.
 //!
-//! The methods are Cephes's (S. L. Moshier). `atan`: the argument reduced to |t| ≤ 0.66 by
-//! atan t = π/2 − atan(1/t) beyond tan(3π/8) and π/4 + atan((t − 1)/(t + 1)) between, then a
-//! rational function of degree 4/5 in t². `sin_cos`: the argument reduced to |z| ≤ π/4 by the
-//! nearest even multiple of π/4 (π/4 in three parts, exact for the angles met here), then a
-//! polynomial of degree 5 in z² for each.
+//! The methods are Cephes's (S. L. Moshier). `atan2`: atan t, t = |y|/|x|, reduced to
+//! |t| ≤ 0.66 by atan t = π/2 − atan(1/t) beyond tan(3π/8) and π/4 + atan((t − 1)/(t + 1))
+//! between, then a rational function of degree 4/5 in t². `sin_cos`: the argument reduced to
+//! |z| ≤ π/4 by the nearest even multiple of π/4 (π/4 in three parts, exact for the angles
+//! met here), then a polynomial of degree 5 in z² for each.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
@@ -30,39 +30,38 @@ const Q: [f64; 5] = [
     1.945_506_571_482_614e2,
 ];
 
-/// atan(t) [rad].
-#[inline]
-pub(super) fn atan(t: f64) -> f64 {
-    let (sign, x) = if t < 0.0 { (-1.0, -t) } else { (1.0, t) };
-    let (y0, x, more) = if x > T3P8 {
-        (FRAC_PI_2, -1.0 / x, MOREBITS)
-    } else if x <= 0.66 {
-        (0.0, x, 0.0)
-    } else {
-        (FRAC_PI_4, (x - 1.0) / (x + 1.0), 0.5 * MOREBITS)
-    };
-    let z = x * x;
+/// atan(t) for |t| ≤ 0.66, less its low bits' correction: the rational function.
+#[inline(always)]
+fn atan_kernel(t: f64) -> f64 {
+    let z = t * t;
     let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
     let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
-    sign * (y0 + (x * z * p / q + x + more))
+    t * z * p / q + t
 }
 
 /// atan2(y, x) ∈ (−π, π] [rad], as `f64::atan2` for finite arguments.
+///
+/// The reduction of t = |y|/|x| (see the module) made from |y| and |x| directly, so that the
+/// quotient and the reduced argument take one division between them: atan t = π/2 −
+/// atan(|x|/|y|) beyond tan(3π/8), π/4 + atan((|y| − |x|)/(|y| + |x|)) between.
 #[inline]
 pub(super) fn atan2(y: f64, x: f64) -> f64 {
-    if x > 0.0 {
-        atan(y / x)
-    } else if x < 0.0 {
-        let a = atan(y / x);
-        if y.is_sign_positive() { a + PI } else { a - PI }
-    } else if y > 0.0 {
-        FRAC_PI_2
-    } else if y < 0.0 {
-        -FRAC_PI_2
+    let (ay, ax) = (y.abs(), x.abs());
+    let (y0, t, more) = if ay > T3P8 * ax {
+        (FRAC_PI_2, -ax / ay, MOREBITS)
+    } else if ay <= 0.66 * ax {
+        if ax == 0.0 {
+            // atan2(±0, +0) = ±0, atan2(±0, −0) = ±π: the cases the arcs never meet.
+            return y.atan2(x);
+        }
+        (0.0, ay / ax, 0.0)
     } else {
-        // atan2(±0, +0) = ±0, atan2(±0, −0) = ±π: the cases the arcs never meet.
-        y.atan2(x)
-    }
+        (FRAC_PI_4, (ay - ax) / (ay + ax), 0.5 * MOREBITS)
+    };
+    // atan(|y|/|x|) ∈ [0, π/2], then the quadrant: π − it for x < 0, the sign of y.
+    let a = y0 + (atan_kernel(t) + more);
+    let a = if x < 0.0 { PI - a } else { a };
+    a.copysign(y)
 }
 
 /// asin(x) for x ∈ [−1, 1] [rad].
@@ -154,7 +153,7 @@ mod tests {
             1e300,
             -1e-300,
         ] {
-            assert!(close(atan(t), t.atan()), "atan({t})");
+            assert!(close(atan2(t, 1.0), t.atan()), "atan({t})");
         }
         for (y, x) in [
             (1.0, 0.0),
