@@ -133,9 +133,9 @@ fn d_rows<'a>(
 ) -> impl Iterator<Item = (usize, f64)> + 'a {
     contacts.iter().enumerate().filter_map(move |(j, c)| {
         let r = c.point - p_rot;
-        let off_line = (r - u * r.dot(&u)).norm();
+        let off_line_sq = (r - u * r.dot(&u)).norm_squared();
         // Eq. (11): the j-th row of d^(XY).
-        (off_line > HULL_TOLERANCE_M).then(|| (j, r.cross(&c.normal).dot(&u)))
+        (off_line_sq > HULL_TOLERANCE_M * HULL_TOLERANCE_M).then(|| (j, r.cross(&c.normal).dot(&u)))
     })
 }
 

@@ -106,7 +106,11 @@ impl Scratch {
         out.clear();
         out.extend(self.polygon.vertices().iter().map(|v| {
             let k = (0..flat.len())
-                .min_by(|&a, &b| (flat[a] - v).norm().total_cmp(&(flat[b] - v).norm()))
+                .min_by(|&a, &b| {
+                    (flat[a] - v)
+                        .norm_squared()
+                        .total_cmp(&(flat[b] - v).norm_squared())
+                })
                 .unwrap_or(0);
             self.members[k]
         }));
@@ -145,7 +149,10 @@ impl ConvexHull3 {
         let distinct = &mut self.scratch.distinct;
         distinct.clear();
         for (i, p) in points.iter().enumerate() {
-            if distinct.iter().all(|&j| (points[j] - p).norm() > tol) {
+            if distinct
+                .iter()
+                .all(|&j| (points[j] - p).norm_squared() > tol * tol)
+            {
                 distinct.push(i);
             }
         }
@@ -158,7 +165,7 @@ impl ConvexHull3 {
         let mut pair = (distinct[0], distinct[1]);
         for (a, &i) in distinct.iter().enumerate() {
             for &j in &distinct[a + 1..] {
-                if (p(i) - p(j)).norm() > (p(pair.0) - p(pair.1)).norm() {
+                if (p(i) - p(j)).norm_squared() > (p(pair.0) - p(pair.1)).norm_squared() {
                     pair = (i, j);
                 }
             }
@@ -290,10 +297,8 @@ impl ConvexHull3 {
 
     /// The faces of a hull that is not flat, from every supporting plane of three distinct
     /// points. A triple whose points all lie on a face found before spans that face again and
-    /// is skipped.
+    /// is skipped without a plane test.
     fn solid_faces(&mut self) -> Result<(), BalanceError> {
-        let tol = HULL_TOLERANCE_M;
-        let bit = |i: usize| if i < 64 { 1u64 << i } else { 0 };
         let distinct = std::mem::take(&mut self.scratch.distinct);
         self.scratch.member_bits.clear();
         let result = (|| {
@@ -310,43 +315,28 @@ impl ConvexHull3 {
                         {
                             continue; // on a face already found
                         }
-                        let points = &self.points;
-                        let (u, v) = (points[j] - points[i], points[k] - points[i]);
-                        let cross = u.cross(&v);
-                        // The triangle's height over its longer side must exceed the tolerance.
-                        if cross.norm() <= tol * u.norm().max(v.norm()) {
+                        let Some((outward, offset)) =
+                            supporting_plane(&self.points, &distinct, i, j, k)
+                        else {
                             continue;
-                        }
-                        let n = cross.normalize();
-                        let (mut above, mut below) = (false, false);
-                        for &l in &distinct {
-                            let s = n.dot(&(points[l] - points[i]));
-                            above |= s > tol;
-                            below |= s < -tol;
-                        }
-                        let outward = match (above, below) {
-                            (false, true) => n,
-                            (true, false) => -n,
-                            _ => continue, // points on both sides: not a supporting plane
                         };
-                        let offset = outward.dot(&points[i]);
                         if self.faces().iter().any(|f| {
-                            (f.normal - outward).norm() <= 1e-6 && (f.offset - offset).abs() <= tol
+                            (f.normal - outward).norm() <= 1e-6
+                                && (f.offset - offset).abs() <= HULL_TOLERANCE_M
                         }) {
                             continue; // the same face, from another triple of its points
                         }
+                        let points = &self.points;
                         let members = &mut self.scratch.members;
                         members.clear();
-                        members.extend(
-                            distinct
-                                .iter()
-                                .copied()
-                                .filter(|&l| (outward.dot(&points[l]) - offset).abs() <= tol),
-                        );
+                        members.extend(distinct.iter().copied().filter(|&l| {
+                            (outward.dot(&points[l]) - offset).abs() <= HULL_TOLERANCE_M
+                        }));
                         let bits = members
                             .iter()
-                            .try_fold(0u64, |m, &l| (l < 64).then_some(m | bit(l)));
-                        self.scratch.member_bits.push(bits.unwrap_or(0));
+                            .try_fold(0u64, |m, &l| (l < 64).then_some(m | bit(l)))
+                            .unwrap_or(0);
+                        self.scratch.member_bits.push(bits);
                         // Counter-clockwise seen from outside: about the outward normal.
                         self.push_face(outward, offset)?;
                     }
@@ -357,6 +347,43 @@ impl ConvexHull3 {
         self.scratch.distinct = distinct;
         result
     }
+}
+
+/// The bit of point `i` in a member set (none beyond 63).
+fn bit(i: usize) -> u64 {
+    if i < 64 { 1u64 << i } else { 0 }
+}
+
+/// The plane through points `i`, `j`, `k` with every point of `distinct` on one side, as its
+/// outward unit normal and offset; `None` when the three span no triangle or points lie on
+/// both sides.
+fn supporting_plane(
+    points: &[Vector3<f64>],
+    distinct: &[usize],
+    i: usize,
+    j: usize,
+    k: usize,
+) -> Option<(Vector3<f64>, f64)> {
+    let tol = HULL_TOLERANCE_M;
+    let (u, v) = (points[j] - points[i], points[k] - points[i]);
+    let cross = u.cross(&v);
+    // The triangle's height over its longer side must exceed the tolerance.
+    if cross.norm_squared() <= tol * tol * u.norm_squared().max(v.norm_squared()) {
+        return None;
+    }
+    let n = cross.normalize();
+    let (mut above, mut below) = (false, false);
+    for &l in distinct {
+        let s = n.dot(&(points[l] - points[i]));
+        above |= s > tol;
+        below |= s < -tol;
+    }
+    let outward = match (above, below) {
+        (false, true) => n,
+        (true, false) => -n,
+        _ => return None, // points on both sides: not a supporting plane
+    };
+    Some((outward, outward.dot(&points[i])))
 }
 
 #[cfg(test)]
