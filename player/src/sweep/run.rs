@@ -25,6 +25,8 @@ use crate::control::ControllerOptions;
 use crate::fastest::FastestError;
 use crate::sim::play::{ObjectMass, PlayConfig, play};
 use crate::sim::trial::MujocoTrial;
+use rayon::prelude::*;
+use wbc_compiler::format::sha256_hex;
 use wbc_compiler::format::summary::PlaySummary;
 
 /// A compiled plan: where its file is, and whether the contract accepted it.
@@ -96,9 +98,9 @@ type Slots<T> = Vec<Mutex<Option<T>>>;
 /// Compiles the plans `cells` need into `dir` and plays `cells`, over `jobs` threads; `done`
 /// is called with the number of cells finished after each. The rows, in the cells' order.
 ///
-/// Each plan is a job that writes its provisional plan, queues its cells on it, and compiles;
-/// cells without a provisional plan, or whose plan the compile changed, are queued on the
-/// compiled plan once it is written.
+/// Each plan is two jobs from the start: one writes its provisional plan and queues its cells
+/// on it, the other compiles it (with its plays). Cells without a provisional plan, or whose
+/// plan the compile changed, are played on the compiled plan once every job is done.
 pub fn compile_and_play(
     plans: &[PlanVariant],
     cells: &[Cell],
@@ -110,24 +112,22 @@ pub fn compile_and_play(
     let of_plan: Vec<Vec<usize>> = (0..plans.len())
         .map(|p| (0..cells.len()).filter(|&k| cells[k].plan == p).collect())
         .collect();
-    let compiled: Slots<Result<CompiledPlan, SweepError>> = slots(plans.len());
-    let guessed: Slots<PathBuf> = slots(plans.len());
+    let compiled: Slots<Result<(CompiledPlan, Option<String>), SweepError>> = slots(plans.len());
+    let guessed: Slots<Result<(PathBuf, String), SweepError>> = slots(plans.len());
     let speculative: Slots<Result<PlaySummary, String>> = slots(cells.len());
-    let rows: Slots<Row> = slots(cells.len());
     let finished = AtomicUsize::new(0);
     let tick = || done((finished.fetch_add(1, Ordering::Relaxed) + 1).min(cells.len()));
-    pool(jobs)?.install(|| {
+    let pool = pool(jobs)?;
+    pool.install(|| {
         rayon::scope(|s| {
             for (p, mine) in of_plan.iter().enumerate().filter(|(_, m)| !m.is_empty()) {
                 let (plan, compiled, guessed) = (&plans[p], &compiled[p], &guessed[p]);
-                let (speculative, rows, tick) = (&speculative, &rows, &tick);
+                let (speculative, tick) = (&speculative, &tick);
                 s.spawn(move |s| {
-                    let guess = match provisional(plan, dir) {
-                        Some(Err(e)) => return put(compiled, Err(e)),
-                        Some(Ok(g)) => Some(g),
-                        None => None,
+                    let Some(guess) = provisional(plan, dir) else {
+                        return;
                     };
-                    if let Some((path, _)) = &guess {
+                    if let Ok((path, _)) = &guess {
                         for &k in mine {
                             let path = path.clone();
                             s.spawn(move |_| {
@@ -136,45 +136,63 @@ pub fn compile_and_play(
                             });
                         }
                     }
-                    let result = compile_one(plan, dir);
-                    let stands = matches!((&guess, &result),
-                        (Some((_, g)), Ok((_, Some(bytes)))) if g == bytes);
-                    if let (false, Ok((made, _))) = (stands, &result) {
-                        for &k in mine {
-                            let made = made.clone();
-                            s.spawn(move |_| {
-                                put(&rows[k], play_one(&cells[k], plan, &made, out));
-                                tick();
-                            });
-                        }
-                    }
-                    // (The bytes go: a sweep of many plans does not hold them all.)
-                    if let Some((path, _)) = guess {
-                        put(guessed, path);
-                    }
-                    put(compiled, result.map(|(plan, _)| plan));
+                    put(
+                        guessed,
+                        guess.map(|(path, bytes)| (path, sha256_hex(&bytes))),
+                    );
+                });
+                s.spawn(move |_| {
+                    // (Only a digest of the bytes is kept: a sweep of many plans.)
+                    let made = compile_one(plan, dir)
+                        .map(|(plan, bytes)| (plan, bytes.map(|b| sha256_hex(&b))));
+                    put(compiled, made);
                 });
             }
         })
     });
-    for path in guessed.into_iter().filter_map(take) {
+    let guessed: Vec<Option<(PathBuf, String)>> = guessed
+        .into_iter()
+        .map(|g| take(g).transpose())
+        .collect::<Result<_, _>>()?;
+    for (path, _) in guessed.iter().flatten() {
         let _ = std::fs::remove_file(path);
     }
-    let compiled: Vec<Option<CompiledPlan>> = compiled
+    let compiled: Vec<Option<(CompiledPlan, Option<String>)>> = compiled
         .into_iter()
         .map(|c| take(c).transpose())
         .collect::<Result<_, _>>()?;
+    // A cell played on a provisional plan that is not the compiled one is played again.
+    let stands = |c: &Cell| match (&guessed[c.plan], &compiled[c.plan]) {
+        (Some((_, guess)), Some((_, Some(digest)))) => guess == digest,
+        _ => false,
+    };
+    let mut rows: Vec<Option<Row>> = cells.iter().map(|_| None).collect();
+    for ((row, played), c) in rows.iter_mut().zip(speculative).zip(cells) {
+        if let (true, Some(played), Some((plan, _))) = (stands(c), take(played), &compiled[c.plan])
+        {
+            *row = Some(row_of(c, &plans[c.plan], plan, out, played));
+        }
+    }
+    let again: Vec<usize> = (0..cells.len()).filter(|&k| rows[k].is_none()).collect();
+    let replayed: Vec<(usize, Row)> = pool.install(|| {
+        again
+            .par_iter()
+            .filter_map(|&k| {
+                let c = &cells[k];
+                let (plan, _) = compiled[c.plan].as_ref()?;
+                let row = play_one(c, &plans[c.plan], plan, out);
+                tick();
+                Some((k, row))
+            })
+            .collect()
+    });
+    for (k, row) in replayed {
+        rows[k] = Some(row);
+    }
     rows.into_iter()
-        .zip(speculative)
         .zip(cells)
-        .map(|((row, played), c)| {
-            take(row)
-                .or_else(|| {
-                    let plan = compiled[c.plan].as_ref()?;
-                    let played = take(played)?;
-                    Some(row_of(c, &plans[c.plan], plan, out, played))
-                })
-                .ok_or_else(|| SweepError::Write(format!("cell {} was not played", c.index)))
+        .map(|(row, c)| {
+            row.ok_or_else(|| SweepError::Write(format!("cell {} was not played", c.index)))
         })
         .collect()
 }
