@@ -277,11 +277,7 @@ mod tests {
         // The exact optimum costs no more than the interior point's, which stops at its
         // tolerance: on a cost this flat (R = 1e-6) that leaves the CoM up to 3e-5 m apart.
         assert!(cost(&xs) <= cost(&ip), "{} vs {}", cost(&xs), cost(&ip));
-        let worst = xs
-            .iter()
-            .zip(&ip)
-            .map(|(a, b)| (a.x - b.x).abs())
-            .fold(0.0, f64::max);
+        let worst = apart(&xs, &ip);
         assert!(worst < 1e-4, "the CoM differs by {worst} m");
     }
 

@@ -156,10 +156,7 @@ pub fn compile(
             return Ok(plain(crate::contract::compile(task, opts)?));
         }
     };
-    let opts = CompileOptions {
-        played_tolerance: spec.kind == TaskKind::Push,
-        ..*opts
-    };
+    let opts = played(&spec, opts);
     if free.is_empty() {
         return given(task, &spec, &opts, trial);
     }
@@ -182,14 +179,20 @@ pub fn provisional(task: &TaskSource, opts: &CompileOptions) -> Option<Compiled>
         return None;
     }
     let opts = if bundled_robot(task, &spec).ok()? {
-        CompileOptions {
-            played_tolerance: spec.kind == TaskKind::Push,
-            ..*opts
-        }
+        played(&spec, opts)
     } else {
         *opts
     };
     crate::contract::compile(task, &opts).ok()
+}
+
+/// `opts` as [`compile`] plans a task its plays judge: a push held to its mass tolerance by the
+/// plays instead of the force-range rule.
+fn played(spec: &TaskSpec, opts: &CompileOptions) -> CompileOptions {
+    CompileOptions {
+        played_tolerance: spec.kind == TaskKind::Push,
+        ..*opts
+    }
 }
 
 /// Whether `spec` is for the bundled HRP-4, the robot of the scenes the plays use.
