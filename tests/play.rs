@@ -681,3 +681,43 @@ fn the_gzmp_margin_is_reported_without_a_log() {
         let _ = std::fs::remove_file(p);
     }
 }
+
+/// The statistics and the log on their own thread (a play from the main thread) are those of
+/// the observers in line (a play inside a pool's job): the same log, channel by channel (the
+/// controller's wall-clock times aside), and the same summary.
+#[test]
+fn the_observers_thread_sees_what_the_loop_sees() {
+    let file = compile("push_box_10kg", &[]);
+    let threaded = run(&file, cfg(None, true, true));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool");
+    let in_line = pool.install(|| {
+        assert!(rayon::current_thread_index().is_some());
+        run(&file, cfg(None, true, true))
+    });
+    let [mut a, mut b] = [&threaded, &in_line].map(log_of);
+    assert!(!a.gzmp.is_empty() && !a.state.is_empty() && !a.scene.is_empty());
+    assert_eq!(a.timing.len(), b.timing.len());
+    (a.timing, b.timing) = (Vec::new(), Vec::new());
+    (a.summary, b.summary) = (None, None);
+    let (a, b) = (format!("{a:?}"), format!("{b:?}"));
+    assert!(a == b, "the logs differ");
+    let timeless = |s: &PlaySummary| {
+        let mut s = s.clone();
+        s.realtime_factor = 0.0;
+        (
+            s.controller_us_p50,
+            s.controller_us_p99,
+            s.controller_us_max,
+        ) = (0.0, 0.0, 0.0);
+        s
+    };
+    assert_eq!(
+        timeless(&threaded.summary),
+        timeless(&in_line.summary),
+        "the summaries differ"
+    );
+    let _ = std::fs::remove_file(file);
+}

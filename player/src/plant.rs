@@ -68,8 +68,10 @@ pub struct Truth<'a> {
     pub qpos: &'a [f64],
 }
 
-/// HRP-4, simulated or real: its sensors, its servos and its clock.
-pub trait Plant {
+/// What can be read off HRP-4, simulated or real: its sensors and its clock. The observers
+/// (statistics, the log) see only this, so they can be handed a copy of it taken once a
+/// period ([`crate::runtime::readings::Readings`]) and run on a thread of their own.
+pub trait Sensors {
     /// Plant time [s].
     fn time(&self) -> f64;
     /// The control period the plant steps by [s].
@@ -81,8 +83,6 @@ pub trait Plant {
     fn wrist_forces(&self) -> [Vector3<f64>; 2];
     /// The same, averaged over the last control period at the sensors' own rate [N].
     fn wrist_forces_mean(&self) -> [Vector3<f64>; 2];
-    /// The mass below each wrist sensor [kg].
-    fn hand_masses(&self) -> [f64; 2];
     /// The ground's wrench on each foot (right, left), from the ankle force/torque sensors.
     fn foot_wrenches(&self) -> [Wrench; 2];
     /// The support polygon of the feet on the floor, into `out`; which feet touch it.
@@ -91,6 +91,19 @@ pub trait Plant {
     fn floor_height(&self) -> f64;
     /// The base's orientation as the IMU estimates it.
     fn base_attitude(&self) -> Matrix3<f64>;
+    /// The simulation's view of the state; `None` on a robot.
+    fn truth(&self) -> Option<Truth<'_>>;
+    /// The scene's bodies' world poses now (the box, a door; in the order of
+    /// [`Plant::scenery`]), into `out`.
+    fn scenery_poses(&self, out: &mut Vec<BodyPose>) {
+        out.clear();
+    }
+}
+
+/// HRP-4, simulated or real: its sensors, its servos and its clock.
+pub trait Plant: Sensors {
+    /// The mass below each wrist sensor [kg].
+    fn hand_masses(&self) -> [f64; 2];
     /// Each hand's compliance along x at the present posture [m/N]: Σ_j J_xj² / k_p,j over
     /// the servos that move it.
     fn hand_compliance_x(&self) -> [f64; 2];
@@ -98,15 +111,9 @@ pub trait Plant {
     fn send(&mut self, cmd: &Command);
     /// Runs one control period.
     fn step(&mut self) -> Result<(), PlantError>;
-    /// The simulation's view of the state; `None` on a robot.
-    fn truth(&self) -> Option<Truth<'_>>;
     /// The scene's bodies other than the robot (the box, a door), as the 3D view draws them,
-    /// in the order of [`Plant::scenery_poses`]; none on a robot, which does not know them.
+    /// in the order of [`Sensors::scenery_poses`]; none on a robot, which does not know them.
     fn scenery(&self) -> Vec<SceneryBody> {
         Vec::new()
-    }
-    /// Their world poses now, into `out`.
-    fn scenery_poses(&self, out: &mut Vec<BodyPose>) {
-        out.clear();
     }
 }

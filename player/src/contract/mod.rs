@@ -22,7 +22,7 @@ use wbc_model::ik::leg::LegGeometry;
 use wbc_model::{RobotModel, RobotState};
 
 use crate::control::{Controller, ControllerOptions};
-use crate::plant::Plant;
+use crate::plant::{Plant, Sensors};
 use crate::rmc::LIMBS;
 use crate::runtime::fall::Fall;
 use crate::runtime::{self, Cycle, Observer, References, RunError, RunOptions};
@@ -281,7 +281,7 @@ fn worse(w: &mut Option<(f64, f64)>, d: f64, t: f64) {
 }
 
 impl Observer for Watch {
-    fn cycle(&mut self, _: &dyn Plant, c: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
+    fn cycle(&mut self, _: &dyn Sensors, c: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
         let t = c.now.t;
         let r = &c.report.rmc;
         for (l, trouble) in self.out.limbs.iter_mut().enumerate() {

@@ -8,7 +8,7 @@ use wbc_model::kinematics::{KinematicsData, Matrix6xN, forward_kinematics, point
 use wbc_model::{G, RobotModel, RobotState};
 
 use super::effort::{Beyond, PointForce, static_torques};
-use crate::plant::{Command, Plant, PlantError, Truth};
+use crate::plant::{Command, Plant, PlantError, Sensors, Truth};
 
 /// The plan's world with perfect servos.
 pub struct KinematicPlant {
@@ -138,7 +138,7 @@ impl KinematicPlant {
     }
 }
 
-impl Plant for KinematicPlant {
+impl Sensors for KinematicPlant {
     fn time(&self) -> f64 {
         self.cycles as f64 * self.period
     }
@@ -165,10 +165,6 @@ impl Plant for KinematicPlant {
 
     fn wrist_forces_mean(&self) -> [Vector3<f64>; 2] {
         self.wrist_forces()
-    }
-
-    fn hand_masses(&self) -> [f64; 2] {
-        [0.0; 2]
     }
 
     fn foot_wrenches(&self) -> [Wrench; 2] {
@@ -208,6 +204,16 @@ impl Plant for KinematicPlant {
         self.sole_rot[f] * sole.transpose() * self.state.base_rot
     }
 
+    fn truth(&self) -> Option<Truth<'_>> {
+        None
+    }
+}
+
+impl Plant for KinematicPlant {
+    fn hand_masses(&self) -> [f64; 2] {
+        [0.0; 2]
+    }
+
     fn hand_compliance_x(&self) -> [f64; 2] {
         let kin = &self.kin;
         let mut jac = self.jac.clone();
@@ -232,10 +238,6 @@ impl Plant for KinematicPlant {
                 time_s: self.time(),
             })
         }
-    }
-
-    fn truth(&self) -> Option<Truth<'_>> {
-        None
     }
 }
 

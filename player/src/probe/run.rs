@@ -13,14 +13,14 @@ use super::report::{ProbeReport, learned_task};
 use super::task::{ProbeError, ProbeTask};
 use super::{ProbeConfig, ProbeOutcome, Prober};
 use crate::control::{Controller, ControllerOptions};
-use crate::plant::Plant;
+use crate::plant::{Plant, Sensors};
 use crate::runtime::{self, Cycle, Observer, RunError, RunOptions, fall::Fall};
 
 /// Sees nothing: the probe's references do their own bookkeeping.
 struct Quiet;
 
 impl Observer for Quiet {
-    fn cycle(&mut self, _: &dyn Plant, _: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
+    fn cycle(&mut self, _: &dyn Sensors, _: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
         Ok(())
     }
 }

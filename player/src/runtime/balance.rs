@@ -10,7 +10,7 @@ use wbc_compiler::balance::{
     zmp_on_plane,
 };
 
-use crate::plant::Plant;
+use crate::plant::Sensors;
 
 /// Below this total vertical ground force the feet are taken as unloaded [N].
 pub const MIN_SUPPORT_FORCE_N: f64 = 1.0;
@@ -81,7 +81,7 @@ pub struct ZmpReading {
 /// Reads the ZMP of `plant` when its feet carry at least `min_support_n` [N], with the support
 /// polygon written into `polygon`.
 pub fn zmp_reading(
-    plant: &dyn Plant,
+    plant: &dyn Sensors,
     polygon: &mut ConvexPolygon,
     min_support_n: f64,
 ) -> ZmpReading {
@@ -106,7 +106,7 @@ pub fn zmp_reading(
 
 /// The ZMP from the foot sensors alone [m], when the feet carry at least `min_support_n` [N]
 /// (what the stabilizer reads; [`zmp_reading`] also places it in the support polygon).
-pub fn measured_zmp(plant: &dyn Plant, min_support_n: f64) -> Option<Vector2<f64>> {
+pub fn measured_zmp(plant: &dyn Sensors, min_support_n: f64) -> Option<Vector2<f64>> {
     let w = plant.foot_wrenches();
     let support_n: f64 = w.iter().map(|w| w.force.z).sum();
     (support_n >= min_support_n)

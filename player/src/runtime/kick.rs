@@ -13,7 +13,7 @@ use super::play::{CycleLog, PlayLogger, PlayStats, ZMP_EDGE_M};
 use super::steps::StepStats;
 use super::{Cycle, Observer, References, RunError};
 use crate::control::Controller;
-use crate::plant::{ObjectTruth, Plant};
+use crate::plant::{ObjectTruth, Plant, Sensors};
 
 /// A compiled kick, one sample per period: its CoM, cart-table ZMP and feet, with the hands
 /// held at `hands` (no hand works).
@@ -204,7 +204,7 @@ impl<'a> KickObserver<'a> {
 }
 
 impl Observer for KickObserver<'_> {
-    fn cycle(&mut self, plant: &dyn Plant, c: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
+    fn cycle(&mut self, plant: &dyn Sensors, c: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
         let t = c.next.t;
         let s = &mut self.stats;
         let zmp = zmp_reading(plant, &mut self.polygon, self.min_support_n);

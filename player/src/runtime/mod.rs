@@ -15,6 +15,8 @@
 //! - [`guard`]: when the plan must be abandoned; [`recovery`]: standing up again after it.
 //! - [`play`]: `wbc play`'s references, statistics and log.
 //! - [`kick`]: the same for a kick (thesis §6.1.1).
+//! - [`observer_thread`]: an observer on a thread of its own, fed [`readings`] copied from
+//!   the plant.
 
 pub mod balance;
 pub mod clamp;
@@ -23,7 +25,9 @@ pub mod fall;
 pub mod fidelity;
 pub mod guard;
 pub mod kick;
+pub mod observer_thread;
 pub mod play;
+pub mod readings;
 pub mod recovery;
 pub mod steps;
 
@@ -34,7 +38,7 @@ use wbc_compiler::stream::StreamError;
 use wbc_compiler::trajectory::Sample;
 
 use crate::control::{ControlError, Controller, CycleReport};
-use crate::plant::{Command, Plant, PlantError};
+use crate::plant::{Command, Plant, PlantError, Sensors};
 use fall::{Fall, fallen_in};
 
 /// Why a run stopped before its end.
@@ -97,10 +101,35 @@ pub trait Observer {
     /// One period; `fall` is the first fall, if the robot has fallen by now.
     fn cycle(
         &mut self,
-        plant: &dyn Plant,
+        plant: &dyn Sensors,
         cycle: &Cycle,
         fall: Option<&Fall>,
     ) -> Result<(), RunError>;
+}
+
+/// An observer, then a progress report (time, duration) [s] after each period it has seen:
+/// the report stays on the loop's thread when the observer does not
+/// ([`observer_thread::observe_on_thread`]).
+pub struct WithProgress<'a> {
+    /// The observer.
+    pub inner: &'a mut dyn Observer,
+    /// Called with (the period's end time, `duration_s`) [s].
+    pub progress: &'a mut dyn FnMut(f64, f64),
+    /// The run's duration [s].
+    pub duration_s: f64,
+}
+
+impl Observer for WithProgress<'_> {
+    fn cycle(
+        &mut self,
+        plant: &dyn Sensors,
+        cycle: &Cycle,
+        fall: Option<&Fall>,
+    ) -> Result<(), RunError> {
+        self.inner.cycle(plant, cycle, fall)?;
+        (self.progress)(cycle.next.t, self.duration_s);
+        Ok(())
+    }
 }
 
 /// How to run.

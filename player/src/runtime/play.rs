@@ -23,7 +23,7 @@ use super::balance::{GzmpTracker, MIN_SUPPORT_SHARE, SecondDifference, ZmpReadin
 use super::fall::Fall;
 use super::{Cycle, Observer, References, RunError};
 use crate::control::Controller;
-use crate::plant::{ObjectTruth, Plant, Truth};
+use crate::plant::{ObjectTruth, Plant, Sensors, Truth};
 
 pub use wbc_compiler::format::summary::{PlaySummary, ZMP_EDGE_M};
 
@@ -81,7 +81,7 @@ pub struct PlayStats {
 }
 
 /// The statistics of a play and its log, cycle by cycle.
-pub struct PlayObserver<'a> {
+pub struct PlayObserver {
     /// What it saw.
     pub stats: PlayStats,
     log: Option<PlayLogger>,
@@ -94,21 +94,12 @@ pub struct PlayObserver<'a> {
     polygon: ConvexPolygon,
     hand_acc: [SecondDifference<f64>; 2],
     gzmp: GzmpTracker,
-    duration: f64,
-    progress: &'a mut dyn FnMut(f64, f64),
 }
 
-impl<'a> PlayObserver<'a> {
-    /// For the plan of `spec` with control period `dt` [s] and duration `duration` [s],
-    /// played by a robot of `mass` [kg]. `log`: the log to write each cycle to. `progress` gets
-    /// (time, duration) [s] after every cycle.
-    pub fn new(
-        spec: &TaskSpec,
-        (dt, duration): (f64, f64),
-        mass: f64,
-        log: Option<PlayLogger>,
-        progress: &'a mut dyn FnMut(f64, f64),
-    ) -> Self {
+impl PlayObserver {
+    /// For the plan of `spec` with control period `dt` [s], played by a robot of `mass` [kg].
+    /// `log`: the log to write each cycle to.
+    pub fn new(spec: &TaskSpec, dt: f64, mass: f64, log: Option<PlayLogger>) -> Self {
         Self {
             stats: PlayStats::default(),
             log,
@@ -127,8 +118,6 @@ impl<'a> PlayObserver<'a> {
                 SecondDifference::spanning(0.025, dt),
             ],
             gzmp: GzmpTracker::new(dt),
-            duration,
-            progress,
         }
     }
 
@@ -158,8 +147,8 @@ impl<'a> PlayObserver<'a> {
     }
 }
 
-impl Observer for PlayObserver<'_> {
-    fn cycle(&mut self, plant: &dyn Plant, c: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
+impl Observer for PlayObserver {
+    fn cycle(&mut self, plant: &dyn Sensors, c: &Cycle, _: Option<&Fall>) -> Result<(), RunError> {
         let t = c.next.t;
         let truth = plant.truth();
         let zmp = zmp_reading(plant, &mut self.polygon, self.min_support_n);
@@ -214,7 +203,6 @@ impl Observer for PlayObserver<'_> {
             (moved, self.distance_m),
         );
         let Some(truth) = truth else {
-            (self.progress)(t, self.duration);
             return Ok(());
         };
         // The generalized ZMP of the simulated motion, with the hands that press on the object
@@ -264,7 +252,6 @@ impl Observer for PlayObserver<'_> {
             })
             .map_err(|e| RunError::Log(e.to_string()))?;
         }
-        (self.progress)(t, self.duration);
         Ok(())
     }
 }
@@ -382,7 +369,7 @@ pub fn method_name(m: crate::control::Method) -> &'static str {
 
 /// One cycle on every channel of the log.
 pub(super) struct CycleLog<'a> {
-    pub plant: &'a dyn Plant,
+    pub plant: &'a dyn Sensors,
     pub cycle: &'a Cycle<'a>,
     pub truth: &'a Truth<'a>,
     pub zmp: &'a ZmpReading,

@@ -15,7 +15,7 @@ use wbc_model::RobotModel;
 use super::error::PlayError;
 use super::plant::MujocoPlant;
 use super::scene::{Scene, prepare};
-use crate::plant::{Command, Plant};
+use crate::plant::{Command, Plant, Sensors};
 
 /// What a baseline steps.
 #[derive(Debug, Clone, PartialEq)]

@@ -17,7 +17,7 @@ use super::record::{RecordOptions, RecordReport, Recorder};
 use super::render::RenderError;
 use super::robot::SimRobot;
 use super::scene::{SceneSetup, key_id, reset};
-use crate::plant::{Command, Plant, PlantError, Truth};
+use crate::plant::{Command, Plant, PlantError, Sensors, Truth};
 
 /// The controller's joints in the simulation: their qpos addresses and servos, in model order.
 #[derive(Debug, Clone)]
@@ -180,7 +180,7 @@ fn compliance_x(data: &MjData<Box<MjModel>>, site: usize) -> f64 {
     c
 }
 
-impl Plant for MujocoPlant {
+impl Sensors for MujocoPlant {
     fn time(&self) -> f64 {
         self.cycles as f64 * self.period
     }
@@ -204,10 +204,6 @@ impl Plant for MujocoPlant {
         self.wrist_mean
     }
 
-    fn hand_masses(&self) -> [f64; 2] {
-        [self.wrist.hand_mass_kg(0), self.wrist.hand_mass_kg(1)]
-    }
-
     fn foot_wrenches(&self) -> [Wrench; 2] {
         self.robot.feet.map(|f| foot_wrench(&self.data, &f))
     }
@@ -227,6 +223,42 @@ impl Plant for MujocoPlant {
 
     fn base_attitude(&self) -> Matrix3<f64> {
         self.attitude.base_rot()
+    }
+
+    fn truth(&self) -> Option<Truth<'_>> {
+        let model = self.data.model();
+        let other = floor_contacts(&self.data, &self.robot).other_body;
+        // The base's pose from qpos, as the encoders read the joints (xquat is the state before
+        // the last physics step's integration).
+        let b = &self.data.qpos()[self.robot.base_qpos_adr..self.robot.base_qpos_adr + 7];
+        Some(Truth {
+            waist: Vector3::from(self.data.xpos()[self.robot.waist_body]),
+            base: (
+                Vector3::new(b[0], b[1], b[2]),
+                UnitQuaternion::from_quaternion(Quaternion::new(b[3], b[4], b[5], b[6])),
+            ),
+            com: Vector3::from(self.data.subtree_com()[self.robot.waist_body]),
+            hands: self
+                .hand_sites
+                .map(|h| h.map_or(Vector3::zeros(), |h| self.data.site_xpos()[h].into())),
+            feet: self
+                .sole_sites
+                .map(|f| f.map_or(Vector3::zeros(), |f| self.data.site_xpos()[f].into())),
+            other_body_on_floor: other
+                .map(|b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).unwrap_or("?")),
+            object: self.object.as_ref().map(|o| o.observe(&self.data)),
+            qpos: self.data.qpos(),
+        })
+    }
+
+    fn scenery_poses(&self, out: &mut Vec<BodyPose>) {
+        super::scenery::poses(&self.data, &self.scenery_ids, out);
+    }
+}
+
+impl Plant for MujocoPlant {
+    fn hand_masses(&self) -> [f64; 2] {
+        [self.wrist.hand_mass_kg(0), self.wrist.hand_mass_kg(1)]
     }
 
     fn hand_compliance_x(&self) -> [f64; 2] {
@@ -291,37 +323,7 @@ impl Plant for MujocoPlant {
         Ok(())
     }
 
-    fn truth(&self) -> Option<Truth<'_>> {
-        let model = self.data.model();
-        let other = floor_contacts(&self.data, &self.robot).other_body;
-        // The base's pose from qpos, as the encoders read the joints (xquat is the state before
-        // the last physics step's integration).
-        let b = &self.data.qpos()[self.robot.base_qpos_adr..self.robot.base_qpos_adr + 7];
-        Some(Truth {
-            waist: Vector3::from(self.data.xpos()[self.robot.waist_body]),
-            base: (
-                Vector3::new(b[0], b[1], b[2]),
-                UnitQuaternion::from_quaternion(Quaternion::new(b[3], b[4], b[5], b[6])),
-            ),
-            com: Vector3::from(self.data.subtree_com()[self.robot.waist_body]),
-            hands: self
-                .hand_sites
-                .map(|h| h.map_or(Vector3::zeros(), |h| self.data.site_xpos()[h].into())),
-            feet: self
-                .sole_sites
-                .map(|f| f.map_or(Vector3::zeros(), |f| self.data.site_xpos()[f].into())),
-            other_body_on_floor: other
-                .map(|b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).unwrap_or("?")),
-            object: self.object.as_ref().map(|o| o.observe(&self.data)),
-            qpos: self.data.qpos(),
-        })
-    }
-
     fn scenery(&self) -> Vec<SceneryBody> {
         super::scenery::bodies(self.data.model(), &self.robot.is_robot_body).1
-    }
-
-    fn scenery_poses(&self, out: &mut Vec<BodyPose>) {
-        super::scenery::poses(&self.data, &self.scenery_ids, out);
     }
 }

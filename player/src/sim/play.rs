@@ -21,6 +21,7 @@ pub use super::scene::{ObjectMass, Scene};
 use crate::control::{Controller, ControllerOptions};
 use crate::runtime::conventional::FixedCom;
 use crate::runtime::guard::GuardOptions;
+use crate::runtime::observer_thread::observe_on_thread;
 use crate::runtime::play::{PlayContext, PlayLogger, PlayObserver, StreamReferences, summarize};
 pub use crate::runtime::play::{PlaySummary, ZMP_EDGE_M};
 use crate::runtime::{self, RunOptions};
@@ -164,33 +165,39 @@ pub fn play(
         r.picture.follow = stream.plan().walks();
         plant.record(&r, times)?;
     }
-    let mut observer = PlayObserver::new(
-        &spec,
-        (stream.dt(), stream.duration()),
-        robot_model.mass,
-        log,
-        progress,
-    );
+    let mut observer = PlayObserver::new(&spec, stream.dt(), robot_model.mass, log);
     let opts = RunOptions {
         stop_on_fall: false,
         grasp_on_contact: spec.kind == TaskKind::Pull,
         guard: (!cfg.play_to_end).then(GuardOptions::default),
         sign: spec.kind.sign(),
     };
+    let (duration_s, nq) = (stream.duration(), robot_model.nq());
+    // The statistics and the log on a thread of their own, unless this play is one of a
+    // pool's parallel jobs (a sweep, a compile's verdict): its cores are taken.
+    let threaded = rayon::current_thread_index().is_none();
     // The samples decoded on a second thread: the loop never waits on the file.
     let run = stream.read_ahead(|ahead| {
         let mut stream_refs = StreamReferences(ahead);
-        if cfg.conventional {
-            let mut refs = FixedCom::new(&mut stream_refs, spec.phases.approach_s);
-            runtime::run(&mut plant, &mut controller, &mut refs, &mut observer, &opts)
+        let mut fixed;
+        let refs: &mut dyn runtime::References = if cfg.conventional {
+            fixed = FixedCom::new(&mut stream_refs, spec.phases.approach_s);
+            &mut fixed
         } else {
-            runtime::run(
-                &mut plant,
-                &mut controller,
-                &mut stream_refs,
-                &mut observer,
-                &opts,
-            )
+            &mut stream_refs
+        };
+        let mut go = |inner: &mut dyn runtime::Observer| {
+            let mut observer = runtime::WithProgress {
+                inner,
+                progress,
+                duration_s,
+            };
+            runtime::run(&mut plant, &mut controller, refs, &mut observer, &opts)
+        };
+        if threaded {
+            std::thread::scope(|s| observe_on_thread(s, &mut observer, nq, go))
+        } else {
+            go(&mut observer)
         }
     })??;
     let log = observer.take_log();
