@@ -19,8 +19,8 @@ use super::{Cycle, Observer, RunError};
 use crate::control::CycleReport;
 use crate::plant::Sensors;
 
-/// Periods per hand-over (80 ms of a 5 ms plan).
-const BATCH_CYCLES: usize = 16;
+/// Periods per hand-over (160 ms of a 5 ms plan).
+const BATCH_CYCLES: usize = 32;
 
 /// Batches in circulation: the loop fills one while the thread reads another.
 const BATCHES: usize = 3;
