@@ -721,3 +721,29 @@ fn the_observers_thread_sees_what_the_loop_sees() {
     );
     let _ = std::fs::remove_file(file);
 }
+
+/// A quiet start (issue 34): the robot starts where it comes to rest from its key frame, so
+/// before the hands touch the box (push_box_10kg's approach, 0–2 s) the measured ZMP stays
+/// within 5 mm of the plan's (it rang ±30 mm when the robot dropped from the key frame).
+#[test]
+fn the_zmp_is_quiet_before_the_contact() {
+    let file = compile("push_box_10kg", &[]);
+    let p = run(&file, cfg(None, true, true));
+    let log = log_of(&p);
+    let before: Vec<f64> = log
+        .zmp
+        .iter()
+        .filter(|(t, _)| *t < 2.0)
+        .filter_map(|(_, z)| {
+            let (m, p) = (z.measured?, z.planned?);
+            Some((m[0] - p[0]).abs().max((m[1] - p[1]).abs()))
+        })
+        .collect();
+    assert!(before.len() > 350, "{} readings", before.len());
+    let worst = before.iter().copied().fold(0.0, f64::max);
+    assert!(
+        worst <= 0.005,
+        "the ZMP is {worst} m off the plan before the contact"
+    );
+    let _ = std::fs::remove_file(file);
+}

@@ -52,10 +52,11 @@ fn outcome(s: &PlaySummary) -> &WalkOutcome {
 }
 
 /// HRP-4 walks 1.0 m forward in eight footsteps without falling: every foot lands within
-/// 1 cm of its plan, and the measured ZMP stays inside the support polygon through every step.
+/// 5 mm of its plan (the leg odometry anchored where the feet stand), and the measured ZMP
+/// stays inside the support polygon through every step.
 /// Open loop (no stabilizer), the same plan falls.
 #[test]
-fn walk_1m_lands_every_footstep_within_a_centimetre() {
+fn walk_1m_lands_every_footstep_within_5_mm() {
     let file = compile("walk_1m", &[]);
     let s = play(&file, true);
     assert!(!s.fell, "{:?}", s.fall_reason);
@@ -66,7 +67,7 @@ fn walk_1m_lands_every_footstep_within_a_centimetre() {
         8,
         "every footstep lands: {w:?}"
     );
-    assert!(w.walk_landing_error_max_m.unwrap() < 0.01, "{w:?}");
+    assert!(w.walk_landing_error_max_m.unwrap() <= 0.005, "{w:?}");
     assert_eq!(w.walk_step_zmp_margin_min_m.len(), 8);
     for (k, m) in w.walk_step_zmp_margin_min_m.iter().enumerate() {
         assert!(
@@ -257,12 +258,13 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
         "{:?}",
         s.zmp_margin_min_m
     );
-    // Every footstep lands (within 5 cm: the soles fall behind the plan by about 2 mm a step
-    // under the push), the ZMP inside the support polygon through each.
+    // Every footstep lands within 1 cm (the soles fell behind the plan by about 2 mm a step
+    // under the push, 22 mm by the eleventh, until the leg odometry was anchored where the
+    // feet stand: 6 mm now), the ZMP inside the support polygon through each.
     let w = s.walk.as_ref().expect("a walking push's footsteps");
     assert!(w.walk_steps >= 8, "{w:?}");
     assert_eq!(w.walk_landing_error_m.len(), w.walk_steps, "{w:?}");
-    assert!(w.walk_landing_error_max_m.unwrap() < 0.05, "{w:?}");
+    assert!(w.walk_landing_error_max_m.unwrap() < 0.01, "{w:?}");
     assert!(
         w.walk_step_zmp_margin_min_m
             .iter()

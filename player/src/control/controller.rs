@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use wbc_compiler::task::{ActiveHands, TaskKind, TaskSpec};
 use wbc_compiler::trajectory::{FootRef, HandRef, Sample};
 
+use super::estimator::Footholds;
 use super::hand::{self, AxisCommand, HandLimits};
 use super::stabilizer::{Stabilizer, StabilizerGains, SwingFeedback, SwingGains};
 use crate::rmc::{MomentumTarget, RmcModel, StepReport, Targets, analytic, ik_only};
@@ -191,6 +192,8 @@ pub struct Controller {
     feet: [Pose; 2],
     /// Which feet stand on the floor (the leg odometry's anchors).
     support: [bool; 2],
+    /// Where they stand in the world.
+    footholds: Footholds,
     sole_sites: [usize; 2],
     base_rot_estimate: Option<Matrix3<f64>>,
     hand_sites: [usize; 2],
@@ -344,6 +347,7 @@ impl Controller {
             opts,
             kin,
             feet,
+            footholds: Footholds::new(feet),
             support: [true, true],
             sole_sites,
             base_rot_estimate: None,
@@ -409,15 +413,19 @@ impl Controller {
         }
         // The soles on the floor anchor it (both, while neither is: a robot in the air).
         let airborne = !self.support.iter().any(|s| *s);
-        let anchored = self.support.map(|s| s || airborne);
+        // Anchored where they stand in the world, not where the plan put them; a foot that
+        // has just touched down is anchored below, from the others.
+        let anchored = self.footholds.usable(self.support.map(|s| s || airborne));
         let anchors = anchored.iter().filter(|a| **a).count() as f64;
         let soles = self
             .sole_sites
             .map(|s| site_pose(&self.model, &self.kin, s));
-        for (f, foot) in self.feet.iter().enumerate() {
+        let mut turn = None;
+        for f in 0..2 {
             if !anchored[f] {
                 continue;
             }
+            let foot = self.footholds.anchor(f);
             let (p, r) = soles[f];
             // The rigid motion that puts this sole back where it was put; with an attitude
             // estimate, only its translation (the soles give a little on the floor, and a
@@ -427,11 +435,27 @@ impl Controller {
                 None => foot.rot * r.transpose(),
             };
             let pc = foot.pos - rc * p;
+            turn.get_or_insert(rc);
             for (i, sole) in soles.iter().enumerate() {
                 m.hands_from_feet[i] += (rc * m.hands[i] + pc) / anchors;
                 m.feet_from_feet[i] += (rc * sole.0 + pc) / anchors;
             }
             m.com_from_feet += (rc * m.com + pc) / anchors;
+        }
+        // A foot that has touched down stands where the odometry of the others puts it.
+        if let Some(rc) = turn {
+            for (f, sole) in soles.iter().enumerate() {
+                if self.footholds.landing(f) && self.support[f] {
+                    let pos = m.feet_from_feet[f];
+                    self.footholds.land(
+                        f,
+                        Pose {
+                            pos,
+                            rot: rc * sole.1,
+                        },
+                    );
+                }
+            }
         }
         m
     }
@@ -616,7 +640,9 @@ impl Controller {
         }
         if let Some(feet) = &next.feet {
             self.feet = feet.map(|f| foot_pose(&f));
-            self.support = feet.map(|f| f.support);
+            let support = feet.map(|f| f.support);
+            self.footholds.support_changed(self.support, support);
+            self.support = support;
         }
         let mut foot_targets = self.feet;
         if let Some(s) = self.swing.as_mut() {

@@ -3,8 +3,10 @@
 //! - [`hand`]: hand control by acceleration with the hand-speed limit of Eq. (70).
 //! - [`controller`]: one control cycle — references → hand commands → RMC → joint targets.
 //! - [`stabilizer`]: balance feedback for walking from the measured CoM and ZMP.
+//! - [`estimator`]: where the soles stand in the world, the leg odometry's anchors.
 
 pub mod controller;
+pub mod estimator;
 pub mod hand;
 pub mod stabilizer;
 

@@ -32,6 +32,7 @@ pub mod render;
 pub mod robot;
 pub mod scene;
 pub mod scenery;
+pub mod settle;
 pub mod stand;
 pub mod trial;
 

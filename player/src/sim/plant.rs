@@ -100,6 +100,8 @@ impl MujocoPlant {
         let mut data = MjData::new(Box::new(model));
         reset(&mut data, key_id, key, setup.object.as_ref())?;
         data.forward();
+        // A quiet start: the robot where it comes to rest from the key frame.
+        super::settle::settle(&mut data, key)?;
         let attitude = Attitude::new(data.model(), &data, sim_robot.waist_body)?;
         let floor_z = floor_height(&data, &sim_robot);
         let ctrl = data.ctrl().to_vec();
