@@ -139,7 +139,22 @@ fn walk_files_are_deterministic_and_bad_walks_are_refused() {
         (
             "step_length_m = 0.15",
             "step_length_m = 0.15\nfootsteps = [{ foot = \"right\", x_m = 0.1, y_m = 0.0 }]",
-            "either distance_m and step_length_m, or footsteps",
+            "either distance_m and step_length_m, footsteps, or goal",
+        ),
+        (
+            "distance_m = 1.0",
+            "distance_m = 1.0\ngoal = { yaw_rad = 1.0 }",
+            "walk.goal",
+        ),
+        (
+            "distance_m = 1.0",
+            "goal = { yaw_rad = 4.0 }",
+            "walk.goal.yaw_rad = 4",
+        ),
+        (
+            "step_s = 0.8",
+            "step_s = 0.8\nturn_step_rad = 0.9",
+            "walk.turn_step_rad = 0.9",
         ),
     ] {
         common::task_variant("walk_1m", &[(from, to)], &bad);
@@ -370,4 +385,34 @@ fn a_pull_that_walks_walks_backwards() {
     );
     assert!(right.iter().all(|(_, f)| f.pos[0] <= x0 + 1e-9));
     let _ = std::fs::remove_file(plan);
+}
+
+/// `tasks/walk_turn.toml`: 1 m forward, then 90° to the left in place. Every footstep lands
+/// within 5 mm of its plan, and the base ends within 5 cm and 5° of the goal: the start's
+/// base carried 1 m forward and turned with the feet about their midpoint.
+#[test]
+fn walk_turn_walks_a_metre_and_turns_left_to_its_goal() {
+    let file = common::compile_variant("walk", "walk_turn", "walk_turn", &[]);
+    let s = play(&file, true);
+    assert!(!s.fell, "{:?}", s.fall_reason);
+    let w = outcome(&s);
+    assert_eq!(w.walk_steps, 22, "{w:?}");
+    assert_eq!(w.walk_landing_error_m.len(), 22, "{w:?}");
+    assert!(w.walk_landing_error_max_m.unwrap() <= 0.005, "{w:?}");
+    // The key frame's base stands 0.0116 m ahead of the soles' midpoint (x = −0.02 m).
+    let (mid0, base0) = (-0.02, -0.008_444_161_751);
+    let yaw_goal = std::f64::consts::FRAC_PI_2;
+    let goal = [mid0 + 1.0, (base0 - mid0) * yaw_goal.sin()];
+    let [x, y] = w.base_xy_final_m.expect("the base's end");
+    let off = ((x - goal[0]).powi(2) + (y - goal[1]).powi(2)).sqrt();
+    assert!(
+        off <= 0.05,
+        "the base ends {off} m from its goal ({x}, {y})"
+    );
+    let yaw = w.base_yaw_final_rad.expect("the base's heading");
+    assert!(
+        (yaw - yaw_goal).abs() <= 5f64.to_radians(),
+        "the base ends turned {yaw} rad"
+    );
+    let _ = std::fs::remove_file(file);
 }

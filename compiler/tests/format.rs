@@ -392,6 +392,8 @@ fn a_kick_or_walk_summary_reads_back_with_its_outcome() {
             walk_distance_m: 0.75,
             walk_com_error_max_m: 0.0125,
             walk_waist_yaw_max_deg: 0.25,
+            base_xy_final_m: Some([1.0, 0.0125]),
+            base_yaw_final_rad: Some(1.5),
         }),
         ..summary()
     };

@@ -468,6 +468,13 @@ fn walk_text(o: &mut String, w: &wbc_compiler::format::WalkOutcome) {
         "waist               yaw {:.2} deg at most (IMU)",
         w.walk_waist_yaw_max_deg
     );
+    if let (Some([x, y]), Some(yaw)) = (w.base_xy_final_m, w.base_yaw_final_rad) {
+        w!(
+            o,
+            "base at the end     ({x:.3}, {y:.3}) m, heading {yaw:.3} rad ({:.1} deg)",
+            yaw.to_degrees()
+        );
+    }
 }
 
 /// The ZMP's smallest margin and its time at the edge (`edge`: what that means here).

@@ -155,6 +155,13 @@ pub struct WalkOutcome {
     pub walk_com_error_max_m: f64,
     /// Largest yaw of the base (IMU) from its start [deg].
     pub walk_waist_yaw_max_deg: f64,
+    /// Where the simulated base (the waist's free joint) ended, (x, y) in the world [m]
+    /// (absent in older summaries).
+    #[serde(default)]
+    pub base_xy_final_m: Option<[f64; 2]>,
+    /// Its heading then, the turn of its x axis about the vertical [rad], in (−π, π].
+    #[serde(default)]
+    pub base_yaw_final_rad: Option<f64>,
 }
 
 /// What a kick played in MuJoCo did (the `kick_*` keys of the summary). Lengths in metres,

@@ -20,15 +20,34 @@ pub struct SoleOutline {
 impl SoleOutline {
     /// The four corners with the sole frame's origin at `origin` [m].
     pub fn corners(&self, origin: &Vector2<f64>) -> [Vector2<f64>; 4] {
-        let c = origin + self.centre;
-        let (hx, hy) = (self.half.x, self.half.y);
-        [
-            c + Vector2::new(hx, hy),
-            c + Vector2::new(-hx, hy),
-            c + Vector2::new(-hx, -hy),
-            c + Vector2::new(hx, -hy),
-        ]
+        self.corners_turned(origin, 0.0)
     }
+
+    /// The four corners with the sole frame's origin at `origin` [m], the foot turned by `yaw`
+    /// [rad] about the vertical.
+    pub fn corners_turned(&self, origin: &Vector2<f64>, yaw: f64) -> [Vector2<f64>; 4] {
+        let r = nalgebra::Rotation2::new(yaw);
+        let c = origin + r * self.centre;
+        let (hx, hy) = (self.half.x, self.half.y);
+        [(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)].map(|(x, y)| c + r * Vector2::new(x, y))
+    }
+
+    /// The outline's centre with the sole frame's origin at `origin` [m], turned by `yaw` [rad].
+    pub fn centre_turned(&self, origin: &Vector2<f64>, yaw: f64) -> Vector2<f64> {
+        origin + nalgebra::Rotation2::new(yaw) * self.centre
+    }
+}
+
+/// The unit quaternion (w, x, y, z) of a turn by `yaw` [rad] about the vertical.
+pub fn yaw_quat(yaw: f64) -> [f64; 4] {
+    let (s, c) = (0.5 * yaw).sin_cos();
+    [c, 0.0, 0.0, s]
+}
+
+/// The turn about the vertical [rad] of the unit quaternion `q` (w, x, y, z).
+pub fn quat_yaw(q: &[f64; 4]) -> f64 {
+    let [w, x, y, z] = *q;
+    (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z))
 }
 
 /// A hand's pose: position [m] and orientation as a unit quaternion (w, x, y, z).

@@ -8,7 +8,7 @@ use super::footsteps::{Footstep, FootstepError, footsteps};
 use super::spec::WalkMotion;
 use crate::preview::{self, CartTable, PreviewError, PreviewGains};
 use crate::profile::min_jerk;
-use crate::robot::RobotDescription;
+use crate::robot::{RobotDescription, quat_yaw, yaw_quat};
 use crate::task::G;
 use crate::trajectory::{ComRef, FootRef, Phase};
 
@@ -98,8 +98,8 @@ pub enum GaitError {
     },
 }
 
-/// One planned step: a foot's swing from `from` to `to` (sole frame origins) [m] between
-/// `lift_s` and `land_s` [s].
+/// One planned step: a foot's swing from `from` to `to` (sole frame origins) [m], turning
+/// from `from_yaw` to `to_yaw` [rad], between `lift_s` and `land_s` [s].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Step {
     /// 0 right, 1 left.
@@ -108,6 +108,10 @@ pub struct Step {
     pub from: Vector3<f64>,
     /// Landing position [m].
     pub to: Vector3<f64>,
+    /// The sole's yaw at lift-off [rad].
+    pub from_yaw: f64,
+    /// At landing [rad].
+    pub to_yaw: f64,
     /// Lift-off time [s].
     pub lift_s: f64,
     /// Landing time [s].
@@ -157,8 +161,8 @@ fn bell(tau: f64) -> (f64, f64, f64) {
 }
 
 /// The swing foot of `step` at `t` [s], moving as `shape` says: (position, velocity,
-/// acceleration).
-fn swing(step: &Step, shape: Swing, t: f64) -> [Vector3<f64>; 3] {
+/// acceleration) and its yaw [rad] (turning as it moves forward).
+fn swing(step: &Step, shape: Swing, t: f64) -> ([Vector3<f64>; 3], f64) {
     let d = step.land_s - step.lift_s;
     let tau = (t - step.lift_s) / d;
     let height = shape.height_m;
@@ -167,16 +171,24 @@ fn swing(step: &Step, shape: Swing, t: f64) -> [Vector3<f64>; 3] {
     let (b, db, ddb) = bell(tau);
     let delta = step.to - step.from;
     let up = Vector3::z() * height;
-    [
-        step.from + delta * s + up * b,
-        delta * ds + up * (db / d),
-        delta * dds + up * (ddb / (d * d)),
-    ]
+    (
+        [
+            step.from + delta * s + up * b,
+            delta * ds + up * (db / d),
+            delta * dds + up * (ddb / (d * d)),
+        ],
+        step.from_yaw + (step.to_yaw - step.from_yaw) * s,
+    )
 }
 
-/// The centre of foot `i`'s sole outline with its sole frame at `origin` [m].
-fn sole_centre(robot: &RobotDescription, i: usize, origin: Vector3<f64>) -> Vector2<f64> {
-    origin.xy() + robot.soles[i].centre
+/// The centre of foot `i`'s sole outline with its sole frame at `origin` [m] turned by `yaw`
+/// [rad].
+fn sole_centre(
+    robot: &RobotDescription,
+    i: usize,
+    (origin, yaw): (Vector3<f64>, f64),
+) -> Vector2<f64> {
+    robot.soles[i].centre_turned(&origin.xy(), yaw)
 }
 
 /// The ZMP reference's waypoints: (time [s], where the ZMP is then), moving by minimum jerk
@@ -190,8 +202,8 @@ pub(crate) fn zmp_waypoints(
     (stand_s, standing): (f64, Vector2<f64>),
     end_s: f64,
 ) -> Vec<(f64, Vector2<f64>)> {
-    let mut feet = feet0;
-    let centre = |feet: &[Vector3<f64>; 2], i: usize| sole_centre(robot, i, feet[i]);
+    let mut feet = feet0.map(|f| (f, 0.0));
+    let centre = |feet: &[(Vector3<f64>, f64); 2], i: usize| sole_centre(robot, i, feet[i]);
     let first = steps[0];
     let mut w = vec![
         (0.0, standing),
@@ -201,7 +213,7 @@ pub(crate) fn zmp_waypoints(
     for (k, s) in steps.iter().enumerate() {
         // Single support: on the support foot.
         w.push((s.land_s, centre(&feet, 1 - s.foot)));
-        feet[s.foot] = s.to;
+        feet[s.foot] = (s.to, s.to_yaw);
         match steps.get(k + 1) {
             // Double support: onto the next step's support foot.
             Some(next) => w.push((next.lift_s, centre(&feet, 1 - next.foot))),
@@ -290,8 +302,9 @@ pub fn support_polygon(
     let mut corners = [Vector2::zeros(); 8];
     let mut n = 0;
     for (i, f) in feet.iter().enumerate().filter(|(_, f)| f.support) {
+        let origin = Vector2::new(f.pos[0], f.pos[1]);
         corners[n..n + 4]
-            .copy_from_slice(&robot.soles[i].corners(&Vector2::new(f.pos[0], f.pos[1])));
+            .copy_from_slice(&robot.soles[i].corners_turned(&origin, quat_yaw(&f.quat)));
         n += 4;
     }
     *out = crate::balance::ConvexPolygon::hull_of(&corners[..n])?;
@@ -332,24 +345,26 @@ pub fn timed_steps(
     walk: &WalkMotion,
     first_lift: f64,
 ) -> Result<Vec<Step>, GaitError> {
-    let list: Vec<Footstep> = footsteps(walk, robot.initial_feet)?;
+    let list: Vec<Footstep> = footsteps(walk, robot.initial_feet, &robot.soles)?;
     if list.is_empty() {
         return Err(GaitError::NoStep);
     }
     let single = walk.step_s - walk.double_support_s;
-    let mut feet = initial_feet(robot);
+    let mut feet = initial_feet(robot).map(|f| (f, 0.0));
     Ok(list
         .iter()
         .enumerate()
         .map(|(k, f)| {
             let lift_s = first_lift + k as f64 * walk.step_s;
-            let from = feet[f.foot];
+            let (from, from_yaw) = feet[f.foot];
             let to = Vector3::new(f.to.x, f.to.y, from.z);
-            feet[f.foot] = to;
+            feet[f.foot] = (to, f.yaw);
             Step {
                 foot: f.foot,
                 from,
                 to,
+                from_yaw,
+                to_yaw: f.yaw,
                 lift_s,
                 land_s: lift_s + single,
             }
@@ -366,15 +381,15 @@ pub fn shift_s(walk: &WalkMotion) -> f64 {
 /// Both feet at `t` [s]: each where its last step put it, or swinging.
 pub fn feet_at(steps: &[Step], feet0: [Vector3<f64>; 2], shape: Swing, t: f64) -> [FootRef; 2] {
     [0, 1].map(|i| {
-        let mut pos = feet0[i];
+        let (mut pos, mut yaw) = (feet0[i], 0.0);
         for s in steps.iter().filter(|s| s.foot == i) {
             if t >= s.land_s {
-                pos = s.to;
+                (pos, yaw) = (s.to, s.to_yaw);
             } else if t > s.lift_s {
-                let [p, v, a] = swing(s, shape, t);
+                let ([p, v, a], yaw) = swing(s, shape, t);
                 return FootRef {
                     pos: p.into(),
-                    quat: [1.0, 0.0, 0.0, 0.0],
+                    quat: yaw_quat(yaw),
                     vel: v.into(),
                     acc: a.into(),
                     support: false,
@@ -385,7 +400,7 @@ pub fn feet_at(steps: &[Step], feet0: [Vector3<f64>; 2], shape: Swing, t: f64) -
         }
         FootRef {
             pos: pos.into(),
-            quat: [1.0, 0.0, 0.0, 0.0],
+            quat: yaw_quat(yaw),
             vel: [0.0; 3],
             acc: [0.0; 3],
             support: true,
@@ -497,7 +512,7 @@ mod tests {
                 .map(|x| x.feet[s.foot].pos[2] - s.from.z)
                 .fold(0.0, f64::max);
             assert!((peak - spec.walk.step_height_m).abs() < 1e-3, "{peak}");
-            let [p, v, _] = swing(s, Swing::walk(spec.walk.step_height_m), s.land_s);
+            let ([p, v, _], _) = swing(s, Swing::walk(spec.walk.step_height_m), s.land_s);
             assert!((p - s.to).norm() < 1e-12 && v.norm() < 1e-12, "{p} {v}");
         }
         // The CoM ends at rest between the feet.
@@ -514,8 +529,47 @@ mod tests {
             foot: crate::feet::Foot::Right,
             x_m: 0.1,
             y_m: 0.1,
+            yaw_rad: 0.0,
         }]);
         let e = plan(&robot, &spec.walk, spec.dt_s).unwrap_err();
         assert!(e.to_string().contains("footstep 1"), "{e}");
+    }
+
+    /// A goal 1 m ahead and 90° to the left: the straight steps of walk_1m, then turns in
+    /// place about the feet's midpoint, the left foot first, ending side by side at the goal's
+    /// heading; the plan's ZMP inside the turned soles' polygon throughout. Turning 0.5 rad a
+    /// footstep would bring the heel onto the other sole, and is refused.
+    #[test]
+    fn a_goal_walks_ahead_then_turns_in_place() {
+        let (robot, mut spec, straight) = walk_1m();
+        spec.walk.distance_m = None;
+        spec.walk.goal = Some(crate::walk::spec::WalkGoal {
+            x_m: 1.0,
+            y_m: 0.0,
+            yaw_rad: std::f64::consts::FRAC_PI_2,
+        });
+        let g = plan(&robot, &spec.walk, spec.dt_s).expect("the turn plans");
+        let n = straight.steps.len();
+        assert_eq!(g.steps.len(), n + 14, "7 turns of two footsteps");
+        assert_eq!(&g.steps[..n], &straight.steps[..]);
+        assert_eq!(g.steps[n].foot, 1, "the left foot opens a left turn");
+        let last = g.samples.last().unwrap();
+        let mid = (Vector3::from(last.feet[0].pos) + Vector3::from(last.feet[1].pos)) / 2.0;
+        let start = (initial_feet(&robot)[0] + initial_feet(&robot)[1]) / 2.0;
+        assert!(
+            ((mid - start).xy() - Vector2::new(1.0, 0.0)).norm() < 1e-9,
+            "{mid}"
+        );
+        for f in &last.feet {
+            assert!((quat_yaw(&f.quat) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        }
+        let worst = worst_zmp_margin(&robot, &g.samples).unwrap().unwrap();
+        assert!(worst.1 > 0.01, "{worst:?}");
+        spec.walk.turn_step_rad = 0.5;
+        let e = plan(&robot, &spec.walk, spec.dt_s).unwrap_err().to_string();
+        assert!(
+            e.contains("soles would come") && e.contains("walk.turn_step_rad"),
+            "{e}"
+        );
     }
 }

@@ -97,6 +97,8 @@ impl PushWalk {
                 foot,
                 from,
                 to,
+                from_yaw: 0.0,
+                to_yaw: 0.0,
                 lift_s,
                 land_s: lift_s + single,
             });

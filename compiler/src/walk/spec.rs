@@ -17,6 +17,30 @@ pub struct FootstepSpec {
     pub x_m: f64,
     /// And y [m], in [−1, 1] of the start.
     pub y_m: f64,
+    /// The sole's turn about the vertical when it lands [rad], in [−π, π] of the start's
+    /// (0: facing +x, as at the start; > 0 turns left).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub yaw_rad: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+/// Where a walk ends (`[walk.goal]`): the feet side by side about this pose, reached by steps
+/// straight ahead, then side steps, then turning in place.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WalkGoal {
+    /// Forward, from the feet's midpoint at the start [m], in [−3, 3].
+    #[serde(default)]
+    pub x_m: f64,
+    /// To the left [m], in [−1, 1].
+    #[serde(default)]
+    pub y_m: f64,
+    /// The turn at the end [rad], in [−π, π] (> 0: to the left).
+    #[serde(default)]
+    pub yaw_rad: f64,
 }
 
 /// How the robot walks (`[walk]`): either a distance in steps of a length, or a list of
@@ -35,6 +59,17 @@ pub struct WalkMotion {
     /// The footsteps, in order, instead of `distance_m` and `step_length_m` (1 to 100).
     #[serde(default)]
     pub footsteps: Option<Vec<FootstepSpec>>,
+    /// A pose to walk to, instead of `distance_m` or `footsteps`: straight ahead in steps of
+    /// `step_length_m`, then side steps, then turning in place in turns of at most
+    /// `turn_step_rad`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<WalkGoal>,
+    /// The most a turning footstep turns the feet [rad], in [0.05, 0.5] (with `goal`).
+    #[serde(
+        default = "default_turn_step",
+        skip_serializing_if = "is_default_turn_step"
+    )]
+    pub turn_step_rad: f64,
     /// The foot that steps first (with `distance_m`): `right` (default) or `left`.
     #[serde(default = "default_first")]
     pub first_foot: Foot,
@@ -59,6 +94,20 @@ pub struct WalkMotion {
     #[serde(default = "default_end")]
     pub end_s: f64,
 }
+
+fn default_turn_step() -> f64 {
+    DEFAULT_TURN_STEP_RAD
+}
+fn is_default_turn_step(x: &f64) -> bool {
+    *x == DEFAULT_TURN_STEP_RAD
+}
+
+/// A goal's steps straight ahead unless `step_length_m` says [m].
+pub const DEFAULT_GOAL_STEP_M: f64 = 0.15;
+
+/// How far a turning footstep turns the feet unless the task says [rad] (14°: at 20° the
+/// turned heel of HRP-4 passes 2 mm from the other sole).
+pub const DEFAULT_TURN_STEP_RAD: f64 = 0.25;
 
 fn default_first() -> Foot {
     Foot::Right
@@ -108,7 +157,7 @@ impl WalkMotion {
     /// push's walk follows the object).
     pub fn with_distance(&self, distance: f64) -> Self {
         let mut w = self.clone();
-        if w.footsteps.is_none() && w.distance_m.is_none() {
+        if w.footsteps.is_none() && w.distance_m.is_none() && w.goal.is_none() {
             w.distance_m = Some(distance);
         }
         w
@@ -129,6 +178,13 @@ impl WalkMotion {
                 "walk.footsteps",
                 format!("{} footsteps", steps.len()),
                 "none in a push or pull: its footsteps follow the object",
+            );
+        }
+        if self.goal.is_some() {
+            return refuse(
+                "walk.goal",
+                "a goal".into(),
+                "none in a push or pull: the walk covers phases.distance_m",
             );
         }
         if let Some(d) = self.distance_m {
@@ -188,6 +244,47 @@ impl WalkMotion {
             (0.5..=10.0).contains(&self.end_s),
             "[0.5, 10] s",
         )?;
+        check(
+            "walk.turn_step_rad",
+            self.turn_step_rad,
+            (0.05..=0.5).contains(&self.turn_step_rad),
+            "[0.05, 0.5] rad",
+        )?;
+        if let Some(g) = &self.goal {
+            if self.footsteps.is_some() || self.distance_m.is_some() {
+                return Err(TaskError::Range {
+                    field: "walk.goal",
+                    value: "a goal with distance_m or footsteps".into(),
+                    allowed: "either goal (and step_length_m), distance_m and step_length_m, or footsteps",
+                });
+            }
+            check(
+                "walk.goal.x_m",
+                g.x_m,
+                (-3.0..=3.0).contains(&g.x_m),
+                "[-3, 3] m",
+            )?;
+            check(
+                "walk.goal.y_m",
+                g.y_m,
+                (-1.0..=1.0).contains(&g.y_m),
+                "[-1, 1] m",
+            )?;
+            let pi = std::f64::consts::PI;
+            check(
+                "walk.goal.yaw_rad",
+                g.yaw_rad,
+                (-pi..=pi).contains(&g.yaw_rad),
+                "[-π, π] rad",
+            )?;
+            let l = self.step_length_m.unwrap_or(DEFAULT_GOAL_STEP_M);
+            return check(
+                "walk.step_length_m",
+                l,
+                (0.02..=0.3).contains(&l),
+                "[0.02, 0.3] m",
+            );
+        }
         match (&self.footsteps, self.distance_m, self.step_length_m) {
             (Some(steps), None, None) => {
                 if steps.is_empty() || steps.len() > MAX_FOOTSTEPS {
@@ -209,6 +306,12 @@ impl WalkMotion {
                         s.y_m,
                         (-1.0..=1.0).contains(&s.y_m),
                         "[-1, 1] m",
+                    )?;
+                    check(
+                        "walk.footsteps.yaw_rad",
+                        s.yaw_rad,
+                        (-std::f64::consts::PI..=std::f64::consts::PI).contains(&s.yaw_rad),
+                        "[-π, π] rad",
                     )?;
                 }
                 Ok(())
@@ -233,7 +336,7 @@ impl WalkMotion {
             _ => Err(TaskError::Range {
                 field: "walk",
                 value: "a mix of distance_m, step_length_m and footsteps".into(),
-                allowed: "either distance_m and step_length_m, or footsteps",
+                allowed: "either distance_m and step_length_m, footsteps, or goal",
             }),
         }
     }

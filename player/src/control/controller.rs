@@ -194,6 +194,8 @@ pub struct Controller {
     support: [bool; 2],
     /// Where they stand in the world.
     footholds: Footholds,
+    /// The plan has turned the feet: the base's heading follows them ([`super::heading`]).
+    turning: bool,
     sole_sites: [usize; 2],
     base_rot_estimate: Option<Matrix3<f64>>,
     hand_sites: [usize; 2],
@@ -348,6 +350,7 @@ impl Controller {
             kin,
             feet,
             footholds: Footholds::new(feet),
+            turning: false,
             support: [true, true],
             sole_sites,
             base_rot_estimate: None,
@@ -643,6 +646,14 @@ impl Controller {
             let support = feet.map(|f| f.support);
             self.footholds.support_changed(self.support, support);
             self.support = support;
+            // A plan that turns the feet turns the base with them (straight walks untouched).
+            let yaw = self.feet.map(|f| super::heading::heading(&f.rot));
+            self.turning |= yaw.iter().any(|y| *y != 0.0);
+            if self.turning {
+                let target = super::heading::mean_heading(yaw);
+                self.state.base_rot =
+                    super::heading::turn_towards(&self.state.base_rot, target, dt);
+            }
         }
         let mut foot_targets = self.feet;
         if let Some(s) = self.swing.as_mut() {

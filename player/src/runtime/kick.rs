@@ -241,6 +241,7 @@ impl Observer for KickObserver<'_> {
                 Vector3::from(c.next.com.pos),
                 imu,
             );
+            s.steps.base(truth.as_ref().map(|t| &t.base));
         }
         let Some(truth) = truth else {
             (self.progress)(t, self.duration);

@@ -187,6 +187,7 @@ impl Observer for PlayObserver {
             let com_ref = nalgebra::Vector3::from(c.next.com.pos);
             let com = truth.as_ref().map(|t| t.com);
             self.stats.steps.body(com, com_ref, plant.base_attitude());
+            self.stats.steps.base(truth.as_ref().map(|t| &t.base));
         }
         let measured_zmp = zmp.zmp.map(|p| [p.x, p.y]);
         // The force as the 200 Hz controller reads it: the 1 kHz sensor averaged over the

@@ -2,7 +2,7 @@
 //! `[walk]`): where each foot landed against its plan, the ZMP's margin through each step, how
 //! far the soles moved, the CoM's error and the waist's yaw.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use wbc_compiler::format::summary::WalkOutcome;
 use wbc_compiler::trajectory::FootRef;
 
@@ -22,6 +22,8 @@ pub struct StepStats {
     /// The waist's largest yaw from the start's, by the IMU [rad].
     yaw: f64,
     base_rot0: Option<Matrix3<f64>>,
+    /// The simulated base's last (x, y) [m] and heading [rad].
+    base_final: Option<([f64; 2], f64)>,
 }
 
 impl StepStats {
@@ -68,6 +70,15 @@ impl StepStats {
         self.yaw = self.yaw.max(rel[(1, 0)].atan2(rel[(0, 0)]).abs());
     }
 
+    /// One period of the simulated base: its pose (position [m], orientation), when known.
+    pub fn base(&mut self, base: Option<&(Vector3<f64>, UnitQuaternion<f64>)>) {
+        if let Some((p, q)) = base {
+            let r = q.to_rotation_matrix();
+            let r = r.matrix();
+            self.base_final = Some(([p.x, p.y], r[(1, 0)].atan2(r[(0, 0)])));
+        }
+    }
+
     /// Whether any foot has lifted yet.
     pub fn stepped(&self) -> bool {
         !self.margin.is_empty()
@@ -83,6 +94,8 @@ impl StepStats {
             walk_distance_m: self.feet_x.map_or(0.0, |(x0, x)| x - x0),
             walk_com_error_max_m: self.com_err,
             walk_waist_yaw_max_deg: self.yaw.to_degrees(),
+            base_xy_final_m: self.base_final.map(|b| b.0),
+            base_yaw_final_rad: self.base_final.map(|b| b.1),
         }
     }
 

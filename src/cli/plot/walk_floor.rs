@@ -173,8 +173,9 @@ fn stances(desc: &RobotDescription, feet: &[Vec<(f64, FootRef)>; 2]) -> Vec<Vec<
             while k < foot.len() && foot[k].1.support {
                 k += 1;
             }
-            let p = foot[(start + k - 1) / 2].1.pos;
-            let corners = desc.soles[i].corners(&Vector2::new(p[0], p[1]));
+            let f = &foot[(start + k - 1) / 2].1;
+            let yaw = wbc_compiler::robot::quat_yaw(&f.quat);
+            let corners = desc.soles[i].corners_turned(&Vector2::new(f.pos[0], f.pos[1]), yaw);
             out.push(corners.iter().map(|c| (c.x, c.y)).collect());
         }
     }
