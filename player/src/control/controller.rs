@@ -152,7 +152,7 @@ pub struct Measured {
     /// CoM on the controller's base.
     pub com: Vector3<f64>,
     /// Hands by leg odometry: the encoders' kinematics placed so that the soles are where they
-    /// were put, averaged over the feet on the floor. Unlike `hands`, this does not take the
+    /// stand ([`Footholds`]), averaged over the feet on the floor. Unlike `hands`, this does not take the
     /// controller's base as the robot's: it sees the legs' servo deflections too.
     pub hands_from_feet: [Vector3<f64>; 2],
     /// CoM by the same leg odometry.
@@ -430,7 +430,7 @@ impl Controller {
             }
             let foot = self.footholds.anchor(f);
             let (p, r) = soles[f];
-            // The rigid motion that puts this sole back where it was put; with an attitude
+            // The rigid motion that puts this sole back where it stands; with an attitude
             // estimate, only its translation (the soles give a little on the floor, and a
             // milliradian at the sole is a millimetre at the hands).
             let rc = match self.base_rot_estimate {

@@ -153,10 +153,11 @@ pub const SWING_GAINS: SwingGains = SwingGains {
 };
 
 /// Landing where the plan says: the swing foot's command is corrected by the integral of its
-/// horizontal error relative to the support foot, by leg odometry. The controller's own
-/// configuration is not the robot's (the servos give under the load, the soles roll a
-/// little): a swing foot placed by the joint angles alone lands 1.5–2 mm a step ahead of its
-/// plan on walk_1m, and the error adds up from step to step.
+/// horizontal error by leg odometry, which stands the robot on the soles where they stand in
+/// the world ([`super::estimator::Footholds`]). The controller's own configuration is not the
+/// robot's (the servos give under the load, the soles roll a little): a swing foot placed by
+/// the joint angles alone lands 1.5–2 mm a step ahead of its plan on walk_1m, and the error
+/// adds up from step to step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SwingFeedback {
     gains: SwingGains,
