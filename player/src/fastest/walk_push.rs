@@ -2,7 +2,8 @@
 //! (`walk.step_length_m`) and set the pace, so the move is as short as that length allows at
 //! the steps' time, and the hold lasts until the walk has ended. The planner says how far
 //! off a candidate is (a step landing too far ahead, a walk ending after the plan), and
-//! [`fit`] lengthens the move or the hold by that much.
+//! [`fit`] lengthens the move or the hold by that much; a move whose legs cannot keep up in
+//! the dry run is lengthened by a fifth.
 
 use wbc_compiler::compile::{CompileError, CompileOptions, Compiled, TaskSource};
 use wbc_compiler::error::{PlanError, WalkPushError};
@@ -28,6 +29,11 @@ const SETTLE_AFTER_WALK_S: f64 = 0.5;
 
 /// The longest move or hold a task may have (`phases.move_s`, `phases.hold_s`) [s].
 const MAX_DURATION_S: f64 = 30.0;
+
+/// A move the dry run's legs cannot follow is lengthened by this factor [1] (issue 32's
+/// false reject: a walking push whose every candidate ran the base ahead of the feet, while
+/// its own, longer move played standing).
+const LEG_SLOWER: f64 = 1.2;
 
 /// How many times a candidate is refitted before it is given up.
 const FITS: usize = 6;
@@ -68,24 +74,32 @@ pub fn fit(
         let source = source_with(task, &durations)?;
         let compiled = crate::contract::compile(&source, opts);
         tries += 1;
-        let Err(CompileError::Plan { error, .. }) = &compiled else {
-            return Ok((durations, source, compiled));
-        };
         let current = |d: Duration| durations.iter().find(|c| c.0 == d).map(|c| c.1);
-        let change = match error {
-            PlanError::WalkPush(WalkPushError::StepTooLong {
-                lead_m, limit_m, ..
+        let change = match &compiled {
+            Err(CompileError::Plan {
+                error:
+                    PlanError::WalkPush(WalkPushError::StepTooLong {
+                        lead_m, limit_m, ..
+                    }),
+                ..
             }) => current(Duration::Move)
                 .map(|v| (Duration::Move, quantum_up(v * lead_m / limit_m * 1.005))),
-            PlanError::WalkPush(WalkPushError::EndsLate { walk_end_s, end_s }) => {
-                current(Duration::Hold).map(|v| {
-                    (
-                        Duration::Hold,
-                        to_ms(v + walk_end_s - end_s + SETTLE_AFTER_WALK_S),
-                    )
-                })
+            Err(CompileError::Plan {
+                error: PlanError::WalkPush(WalkPushError::EndsLate { walk_end_s, end_s }),
+                ..
+            }) => current(Duration::Hold).map(|v| {
+                (
+                    Duration::Hold,
+                    to_ms(v + walk_end_s - end_s + SETTLE_AFTER_WALK_S),
+                )
+            }),
+            // The dry run's legs cannot keep up with the base (it runs ahead of the feet): a
+            // slower object, the same steps.
+            Err(CompileError::Infeasible { error, .. }) if error.limb.ends_with("leg") => {
+                current(Duration::Move).map(|v| (Duration::Move, quantum_up(v * LEG_SLOWER)))
             }
-            _ => None,
+            Err(_) => None,
+            Ok(_) => return Ok((durations, source, compiled)),
         };
         // Past the field's range (30 s) the planner's refusal stands.
         let Some((d, v)) =
