@@ -1,6 +1,6 @@
 //! The waist's heading while the feet turn (issue 34): a walk that turns in place turns the
-//! soles by the plan, and the base must turn with them, or the hip yaw joints run out of range
-//! within 35°. The RMC itself does not turn the base (its momentum target has no angular
+//! soles by the plan, and the base must turn with them, or the hip yaw joints run out of
+//! range. The RMC itself does not turn the base (its momentum target has no angular
 //! momentum, and the base's rotation is weighted down), so the reference configuration's base
 //! is turned about the vertical towards the feet's mean heading, the legs' closed-form IK then
 //! placing the soles where the plan has them from the turned base. The rotation that the RMC

@@ -38,7 +38,7 @@ struct Record {
 }
 
 impl Record {
-    fn new(c: &Cycle, nq: usize) -> Self {
+    fn new(c: &Cycle) -> Self {
         Self {
             now: *c.now,
             next: *c.next,
@@ -47,7 +47,7 @@ impl Record {
             targets: vec![0.0; c.targets.len()],
             controller_us: 0.0,
             fall: None,
-            readings: Readings::new(nq),
+            readings: Readings::new(c.encoders.len()),
         }
     }
 
@@ -65,7 +65,7 @@ impl Record {
             (Some(a), Some(b)) => b.clone_from(a),
             (Some(a), f) => *f = Some(a.clone()),
         }
-        self.readings.fill(plant, None);
+        self.readings.fill(plant);
     }
 
     fn cycle(&self) -> Cycle<'_> {
@@ -92,7 +92,6 @@ struct Front<'scope> {
     tx: Option<SyncSender<Batch>>,
     spare: Receiver<Batch>,
     filling: Batch,
-    nq: usize,
     handle: Option<ScopedJoinHandle<'scope, Result<(), RunError>>>,
 }
 
@@ -140,7 +139,7 @@ impl Observer for Front<'_> {
     ) -> Result<(), RunError> {
         let b = &mut self.filling;
         if b.len == b.records.len() {
-            b.records.push(Record::new(cycle, self.nq));
+            b.records.push(Record::new(cycle));
         }
         b.records[b.len].copy(plant, cycle, fall);
         b.len += 1;
@@ -169,11 +168,10 @@ fn serve<O: Observer>(
 }
 
 /// Runs `f` with an observer that hands every period to `observer` on a thread of its own,
-/// within `scope`, for a robot of `nq` joints; in line when no thread can be had.
+/// within `scope`; in line when no thread can be had.
 pub fn observe_on_thread<'scope, 'env, O, R>(
     scope: &'scope Scope<'scope, 'env>,
     observer: &'scope mut O,
-    nq: usize,
     f: impl FnOnce(&mut dyn Observer) -> Result<R, RunError>,
 ) -> Result<R, RunError>
 where
@@ -204,7 +202,6 @@ where
         tx: Some(tx),
         spare,
         filling: Batch::default(),
-        nq,
         handle: Some(handle),
     };
     let r = f(&mut front);
@@ -265,7 +262,7 @@ mod tests {
     fn feed(observer: &mut Count, n: usize) -> Result<usize, RunError> {
         let plant = Readings::new(2);
         std::thread::scope(|s| {
-            observe_on_thread(s, observer, 2, |o| {
+            observe_on_thread(s, observer, |o| {
                 let report = CycleReport::default();
                 for k in 0..n {
                     let (now, next) = (sample(k as f64), sample(k as f64 + 1.0));

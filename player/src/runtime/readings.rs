@@ -62,9 +62,8 @@ impl Readings {
         }
     }
 
-    /// Reads everything `plant`'s sensors say now; `truth`: the plant's truth, when the
-    /// caller has already asked for it this instant.
-    pub fn fill(&mut self, plant: &dyn Sensors, truth: Option<&Truth>) {
+    /// Reads everything `plant`'s sensors say now.
+    pub fn fill(&mut self, plant: &dyn Sensors) {
         self.time = plant.time();
         self.period = plant.period();
         plant.encoders(&mut self.encoders);
@@ -74,15 +73,8 @@ impl Readings {
         self.support_feet = plant.support_polygon(&mut self.support);
         self.floor = plant.floor_height();
         self.attitude = plant.base_attitude();
-        let asked;
-        let truth = match truth {
-            Some(t) => Some(t),
-            None => {
-                asked = plant.truth();
-                asked.as_ref()
-            }
-        };
-        match (truth, &mut self.truth) {
+        let truth = plant.truth();
+        match (truth.as_ref(), &mut self.truth) {
             (None, slot) => *slot = None,
             (Some(t), Some(o)) => o.copy(t),
             (Some(t), slot) => {

@@ -172,7 +172,7 @@ pub fn play(
         guard: (!cfg.play_to_end).then(GuardOptions::default),
         sign: spec.kind.sign(),
     };
-    let (duration_s, nq) = (stream.duration(), robot_model.nq());
+    let duration_s = stream.duration();
     // The statistics and the log on a thread of their own, unless this play is one of a
     // pool's parallel jobs (a sweep, a compile's verdict): its cores are taken.
     let threaded = rayon::current_thread_index().is_none();
@@ -195,7 +195,7 @@ pub fn play(
             runtime::run(&mut plant, &mut controller, refs, &mut observer, &opts)
         };
         if threaded {
-            std::thread::scope(|s| observe_on_thread(s, &mut observer, nq, go))
+            std::thread::scope(|s| observe_on_thread(s, &mut observer, go))
         } else {
             go(&mut observer)
         }
