@@ -218,7 +218,14 @@ fn provisional(plan: &PlanVariant, dir: &Path) -> Option<Result<Guess, SweepErro
     let source = TaskSource::from_text(plan.text.clone(), plan.task.clone(), &plan.dir);
     let compiled = crate::fastest::provisional(&source, &CompileOptions::default())?;
     let bytes = compiled.to_bytes().ok()?;
-    let path = dir.join(format!("plan-{:04}.provisional.mcap", plan.index));
+    // Named for this process: the shards of a sweep share the plans' folder (a Slurm array on
+    // one machine), and one shard removing its provisional plan must not pull it from under
+    // another's plays.
+    let path = dir.join(format!(
+        "plan-{:04}.provisional.{}.mcap",
+        plan.index,
+        std::process::id()
+    ));
     Some(
         wbc_compiler::format::write_atomic(&path, &bytes)
             .map(|()| (path, bytes))
