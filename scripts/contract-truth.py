@@ -25,6 +25,12 @@ distance 0.3-1.5 m, step length 0.10-0.20 m; timed: approach 2 s, t_max 1.5-3 s,
 with (at most 30 s), release 0.4 s, hold 2 s; untimed: all of
 those left out (the step length kept). Judged as the pushes.
 
+    scripts/contract-truth.py N SEED OUT_DIR walkpull-timed|walkpull-untimed
+
+Walking pulls of a cart (kind = "pull", the `cart` scene): mass 5-30 kg, rolling resistance
+0.03-0.15, hands 1.00-1.15 m high and 0.30-0.36 m ahead, distance 0.3-1.5 m, step length
+0.10-0.20 m; timed and untimed as the walking pushes. Judged as the pushes.
+
     scripts/contract-truth.py N SEED OUT_DIR walk-timed|walk-untimed
 
 Walks (kind = "walk"): 0.5-2 m in steps of 0.08-0.30 m; timed: steps of 0.6-1.1 s with
@@ -40,7 +46,7 @@ N, seed, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 mode = sys.argv[4] if len(sys.argv) > 4 else 'timed'
 family, _, timing = mode.rpartition('-')
 family = family or 'push'
-assert family in ('push', 'walkpush', 'walk') and timing in ('timed', 'untimed'), mode
+assert family in ('push', 'walkpush', 'walkpull', 'walk') and timing in ('timed', 'untimed'), mode
 os.makedirs(out, exist_ok=True)
 rng = random.Random(seed)
 MODEL = os.path.abspath('models/hrp4.xml')
@@ -48,9 +54,13 @@ if family == 'push':
     tasks = [dict(mass=rng.uniform(3, 30), mu=rng.uniform(0.15, 0.6), zh=rng.uniform(0.95, 1.30),
                   cx=rng.uniform(0.36, 0.44), dist=rng.uniform(0.05, 0.15), move=rng.uniform(1.0, 2.5),
                   tmax=rng.uniform(1.5, 3.0), zc=rng.uniform(0.72, 0.78)) for _ in range(N)]
-elif family == 'walkpush':
-    tasks = [dict(mass=rng.uniform(3, 25), mu=rng.uniform(0.15, 0.5), zh=rng.uniform(1.0, 1.30),
-                  cx=rng.uniform(0.36, 0.44), dist=rng.uniform(0.3, 1.5), slack=rng.uniform(1.05, 1.6),
+elif family in ('walkpush', 'walkpull'):
+    pull = family == 'walkpull'
+    tasks = [dict(mass=rng.uniform(5, 30) if pull else rng.uniform(3, 25),
+                  mu=rng.uniform(0.03, 0.15) if pull else rng.uniform(0.15, 0.5),
+                  zh=rng.uniform(1.0, 1.15) if pull else rng.uniform(1.0, 1.30),
+                  cx=rng.uniform(0.30, 0.36) if pull else rng.uniform(0.36, 0.44),
+                  dist=rng.uniform(0.3, 1.5), slack=rng.uniform(1.05, 1.6),
                   tmax=rng.uniform(1.5, 3.0), zc=0.76, length=rng.uniform(0.10, 0.20),
                   step=rng.uniform(0.7, 1.1), ds=rng.uniform(0.2, 0.3)) for _ in range(N)]
     # A move the steps can keep up with (each step leads by the box's cruise speed times the
@@ -74,16 +84,17 @@ distance_m = {t['dist']:.3f}
 step_length_m = {t['length']:.3f}
 {gait}'''
     obj_t = f"t_max_s = {t['tmax']:.3f}\n" if timed else ''
-    hold = 2.0 if family == 'walkpush' else 1.0
+    walking = family in ('walkpush', 'walkpull')
+    hold = 2.0 if walking else 1.0
     ph_t = (f"approach_s = 2.0\nmove_s = {t['move']:.3f}\nrelease_s = 0.4\nhold_s = {hold}\n"
             if timed else '')
     walk = ''
-    if family == 'walkpush':
+    if walking:
         gait = (f"step_s = {t['step']:.3f}\ndouble_support_s = {t['ds']:.3f}\n" if timed
                 else '')
         walk = f"[walk]\nstep_length_m = {t['length']:.3f}\n{gait}"
     return f'''name = "rand_{i}"
-kind = "push"
+kind = "{'pull' if family == 'walkpull' else 'push'}"
 model = "{MODEL}"
 [com]
 height_m = {t['zc']:.4f}

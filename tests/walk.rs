@@ -341,6 +341,32 @@ fn push_walk_20kg_pushes_the_box_a_metre_and_carries_a_lighter_one() {
     let _ = std::fs::remove_file(higher);
 }
 
+/// A cart pulled while walking backwards (issue 34; `tasks/pull_walk_cart.toml`: 20 kg, rolling
+/// resistance 0.1, 19.6 N to keep it rolling): the plan passes `wbc check` without a warning,
+/// and in the cart scene both hands grip its handle and it rolls at least 1.0 m towards the
+/// robot, with no fall, no abort and the measured ZMP at least 1 cm inside the feet, at the
+/// planned mass and at 0.6× and 1.5× it; the robot walks back as far; the grips open at the
+/// release (the cart stops there, though the hands move on).
+#[test]
+fn pull_walk_cart_pulls_the_cart_a_metre_walking_backwards() {
+    let (plan, check) = checked_push("pull_walk_cart");
+    assert_eq!(check["feasible"], true, "{check}");
+    assert_eq!(check["warnings"], serde_json::json!([]), "{check}");
+    for mass in [None, Some(12.0), Some(30.0)] {
+        let s = play_push(&plan, mass, true, true);
+        assert_eq!(s.scene, "cart", "{mass:?}");
+        assert!(!s.fell, "{mass:?}: {:?}", s.fall_reason);
+        assert!(s.aborted_at_s.is_none(), "{mass:?}: {:?}", s.abort_reason);
+        assert!(s.object_displacement_m >= 1.0, "{mass:?}: {s:?}");
+        assert!(s.zmp_margin_min_m.unwrap() > 0.01, "{mass:?}: {s:?}");
+        let w = s.walk.as_ref().expect("a walking pull's outcome");
+        assert!(w.walk_distance_m <= -1.0, "{mass:?}: {w:?}");
+        // The release ends at 13.4 s.
+        assert!(s.object_settled_at_s.unwrap() < 13.6, "{mass:?}: {s:?}");
+    }
+    let _ = std::fs::remove_file(plan);
+}
+
 /// A push's walk follows the object: footsteps, a walk distance or walk timings of its own
 /// are refused, naming the field.
 #[test]
@@ -361,8 +387,10 @@ fn a_push_refuses_walk_fields_that_the_object_decides() {
 }
 
 /// A pull that walks walks backwards behind the object: push_walk_10kg turned into a 0.6 m
-/// pull compiles (the contract's dry run passes) and every footstep lands behind where the
-/// foot started, the feet ending side by side about where the object's slide ends.
+/// pull of a cart rolling at 0.1 M g compiles (the contract's plays in the cart scene pass) and
+/// every footstep lands behind where the foot started, the feet ending side by side about
+/// where the object's slide ends. (At the box's μ = 0.3, 29 N, the robot falls pulling 1.5×
+/// the mass, and the contract refuses the pull.)
 #[test]
 fn a_pull_that_walks_walks_backwards() {
     let plan = common::compile_variant(
@@ -372,6 +400,7 @@ fn a_pull_that_walks_walks_backwards() {
         &[
             ("kind = \"push\"", "kind = \"pull\""),
             ("distance_m = 1.2", "distance_m = 0.6"),
+            ("friction = 0.3", "friction = 0.1"),
         ],
     );
     let p = wbc_compiler::format::PlanFile::read(&plan).expect("a plan file");

@@ -338,6 +338,13 @@ impl Default for PreviewSpec {
 }
 
 impl TaskSpec {
+    /// Whether the object's mass sets the force the hands meet (a box pushed, a cart pulled
+    /// straight), so that plays judge the plan across `object.mass_tolerance`; a door's pull
+    /// along an `[arc]` meets its latch instead.
+    pub fn mass_sets_force(&self) -> bool {
+        self.kind == TaskKind::Push || self.arc.is_none()
+    }
+
     /// Parses and validates TOML text; `path` is only used in messages.
     pub fn from_toml(text: &str, path: &str) -> Result<Self, TaskError> {
         let mut spec: TaskSpec = parse_toml(text, path)?;

@@ -40,6 +40,12 @@ pub const SCENE_FORCE_SENSOR: Asset = Asset {
     text: include_str!("../../models/scene_force_sensor.xml"),
 };
 
+/// HRP-4 and a wheeled cart with a handle (`models/scene_cart.xml`).
+pub const SCENE_CART: Asset = Asset {
+    name: "scene_cart.xml",
+    text: include_str!("../../models/scene_cart.xml"),
+};
+
 /// Every bundled file, for loaders that resolve includes among them.
 pub const ALL: &[Asset] = &[
     HRP4,
@@ -47,6 +53,7 @@ pub const ALL: &[Asset] = &[
     SCENE_PUSH_BOX,
     SCENE_FRIDGE,
     SCENE_FORCE_SENSOR,
+    SCENE_CART,
 ];
 
 /// The bundled scenes by the name the CLI takes.

@@ -14,7 +14,7 @@ use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 use wbc_compiler::balance::{Contact, GzmpInput, RegionOptions, STANDARD_GRAVITY, analyze};
 use wbc_compiler::format::{PlanFile, PlanKind, WbcFile};
-use wbc_compiler::task::{TaskKind, TaskSpec};
+use wbc_compiler::task::TaskSpec;
 use wbc_model::number::Short;
 use wbc_player::contract::{DryRunPlan, dry_run};
 use wbc_player::control::ControllerOptions;
@@ -216,8 +216,8 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Op
     let support: Vec<[f64; 2]> = polygon.iter().map(|p| [p.x, p.y]).collect();
     let dry = DryRunPlan::new(spec, &samples, meta.dt_s, &support, meta.hand_goal_x_m);
     let run = dry_run(&robot.model, &dry, ControllerOptions::default())?;
-    // A push, planted or walking, is played against its mass tolerance; the rest (and a plan
-    // MuJoCo cannot play) is held to the force range. A plan that walks had its force range
+    // A push or a cart's pull, planted or walking, is played against its mass tolerance; the
+    // rest (a door's pull, a plan MuJoCo cannot play) is held to the force range. A plan that walks had its force range
     // checked against each sample's support polygon by the planner, if at all; the stance's
     // polygon is not its support once it steps.
     let dry = run.verdict().map(|v| v.warnings).map_err(|e| e.to_string());
@@ -226,7 +226,7 @@ fn contract(plan: &PlanFile, polygon: &[Vector2<f64>], path: &Path) -> Result<Op
         Ok(_) => Some(trial::verdict(spec, path, &MujocoTrial, trial::GIVEN)),
         _ => None,
     };
-    let played_push = spec.kind == TaskKind::Push
+    let played_push = spec.mass_sets_force()
         && matches!(plays, Some(Ok(_)) | Some(Err(trial::NotPlayed::Refused(_))));
     let range = if spec.walk.is_some() || played_push || dry.is_err() {
         Ok(())
@@ -299,20 +299,19 @@ fn kept(spec: &TaskSpec) -> String {
     if spec.walk.is_some() {
         return format!("{limbs}; the ZMP stays inside the feet while walking");
     }
-    match spec.kind {
-        TaskKind::Push => {
-            let [low, high] = spec.object.mass_tolerance();
-            format!(
-                "{limbs}; it stands in MuJoCo against {}–{}× the planned mass",
-                Short(low),
-                Short(high)
-            )
-        }
-        TaskKind::Pull => format!(
+    if spec.mass_sets_force() {
+        let [low, high] = spec.object.mass_tolerance();
+        format!(
+            "{limbs}; it stands in MuJoCo against {}–{}× the planned mass",
+            Short(low),
+            Short(high)
+        )
+    } else {
+        format!(
             "{limbs}; the ZMP stays inside for {:.0}–{:.0} % of the planned force; it stands in MuJoCo against its door",
             wbc_compiler::options::FORCE_FRACTION_RANGE.0 * 100.0,
             wbc_compiler::options::FORCE_FRACTION_RANGE.1 * 100.0
-        ),
+        )
     }
 }
 

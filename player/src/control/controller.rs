@@ -540,9 +540,12 @@ impl Controller {
                     // corrected by the integral of the force the hand falls short by.
                     let n = self.active.iter().filter(|a| **a).count().max(1) as f64;
                     let share = next.force.planned / n;
-                    // Pulls hook onto their handle: corrected against the hook's force, the
-                    // fridge's pull delivered 1.23× its plan (measured); pushes only.
-                    let gain = if self.limits[i].direction > 0.0 {
+                    // Pushes, and pulls by both hands on one handle (the cart): there the
+                    // correction also evens the force out between the hands, which a rigid
+                    // handle lets fight (pull_walk_cart: the force's RMS error 3.9 N with it,
+                    // 9.3 N without). A single hand's hook is not corrected: the fridge door's
+                    // pull delivered 1.23× its plan corrected.
+                    let gain = if self.limits[i].direction > 0.0 || self.active == [true; 2] {
                         self.opts.force_gain
                     } else {
                         0.0

@@ -25,7 +25,7 @@ pub mod walk_push;
 use std::time::Instant;
 
 use wbc_compiler::compile::{CompileError, CompileOptions, Compiled, Robot, TaskSource};
-use wbc_compiler::task::{TaskKind, TaskSpec};
+use wbc_compiler::task::TaskSpec;
 use wbc_compiler::task_file;
 use wbc_model::number::Short;
 
@@ -186,11 +186,11 @@ pub fn provisional(task: &TaskSource, opts: &CompileOptions) -> Option<Compiled>
     crate::contract::compile(task, &opts).ok()
 }
 
-/// `opts` as [`compile`] plans a task its plays judge: a push held to its mass tolerance by the
-/// plays instead of the force-range rule.
+/// `opts` as [`compile`] plans a task its plays judge: a push (or a cart's pull) held to its
+/// mass tolerance by the plays instead of the force-range rule.
 fn played(spec: &TaskSpec, opts: &CompileOptions) -> CompileOptions {
     CompileOptions {
-        played_tolerance: spec.kind == TaskKind::Push,
+        played_tolerance: spec.mass_sets_force(),
         ..*opts
     }
 }

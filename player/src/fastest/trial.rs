@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use wbc_compiler::compile::{CompileError, Compiled};
-use wbc_compiler::task::{TaskKind, TaskSpec};
+use wbc_compiler::task::TaskSpec;
 use wbc_model::number::Short;
 
 /// What one play of a plan showed.
@@ -101,18 +101,17 @@ pub enum NotPlayed {
 }
 
 /// The mass ratios a plan of `spec` is played at, in order: the tolerance's high and low
-/// ends (the likelier to refuse, so judged first), then the planned object. A pull (the
-/// fridge door) plays only its own door.
+/// ends (the likelier to refuse, so judged first), then the planned object. A pull along an
+/// `[arc]` (the fridge door) plays only its own door; a straight pull (the cart) plays the
+/// tolerance as a push does.
 pub fn ratios(spec: &TaskSpec) -> Vec<f64> {
-    match spec.kind {
-        TaskKind::Pull => vec![1.0],
-        TaskKind::Push => {
-            let [low, high] = spec.object.mass_tolerance();
-            let mut r: Vec<f64> = [high, low].into_iter().filter(|x| *x != 1.0).collect();
-            r.push(1.0);
-            r
-        }
+    if !spec.mass_sets_force() {
+        return vec![1.0];
     }
+    let [low, high] = spec.object.mass_tolerance();
+    let mut r: Vec<f64> = [high, low].into_iter().filter(|x| *x != 1.0).collect();
+    r.push(1.0);
+    r
 }
 
 /// Plays the plan file `plan` (a plan of `spec`) at every one of [`ratios`], side by side on

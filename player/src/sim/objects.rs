@@ -1,5 +1,5 @@
 //! The scenes' objects and what they do each step: a box that slides (with or without a
-//! measuring plate), a door with a magnetic latch and a hook. Their behaviour lives here, not
+//! measuring plate), a door with a magnetic latch and a hook, a cart the hands hold. Their behaviour lives here, not
 //! in the play loop: the loop only sends commands and steps the plant.
 
 use mujoco_rs::prelude::MjData;
@@ -49,6 +49,21 @@ pub struct Door {
     pub latch_n: f64,
 }
 
+/// A wheeled cart rolling along x, its handle held by both hands (`cart`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cart {
+    /// Its body.
+    pub body: usize,
+    /// Its roll's (x), then its grips' (z, y each) address in qpos.
+    pub qpos_adr: usize,
+    /// Where its body starts [m].
+    pub start: Vector3<f64>,
+    /// The grips (right, left): equality constraints between the hands and the handle.
+    pub grips: [usize; 2],
+    /// Whether each grip holds the handle now.
+    pub held: [bool; 2],
+}
+
 /// What a scene holds besides the robot.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SceneObject {
@@ -56,17 +71,28 @@ pub enum SceneObject {
     Box(SlidingBox),
     /// A door.
     Door(Door),
+    /// A cart.
+    Cart(Cart),
 }
 
 impl SceneObject {
-    /// Reacts to the robot's command: the hook engages when the right hand grasps.
+    /// Reacts to the robot's command: the door's hook engages when the right hand grasps (and
+    /// stays); a cart's grips close while the hands grasp and open when they let go.
     pub fn on_command<M: ModelType>(&mut self, data: &mut MjData<M>, cmd: &Command) {
-        if let Self::Door(d) = self
-            && !d.hooked
-            && cmd.grasp[0]
-        {
-            data.eq_active_mut()[d.hook] = true;
-            d.hooked = true;
+        match self {
+            Self::Door(d) if !d.hooked && cmd.grasp[0] => {
+                data.eq_active_mut()[d.hook] = true;
+                d.hooked = true;
+            }
+            Self::Cart(c) => {
+                for (i, &grasp) in cmd.grasp.iter().enumerate() {
+                    if grasp != c.held[i] {
+                        data.eq_active_mut()[c.grips[i]] = grasp;
+                        c.held[i] = grasp;
+                    }
+                }
+            }
+            _ => {}
         }
     }
 
@@ -102,17 +128,30 @@ impl SceneObject {
                     sensor_force_n: None,
                 }
             }
+            Self::Cart(c) => {
+                let pos = Vector3::from(data.xpos()[c.body]);
+                ObjectTruth {
+                    pos,
+                    // Pulled: towards the robot, −x.
+                    displacement: c.start.x - pos.x,
+                    door_angle_deg: None,
+                    sensor_force_n: None,
+                }
+            }
         }
     }
 
     /// Resets its joints to the placed pose (the robot's key frame knows nothing of them):
-    /// the three positions from its first joint's at zero.
+    /// its positions (the box's three slides, the door's hinge and handle, the cart's two
+    /// roll and its grips' four) from its first joint's at zero. (Resetting the data opens the grips: their
+    /// model default.)
     pub fn reset<M: ModelType>(&self, data: &mut MjData<M>) {
-        let adr = match self {
-            Self::Box(b) => b.qpos_adr,
-            Self::Door(d) => d.qpos_adr,
+        let (adr, n) = match self {
+            Self::Box(b) => (b.qpos_adr, 3),
+            Self::Door(d) => (d.qpos_adr, 3),
+            Self::Cart(c) => (c.qpos_adr, 5),
         };
-        for i in 0..3 {
+        for i in 0..n {
             data.qpos_mut()[adr + i] = 0.0;
         }
     }

@@ -117,8 +117,7 @@ pub fn play(
     let ctx = PlayContext {
         task: spec.name.clone(),
         scene: scene.name().to_string(),
-        object_mass_kg: object_mass
-            .filter(|_| matches!(scene, Scene::PushBox | Scene::ForceSensor)),
+        object_mass_kg: object_mass.filter(|_| scene.weighs_object()),
         friction,
         speed_limit: cfg.controller.speed_limit,
         conventional: cfg.conventional,

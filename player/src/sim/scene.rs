@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use wbc_compiler::task::{TaskKind, TaskSpec};
 
 use super::error::PlayError;
-use super::objects::{Door, SceneObject, SlidingBox};
+use super::objects::{Cart, Door, SceneObject, SlidingBox};
 use super::{SimError, need};
 use wbc_model::assets::{self, Asset};
 use wbc_model::{RobotModel, RobotState};
@@ -26,11 +26,13 @@ pub enum Scene {
     ForceSensor,
     /// The bare floor.
     Floor,
+    /// A wheeled cart whose handle both hands hold (`models/scene_cart.xml`).
+    Cart,
 }
 
 impl Scene {
     /// Names the CLI takes.
-    pub const NAMES: [&'static str; 4] = ["push_box", "fridge", "force_sensor", "floor"];
+    pub const NAMES: [&'static str; 5] = ["push_box", "fridge", "force_sensor", "floor", "cart"];
 
     /// From its CLI name.
     pub fn from_name(name: &str) -> Result<Self, SimError> {
@@ -39,6 +41,7 @@ impl Scene {
             "fridge" => Self::Fridge,
             "force_sensor" => Self::ForceSensor,
             "floor" => Self::Floor,
+            "cart" => Self::Cart,
             _ => {
                 return Err(SimError::Unknown {
                     field: "--scene",
@@ -56,15 +59,23 @@ impl Scene {
             Self::Fridge => "fridge",
             Self::ForceSensor => "force_sensor",
             Self::Floor => "floor",
+            Self::Cart => "cart",
         }
     }
 
-    /// The scene for a task: a pull plays against the fridge, a push against the box.
+    /// The scene for a task: a pull along an `[arc]` plays against the fridge's door, a
+    /// straight pull against the cart, a push against the box.
     pub fn for_task(spec: &TaskSpec) -> Self {
         match spec.kind {
-            TaskKind::Pull => Self::Fridge,
+            TaskKind::Pull if spec.arc.is_some() => Self::Fridge,
+            TaskKind::Pull => Self::Cart,
             TaskKind::Push => Self::PushBox,
         }
+    }
+
+    /// Whether the scene's object has the task's mass and friction (a box, the cart).
+    pub fn weighs_object(self) -> bool {
+        matches!(self, Self::PushBox | Self::ForceSensor | Self::Cart)
     }
 
     pub(crate) fn asset(self) -> Asset {
@@ -73,6 +84,7 @@ impl Scene {
             Self::Fridge => assets::SCENE_FRIDGE,
             Self::ForceSensor => assets::SCENE_FORCE_SENSOR,
             Self::Floor => assets::SCENE_FLOOR,
+            Self::Cart => assets::SCENE_CART,
         }
     }
 }
@@ -84,6 +96,16 @@ pub enum ObjectMass {
     Kg(f64),
     /// Fixed to the floor (`inf`).
     Fixed,
+}
+
+impl ObjectMass {
+    /// The mass [kg]; `None` when fixed.
+    pub fn kg(self) -> Option<f64> {
+        match self {
+            Self::Kg(m) => Some(m),
+            Self::Fixed => None,
+        }
+    }
 }
 
 /// Largest box mass accepted [kg] (heavier: use `inf`).
@@ -210,17 +232,19 @@ pub fn prepare_loaded(
             let mass = object_mass_arg.unwrap_or(ObjectMass::Kg(spec.object.mass_kg));
             let mu = friction_arg.unwrap_or(spec.object.friction);
             let b = place_box(&mut model, spec, mass, mu)?;
-            let kg = match mass {
-                ObjectMass::Kg(m) => Some(m),
-                ObjectMass::Fixed => None,
-            };
-            (Some(SceneObject::Box(b)), kg, Some(mu))
+            (Some(SceneObject::Box(b)), mass.kg(), Some(mu))
         }
         Scene::Fridge => (
             Some(SceneObject::Door(place_door(&mut model, spec)?)),
             None,
             None,
         ),
+        Scene::Cart => {
+            let mass = object_mass_arg.unwrap_or(ObjectMass::Kg(spec.object.mass_kg));
+            let mu = friction_arg.unwrap_or(spec.object.friction);
+            let c = place_cart(&mut model, spec, mass, mu)?;
+            (Some(SceneObject::Cart(c)), mass.kg(), Some(mu))
+        }
         Scene::Floor => (None, None, None),
     };
     Ok(SceneSetup {
@@ -261,38 +285,13 @@ fn place_box(
         .unwrap_or(0.0);
     let face_x = spec.hands.contact_x_m + reach;
     let centre = Vector3::new(face_x + half[0] + plate, 0.0, half[2]);
-    let m = match mass {
-        ObjectMass::Kg(m) => m,
-        ObjectMass::Fixed => spec.object.mass_kg,
-    };
-    let m0 = model.body_mass()[body];
-    model.body_mass_mut()[body] = m;
-    let scale = m / m0;
-    for v in model.body_inertia_mut()[body].iter_mut() {
-        *v *= scale;
-    }
     model.body_pos_mut()[body] = [centre.x, centre.y, centre.z];
     // Coulomb friction μ M g on the box's slides (Eq. 63: static = dynamic), as dry friction
     // of its x and y joints: its floor contact carries only the normal force (condim 1 in the
     // scene), and the frictionless palms push it horizontally, so its normal load is its
     // weight. The floor contact's friction, taken at four corners, came in 1 ms impulses while
     // it slid: 0.57 N of wrist force chatter on push_box_10kg against 0.16 N.
-    let g = -model.opt().gravity[2];
-    for j in [jx, jy] {
-        let dof = model.jnt_dofadr()[j] as usize;
-        model.dof_frictionloss_mut()[dof] = mu * m * g;
-    }
-    // MuJoCo keeps the inertia of "simple" dofs (the box's three slides) as a constant
-    // computed when the model was compiled (dof_M0): without recomputing the constants, the
-    // box would weigh its new mass but move with its old inertia.
-    if scale != 1.0 {
-        set_const(model);
-    }
-    if mass == ObjectMass::Fixed {
-        // Fixed to the floor: the slide joints' ranges closed.
-        model.jnt_range_mut()[jx] = [0.0, 0.0];
-        model.jnt_range_mut()[jy] = [0.0, 0.0];
-    }
+    weigh(model, spec, body, &[jx, jy], (mass, mu));
     let sensor_adr = model
         .name_to_id(MjtObjBase::mjOBJ_SENSOR, "object_force")
         .map(|s| model.sensor_adr()[s] as usize);
@@ -301,6 +300,90 @@ fn place_box(
         qpos_adr: model.jnt_qposadr()[jx] as usize,
         start: centre,
         sensor_adr,
+    })
+}
+
+/// The object's `mass` (its inertia scaled with it) and Coulomb friction `mu` M g on its
+/// `slides` (dry friction); fixed, the slides' ranges closed.
+fn weigh(
+    model: &mut MjModel,
+    spec: &TaskSpec,
+    body: usize,
+    slides: &[usize],
+    (mass, mu): (ObjectMass, f64),
+) {
+    let m = mass.kg().unwrap_or(spec.object.mass_kg);
+    let m0 = model.body_mass()[body];
+    model.body_mass_mut()[body] = m;
+    let scale = m / m0;
+    for v in model.body_inertia_mut()[body].iter_mut() {
+        *v *= scale;
+    }
+    let g = -model.opt().gravity[2];
+    for &j in slides {
+        let dof = model.jnt_dofadr()[j] as usize;
+        model.dof_frictionloss_mut()[dof] = mu * m * g;
+    }
+    // MuJoCo keeps the inertia of "simple" dofs (the slides) as a constant computed when the
+    // model was compiled (dof_M0): without recomputing the constants, the object would weigh
+    // its new mass but move with its old inertia.
+    if scale != 1.0 {
+        set_const(model);
+    }
+    if mass == ObjectMass::Fixed {
+        // Fixed to the floor: the slide joints' ranges closed.
+        for &j in slides {
+            model.jnt_range_mut()[j] = [0.0, 0.0];
+        }
+    }
+}
+
+/// The cart with its grips where the task plans the hands' contact (the handle raised to the
+/// hands' height, its posts stretched to it), of `mass` and rolling resistance `mu` M g.
+fn place_cart(
+    model: &mut MjModel,
+    spec: &TaskSpec,
+    mass: ObjectMass,
+    mu: f64,
+) -> Result<Cart, SimError> {
+    let body = need_object(model, MjtObjBase::mjOBJ_BODY, "body", "cart")?;
+    let handle = need_object(model, MjtObjBase::mjOBJ_BODY, "body", "cart_handle")?;
+    let jx = need_object(model, MjtObjBase::mjOBJ_JOINT, "joint", "cart_x")?;
+    let grips = [
+        need_object(model, MjtObjBase::mjOBJ_EQUALITY, "equality", "grip_r")?,
+        need_object(model, MjtObjBase::mjOBJ_EQUALITY, "equality", "grip_l")?,
+    ];
+    let grip_bodies = [
+        need_object(model, MjtObjBase::mjOBJ_BODY, "body", "cart_grip_r")?,
+        need_object(model, MjtObjBase::mjOBJ_BODY, "body", "cart_grip_l")?,
+    ];
+    let posts = [
+        need_object(model, MjtObjBase::mjOBJ_GEOM, "geom", "cart_post_r")?,
+        need_object(model, MjtObjBase::mjOBJ_GEOM, "geom", "cart_post_l")?,
+    ];
+    let basket = need_object(model, MjtObjBase::mjOBJ_GEOM, "geom", "cart")?;
+    // The hands' planned contact points, as the door's handle takes them.
+    let y_mid = spec.stance.zmp_m.map_or(0.0, |z| z[1]);
+    let (w, h) = (spec.hands.half_width_m, spec.hands.height_m);
+    let start = Vector3::new(spec.hands.contact_x_m, y_mid, 0.0);
+    model.body_pos_mut()[body] = [start.x, start.y, 0.0];
+    model.body_pos_mut()[handle] = [0.0, 0.0, h];
+    model.body_pos_mut()[grip_bodies[0]] = [0.0, -w, 0.0];
+    model.body_pos_mut()[grip_bodies[1]] = [0.0, w, 0.0];
+    // The posts from the basket's top up to the handle.
+    let top = model.geom_pos()[basket][2] + model.geom_size()[basket][2];
+    for p in posts {
+        let half = (0.5 * (h - top)).max(0.01);
+        model.geom_pos_mut()[p][2] = top + half;
+        model.geom_size_mut()[p][1] = half;
+    }
+    weigh(model, spec, body, &[jx], (mass, mu));
+    Ok(Cart {
+        body,
+        qpos_adr: model.jnt_qposadr()[jx] as usize,
+        start,
+        grips,
+        held: [false; 2],
     })
 }
 
