@@ -416,6 +416,48 @@ fn a_pull_that_walks_walks_backwards() {
     let _ = std::fs::remove_file(plan);
 }
 
+/// Capture-point stepping (issue 34): walk_1m shoved backwards at the waist (160 N for 0.1 s
+/// in its fourth step) falls with its footsteps as planned; with the next landings moved by
+/// the DCM's error it walks on and stands. Unshoved, no landing moves.
+#[test]
+fn a_shoved_walk_stands_by_moving_its_next_footsteps() {
+    use wbc_player::sim::plant::{SHOVE_S, Shove};
+    let file = compile("walk_1m_shoved", &[]);
+    let walk = KickFile::read(&file).expect("a walk file reads");
+    let run = |stepping: bool, shove: Option<Shove>| {
+        let mut cfg = KickConfig::new(Method::Rmc);
+        cfg.controller = cfg.controller.walking();
+        if !stepping {
+            cfg.controller.step_adjust = None;
+        }
+        cfg.shove = shove;
+        play_kick(&walk, &cfg, &mut |_, _| {}).unwrap().summary
+    };
+    let shove = Some(Shove {
+        at_s: 4.0,
+        duration_s: SHOVE_S,
+        force_n: [-160.0, 0.0],
+    });
+    let planned = run(false, shove);
+    assert!(planned.fell, "{planned:?}");
+    let stepped = run(true, shove);
+    assert!(!stepped.fell, "{:?}", stepped.fall_reason);
+    let w = outcome(&stepped);
+    assert!(w.walk_landings_moved.unwrap() >= 1, "{w:?}");
+    assert!(w.walk_landing_move_max_m.unwrap() > 0.02, "{w:?}");
+    let calm = run(true, None);
+    assert_eq!(outcome(&calm).walk_landings_moved, Some(0), "{calm:?}");
+    // A shove beyond its range is refused naming the value and the range.
+    let o = wbc(&["play", file.to_str().unwrap(), "--shove", "900,0@4"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("FX = 900 N is outside [-500, 500] N"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_file(file);
+}
+
 /// `tasks/walk_turn.toml`: 1 m forward, then 90° to the left in place. Every footstep lands
 /// within 5 mm of its plan, and the base ends within 5 cm and 5° of the goal: the start's
 /// base carried 1 m forward and turned with the feet about their midpoint.

@@ -394,6 +394,8 @@ fn a_kick_or_walk_summary_reads_back_with_its_outcome() {
             walk_waist_yaw_max_deg: 0.25,
             base_xy_final_m: Some([1.0, 0.0125]),
             base_yaw_final_rad: Some(1.5),
+            walk_landings_moved: Some(1),
+            walk_landing_move_max_m: Some(0.0625),
         }),
         ..summary()
     };

@@ -10,6 +10,7 @@ use wbc_compiler::format;
 use wbc_compiler::stream::{ReferenceStream, StreamError};
 use wbc_player::control::{ControllerOptions, HandVelocity, Method};
 use wbc_player::sim::kick::{KickConfig, play_kick};
+use wbc_player::sim::plant::{SHOVE_MAX_N, SHOVE_S, Shove};
 use wbc_player::sim::play::{ObjectMass, PlayConfig, PlaySummary, Played, play};
 
 use super::args::{self, SceneArg};
@@ -97,6 +98,15 @@ pub struct PlayArgs {
     /// measured CoM and ZMP, and the swing feet's correction by leg odometry).
     #[arg(long)]
     pub no_stabilizer: bool,
+    /// Walks: walk the footsteps as planned, without capture-point stepping (the next
+    /// footstep moved when the measured DCM leaves its plan).
+    #[arg(long)]
+    pub no_step_adjust: bool,
+    /// Walks: shove the robot's waist with a horizontal force FX,FY [N] (each within ±500)
+    /// for 0.1 s from T [s], e.g. `--shove 60,0@3.2`: a disturbance for the balance feedback
+    /// and the capture-point stepping.
+    #[arg(long, value_name = "FX,FY@T", value_parser = parse_shove, allow_hyphen_values = true)]
+    pub shove: Option<Shove>,
     /// Write every cycle to this MCAP file (atomically, at the end): wbc's channels, and
     /// the robot in 3D for Foxglove (`/tf`, `/scene/robot`, `/scene/markers`).
     #[arg(long)]
@@ -165,6 +175,17 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         Err(e) => return Err(e.into()),
     };
     let walks = stream.plan().walks();
+    for (flag, given) in [
+        ("--shove", args.shove.is_some()),
+        ("--no-step-adjust", args.no_step_adjust),
+    ] {
+        if given {
+            bail!(
+                "{flag} is for walks (kind = \"walk\"); {} is a push or pull plan",
+                args.file.display()
+            );
+        }
+    }
     if args.no_stabilizer && !walks {
         bail!(
             "--no-stabilizer is for walks; {} is a push or pull plan whose feet stay planted",
@@ -264,6 +285,14 @@ fn run_kick(args: &PlayArgs, kind: &str) -> Result<Outcome> {
     }
     let kick = format::KickFile::read(&args.file)?;
     let walk = kick.metadata.task_kind == format::PlanKind::Walk;
+    for (flag, given) in [
+        ("--shove", args.shove.is_some()),
+        ("--no-step-adjust", args.no_step_adjust),
+    ] {
+        if given && !walk {
+            bail!("{flag} is for walks; {} is a kick", args.file.display());
+        }
+    }
     if args.no_stabilizer && !walk {
         bail!(
             "--no-stabilizer is for walks; {} is a kick, played open loop as the thesis did",
@@ -274,6 +303,10 @@ fn run_kick(args: &PlayArgs, kind: &str) -> Result<Outcome> {
     if walk && !args.no_stabilizer {
         cfg.controller = cfg.controller.walking();
     }
+    if args.no_step_adjust {
+        cfg.controller.step_adjust = None;
+    }
+    cfg.shove = args.shove;
     cfg.log = args.log.is_some();
     cfg.compression = args::compression(args.uncompressed);
     if args.record.is_some() || args.pictures.storyboard.is_some() {
@@ -448,6 +481,12 @@ fn walk_text(o: &mut String, w: &wbc_compiler::format::WalkOutcome) {
             .map_or("—".to_string(), |e| format!("{e:.4} m")),
         mm(&w.walk_landing_error_m)
     );
+    if let (Some(n), Some(m)) = (w.walk_landings_moved, w.walk_landing_move_max_m) {
+        w!(
+            o,
+            "capture stepping    {n} landings moved from their plan, the most by {m:.4} m"
+        );
+    }
     let margins: Vec<f64> = w
         .walk_step_zmp_margin_min_m
         .iter()
@@ -642,6 +681,30 @@ fn loop_text(o: &mut String, s: &PlaySummary, log: Option<&PathBuf>) {
     if let Some(l) = log {
         w!(o, "log                 {}", l.display());
     }
+}
+
+/// `--shove FX,FY@T`: a force [N] on the waist for 0.1 s from T [s].
+fn parse_shove(text: &str) -> Result<Shove, String> {
+    let bad = || format!("'{text}': expected FX,FY@T (newtons, seconds), e.g. 60,0@3.2");
+    let (force, at) = text.split_once('@').ok_or_else(bad)?;
+    let (fx, fy) = force.split_once(',').ok_or_else(bad)?;
+    let num = |s: &str| s.trim().parse::<f64>().map_err(|_| bad());
+    let (fx, fy, at_s) = (num(fx)?, num(fy)?, num(at)?);
+    for (name, f) in [("FX", fx), ("FY", fy)] {
+        if !(f.is_finite() && f.abs() <= SHOVE_MAX_N) {
+            return Err(format!(
+                "'{text}': {name} = {f} N is outside [-{SHOVE_MAX_N}, {SHOVE_MAX_N}] N"
+            ));
+        }
+    }
+    if !(at_s.is_finite() && at_s >= 0.0) {
+        return Err(format!("'{text}': T = {at_s} s must be a time >= 0 s"));
+    }
+    Ok(Shove {
+        at_s,
+        duration_s: SHOVE_S,
+        force_n: [fx, fy],
+    })
 }
 
 #[cfg(test)]

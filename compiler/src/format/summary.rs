@@ -162,6 +162,13 @@ pub struct WalkOutcome {
     /// Its heading then, the turn of its x axis about the vertical [rad], in (−π, π].
     #[serde(default)]
     pub base_yaw_final_rad: Option<f64>,
+    /// Capture-point stepping: how many landings it moved from their plan (`null`: off, or
+    /// not a walk; absent in older summaries).
+    #[serde(default)]
+    pub walk_landings_moved: Option<usize>,
+    /// The largest move of a landing from its plan [m] (`null`: off).
+    #[serde(default)]
+    pub walk_landing_move_max_m: Option<f64>,
 }
 
 /// What a kick played in MuJoCo did (the `kick_*` keys of the summary). Lengths in metres,

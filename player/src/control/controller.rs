@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use wbc_compiler::task::{ActiveHands, TaskKind, TaskSpec};
 use wbc_compiler::trajectory::{FootRef, HandRef, Sample};
 
+use super::capture::{Adjustment, Landing, StepAdjust, StepGains};
 use super::estimator::Footholds;
 use super::hand::{self, AxisCommand, HandLimits};
 use super::stabilizer::{Stabilizer, StabilizerGains, SwingFeedback, SwingGains};
@@ -48,6 +49,9 @@ pub struct ControllerOptions {
     /// Swing feet corrected by leg odometry ([`SwingFeedback`]); `None`: placed by the joint
     /// angles alone.
     pub swing_feedback: Option<SwingGains>,
+    /// Capture-point stepping ([`StepAdjust`]) for a walk whose landings the controller is
+    /// given ([`Controller::set_landings`]); `None`: the footsteps as planned.
+    pub step_adjust: Option<StepGains>,
 }
 
 /// How the whole body follows the references each cycle.
@@ -81,6 +85,7 @@ impl Default for ControllerOptions {
             },
             stabilizer: None,
             swing_feedback: None,
+            step_adjust: None,
         }
     }
 }
@@ -94,6 +99,7 @@ impl ControllerOptions {
         Self {
             stabilizer: Some(super::stabilizer::WALK_GAINS),
             swing_feedback: Some(super::stabilizer::SWING_GAINS),
+            step_adjust: Some(super::capture::STEP_GAINS),
             force_gain: WALK_FORCE_GAIN,
             ..self
         }
@@ -228,6 +234,10 @@ pub struct Controller {
     stabilizer: Option<Stabilizer>,
     /// Swing feet feedback, when on.
     swing: Option<SwingFeedback>,
+    /// Capture-point stepping, once the walk's landings are known.
+    step_adjust: Option<StepAdjust>,
+    /// The last period's step adjustment.
+    adjustment: Adjustment,
     /// The ZMP the foot sensors measured at the period's start [m].
     zmp_measured: Option<nalgebra::Vector2<f64>>,
 }
@@ -369,6 +379,8 @@ impl Controller {
             work_kin_current: false,
             stabilizer: opts.stabilizer.map(Stabilizer::new),
             swing: opts.swing_feedback.map(SwingFeedback::new),
+            step_adjust: None,
+            adjustment: Adjustment::default(),
             zmp_measured: None,
             model,
         })
@@ -384,6 +396,26 @@ impl Controller {
     /// for the force lead's correction ([`ControllerOptions::force_gain`]).
     pub fn set_wrist_forces(&mut self, f: [f64; 2]) {
         self.wrist_force = f.map(|x| if x.is_finite() { x } else { 0.0 });
+    }
+
+    /// The walk's `landings` and its CoM height `z_c` [m], for capture-point stepping
+    /// ([`ControllerOptions::step_adjust`]; without it, nothing changes).
+    pub fn set_landings(&mut self, landings: Vec<Landing>, z_c: f64) {
+        self.step_adjust = self
+            .opts
+            .step_adjust
+            .map(|g| StepAdjust::new(g, z_c, landings));
+    }
+
+    /// The capture-point stepping's largest move of a landing so far [m] and the number of
+    /// landings moved (`None`: no stepping).
+    pub fn landings_moved(&self) -> Option<(f64, usize)> {
+        self.step_adjust.as_ref().map(StepAdjust::moved)
+    }
+
+    /// The last period's step adjustment (zero without capture-point stepping).
+    pub fn adjustment(&self) -> &Adjustment {
+        &self.adjustment
     }
 
     /// The ZMP the foot force sensors measure now [m] (`None`: the feet carry too little), for
@@ -634,8 +666,23 @@ impl Controller {
         let mut c_ref = Vector3::from(now.com.pos);
         let mut v_ref = Vector3::from(now.com.vel);
         let lean = self.force_lean(now);
+        // Capture-point stepping: the landings moved by the DCM's error, the plan shifted with
+        // them.
+        let adjust = match (self.step_adjust.as_mut(), &next.feet) {
+            (Some(a), Some(feet)) => a.step(
+                now.t,
+                (c_ref, v_ref, nalgebra::Vector2::from(now.zmp.planned)),
+                (Some(measured.com_from_feet), self.zmp_measured),
+                feet.map(|f| Vector3::from(f.pos)),
+                dt,
+            ),
+            _ => Adjustment::default(),
+        };
+        self.adjustment = adjust;
+        c_ref.x += adjust.shift.x;
+        c_ref.y += adjust.shift.y;
         if let Some(s) = self.stabilizer.as_mut() {
-            let p_ref = nalgebra::Vector2::from(now.zmp.planned);
+            let p_ref = nalgebra::Vector2::from(now.zmp.planned) + adjust.shift;
             let cmd = s.step(
                 (c_ref, v_ref, p_ref),
                 (measured.com_from_feet, self.zmp_measured),
@@ -659,8 +706,12 @@ impl Controller {
             }
         }
         let mut foot_targets = self.feet;
+        for (t, o) in foot_targets.iter_mut().zip(adjust.feet) {
+            t.pos.x += o.x;
+            t.pos.y += o.y;
+        }
         if let Some(s) = self.swing.as_mut() {
-            let plan = self.feet.map(|f| f.pos);
+            let plan = foot_targets.map(|f| f.pos);
             let offsets = s.step((plan, self.support), measured.feet_from_feet, dt);
             for (t, o) in foot_targets.iter_mut().zip(offsets) {
                 t.pos.x += o.x;

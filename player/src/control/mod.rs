@@ -5,7 +5,9 @@
 //! - [`stabilizer`]: balance feedback for walking from the measured CoM and ZMP.
 //! - [`heading`]: the waist's heading while the feet turn.
 //! - [`estimator`]: where the soles stand in the world, the leg odometry's anchors.
+//! - [`capture`]: capture-point stepping, the next footstep moved by the DCM's error.
 
+pub mod capture;
 pub mod controller;
 pub mod estimator;
 pub mod hand;

@@ -13,6 +13,7 @@ use super::play::{CycleLog, PlayLogger, PlayStats, ZMP_EDGE_M};
 use super::steps::StepStats;
 use super::{Cycle, Observer, References, RunError};
 use crate::control::Controller;
+use crate::control::capture::Landing;
 use crate::plant::{ObjectTruth, Plant, Sensors};
 
 /// A compiled kick, one sample per period: its CoM, cart-table ZMP and feet, with the hands
@@ -63,6 +64,47 @@ impl KickReferences {
             });
         }
         Ok(Self { samples, k: 0 })
+    }
+}
+
+impl KickReferences {
+    /// The plan's CoM height over the soles at its start, z_c [m].
+    pub fn com_height(&self) -> f64 {
+        self.samples.first().map_or(0.0, |s| {
+            let soles = s.feet.map_or(0.0, |f| 0.5 * (f[0].pos[2] + f[1].pos[2]));
+            s.com.pos[2] - soles
+        })
+    }
+
+    /// The plan's footsteps: each foot's swings, from the sample it leaves the floor to the
+    /// sample it stands again, in time order (for capture-point stepping).
+    pub fn landings(&self) -> Vec<Landing> {
+        let omega = (wbc_model::G / self.com_height().max(0.1)).sqrt();
+        let mut out = Vec::new();
+        for foot in 0..2 {
+            let mut lift = None;
+            for s in &self.samples {
+                let Some(feet) = &s.feet else { continue };
+                match (feet[foot].support, lift) {
+                    (false, None) => lift = Some(s.t),
+                    (true, Some(lift_s)) => {
+                        let p = feet[foot].pos;
+                        let (c, v) = (s.com.pos, s.com.vel);
+                        out.push(Landing {
+                            foot,
+                            lift_s,
+                            land_s: s.t,
+                            to: [p[0], p[1]],
+                            dcm: [c[0] + v[0] / omega, c[1] + v[1] / omega],
+                        });
+                        lift = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        out.sort_by(|a, b| a.lift_s.total_cmp(&b.lift_s));
+        out
     }
 }
 

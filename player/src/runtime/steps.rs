@@ -96,6 +96,8 @@ impl StepStats {
             walk_waist_yaw_max_deg: self.yaw.to_degrees(),
             base_xy_final_m: self.base_final.map(|b| b.0),
             base_yaw_final_rad: self.base_final.map(|b| b.1),
+            walk_landings_moved: None,
+            walk_landing_move_max_m: None,
         }
     }
 

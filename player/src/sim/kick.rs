@@ -34,6 +34,8 @@ pub struct KickConfig {
     pub live: Option<SharedMirror>,
     /// Render the run; `None`: no rendering at all.
     pub record: Option<super::record::RecordOptions>,
+    /// Shove the robot's waist during the play.
+    pub shove: Option<super::plant::Shove>,
 }
 
 impl KickConfig {
@@ -49,6 +51,7 @@ impl KickConfig {
             log: false,
             compression: Compression::Zstd,
             live: None,
+            shove: None,
             record: None,
         }
     }
@@ -73,6 +76,7 @@ pub fn play_kick(
     }
     let robot = RobotModel::hrp4();
     let mut plant = MujocoPlant::new(setup, &robot, &key, plan.dt_s)?;
+    plant.set_shove(cfg.shove);
     let k = robot
         .keyframe(&key)
         .ok_or_else(|| PlayError::Incompatible(format!("no key frame '{key}'")))?;
@@ -80,6 +84,10 @@ pub fn play_kick(
         .ok_or_else(|| PlayError::Incompatible("key frame size".into()))?;
     let mut references = KickReferences::new(kick, held_hands(&robot, &start))?;
     let mut controller = Controller::for_kick(robot.clone(), start, cfg.controller)?;
+    // A walk's footsteps for capture-point stepping.
+    if plan.task_kind == wbc_compiler::format::PlanKind::Walk {
+        controller.set_landings(references.landings(), references.com_height());
+    }
     let ctx = PlayContext {
         task: plan.task_name.clone(),
         scene: Scene::Floor.name().to_string(),
@@ -153,7 +161,14 @@ pub fn play_kick(
             .count();
         PlaySummary {
             kick: (!walk).then(|| stats.outcome(kick_end_s)),
-            walk: walk.then(|| stats.walk_outcome(steps)),
+            walk: walk.then(|| {
+                let mut w = stats.walk_outcome(steps);
+                if let Some((largest, n)) = controller.landings_moved() {
+                    w.walk_landings_moved = Some(n);
+                    w.walk_landing_move_max_m = Some(largest);
+                }
+                w
+            }),
             ..summarize(&ctx, &run, &stats.zmp(), &robot.joints, wall_s)
         }
     })

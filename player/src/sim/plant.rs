@@ -74,7 +74,26 @@ pub struct MujocoPlant {
     recorder: Option<Recorder>,
     /// The bodies of [`Plant::scenery`].
     scenery_ids: Vec<usize>,
+    /// A push on the waist, if any.
+    shove: Option<Shove>,
 }
+
+/// A horizontal push on the robot's waist: `force_n` [N] (x, y, world) for `duration_s` [s]
+/// from `at_s` [s] of the play (a disturbance, as a hand shoving the robot).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shove {
+    /// When it starts [s].
+    pub at_s: f64,
+    /// How long it lasts [s].
+    pub duration_s: f64,
+    /// The force (x, y) [N].
+    pub force_n: [f64; 2],
+}
+
+/// How long `wbc play --shove` pushes [s].
+pub const SHOVE_S: f64 = 0.1;
+/// The strongest shove [N].
+pub const SHOVE_MAX_N: f64 = 500.0;
 
 impl MujocoPlant {
     /// The scene of `setup`, reset to key frame `key`, stepped by control periods of `period`
@@ -125,6 +144,7 @@ impl MujocoPlant {
             ctrl_to: ctrl,
             recorder: None,
             scenery_ids,
+            shove: None,
         })
     }
 
@@ -136,6 +156,11 @@ impl MujocoPlant {
     /// The model.
     pub fn model(&self) -> &MjModel {
         self.data.model()
+    }
+
+    /// Shoves the robot's waist during the play (`None`: no push).
+    pub fn set_shove(&mut self, shove: Option<Shove>) {
+        self.shove = shove;
     }
 
     /// Renders the run from now on (the model must have been prepared with
@@ -301,6 +326,14 @@ impl Plant for MujocoPlant {
             }
             if let Some(o) = &self.object {
                 o.before_step(&mut self.data);
+            }
+            if let Some(sh) = &self.shove {
+                let t = self.cycles as f64 * self.period + k as f64 * self.physics_dt;
+                let on = t >= sh.at_s && t < sh.at_s + sh.duration_s;
+                let f = if on { sh.force_n } else { [0.0; 2] };
+                let w = &mut self.data.xfrc_applied_mut()[self.robot.waist_body];
+                w[0] = f[0];
+                w[1] = f[1];
             }
             self.data.step();
             self.attitude.update(&self.data, self.physics_dt);
