@@ -273,13 +273,14 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
         "{:?}",
         s.zmp_margin_min_m
     );
-    // Every footstep lands within 1 cm (the soles fell behind the plan by about 2 mm a step
+    // Every footstep lands within 5 mm (the soles fell behind the plan by about 2 mm a step
     // under the push, 22 mm by the eleventh, until the leg odometry was anchored where the
-    // feet stand: 6 mm now), the ZMP inside the support polygon through each.
+    // feet stand, 6 mm with the swing correction's integral alone, 2.6 mm with its
+    // proportional part), the ZMP inside the support polygon through each.
     let w = s.walk.as_ref().expect("a walking push's footsteps");
     assert!(w.walk_steps >= 8, "{w:?}");
     assert_eq!(w.walk_landing_error_m.len(), w.walk_steps, "{w:?}");
-    assert!(w.walk_landing_error_max_m.unwrap() < 0.01, "{w:?}");
+    assert!(w.walk_landing_error_max_m.unwrap() <= 0.005, "{w:?}");
     assert!(
         w.walk_step_zmp_margin_min_m
             .iter()

@@ -14,7 +14,8 @@
 //! footsteps. From there the rest of the walk is the plan shifted by that much: the CoM and
 //! ZMP references follow the shift (smoothly), and every later footstep lands shifted too.
 //!
-//! The move is bounded per axis and inwards (the soles keep their clearance; a DCM thrown
+//! The move is bounded in the landing sole's frame, forwards (the leg's reach) more than back
+//! and inwards (the soles keep their clearance; a DCM thrown
 //! over the standing foot's outer edge needs the step after, which moves outwards), frozen in
 //! the swing's last moments (a foot about to land is not thrown sideways), and rate-limited.
 //! The time of the landing is kept: the thesis's ZMP plan and the servo loop are timed by
@@ -33,6 +34,8 @@ pub struct Landing {
     pub land_s: f64,
     /// The sole's planned position at touchdown (x, y) [m].
     pub to: [f64; 2],
+    /// The sole's planned heading at touchdown [rad]: the frame of the move's bounds.
+    pub yaw: f64,
     /// The plan's DCM at touchdown, c + ċ / ω (x, y) [m].
     pub dcm: [f64; 2],
 }
@@ -46,11 +49,13 @@ pub struct StepGains {
     /// Half size of the capture region around the plan's DCM at touchdown (x, y) [m]: the
     /// error the new support foot's ankles can take back.
     pub region_m: [f64; 2],
-    /// The most a landing moves forward or back (x) [m].
-    pub max_x_m: f64,
-    /// The most a landing moves away from the other foot (y) [m].
+    /// The most a landing moves forward, along its sole [m].
+    pub max_forward_m: f64,
+    /// The most a landing moves back [m].
+    pub max_back_m: f64,
+    /// The most a landing moves sideways away from the other foot [m].
     pub max_out_m: f64,
-    /// The most a landing moves towards the other foot (y) [m].
+    /// The most a landing moves sideways towards the other foot [m].
     pub max_in_m: f64,
     /// The most the landing's target moves per second [m/s].
     pub rate_mps: f64,
@@ -67,7 +72,10 @@ pub const STEP_GAINS: StepGains = StepGains {
     deadband_m: 0.03,
     // HRP-4's sole is 0.23 × 0.13 m.
     region_m: [0.05, 0.03],
-    max_x_m: 0.10,
+    // Forwards at most 5 cm: 10 cm made walk_1m's 0.15 m steps the long steps that fall (two
+    // 120 N shoves that stand with the footsteps as planned fell).
+    max_forward_m: 0.05,
+    max_back_m: 0.10,
     max_out_m: 0.08,
     max_in_m: 0.02,
     rate_mps: 1.0,
@@ -238,17 +246,24 @@ impl StepAdjust {
     ) -> Vector2<f64> {
         let g = self.gains;
         let xi_t = p + (xi - p) * (self.omega * left).exp();
-        let d = xi_t - (Vector2::from(l.dcm) + self.shift_goal);
+        // In the landing sole's frame (x along it).
+        let turn = nalgebra::Rotation2::new(l.yaw);
+        let d = turn.inverse() * (xi_t - (Vector2::from(l.dcm) + self.shift_goal));
         let beyond = |d: f64, h: f64| d - d.clamp(-h, h);
         let grown = Vector2::new(beyond(d.x, g.region_m[0]), beyond(d.y, g.region_m[1]));
         let foot = l.foot;
-        let inward = (feet[1 - foot].y - feet[foot].y).signum();
+        let inward = (turn.inverse() * (feet[1 - foot] - feet[foot]).xy())
+            .y
+            .signum();
         let (lo, hi) = if inward > 0.0 {
             (-g.max_out_m, g.max_in_m)
         } else {
             (-g.max_in_m, g.max_out_m)
         };
-        Vector2::new(grown.x.clamp(-g.max_x_m, g.max_x_m), grown.y.clamp(lo, hi))
+        turn * Vector2::new(
+            grown.x.clamp(-g.max_back_m, g.max_forward_m),
+            grown.y.clamp(lo, hi),
+        )
     }
 }
 
@@ -265,6 +280,7 @@ mod tests {
                 lift_s: 1.0,
                 land_s: 1.6,
                 to: [0.0, -0.08],
+                yaw: 0.0,
                 dcm: [0.0, 0.0],
             },
             Landing {
@@ -272,6 +288,7 @@ mod tests {
                 lift_s: 1.8,
                 land_s: 2.4,
                 to: [0.0, 0.08],
+                yaw: 0.0,
                 dcm: [0.0, 0.0],
             },
         ];
@@ -326,8 +343,11 @@ mod tests {
         );
         let landed = run(&mut a, (1.3, 1.7), c, None);
         let moved = landed.feet[0].x;
-        // The DCM at touchdown, 3 cm exp(ω 0.6 s) = 26 cm, less the region: beyond max_x.
-        assert!((moved - STEP_GAINS.max_x_m).abs() < 1e-9, "{landed:?}");
+        // The DCM at touchdown, 3 cm exp(ω 0.6 s) = 26 cm, less the region: beyond the bound.
+        assert!(
+            (moved - STEP_GAINS.max_forward_m).abs() < 1e-9,
+            "{landed:?}"
+        );
         assert_eq!(landed.feet[0].y, 0.0);
         assert_eq!(a.moved().1, 1);
         // The left foot stands until it lifts; the plan's references shift after the landing.

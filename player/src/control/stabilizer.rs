@@ -142,18 +142,30 @@ pub struct SwingGains {
     pub max_m: f64,
     /// Once the foot stands, the correction fades with this time constant [s].
     pub fade_s: f64,
+    /// Proportional share of the swing foot's error added to the integral's correction [1].
+    pub k_p: f64,
+    /// The largest proportional part, per axis [m].
+    pub p_max_m: f64,
 }
 
 /// The walking gains: the swing lasts 0.6 s on walk_1m; 10/s corrects in 0.1 s (30/s
-/// rang with the stabilizer and the feet landed 2.8 cm off; 20/s: 7 mm, 10/s: 2.3 mm).
+/// rang with the stabilizer and the feet landed 2.8 cm off; 20/s: 7 mm, 10/s: 2.3 mm). The
+/// integral alone lags an error that grows through the swing (the legs give under a push's
+/// load): push_walk_10kg's feet landed up to 5.9 mm short. Half the error added at once, at
+/// most 4 mm: landings within 2.0 mm (walk_1m, was 4.1), 2.6 mm (push_walk_10kg), 12 mm
+/// (push_walk_20kg, was 16); unbounded (or bounded at 2 mm) it took push_walk_20kg's ZMP
+/// margin from 6.9 mm to the sole's edge.
 pub const SWING_GAINS: SwingGains = SwingGains {
     k_swing: 10.0,
     max_m: 0.03,
     fade_s: 0.2,
+    k_p: 0.5,
+    p_max_m: 0.004,
 };
 
 /// Landing where the plan says: the swing foot's command is corrected by the integral of its
-/// horizontal error by leg odometry, which stands the robot on the soles where they stand in
+/// horizontal error by leg odometry plus a bounded share of the error itself (a PI law; the
+/// proportional part stays in the correction when the foot lands, and fades with it), which stands the robot on the soles where they stand in
 /// the world ([`super::estimator::Footholds`]). The controller's own configuration is not the
 /// robot's (the servos give under the load, the soles roll a little): a swing foot placed by
 /// the joint angles alone lands 1.5–2 mm a step ahead of its plan on walk_1m, and the error
@@ -162,6 +174,8 @@ pub const SWING_GAINS: SwingGains = SwingGains {
 pub struct SwingFeedback {
     gains: SwingGains,
     offset: [Vector2<f64>; 2],
+    /// The proportional part of each foot's correction in its swing.
+    proportional: [Vector2<f64>; 2],
 }
 
 impl SwingFeedback {
@@ -170,6 +184,7 @@ impl SwingFeedback {
         Self {
             gains,
             offset: [Vector2::zeros(); 2],
+            proportional: [Vector2::zeros(); 2],
         }
     }
 
@@ -183,16 +198,23 @@ impl SwingFeedback {
         dt: f64,
     ) -> [Vector2<f64>; 2] {
         let g = &self.gains;
+        let mut out = [Vector2::zeros(); 2];
         for i in 0..2 {
             let o = &mut self.offset[i];
+            let p = &mut self.proportional[i];
             if support[i] {
+                // Landed: the proportional part stays in the correction, which fades.
+                *o = (*o + *p).map(|x| x.clamp(-g.max_m, g.max_m));
+                *p = Vector2::zeros();
                 *o *= (-dt / g.fade_s).exp();
             } else if measured[i].iter().all(|x| x.is_finite()) {
                 let e = (plan[i] - measured[i]).xy();
                 *o = (*o + e * (g.k_swing * dt)).map(|x| x.clamp(-g.max_m, g.max_m));
+                *p = (e * g.k_p).map(|x| x.clamp(-g.p_max_m, g.p_max_m));
             }
+            out[i] = (*o + *p).map(|x| x.clamp(-g.max_m, g.max_m));
         }
-        self.offset
+        out
     }
 }
 
@@ -239,5 +261,28 @@ mod tests {
         assert!((gone.pos.x - 0.15).abs() < 1e-4, "{}", gone.pos.x);
         let nan = settle(&mut Stabilizer::new(WALK_GAINS), c_ref, Some(f64::NAN), 10);
         assert!((nan.pos.x - 0.15).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_swing_foot_short_of_its_plan_is_led_at_once_and_the_lead_fades_once_it_stands() {
+        let mut f = SwingFeedback::new(SWING_GAINS);
+        let plan = [Vector3::new(0.3, -0.08, 0.0), Vector3::new(0.0, 0.08, 0.0)];
+        let short = [Vector3::new(0.29, -0.08, 0.0), plan[1]];
+        // 1 cm short: half of it at once, bounded at 4 mm, plus the integral's first step.
+        let out = f.step((plan, [false, true]), short, 0.005);
+        let expected = SWING_GAINS.p_max_m + 0.01 * SWING_GAINS.k_swing * 0.005;
+        assert!((out[0].x - expected).abs() < 1e-12, "{out:?}");
+        assert_eq!(out[1], Vector2::zeros());
+        // Landed: the lead stays, then fades.
+        let landed = f.step((plan, [true, true]), short, 0.005);
+        assert!(
+            landed[0].x < out[0].x && landed[0].x > 0.9 * out[0].x,
+            "{landed:?}"
+        );
+        let mut later = landed;
+        for _ in 0..200 {
+            later = f.step((plan, [true, true]), short, 0.005);
+        }
+        assert!(later[0].x < 0.01 * out[0].x, "{later:?}");
     }
 }

@@ -95,6 +95,9 @@ impl KickReferences {
                             lift_s,
                             land_s: s.t,
                             to: [p[0], p[1]],
+                            yaw: crate::control::heading::heading(
+                                &crate::control::foot_pose(&feet[foot]).rot,
+                            ),
                             dcm: [c[0] + v[0] / omega, c[1] + v[1] / omega],
                         });
                         lift = None;
