@@ -258,6 +258,14 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
         check["feet_only_margin_min_m"].as_f64().unwrap() > 0.0,
         "{check}"
     );
+    // The cart's handle is for pulls.
+    let o = wbc(&["play", plan.to_str().unwrap(), "--scene", "cart"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the cart scene plays pulls"),
+        "{}",
+        stderr(&o)
+    );
 
     let s = play_push(&plan, None, true, true);
     assert!(!s.fell, "{:?}", s.fall_reason);

@@ -102,6 +102,8 @@ pub enum SceneArg {
     ForceSensor,
     /// The bare floor.
     Floor,
+    /// A wheeled cart whose handle the hands grip (straight pulls).
+    Cart,
 }
 
 impl From<SceneArg> for Scene {
@@ -111,6 +113,7 @@ impl From<SceneArg> for Scene {
             SceneArg::Fridge => Scene::Fridge,
             SceneArg::ForceSensor => Scene::ForceSensor,
             SceneArg::Floor => Scene::Floor,
+            SceneArg::Cart => Scene::Cart,
         }
     }
 }

@@ -1,6 +1,7 @@
 //! The scenes' objects and what they do each step: a box that slides (with or without a
-//! measuring plate), a door with a magnetic latch and a hook, a cart the hands hold. Their behaviour lives here, not
-//! in the play loop: the loop only sends commands and steps the plant.
+//! measuring plate), a door with a magnetic latch and a hook, a cart the hands hold. Their
+//! behaviour lives here, not in the play loop: the loop only sends commands and steps the
+//! plant.
 
 use mujoco_rs::prelude::MjData;
 use mujoco_rs::wrappers::mj_model::traits::ModelType;
@@ -142,9 +143,9 @@ impl SceneObject {
     }
 
     /// Resets its joints to the placed pose (the robot's key frame knows nothing of them):
-    /// its positions (the box's three slides, the door's hinge and handle, the cart's two
-    /// roll and its grips' four) from its first joint's at zero. (Resetting the data opens the grips: their
-    /// model default.)
+    /// its positions (the box's three slides, the door's hinge and handle's two, the cart's
+    /// roll and its grips' four) from its first joint's at zero. (Resetting the data opens the
+    /// grips: their model default.)
     pub fn reset<M: ModelType>(&self, data: &mut MjData<M>) {
         let (adr, n) = match self {
             Self::Box(b) => (b.qpos_adr, 3),
