@@ -236,8 +236,6 @@ pub struct Controller {
     swing: Option<SwingFeedback>,
     /// Capture-point stepping, once the walk's landings are known.
     step_adjust: Option<StepAdjust>,
-    /// The last period's step adjustment.
-    adjustment: Adjustment,
     /// The ZMP the foot sensors measured at the period's start [m].
     zmp_measured: Option<nalgebra::Vector2<f64>>,
 }
@@ -380,7 +378,6 @@ impl Controller {
             stabilizer: opts.stabilizer.map(Stabilizer::new),
             swing: opts.swing_feedback.map(SwingFeedback::new),
             step_adjust: None,
-            adjustment: Adjustment::default(),
             zmp_measured: None,
             model,
         })
@@ -411,11 +408,6 @@ impl Controller {
     /// landings moved (`None`: no stepping).
     pub fn landings_moved(&self) -> Option<(f64, usize)> {
         self.step_adjust.as_ref().map(StepAdjust::moved)
-    }
-
-    /// The last period's step adjustment (zero without capture-point stepping).
-    pub fn adjustment(&self) -> &Adjustment {
-        &self.adjustment
     }
 
     /// The ZMP the foot force sensors measure now [m] (`None`: the feet carry too little), for
@@ -678,7 +670,6 @@ impl Controller {
             ),
             _ => Adjustment::default(),
         };
-        self.adjustment = adjust;
         c_ref.x += adjust.shift.x;
         c_ref.y += adjust.shift.y;
         if let Some(s) = self.stabilizer.as_mut() {
