@@ -135,13 +135,15 @@ impl HandPlan {
 
 /// How far the hands back off the object's face after the release [m].
 pub const WITHDRAW_M: f64 = 0.02;
-/// How long they take for it, at most [s].
-pub const WITHDRAW_S: f64 = 0.3;
+/// How long they take for it and to take up the CoM's return, at most [s] (in 0.3 s the arms'
+/// swing back moved push_box_10kg's measured ZMP 12 mm off the plan's; 9 mm in 0.8 s).
+pub const WITHDRAW_S: f64 = 0.8;
 
 /// The hold phase of a push: the released hands leave the object's face and go back with the
-/// torso (their x follows the CoM's return from the release's end, plus [`WITHDRAW_M`] in
-/// [`WITHDRAW_S`]), so that the arms stay in reach while the CoM returns over the feet; left
-/// on the face, they stretch out of reach by up to 0.07 m (measured on random push tasks).
+/// torso (their x takes up the CoM's return from the release's end, plus [`WITHDRAW_M`], both
+/// blended in over [`WITHDRAW_S`] from rest), so that the arms stay in reach while the CoM
+/// returns over the feet; left on the face, they stretch out of reach by up to 0.07 m
+/// (measured on random push tasks).
 pub(crate) fn withdraw_hands(samples: &mut [Sample], release_end: f64, hold_s: f64) {
     let Some(k0) = samples.iter().position(|s| s.t > release_end + 1e-9) else {
         return;
@@ -152,14 +154,18 @@ pub(crate) fn withdraw_hands(samples: &mut [Sample], release_end: f64, hold_s: f
     for s in &mut samples[k0..] {
         let (b, db, ddb) = min_jerk(s.t - release_end, duration);
         let (dx, v, a) = (s.com.pos[0] - com0, s.com.vel[0], s.com.acc[0]);
+        // The hands take up the CoM's return by the same blend b (product rule): they leave
+        // the face at rest, not at the CoM's speed at once (a step in their velocity jolted
+        // the arms and set the body swaying, the ZMP ±12 mm for a second on push_box_10kg).
+        let follow = (b * dx, db * dx + b * v, ddb * dx + 2.0 * db * v + b * a);
         for (h, x0) in s.hands.iter_mut().zip(hands0) {
             if !(h.active && h.contact) {
                 continue;
             }
             h.contact = false;
-            h.pos[0] = x0 + dx - WITHDRAW_M * b;
-            h.vel[0] = v - WITHDRAW_M * db;
-            h.acc[0] = a - WITHDRAW_M * ddb;
+            h.pos[0] = x0 + follow.0 - WITHDRAW_M * b;
+            h.vel[0] = follow.1 - WITHDRAW_M * db;
+            h.acc[0] = follow.2 - WITHDRAW_M * ddb;
         }
     }
 }

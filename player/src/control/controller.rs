@@ -557,7 +557,8 @@ impl Controller {
                         Some(report.goal_shortfall_m.map_or(short, |s: f64| s.max(short)));
                 }
                 let a = &mut self.axis[i];
-                hand::step(a, now.hands[i].acc[0], x_measured, &self.limits[i], dt);
+                let plan = (now.hands[i].pos[0], now.hands[i].vel[0]);
+                hand::step(a, (now.hands[i].acc[0], plan), x_measured, &self.limits[i], dt);
                 target.pos.x = a.x;
                 if self.opts.force_lead {
                     // The planned force (Eq. 64) shared by the working hands, as a lead,
@@ -588,7 +589,18 @@ impl Controller {
                 // Free motion: the command is the compiled one, shifted by where the push left
                 // the hand when it let go.
                 if self.active[i] && now.hands[i].contact && !next.hands[i].contact {
-                    self.release_offset[i] = self.axis[i].x - now.hands[i].pos[0];
+                    // Where the last command was, the force lead's correction included (the
+                    // lead itself is spent: the planned force is 0 by the release's end).
+                    // Without the correction the command stepped back by it at once (4 mm on
+                    // push_box_10kg: the wrist read −13 N and the body swayed ±12 mm).
+                    let correction = if self.opts.force_lead {
+                        self.lead_correction[i]
+                    } else {
+                        0.0
+                    };
+                    self.release_offset[i] =
+                        self.axis[i].x + correction - now.hands[i].pos[0];
+                    self.lead_correction[i] = 0.0;
                 }
                 target.pos.x += self.release_offset[i];
                 self.axis[i] = AxisCommand {

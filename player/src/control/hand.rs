@@ -5,6 +5,13 @@
 //! The limiter caps the target speed at V_limit = (x_hand^ref − x_hand) / t (Eq. 70, t = 1 s),
 //! x_hand from the forward kinematics of the joint encoders: a hand that the object holds back
 //! stops being driven faster towards its goal. The command never passes the goal x_hand^ref.
+//!
+//! The cap never binds on a hand that keeps to its plan: the plan's own speed, less what the
+//! hand is ahead of the plan over t, is a floor under V_limit ([`plan_floor`]). The compiled
+//! move stops at its goal by itself, and more smoothly than the cap's exponential approach:
+//! capped, push_box_10kg's hands stopped in 0.05–0.2 s short of the plan, the box stopped
+//! early, and the measured ZMP swung 13 mm off the plan's (the RMS over the push 3.3 mm, 2.3
+//! mm with the floor). A hand that runs ahead of its plan (a light box) is capped as in Eq. (70).
 
 /// The push axis state of one hand's command.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -36,14 +43,35 @@ pub fn speed_limit(x_goal: f64, x_hand: f64, direction: f64, horizon_s: f64) -> 
     (direction * (x_goal - x_hand) / horizon_s).max(0.0)
 }
 
+/// The floor under V_limit for a hand on its plan [m/s], along `direction`: the plan's speed
+/// `v_plan` [m/s] less what the measured hand `x_hand` [m] is ahead of the plan's `x_plan` [m]
+/// over `horizon_s` [s] (never negative).
+pub fn plan_floor(
+    (x_plan, v_plan): (f64, f64),
+    x_hand: f64,
+    direction: f64,
+    horizon_s: f64,
+) -> f64 {
+    let ahead = (direction * (x_hand - x_plan)).max(0.0);
+    (direction * v_plan - ahead / horizon_s).max(0.0)
+}
+
 /// One cycle of `dt` [s]: the reference acceleration `a_ref` [m/s²] integrated into `cmd`, the
-/// target speed limited by Eq. (70) with the measured hand position `x_measured` [m].
-pub fn step(cmd: &mut AxisCommand, a_ref: f64, x_measured: f64, lim: &HandLimits, dt: f64) {
+/// target speed limited by Eq. (70) with the measured hand position `x_measured` [m], no lower
+/// than [`plan_floor`] of the plan's hand `plan` = (position [m], velocity [m/s]).
+pub fn step(
+    cmd: &mut AxisCommand,
+    (a_ref, plan): (f64, (f64, f64)),
+    x_measured: f64,
+    lim: &HandLimits,
+    dt: f64,
+) {
     let v0 = cmd.v;
     let mut v = cmd.v + a_ref * dt;
     cmd.limited = false;
     if let Some(h) = lim.horizon_s {
-        let v_lim = speed_limit(lim.x_goal, x_measured, lim.direction, h);
+        let v_lim = speed_limit(lim.x_goal, x_measured, lim.direction, h)
+            .max(plan_floor(plan, x_measured, lim.direction, h));
         if lim.direction * v > v_lim {
             v = lim.direction * v_lim;
             cmd.limited = true;
@@ -86,7 +114,7 @@ mod tests {
         let mut c = AxisCommand::default();
         for _ in 0..100 {
             let x = c.x;
-            step(&mut c, 0.2, x, &lim(None), DT);
+            step(&mut c, (0.2, (0.0, 0.0)), x, &lim(None), DT);
         }
         // 0.5 s at 0.2 m/s²: v = 0.1 m/s, x ≈ ½ a t² = 0.025 m (semi-implicit Euler: + a t dt / 2).
         assert!((c.v - 0.1).abs() < 1e-12, "{}", c.v);
@@ -101,15 +129,40 @@ mod tests {
             ..Default::default()
         };
         // The hand measured 0.06 m short of the goal: V_limit = 0.06 m/s with t = 1 s.
-        step(&mut c, 1.0, 0.04, &lim(Some(1.0)), DT);
+        step(&mut c, (1.0, (0.0, 0.0)), 0.04, &lim(Some(1.0)), DT);
         assert!(c.limited);
         assert!((c.v - 0.06).abs() < 1e-12);
         // A hand held back at the start stays limited however long the plan accelerates.
         let mut c = AxisCommand::default();
         for _ in 0..1000 {
-            step(&mut c, 1.0, 0.0, &lim(Some(1.0)), DT);
+            step(&mut c, (1.0, (0.0, 0.0)), 0.0, &lim(Some(1.0)), DT);
             assert!(c.v <= 0.1 + 1e-12);
         }
+    }
+
+    #[test]
+    fn a_hand_on_its_plan_is_not_capped_one_ahead_of_it_is() {
+        // 5 mm to go at the plan's 0.065 m/s: Eq. (70) alone caps at 0.025 m/s (t = 0.2 s).
+        let on_plan = (0.095, 0.065);
+        assert!((speed_limit(0.10, 0.095, 1.0, 0.2) - 0.025).abs() < 1e-12);
+        let mut c = AxisCommand {
+            x: 0.095,
+            v: 0.065,
+            ..Default::default()
+        };
+        step(&mut c, (0.0, on_plan), 0.095, &lim(Some(0.2)), DT);
+        assert!(!c.limited && (c.v - 0.065).abs() < 1e-12);
+        // 4 mm ahead of its plan (a light box): the floor is 0.065 − 0.004 / 0.2 = 0.045 m/s.
+        assert!((plan_floor(on_plan, 0.099, 1.0, 0.2) - 0.045).abs() < 1e-12);
+        let mut c = AxisCommand {
+            x: 0.099,
+            v: 0.065,
+            ..Default::default()
+        };
+        step(&mut c, (0.0, on_plan), 0.099, &lim(Some(0.2)), DT);
+        assert!(c.limited && (c.v - 0.045).abs() < 1e-12, "{}", c.v);
+        // A pull mirrors it.
+        assert!((plan_floor((-0.095, -0.065), -0.099, -1.0, 0.2) - 0.045).abs() < 1e-12);
     }
 
     #[test]
@@ -117,7 +170,7 @@ mod tests {
         let mut c = AxisCommand::default();
         for _ in 0..2000 {
             let x = c.x;
-            step(&mut c, 1.0, x, &lim(None), DT);
+            step(&mut c, (1.0, (0.0, 0.0)), x, &lim(None), DT);
             assert!(c.x <= 0.10 + 1e-15);
         }
         assert_eq!(c.x, 0.10);
@@ -129,7 +182,7 @@ mod tests {
         let mut c = AxisCommand::default();
         for _ in 0..2000 {
             let x = c.x;
-            step(&mut c, -1.0, x, &pull, DT);
+            step(&mut c, (-1.0, (0.0, 0.0)), x, &pull, DT);
             assert!(c.x >= -0.03 - 1e-15 && c.v <= 0.0);
         }
         // With the limit the approach is exponential, time constant t = 1 s: after 10 s the
