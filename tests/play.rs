@@ -722,11 +722,13 @@ fn the_observers_thread_sees_what_the_loop_sees() {
     let _ = std::fs::remove_file(file);
 }
 
-/// A quiet start (issue 34): the robot starts where it comes to rest from its key frame, so
-/// before the hands touch the box (push_box_10kg's approach, 0–2 s) the measured ZMP stays
-/// within 5 mm of the plan's (it rang ±30 mm when the robot dropped from the key frame).
+/// A quiet start and release (issue 34): the robot starts where it comes to rest from its key
+/// frame, so before the hands touch the box (push_box_10kg's approach, 0–2 s) the measured ZMP
+/// stays within 5 mm of the plan's (it rang ±30 mm when the robot dropped from the key frame);
+/// over the whole push its x is within 3 mm RMS of the plan's (`examples/read_log.py`'s
+/// number: 6.5 mm before the quiet start, 3.5 mm before the quiet release).
 #[test]
-fn the_zmp_is_quiet_before_the_contact() {
+fn the_zmp_is_quiet_before_the_contact_and_through_the_release() {
     let file = compile("push_box_10kg", &[]);
     let p = run(&file, cfg(None, true, true));
     let log = log_of(&p);
@@ -745,5 +747,13 @@ fn the_zmp_is_quiet_before_the_contact() {
         worst <= 0.005,
         "the ZMP is {worst} m off the plan before the contact"
     );
+    let off_x: Vec<f64> = log
+        .zmp
+        .iter()
+        .filter_map(|(_, z)| Some(z.measured?[0] - z.planned?[0]))
+        .collect();
+    assert!(off_x.len() > 1300, "{} readings", off_x.len());
+    let rms = (off_x.iter().map(|e| e * e).sum::<f64>() / off_x.len() as f64).sqrt();
+    assert!(rms <= 0.003, "the ZMP's x is {rms} m RMS off the plan's");
     let _ = std::fs::remove_file(file);
 }

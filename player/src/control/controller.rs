@@ -558,7 +558,13 @@ impl Controller {
                 }
                 let a = &mut self.axis[i];
                 let plan = (now.hands[i].pos[0], now.hands[i].vel[0]);
-                hand::step(a, (now.hands[i].acc[0], plan), x_measured, &self.limits[i], dt);
+                hand::step(
+                    a,
+                    (now.hands[i].acc[0], plan),
+                    x_measured,
+                    &self.limits[i],
+                    dt,
+                );
                 target.pos.x = a.x;
                 if self.opts.force_lead {
                     // The planned force (Eq. 64) shared by the working hands, as a lead,
@@ -598,8 +604,7 @@ impl Controller {
                     } else {
                         0.0
                     };
-                    self.release_offset[i] =
-                        self.axis[i].x + correction - now.hands[i].pos[0];
+                    self.release_offset[i] = self.axis[i].x + correction - now.hands[i].pos[0];
                     self.lead_correction[i] = 0.0;
                 }
                 target.pos.x += self.release_offset[i];

@@ -6,12 +6,15 @@
 //! x_hand from the forward kinematics of the joint encoders: a hand that the object holds back
 //! stops being driven faster towards its goal. The command never passes the goal x_hand^ref.
 //!
-//! The cap never binds on a hand that keeps to its plan: the plan's own speed, less what the
-//! hand is ahead of the plan over t, is a floor under V_limit ([`plan_floor`]). The compiled
-//! move stops at its goal by itself, and more smoothly than the cap's exponential approach:
-//! capped, push_box_10kg's hands stopped in 0.05–0.2 s short of the plan, the box stopped
-//! early, and the measured ZMP swung 13 mm off the plan's (the RMS over the push 3.3 mm, 2.3
-//! mm with the floor). A hand that runs ahead of its plan (a light box) is capped as in Eq. (70).
+//! The cap never binds on a hand that keeps to its plan: a floor under V_limit lets it move
+//! at the plan's speed, up to Eq. (70) on the plan's own distance to go over a quarter of t,
+//! less what the measured hand is ahead of the plan over t ([`plan_floor`]). A compiled move
+//! stops at its goal by itself, more smoothly than the cap's exponential approach: capped,
+//! push_box_10kg's hands stopped 0.05–0.2 s ahead of the plan, the box stopped early and the
+//! measured ZMP swung 13 mm off the plan's (RMS over the push 3.3 mm; 2.6 mm with the floor).
+//! The quarter horizon still rounds off a plan that stops at once (the fridge door's straight
+//! pull ends at 0.27 m/s). A hand that runs ahead of its plan (a light box) is capped as in
+//! Eq. (70).
 
 /// The push axis state of one hand's command.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -43,17 +46,29 @@ pub fn speed_limit(x_goal: f64, x_hand: f64, direction: f64, horizon_s: f64) -> 
     (direction * (x_goal - x_hand) / horizon_s).max(0.0)
 }
 
+/// The share of Eq. (70)'s horizon over which [`plan_floor`] lets a hand on its plan approach
+/// the goal at the latest [1].
+pub const PLAN_HORIZON_SHARE: f64 = 0.25;
+
 /// The floor under V_limit for a hand on its plan [m/s], along `direction`: the plan's speed
-/// `v_plan` [m/s] less what the measured hand `x_hand` [m] is ahead of the plan's `x_plan` [m]
-/// over `horizon_s` [s] (never negative).
+/// `v_plan` [m/s], at most Eq. (70) on the plan's `x_plan` [m] with [`PLAN_HORIZON_SHARE`] of
+/// `horizon_s` [s], less what the measured hand `x_hand` [m] is ahead of the plan over
+/// `horizon_s` (never negative).
 pub fn plan_floor(
     (x_plan, v_plan): (f64, f64),
     x_hand: f64,
-    direction: f64,
+    lim: &HandLimits,
     horizon_s: f64,
 ) -> f64 {
-    let ahead = (direction * (x_hand - x_plan)).max(0.0);
-    (direction * v_plan - ahead / horizon_s).max(0.0)
+    let d = lim.direction;
+    let on_plan = (d * v_plan).min(speed_limit(
+        lim.x_goal,
+        x_plan,
+        d,
+        horizon_s * PLAN_HORIZON_SHARE,
+    ));
+    let ahead = (d * (x_hand - x_plan)).max(0.0);
+    (on_plan - ahead / horizon_s).max(0.0)
 }
 
 /// One cycle of `dt` [s]: the reference acceleration `a_ref` [m/s²] integrated into `cmd`, the
@@ -71,7 +86,7 @@ pub fn step(
     cmd.limited = false;
     if let Some(h) = lim.horizon_s {
         let v_lim = speed_limit(lim.x_goal, x_measured, lim.direction, h)
-            .max(plan_floor(plan, x_measured, lim.direction, h));
+            .max(plan_floor(plan, x_measured, lim, h));
         if lim.direction * v > v_lim {
             v = lim.direction * v_lim;
             cmd.limited = true;
@@ -142,27 +157,37 @@ mod tests {
 
     #[test]
     fn a_hand_on_its_plan_is_not_capped_one_ahead_of_it_is() {
-        // 5 mm to go at the plan's 0.065 m/s: Eq. (70) alone caps at 0.025 m/s (t = 0.2 s).
+        // 5 mm to go at the plan's 0.065 m/s: Eq. (70) alone caps at 0.025 m/s (t = 0.2 s);
+        // on the plan's distance over t / 4, 0.1 m/s: the plan's speed stands.
         let on_plan = (0.095, 0.065);
+        let l = lim(Some(0.2));
         assert!((speed_limit(0.10, 0.095, 1.0, 0.2) - 0.025).abs() < 1e-12);
         let mut c = AxisCommand {
             x: 0.095,
             v: 0.065,
             ..Default::default()
         };
-        step(&mut c, (0.0, on_plan), 0.095, &lim(Some(0.2)), DT);
+        step(&mut c, (0.0, on_plan), 0.095, &l, DT);
         assert!(!c.limited && (c.v - 0.065).abs() < 1e-12);
         // 4 mm ahead of its plan (a light box): the floor is 0.065 − 0.004 / 0.2 = 0.045 m/s.
-        assert!((plan_floor(on_plan, 0.099, 1.0, 0.2) - 0.045).abs() < 1e-12);
+        assert!((plan_floor(on_plan, 0.099, &l, 0.2) - 0.045).abs() < 1e-12);
         let mut c = AxisCommand {
             x: 0.099,
             v: 0.065,
             ..Default::default()
         };
-        step(&mut c, (0.0, on_plan), 0.099, &lim(Some(0.2)), DT);
+        step(&mut c, (0.0, on_plan), 0.099, &l, DT);
         assert!(c.limited && (c.v - 0.045).abs() < 1e-12, "{}", c.v);
+        // A plan that would stop at once 1 mm short of the goal at 0.27 m/s is rounded off by
+        // Eq. (70) on its own distance over t / 4: 0.001 / 0.05 = 0.02 m/s.
+        assert!((plan_floor((0.099, 0.27), 0.099, &l, 0.2) - 0.02).abs() < 1e-12);
         // A pull mirrors it.
-        assert!((plan_floor((-0.095, -0.065), -0.099, -1.0, 0.2) - 0.045).abs() < 1e-12);
+        let pull = HandLimits {
+            x_goal: -0.10,
+            direction: -1.0,
+            horizon_s: Some(0.2),
+        };
+        assert!((plan_floor((-0.095, -0.065), -0.099, &pull, 0.2) - 0.045).abs() < 1e-12);
     }
 
     #[test]
