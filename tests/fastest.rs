@@ -133,6 +133,43 @@ fn a_refused_task_suggests_what_compiles() {
     );
 }
 
+/// A gait of long quick steps (seed 8484's rand_3 of `scripts/contract-truth.py`: 0.268 m
+/// steps of 0.925 s) falls in MuJoCo and is refused; `--suggest` finds what stands: the step
+/// timing left to the compiler, shorter steps, slower steps.
+#[test]
+fn a_refused_walk_suggests_its_timing_shorter_steps_and_slower_steps() {
+    let d = scratch_dir("fastest", "suggest_walk");
+    let task = d.join("long_steps.toml");
+    std::fs::write(
+        &task,
+        format!(
+            "name = \"long_steps\"\nkind = \"walk\"\nmodel = {:?}\n[walk]\n\
+             distance_m = 1.457\nstep_length_m = 0.268\nstep_s = 0.925\ndouble_support_s = 0.264\n",
+            repo("models/hrp4.xml")
+        ),
+    )
+    .unwrap();
+    let out = d.join("long_steps.mcap");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--suggest",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!out.exists(), "no plan is written");
+    assert!(err.contains("the gait falls in MuJoCo"), "{err}");
+    for what in [
+        "would compile with the step timing left to wbc compile, which chooses:\n[walk]\nstep_s = ",
+        "would compile with the longest steps tried: walk.step_length_m = ",
+        "would compile with the quickest steps tried: walk.step_s = ",
+    ] {
+        assert!(err.contains(what), "no '{what}' in: {err}");
+    }
+}
+
 #[test]
 fn push_walk_10kg_without_its_timing_moves_the_box_1_15_m_within_8_s_and_stands_at_6_and_15_kg() {
     let d = scratch_dir("fastest", "walk");

@@ -30,8 +30,9 @@ pub struct CompileArgs {
     #[arg(long)]
     pub uncompressed: bool,
     /// When the task is refused, also try its nearest variants (the timing left to the
-    /// compiler, a shorter distance, a lighter object, the hands lower or higher; each compiled
-    /// and played as this command does) and print those that compile as TOML snippets.
+    /// compiler, a shorter distance, a lighter object, the hands lower or higher; a walk: its
+    /// step timing left to the compiler, shorter steps, slower steps; each compiled and played
+    /// as this command does) and print those that compile as TOML snippets.
     #[arg(long)]
     pub suggest: bool,
     /// Also write the task with the durations `wbc compile` chose written in (each marked
@@ -137,10 +138,8 @@ pub fn run(args: CompileArgs) -> Result<Outcome> {
     let outcome = match wbc_player::fastest::compile(&task, &opts, Some(&MujocoTrial)) {
         Ok(o) => o,
         Err(e) => {
-            if args.suggest
-                && let Ok(spec) = wbc_compiler::task::TaskSpec::from_toml(&task.text, &task.origin)
-            {
-                suggestions(&task, &spec, &opts);
+            if args.suggest {
+                suggestions(&task, &opts);
             }
             return Err(e.into());
         }
@@ -291,8 +290,17 @@ fn text(summary: &Summary) -> String {
 }
 
 /// `--suggest`: the refused task's variants that compile, on stderr (the refusal follows).
-fn suggestions(task: &TaskSource, spec: &wbc_compiler::task::TaskSpec, opts: &CompileOptions) {
-    let found = wbc_player::fastest::suggest::suggest(task, spec, opts, &MujocoTrial);
+fn suggestions(task: &TaskSource, opts: &CompileOptions) {
+    use wbc_player::fastest::suggest;
+    let kind = wbc_compiler::task_file::kind_of(&task.text, &task.origin);
+    let found = match kind.as_deref() {
+        Ok("walk") => suggest::suggest_walk(task, opts, &MujocoTrial),
+        Ok("kick") | Err(_) => return,
+        Ok(_) => match wbc_compiler::task::TaskSpec::from_toml(&task.text, &task.origin) {
+            Ok(spec) => suggest::suggest(task, &spec, opts, &MujocoTrial),
+            Err(_) => return,
+        },
+    };
     if found.is_empty() {
         eprintln!("wbc: --suggest: none of the variants tried compiles");
     }

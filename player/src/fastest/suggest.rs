@@ -2,12 +2,14 @@
 //! nearest variants along the limits that usually bind — the timing left to the compiler, a
 //! shorter distance, a lighter object, the hands lower or higher — each compiled as `wbc
 //! compile` compiles it (the dry run and the plays), the first that compiles on each ladder
-//! given as a TOML snippet to paste into the task; and a planted push walking instead.
+//! given as a TOML snippet to paste into the task; and a planted push walking instead. A walk
+//! ([`suggest_walk`]): its step timing left to the compiler, shorter steps, slower steps.
 
 use toml_edit::{DocumentMut, value};
 use wbc_compiler::compile::{CompileOptions, TaskSource};
 use wbc_compiler::task::{TaskKind, TaskSpec};
 use wbc_compiler::timing::Duration;
+use wbc_compiler::walk::WalkSpec;
 use wbc_model::number::Short;
 
 use super::trial::Trial;
@@ -80,6 +82,63 @@ pub fn suggest(
         out.push(s);
     }
     for (name, ladder) in ladders(spec) {
+        for (table, key, v) in ladder {
+            let v = (v * 1000.0).round() / 1000.0;
+            let Some(text) = with(&task.text, table, key, v) else {
+                continue;
+            };
+            if compile(text).is_some() {
+                out.push(Suggestion {
+                    what: format!("{name} tried: {table}.{key} = {}", Short(v)),
+                    snippet: format!("[{table}]\n{key} = {v:?}"),
+                });
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// The refused walk `task`'s variants that compile: its step timing left to the compiler
+/// (when the task gives it), then the nearest of shorter steps and of slower steps (the
+/// double support kept), each compiled and played as `wbc compile` does.
+pub fn suggest_walk(
+    task: &TaskSource,
+    opts: &CompileOptions,
+    trial: &dyn Trial,
+) -> Vec<Suggestion> {
+    let Ok(spec) = WalkSpec::from_toml(&task.text, &task.origin) else {
+        return Vec::new();
+    };
+    let strict = super::strict(opts);
+    let compile = |text: String| {
+        let source = TaskSource {
+            text,
+            ..task.clone()
+        };
+        super::compile(&source, &strict, Some(trial)).ok()
+    };
+    let mut out = Vec::new();
+    if !spec.free.any()
+        && let Some(text) = without_timing(&task.text)
+        && let Some(chosen) = compile(text).and_then(|o| o.chosen)
+    {
+        out.push(Suggestion {
+            what: "the step timing left to wbc compile, which chooses".into(),
+            snippet: snippet(&chosen.durations),
+        });
+    }
+    let w = &spec.walk;
+    let mut ladders: Vec<(&str, Vec<Edit>)> = Vec::new();
+    if let Some(l) = w.step_length_m {
+        let shorter = [0.9, 0.8, 0.7, 0.5].map(|k| ("walk", "step_length_m", l * k));
+        ladders.push(("the longest steps", shorter.into()));
+    }
+    if !spec.free.any() {
+        let slower = [1.15, 1.3, 1.5].map(|k| ("walk", "step_s", w.step_s * k));
+        ladders.push(("the quickest steps", slower.into()));
+    }
+    for (name, ladder) in ladders {
         for (table, key, v) in ladder {
             let v = (v * 1000.0).round() / 1000.0;
             let Some(text) = with(&task.text, table, key, v) else {
