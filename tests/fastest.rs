@@ -161,6 +161,10 @@ fn a_refused_walk_suggests_its_timing_shorter_steps_and_slower_steps() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(!out.exists(), "no plan is written");
     assert!(err.contains("the gait falls in MuJoCo"), "{err}");
+    assert!(
+        err.contains("_KNEE_P ran at its velocity limit (2.62 rad/s) in "),
+        "the refusal names the joint at its speed limit: {err}"
+    );
     for what in [
         "would compile with the step timing left to wbc compile, which chooses:\n[walk]\nstep_s = ",
         "would compile with the longest steps tried: walk.step_length_m = ",

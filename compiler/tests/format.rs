@@ -287,6 +287,7 @@ fn summary() -> PlaySummary {
         joint_limit_clamps: 2,
         clamped_joints: vec!["R_KNEE_P".into(), "L_KNEE_P".into()],
         rmc_clamped: 1,
+        joints_at_speed_limit: Vec::new(),
         unreachable_cycles: 4,
         duration_s: 3.5,
         cycles: 700,

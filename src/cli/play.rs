@@ -662,6 +662,30 @@ fn loop_text(o: &mut String, s: &PlaySummary, log: Option<&PathBuf>) {
         s.rmc_clamped,
         s.unreachable_cycles
     );
+    if !s.joints_at_speed_limit.is_empty() {
+        let worst: Vec<String> = s
+            .joints_at_speed_limit
+            .iter()
+            .take(3)
+            .map(|j| {
+                format!(
+                    "{} {} cycles ({:.2} rad/s)",
+                    j.joint, j.cycles, j.limit_rad_s
+                )
+            })
+            .collect();
+        let more = s.joints_at_speed_limit.len().saturating_sub(3);
+        w!(
+            o,
+            "at speed limits     {}{}",
+            worst.join(", "),
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+        );
+    }
     w!(
         o,
         "simulated           {:.3} s, {} cycles of {} s, physics {} s",

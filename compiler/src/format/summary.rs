@@ -10,6 +10,17 @@ pub const SUMMARY_METADATA: &str = "wbc.play.summary";
 /// `zmp_at_edge_s`) [m].
 pub const ZMP_EDGE_M: f64 = 0.002;
 
+/// A joint whose commanded motion ran at its velocity limit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JointAtSpeedLimit {
+    /// The joint.
+    pub joint: String,
+    /// Control cycles in which its command moved by its limit.
+    pub cycles: u64,
+    /// Its velocity limit [rad/s].
+    pub limit_rad_s: f64,
+}
+
 /// What happened. Lengths in metres, forces in newtons, times in seconds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlaySummary {
@@ -84,6 +95,10 @@ pub struct PlaySummary {
     pub clamped_joints: Vec<String>,
     /// Joint clamps inside the RMC (position or velocity limit), summed over cycles.
     pub rmc_clamped: u64,
+    /// The joints whose commanded motion ran at their velocity limit (the model's) before any
+    /// fall, most cycles first (absent in logs written before it was counted).
+    #[serde(default)]
+    pub joints_at_speed_limit: Vec<JointAtSpeedLimit>,
     /// Cycles with a limb target out of reach.
     pub unreachable_cycles: u64,
     /// Simulated time [s].

@@ -96,8 +96,8 @@ pub enum FastestError {
     },
     /// A walk falls when played.
     #[error(
-        "{task}: the gait falls in MuJoCo at {:.2} s, in step {} of {} (the foot travels {:.3} m in {:.2} s): {}; shorten the steps (walk.step_length_m) or give them more time (walk.step_s) (--allow-infeasible compiles it anyway)",
-        fall.t_s, fall.step, fall.steps, fall.length_m, fall.swing_s, fall.reason
+        "{task}: the gait falls in MuJoCo at {:.2} s, in step {} of {} (the foot travels {:.3} m in {:.2} s): {}{}; shorten the steps (walk.step_length_m) or give them more time (walk.step_s) (--allow-infeasible compiles it anyway)",
+        fall.t_s, fall.step, fall.steps, fall.length_m, fall.swing_s, fall.reason, fall.speed_note()
     )]
     WalkFalls {
         /// The task.

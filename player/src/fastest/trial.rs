@@ -4,6 +4,7 @@
 //! it (`crate::sim::trial`), a test can too; [`verdict`] turns the plays into accept or refuse.
 
 use std::path::Path;
+use wbc_compiler::format::summary::JointAtSpeedLimit;
 
 use wbc_compiler::compile::{CompileError, Compiled};
 use wbc_compiler::task::TaskSpec;
@@ -35,6 +36,9 @@ pub struct WalkPlay {
     pub zmp_margin_min_m: f64,
     /// How far the base walked [m].
     pub distance_m: f64,
+    /// The joint that ran at its velocity limit most often before any fall, and the periods
+    /// played until then.
+    pub at_speed_limit: Option<(JointAtSpeedLimit, u64)>,
 }
 
 /// Plays a plan file against an object `mass_ratio` times the planned mass, or a walk. `Sync`:

@@ -4,6 +4,7 @@
 //! `walk.step_s` or `walk.double_support_s` gets the fastest gait that stands.
 
 use wbc_compiler::compile::{CompileError, CompileOptions, Plan, Robot, TaskSource};
+use wbc_compiler::format::summary::JointAtSpeedLimit;
 use wbc_compiler::walk::WalkSpec;
 
 use std::time::Instant;
@@ -31,6 +32,29 @@ pub struct WalkFall {
     pub swing_s: f64,
     /// Why (the player's fall test).
     pub reason: String,
+    /// The joint that ran at its velocity limit most often before the fall, and the periods
+    /// played until then, when it did in [`SPEED_LIMITED_SHARE`] of them at least.
+    pub at_speed_limit: Option<(JointAtSpeedLimit, u64)>,
+}
+
+/// The share of a walk's periods with a joint at its velocity limit beyond which a fall's
+/// refusal names it [1]. walk_1m: 3 of 1600 periods (0.2 %); accepted random gaits of
+/// 0.19–0.27 m steps in 0.7–0.9 s: 4–11 % (a knee); the refused ones of 0.26–0.30 m in
+/// 0.61–0.93 s: 16–19 % before the fall, and all six stand with the legs' limits tripled
+/// (they then ask the knees for 5.0–7.9 rad/s; HRP-4's: 2.62 rad/s).
+pub const SPEED_LIMITED_SHARE: f64 = 0.02;
+
+impl WalkFall {
+    /// The refusal's words on the joint speed, "" when it was not at its limit for long.
+    pub fn speed_note(&self) -> String {
+        match &self.at_speed_limit {
+            Some((j, cycles)) => format!(
+                "; {} ran at its velocity limit ({:.2} rad/s) in {} of the {} periods before the fall: the steps ask the legs for more speed than their joints give",
+                j.joint, j.limit_rad_s, j.cycles, cycles
+            ),
+            None => String::new(),
+        }
+    }
 }
 
 /// Compiles the walk `task` and plays it with `trial`; a walk that leaves its step timing
@@ -68,7 +92,11 @@ pub fn compile(
     }
     let play = play(&compiled, trial)?;
     if let Some((t_s, reason)) = &play.fell {
-        let fall = fall_at(&compiled.plan, *t_s, reason);
+        let mut fall = fall_at(&compiled.plan, *t_s, reason);
+        fall.at_speed_limit = play
+            .at_speed_limit
+            .clone()
+            .filter(|(j, cycles)| j.cycles as f64 >= SPEED_LIMITED_SHARE * (*cycles).max(1) as f64);
         if !opts.allow_infeasible {
             return Err(FastestError::WalkFalls {
                 task: task.origin.clone(),
@@ -206,5 +234,6 @@ fn fall_at(plan: &Plan, t_s: f64, reason: &str) -> WalkFall {
         length_m,
         swing_s,
         reason: reason.to_string(),
+        at_speed_limit: None,
     }
 }

@@ -172,6 +172,9 @@ pub struct RunStats {
     pub clamped_joints: Vec<bool>,
     /// Joint clamps inside the RMC, summed over the periods.
     pub rmc_clamped: u64,
+    /// Per joint (model order): periods before a fall in which its command moved by its
+    /// velocity limit ([`at_speed_limit`]).
+    pub at_speed_limit: Vec<u64>,
     /// Periods with a limb target out of reach.
     pub unreachable_cycles: u64,
     /// The controller's compute time of each period [µs].
@@ -210,8 +213,10 @@ pub fn run(
     let dt = plant.period();
     let mut stats = RunStats {
         clamped_joints: vec![false; nq],
+        at_speed_limit: vec![0; nq],
         ..RunStats::default()
     };
+    let mut q_before = vec![0.0; nq];
     let (mut encoders, mut targets) = (vec![0.0; nq], vec![0.0; nq]);
     let Some(mut now) = references.first()? else {
         return Err(RunError::Empty);
@@ -244,6 +249,7 @@ pub fn run(
         controller.set_wrist_forces([f[0].x, f[1].x]);
         controller.set_zmp_measurement(balance::measured_zmp(plant, min_support));
         lap(&mut stats.times.sense_s);
+        q_before.copy_from_slice(&controller.state().q);
         let t0 = Instant::now();
         let report = controller.step(&now, &next, &encoders, dt)?;
         let controller_us = t0.elapsed().as_secs_f64() * 1e6;
@@ -257,6 +263,14 @@ pub fn run(
             &mut stats.clamped_joints,
         );
         stats.rmc_clamped += report.rmc.clamped as u64;
+        if stats.fall.is_none() {
+            at_speed_limit(
+                &controller.model().joints,
+                (&q_before, &controller.state().q),
+                dt,
+                &mut stats.at_speed_limit,
+            );
+        }
         stats.unreachable_cycles += u64::from(report.rmc.unreachable > 0);
         let grasp = next.hands.map(|h| opts.grasp_on_contact && h.contact);
         plant.send(&Command { q: &targets, grasp });
@@ -357,3 +371,50 @@ fn falling_at_end(
 
 /// A CoM this far outside the support polygon at the end of a run is falling [m].
 pub const FALLING_COM_OUTSIDE_M: f64 = 0.02;
+
+/// Share of a joint's velocity limit over one period at which its command counts as running
+/// at the limit (the IK's continuity clamp leaves it exactly there) [1].
+const AT_SPEED_LIMIT_SHARE: f64 = 0.999;
+
+/// Counts into `counts` (model order) the joints whose command moved from `q0` to `q1`
+/// [rad] in `dt` [s] by their velocity limit.
+pub fn at_speed_limit(
+    joints: &[wbc_model::Joint],
+    (q0, q1): (&[f64], &[f64]),
+    dt: f64,
+    counts: &mut [u64],
+) {
+    for (((j, a), b), n) in joints.iter().zip(q0).zip(q1).zip(counts.iter_mut()) {
+        let step = j.velocity_limit * dt;
+        if step.is_finite() && step > 0.0 && (b - a).abs() >= AT_SPEED_LIMIT_SHARE * step {
+            *n += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn joint(velocity_limit: f64) -> wbc_model::Joint {
+        wbc_model::Joint {
+            name: "J".into(),
+            link: 0,
+            axis: nalgebra::Vector3::x(),
+            lower: -1.0,
+            upper: 1.0,
+            velocity_limit,
+            effort_limit: f64::INFINITY,
+            servo_kp: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_command_that_moves_by_its_joints_limit_counts_as_at_it() {
+        // 2 rad/s over 5 ms: 0.01 rad a period. A joint without a limit never counts.
+        let joints = [joint(2.0), joint(2.0), joint(f64::INFINITY)];
+        let mut n = [0; 3];
+        at_speed_limit(&joints, (&[0.0; 3], &[-0.01, 0.009, 5.0]), 0.005, &mut n);
+        assert_eq!(n, [1, 0, 0]);
+    }
+}

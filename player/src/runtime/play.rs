@@ -11,6 +11,7 @@ use wbc_compiler::format::log::{
     self, LogBase, LogCom, LogFeet, LogGzmp, LogHands, LogJoints, LogObject, LogState, LogTiming,
     LogZmp, PlayLogWriter, PlayMetadata,
 };
+use wbc_compiler::format::summary::JointAtSpeedLimit;
 use wbc_compiler::format::view3d::{self, BodyPose, Markers, SceneryBody, View3d};
 use wbc_compiler::format::{FormatError, Output};
 use wbc_compiler::stream::ReadAhead;
@@ -280,6 +281,23 @@ pub struct PlayContext {
     pub method: crate::control::Method,
 }
 
+/// The joints whose command ran at its velocity limit in `counts` periods (model order), most
+/// first.
+fn at_speed_limit(joints: &[wbc_model::Joint], counts: &[u64]) -> Vec<JointAtSpeedLimit> {
+    let mut out: Vec<JointAtSpeedLimit> = joints
+        .iter()
+        .zip(counts)
+        .filter(|(_, n)| **n > 0)
+        .map(|(j, n)| JointAtSpeedLimit {
+            joint: j.name.clone(),
+            cycles: *n,
+            limit_rad_s: j.velocity_limit,
+        })
+        .collect();
+    out.sort_by_key(|j| std::cmp::Reverse(j.cycles));
+    out
+}
+
 /// The summary of a run of `run` periods that observed `stats`, on `joints` (model order),
 /// taking `wall_s` [s] of wall-clock time.
 pub fn summarize(
@@ -335,6 +353,7 @@ pub fn summarize(
             .map(|(j, _)| j.name.clone())
             .collect(),
         rmc_clamped: run.rmc_clamped,
+        joints_at_speed_limit: at_speed_limit(joints, &run.at_speed_limit),
         unreachable_cycles: run.unreachable_cycles,
         duration_s: sim_time,
         cycles: run.cycles,

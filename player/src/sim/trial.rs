@@ -56,6 +56,16 @@ impl Trial for MujocoTrial {
                 .map(|t| (t, s.fall_reason.clone().unwrap_or_else(|| "it fell".into()))),
             zmp_margin_min_m: s.zmp_margin_min_m.unwrap_or(0.0),
             distance_m: s.walk.as_ref().map_or(0.0, |w| w.walk_distance_m),
+            at_speed_limit: {
+                let played = s
+                    .fall_time_s
+                    .filter(|_| s.fell)
+                    .map_or(s.cycles, |t| (t / s.dt_s).round() as u64);
+                s.joints_at_speed_limit
+                    .first()
+                    .cloned()
+                    .map(|j| (j, played))
+            },
         })
     }
 }
