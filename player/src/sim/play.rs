@@ -84,13 +84,6 @@ pub fn play(
     check_model(&plan)?;
     check_config(cfg)?;
     let scene = cfg.scene.unwrap_or_else(|| Scene::for_task(&spec));
-    if scene == Scene::Cart && spec.kind != TaskKind::Pull {
-        return Err(PlayError::Incompatible(
-            "the cart scene plays pulls (the hands grip its handle); a push plays against \
-             push_box"
-                .into(),
-        ));
-    }
     // The scene, its object placed where the task plans the contact.
     let mut setup = super::scene::prepare(&spec, scene, cfg.object_mass, cfg.friction)?;
     match (setup.object.as_mut(), cfg.latch_force_n) {

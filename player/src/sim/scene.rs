@@ -63,6 +63,23 @@ impl Scene {
         }
     }
 
+    /// Why this scene cannot play the task `spec`, if it cannot: the cart's handle is for
+    /// pulls, the fridge's door for pulls along an `[arc]` (a push there touches nothing).
+    pub fn refuses(self, spec: &TaskSpec) -> Option<&'static str> {
+        match (self, spec.kind) {
+            (Self::Cart, TaskKind::Push) => Some(
+                "the cart scene plays pulls (the hands grip its handle); a push plays against push_box",
+            ),
+            (Self::Fridge, TaskKind::Push) => Some(
+                "the fridge scene plays pulls along an [arc] (a hand hooks the door's handle); a push plays against push_box",
+            ),
+            (Self::Fridge, TaskKind::Pull) if spec.arc.is_none() => Some(
+                "the fridge scene plays pulls along an [arc] (the door swings on its hinge); a straight pull plays against cart",
+            ),
+            _ => None,
+        }
+    }
+
     /// The scene for a task: a pull along an `[arc]` plays against the fridge's door, a
     /// straight pull against the cart, a push against the box.
     pub fn for_task(spec: &TaskSpec) -> Self {
@@ -203,6 +220,9 @@ pub fn prepare(
     object_mass_arg: Option<ObjectMass>,
     friction_arg: Option<f64>,
 ) -> Result<SceneSetup, PlayError> {
+    if let Some(why) = scene.refuses(spec) {
+        return Err(PlayError::Incompatible(why.into()));
+    }
     let model = super::load::load_bundled(scene.asset())?;
     prepare_loaded(model, spec, scene, object_mass_arg, friction_arg)
 }
@@ -391,7 +411,7 @@ fn place_cart(
 /// way the plan turns it.
 fn place_door(model: &mut MjModel, spec: &TaskSpec) -> Result<Door, PlayError> {
     let arc = spec.arc.as_ref().ok_or_else(|| {
-        PlayError::Incompatible("the fridge scene plays pull plans with an [arc]".into())
+        PlayError::Incompatible(Scene::Fridge.refuses(spec).unwrap_or("no [arc]").into())
     })?;
     // +1 when the door opens towards positive hinge angles.
     let opening = arc.angle_rad.signum();
@@ -492,5 +512,46 @@ pub fn set_const(model: &mut MjModel) {
             mj_setConst(m, d);
             mj_deleteData(d);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn task(name: &str) -> TaskSpec {
+        let path = format!("{}/../tasks/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        TaskSpec::from_toml(&std::fs::read_to_string(&path).unwrap(), &path).unwrap()
+    }
+
+    #[test]
+    fn a_scene_refuses_the_tasks_its_object_cannot_take() {
+        let (push, door, cart) = (
+            task("push_box_10kg"),
+            task("pull_fridge_door"),
+            task("pull_walk_cart"),
+        );
+        for (scene, spec) in [
+            (Scene::PushBox, &push),
+            (Scene::Fridge, &door),
+            (Scene::Cart, &cart),
+            (Scene::Floor, &push),
+        ] {
+            assert_eq!(scene.refuses(spec), None, "{}", scene.name());
+            assert_eq!(Scene::for_task(spec).refuses(spec), None);
+        }
+        assert!(Scene::Cart.refuses(&push).unwrap().contains("plays pulls"));
+        assert!(
+            Scene::Fridge
+                .refuses(&push)
+                .unwrap()
+                .contains("a push plays against push_box")
+        );
+        assert!(
+            Scene::Fridge
+                .refuses(&cart)
+                .unwrap()
+                .contains("plays against cart")
+        );
     }
 }
