@@ -264,6 +264,7 @@ mod tests {
         fn play_walk(&self, _: &Path) -> Result<WalkPlay, String> {
             Ok(WalkPlay {
                 at_speed_limit: None,
+                landing_error_max_m: 0.0,
                 fell: None,
                 zmp_margin_min_m: 0.03,
                 distance_m: 1.0,

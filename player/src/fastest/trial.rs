@@ -36,6 +36,9 @@ pub struct WalkPlay {
     pub zmp_margin_min_m: f64,
     /// How far the base walked [m].
     pub distance_m: f64,
+    /// The largest distance of a landing from its planned footstep [m] (capture stepping's
+    /// moves included).
+    pub landing_error_max_m: f64,
     /// The joint that ran at its velocity limit most often before any fall, and the periods
     /// played until then.
     pub at_speed_limit: Option<(JointAtSpeedLimit, u64)>,

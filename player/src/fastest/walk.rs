@@ -109,8 +109,41 @@ pub fn compile(
         ));
         outcome.compiled = compiled;
     }
+    if play.fell.is_none()
+        && let Some(w) = strays(&play)
+    {
+        outcome.compiled.warnings.push(w);
+    }
     outcome.walk = Some(play);
     Ok(outcome)
+}
+
+/// Beyond this distance of a landing from its footstep a walk that stands is accepted with a
+/// warning [m]: it stands, but not on its plan (walk_1m lands within 2 mm; accepted random
+/// gaits of 0.24–0.27 m steps in 0.7–0.9 s land up to 0.36 m off, their ZMP on the soles' edges).
+pub const LANDING_STRAY_M: f64 = 0.05;
+
+/// The warning for a walk that stands but strays from its plan: its landings beyond
+/// [`LANDING_STRAY_M`] or its ZMP closer to the feet's edge than [`trial::CHOSEN`]'s margin.
+fn strays(play: &WalkPlay) -> Option<String> {
+    let margin_min = trial::CHOSEN.margin_min_m.unwrap_or(0.0);
+    if play.landing_error_max_m <= LANDING_STRAY_M && play.zmp_margin_min_m >= margin_min {
+        return None;
+    }
+    let speed = play
+        .at_speed_limit
+        .as_ref()
+        .filter(|(j, cycles)| j.cycles as f64 >= SPEED_LIMITED_SHARE * (*cycles).max(1) as f64)
+        .map_or(String::new(), |(j, cycles)| {
+            format!(
+                "; {} ran at its velocity limit ({:.2} rad/s) in {} of {} periods",
+                j.joint, j.limit_rad_s, j.cycles, cycles
+            )
+        });
+    Some(format!(
+        "the gait stands in MuJoCo but strays from its plan: landings up to {:.3} m off their footsteps, the ZMP's least margin inside the feet {:.4} m ({margin_min} m wanted){speed}; shorten the steps (walk.step_length_m) or give them more time (walk.step_s)",
+        play.landing_error_max_m, play.zmp_margin_min_m
+    ))
 }
 
 /// The fastest gait that stands: the free step durations from fast to slow
@@ -235,5 +268,43 @@ fn fall_at(plan: &Plan, t_s: f64, reason: &str) -> WalkFall {
         swing_s,
         reason: reason.to_string(),
         at_speed_limit: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn play(landing_error_max_m: f64, zmp_margin_min_m: f64) -> WalkPlay {
+        WalkPlay {
+            fell: None,
+            zmp_margin_min_m,
+            distance_m: 1.0,
+            landing_error_max_m,
+            at_speed_limit: Some((
+                JointAtSpeedLimit {
+                    joint: "L_KNEE_P".into(),
+                    cycles: 200,
+                    limit_rad_s: 2.62,
+                },
+                2000,
+            )),
+        }
+    }
+
+    #[test]
+    fn a_walk_that_stands_off_its_plan_is_accepted_with_a_warning() {
+        assert_eq!(strays(&play(0.002, 0.03)), None);
+        let w = strays(&play(0.358, -0.0001)).expect("a warning");
+        assert!(
+            w.contains("landings up to 0.358 m off their footsteps"),
+            "{w}"
+        );
+        assert!(
+            w.contains("L_KNEE_P ran at its velocity limit (2.62 rad/s) in 200 of 2000"),
+            "{w}"
+        );
+        // The ZMP on the soles' edge alone warns too.
+        assert!(strays(&play(0.01, 0.001)).is_some());
     }
 }

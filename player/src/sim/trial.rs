@@ -56,6 +56,11 @@ impl Trial for MujocoTrial {
                 .map(|t| (t, s.fall_reason.clone().unwrap_or_else(|| "it fell".into()))),
             zmp_margin_min_m: s.zmp_margin_min_m.unwrap_or(0.0),
             distance_m: s.walk.as_ref().map_or(0.0, |w| w.walk_distance_m),
+            landing_error_max_m: s
+                .walk
+                .as_ref()
+                .and_then(|w| w.walk_landing_error_max_m)
+                .unwrap_or(0.0),
             at_speed_limit: {
                 let played = s
                     .fall_time_s
