@@ -141,7 +141,8 @@ pub fn verdict(
         let play = play.map_err(NotPlayed::CannotPlay)?;
         if let Some(what) = trouble(&play, demands) {
             return Err(NotPlayed::Refused(Box::new(Refused {
-                mass: Short(spec.object.mass_kg * ratio),
+                // To the gram: 1.5 × 29.787 kg printed 44.680499999999995.
+                mass: Short((spec.object.mass_kg * ratio * 1e3).round() / 1e3),
                 ratio: Short(ratio),
                 what,
                 play,
