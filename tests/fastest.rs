@@ -174,6 +174,53 @@ fn a_refused_walk_suggests_its_timing_shorter_steps_and_slower_steps() {
     }
 }
 
+/// A gait that stands but strays from its plan (seed 1010's rand_7: 0.242 m steps of
+/// 0.695 s land up to 0.36 m off their footsteps, the ZMP on the soles' edges) compiles with a
+/// warning, recorded in the file, and `wbc check` repeats it.
+#[test]
+fn a_walk_that_strays_from_its_plan_compiles_with_a_warning() {
+    let d = scratch_dir("fastest", "stray_walk");
+    let task = d.join("stray.toml");
+    std::fs::write(
+        &task,
+        format!(
+            "name = \"stray\"\nkind = \"walk\"\nmodel = {:?}\n[walk]\n\
+             distance_m = 1.998\nstep_length_m = 0.242\nstep_s = 0.695\ndouble_support_s = 0.215\n",
+            repo("models/hrp4.xml")
+        ),
+    )
+    .unwrap();
+    let out = d.join("stray.mcap");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("wbc: warning: the gait stands in MuJoCo but strays from its plan"),
+        "{err}"
+    );
+    let file = wbc_compiler::format::KickFile::read(&out).expect("a walk file");
+    assert!(
+        file.metadata
+            .warnings
+            .iter()
+            .any(|w| w.contains("strays from its plan")),
+        "{:?}",
+        file.metadata.warnings
+    );
+    let c = wbc(&["check", out.to_str().unwrap()]);
+    assert!(c.status.success(), "{}", stderr(&c));
+    let text = String::from_utf8_lossy(&c.stdout);
+    assert!(
+        text.contains("warning       the gait stands in MuJoCo but strays"),
+        "{text}"
+    );
+}
+
 #[test]
 fn push_walk_10kg_without_its_timing_moves_the_box_1_15_m_within_8_s_and_stands_at_6_and_15_kg() {
     let d = scratch_dir("fastest", "walk");

@@ -302,9 +302,11 @@ impl Compiled {
             Plan::Kick { spec, traj } => {
                 kick_bytes(spec, &self.source, &self.robot, traj, compression)
             }
+            // A walk's notes are its file's too (the plays' warnings: it strays, it was
+            // compiled with --allow-infeasible).
             Plan::Walk { spec, traj, .. } => steps_bytes(
                 (PlanKind::Walk, &spec.name),
-                &self.source,
+                (&self.source, &self.warnings),
                 &self.robot,
                 traj,
                 compression,

@@ -259,6 +259,10 @@ fn check_walk(args: &CheckArgs) -> Result<Outcome> {
         .play_walk(&args.file)
         .map_err(|e| anyhow::anyhow!("{}: the walk cannot be played: {e}", args.file.display()))?;
     let fell = w.fell.as_ref().map(|(t, why)| (*t, why.clone()));
+    let strays = fell
+        .is_none()
+        .then(|| wbc_player::fastest::walk::strays(&w))
+        .flatten();
     if args.json {
         emit_json(&serde_json::json!({
             "file": args.file.display().to_string(),
@@ -268,6 +272,8 @@ fn check_walk(args: &CheckArgs) -> Result<Outcome> {
             "fall_reason": fell.as_ref().map(|f| f.1.clone()),
             "zmp_margin_min_m": w.zmp_margin_min_m,
             "distance_m": w.distance_m,
+            "landing_error_max_m": w.landing_error_max_m,
+            "warning": strays,
         }))?;
     } else {
         let mut o = String::new();
@@ -283,6 +289,9 @@ fn check_walk(args: &CheckArgs) -> Result<Outcome> {
                 w.zmp_margin_min_m,
                 w.distance_m
             ),
+        }
+        if let Some(why) = &strays {
+            w!(o, "warning       {why}");
         }
         emit(&o)?;
     }

@@ -41,17 +41,18 @@ pub fn kick_bytes(
 ) -> Result<Vec<u8>, FormatError> {
     steps_bytes(
         (PlanKind::Kick, &spec.name),
-        source,
+        (source, &[]),
         robot,
         traj,
         compression,
     )
 }
 
-/// A kick's or a walk's file bytes (`kind`, task name): the same channels.
+/// A kick's or a walk's file bytes (`kind`, task name; the task's `source` and the notes
+/// for the user, `warnings`): the same channels.
 pub fn steps_bytes(
     (kind, name): (PlanKind, &str),
-    source: &str,
+    (source, warnings): (&str, &[String]),
     robot: &RobotDescription,
     traj: &KickTrajectory,
     compression: Compression,
@@ -59,6 +60,7 @@ pub fn steps_bytes(
     let duration = traj.samples.last().map_or(0.0, |s| s.t);
     let meta = PlanMetadata {
         phases: traj.phases.clone(),
+        warnings: warnings.to_vec(),
         ..PlanMetadata::new(kind, name, source, traj.dt, duration, robot)
     };
     let record = meta

@@ -125,7 +125,7 @@ pub const LANDING_STRAY_M: f64 = 0.05;
 
 /// The warning for a walk that stands but strays from its plan: its landings beyond
 /// [`LANDING_STRAY_M`] or its ZMP closer to the feet's edge than [`trial::CHOSEN`]'s margin.
-fn strays(play: &WalkPlay) -> Option<String> {
+pub fn strays(play: &WalkPlay) -> Option<String> {
     let margin_min = trial::CHOSEN.margin_min_m.unwrap_or(0.0);
     if play.landing_error_max_m <= LANDING_STRAY_M && play.zmp_margin_min_m >= margin_min {
         return None;
