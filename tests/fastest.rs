@@ -221,6 +221,38 @@ fn a_walk_that_strays_from_its_plan_compiles_with_a_warning() {
     );
 }
 
+/// The timing search never chooses a plan that `wbc check` refuses: a low, heavy push (seed
+/// 8282's rand_1 of `scripts/contract-truth.py`: 15.2 kg, μ 0.54, hands at 1.0 m) whose
+/// shortest approach keeps the planned ZMP 5 mm inside the feet, but whose GZMP leaves its
+/// region by 0.7 mm at 0.01 s, gets a longer approach.
+#[test]
+fn the_timing_chosen_passes_wbc_check() {
+    let d = scratch_dir("fastest", "gzmp");
+    let task = d.join("low_heavy.toml");
+    std::fs::write(
+        &task,
+        format!(
+            "name = \"low_heavy\"\nkind = \"push\"\nmodel = {:?}\n[com]\nheight_m = 0.7225\n\
+             [hands]\nheight_m = 0.9972\ncontact_x_m = 0.3802\n[object]\nmass_kg = 15.212\n\
+             friction = 0.5420\n[phases]\ndistance_m = 0.0703\n",
+            repo("models/hrp4.xml")
+        ),
+    )
+    .unwrap();
+    let out = d.join("low_heavy.mcap");
+    let o = wbc(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let c = wbc(&["check", out.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&c.stdout);
+    assert!(c.status.success(), "{text}");
+    assert!(text.contains("verdict       balanced throughout"), "{text}");
+}
+
 #[test]
 fn push_walk_10kg_without_its_timing_moves_the_box_1_15_m_within_8_s_and_stands_at_6_and_15_kg() {
     let d = scratch_dir("fastest", "walk");

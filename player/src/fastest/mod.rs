@@ -15,6 +15,7 @@
 //!
 //! Kicks compile as before ([`crate::contract::compile`]).
 
+pub mod balanced;
 pub mod completed;
 pub mod search;
 pub mod suggest;
@@ -301,10 +302,17 @@ fn choose(
                         search::PLANNED_MARGIN_MIN_M
                     );
                 }
-                Ok(c) => {
-                    accepted = Some((durations, source, c));
-                    break;
-                }
+                Ok(c) => match balanced::leaves_region(&c) {
+                    Ok(Some((t, margin))) => {
+                        last = format!(
+                            "the plan's GZMP leaves its region at {t:.3} s (margin {margin:.4} m; wbc check refuses it)"
+                        );
+                    }
+                    _ => {
+                        accepted = Some((durations, source, c));
+                        break;
+                    }
+                },
                 Err(e @ (CompileError::Plan { .. } | CompileError::Infeasible { .. })) => {
                     last = e.to_string();
                 }
