@@ -221,12 +221,13 @@ fn a_walk_that_strays_from_its_plan_compiles_with_a_warning() {
     );
 }
 
-/// The timing search never chooses a plan that `wbc check` refuses: a low, heavy push (seed
-/// 8282's rand_1 of `scripts/contract-truth.py`: 15.2 kg, μ 0.54, hands at 1.0 m) whose
-/// shortest approach keeps the planned ZMP 5 mm inside the feet, but whose GZMP leaves its
-/// region by 0.7 mm at 0.01 s, gets a longer approach.
+/// `wbc compile` refuses what `wbc check` refuses, and its timing search never chooses it: a
+/// low, heavy push (seed 8282's rand_1 of `scripts/contract-truth.py`: 15.2 kg, μ 0.54, hands
+/// at 1.0 m) whose shortest approach keeps the planned ZMP 5 mm inside the feet, but whose
+/// GZMP leaves its region by 0.7 mm at 0.01 s, gets a longer approach; timed with that
+/// approach, it is refused.
 #[test]
-fn the_timing_chosen_passes_wbc_check() {
+fn compile_refuses_what_wbc_check_refuses_and_the_timing_chosen_passes_it() {
     let d = scratch_dir("fastest", "gzmp");
     let task = d.join("low_heavy.toml");
     std::fs::write(
@@ -251,6 +252,28 @@ fn the_timing_chosen_passes_wbc_check() {
     let text = String::from_utf8_lossy(&c.stdout);
     assert!(c.status.success(), "{text}");
     assert!(text.contains("verdict       balanced throughout"), "{text}");
+    // Timed with the 1.0 s approach the search used to choose, `wbc compile` refuses it as
+    // `wbc check` does.
+    let timed = d.join("low_heavy_timed.toml");
+    let text = std::fs::read_to_string(&task)
+        .unwrap()
+        .replace("[object]\n", "[object]\nt_max_s = 0.3\n")
+        + "approach_s = 1.0\nmove_s = 0.3\nrelease_s = 0.15\nhold_s = 1.0\n";
+    std::fs::write(&timed, text).unwrap();
+    let out = d.join("low_heavy_timed.mcap");
+    let o = wbc(&[
+        "compile",
+        timed.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("the plan's generalized ZMP leaves its region at 0.010 s"),
+        "{err}"
+    );
+    assert!(!out.exists(), "no plan is written");
 }
 
 #[test]

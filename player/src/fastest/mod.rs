@@ -69,6 +69,18 @@ pub enum FastestError {
     /// The task, the planner or the contract's dry run.
     #[error(transparent)]
     Compile(#[from] CompileError),
+    /// The plan's generalized ZMP leaves its region, as `wbc check` finds ([`balanced`]).
+    #[error(
+        "{task}: the plan's generalized ZMP leaves its region at {t_s:.3} s (margin {margin_m:.4} m; wbc check refuses it); give the task more time (or leave its timing out for wbc compile to choose) or lower the force (--allow-infeasible compiles it anyway)"
+    )]
+    Unbalanced {
+        /// The task.
+        task: String,
+        /// When [s].
+        t_s: f64,
+        /// By how much [m] (negative).
+        margin_m: f64,
+    },
     /// The plan compiles, and its plays refuse it.
     #[error(
         "{task}: refused: {refused}; give the task more time (or leave its timing out for wbc compile to choose), lower the force or narrow object.mass_tolerance (--allow-infeasible compiles it anyway)"
@@ -210,6 +222,19 @@ fn given(
     trial: &dyn Trial,
 ) -> Result<Outcome, FastestError> {
     let mut compiled = crate::contract::compile(task, opts)?;
+    if let Ok(Some((t_s, margin_m))) = balanced::leaves_region(&compiled) {
+        let refusal = FastestError::Unbalanced {
+            task: task.origin.clone(),
+            t_s,
+            margin_m,
+        };
+        if !opts.allow_infeasible {
+            return Err(refusal);
+        }
+        compiled
+            .warnings
+            .push(format!("compiled with --allow-infeasible: {refusal}"));
+    }
     let plays = match verdict_of(spec, &compiled, trial, trial::GIVEN)? {
         Ok(p) => p,
         Err(NotPlayed::CannotPlay(why)) => {
