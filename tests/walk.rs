@@ -209,6 +209,20 @@ fn walk_files_are_deterministic_and_bad_walks_are_refused() {
     common::compile_bundled("push_box_10kg", &push, &[]);
     let o = wbc(&["play", push.to_str().unwrap(), "--no-stabilizer"]);
     assert!(!o.status.success() && stderr(&o).contains("--no-stabilizer is for walks"));
+    // Nor a shove for the stepping or footsteps to adjust: its feet stay planted.
+    let o = wbc(&["play", push.to_str().unwrap(), "--shove", "50,0@1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--shove is for plans that walk"),
+        "{}",
+        stderr(&o)
+    );
+    let o = wbc(&["play", push.to_str().unwrap(), "--no-step-adjust"]);
+    assert!(
+        stderr(&o).contains("--no-step-adjust is for walks"),
+        "{}",
+        stderr(&o)
+    );
     for f in [a, b, bad, push, log] {
         let _ = std::fs::remove_file(f);
     }

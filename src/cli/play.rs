@@ -102,7 +102,7 @@ pub struct PlayArgs {
     /// footstep moved when the measured DCM leaves its plan).
     #[arg(long)]
     pub no_step_adjust: bool,
-    /// Walks: shove the robot's waist with a horizontal force FX,FY [N] (each within ±500)
+    /// Plans that walk: shove the waist with a horizontal force FX,FY [N] (each within ±500)
     /// for 0.1 s from T [s], e.g. `--shove 60,0@3.2`: a disturbance for the balance feedback
     /// and the capture-point stepping.
     #[arg(long, value_name = "FX,FY@T", value_parser = parse_shove, allow_hyphen_values = true)]
@@ -175,16 +175,19 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         Err(e) => return Err(e.into()),
     };
     let walks = stream.plan().walks();
-    for (flag, given) in [
-        ("--shove", args.shove.is_some()),
-        ("--no-step-adjust", args.no_step_adjust),
-    ] {
-        if given {
-            bail!(
-                "{flag} is for walks (kind = \"walk\"); {} is a push or pull plan",
-                args.file.display()
-            );
-        }
+    if args.no_step_adjust {
+        bail!(
+            "--no-step-adjust is for walks (kind = \"walk\"); {} is a push or pull plan (its \
+             footsteps, if it walks, follow the object and are not adjusted)",
+            args.file.display()
+        );
+    }
+    if args.shove.is_some() && !walks {
+        bail!(
+            "--shove is for plans that walk (kind = \"walk\", or a push or pull with a [walk]); \
+             {} is a push or pull plan whose feet stay planted",
+            args.file.display()
+        );
     }
     if args.no_stabilizer && !walks {
         bail!(
@@ -215,6 +218,7 @@ pub fn run(args: PlayArgs) -> Result<Outcome> {
         play_to_end: args.play_to_end,
         conventional: args.conventional,
         latch_force_n: args.latch_force,
+        shove: args.shove,
         record: if args.record.is_some() || args.pictures.storyboard.is_some() {
             Some(args.pictures.options(args.record.clone()))
         } else {

@@ -7,10 +7,12 @@
 //! each working hand's command from where it was (its encoders' position plus the servo
 //! deflection that makes its force) to its encoders' position, then [`RETREAT_M`] back. The
 //! force falls with the lean and the ZMP stays where it was. The duration keeps the CoM's
-//! acceleration under [`COM_ACC_MAX`] (the ZMP swings by z/g times it).
+//! acceleration under [`COM_ACC_MAX`] (the ZMP swings by z/g times it). A walking push
+//! abandoned in a step puts its swing foot down where it is, in [`LAND_S`]: the plan's sample
+//! held as it was would keep the foot in the air for the whole recovery.
 
 use wbc_compiler::profile::min_jerk;
-use wbc_compiler::trajectory::Sample;
+use wbc_compiler::trajectory::{FootRef, Sample};
 
 use super::balance::zmp_reading;
 use super::{References, RunError};
@@ -38,6 +40,9 @@ const EXTRA_MAX_M: f64 = 0.1;
 const HEEL_MARGIN_M: f64 = 0.02;
 /// The longest recovery after the unloading [s].
 const AFTER_MAX_S: f64 = 4.0;
+/// A foot in the air when the plan is abandoned comes straight down onto the floor in this
+/// long [s] (a swing's last tenth of its height lasts about as long).
+pub const LAND_S: f64 = 0.3;
 
 /// References that bring the robot back to standing from where the plan was left.
 #[derive(Debug, Clone)]
@@ -57,6 +62,8 @@ pub struct Recovery {
     free_s: f64,
     polygon: ConvexPolygon,
     min_support_n: f64,
+    /// The feet at the abort (`None`: a plan whose feet stay planted).
+    feet0: Option<[FootRef; 2]>,
 }
 
 impl Recovery {
@@ -96,6 +103,7 @@ impl Recovery {
             free_s: 0.0,
             polygon: ConvexPolygon::default(),
             min_support_n,
+            feet0: at.feet,
         }
     }
 }
@@ -148,11 +156,79 @@ impl References for Recovery {
             h.vel = [back * db, 0.0, 0.0];
             h.acc = [back * ddb, 0.0, 0.0];
         }
+        s.feet = self.feet0.map(|f| landed(f, elapsed));
         s.force.planned = 0.0;
         s.force.reference = 0.0;
         s.object.moving = false;
         s.object.velocity = 0.0;
         s.object.acceleration = 0.0;
         Ok(Some(*s))
+    }
+}
+
+/// The feet `elapsed` [s] after the abort, from `feet0` then: a foot that stands stays, a foot
+/// in the air comes straight down to the standing foot's sole height by minimum jerk and
+/// stands from [`LAND_S`] on. Both in the air (no walk does that): as they were.
+fn landed(feet0: [FootRef; 2], elapsed: f64) -> [FootRef; 2] {
+    let Some(floor) = feet0.iter().find(|f| f.support).map(|f| f.pos[2]) else {
+        return feet0;
+    };
+    let (b, db, ddb) = min_jerk(elapsed, LAND_S);
+    feet0.map(|mut f| {
+        if !f.support {
+            let h = f.pos[2] - floor;
+            f.pos[2] = floor + h * (1.0 - b);
+            f.vel = [0.0, 0.0, -h * db];
+            f.acc = [0.0, 0.0, -h * ddb];
+            f.support = elapsed >= LAND_S;
+        }
+        f
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn foot(pos: [f64; 3], support: bool) -> FootRef {
+        FootRef {
+            pos,
+            quat: [1.0, 0.0, 0.0, 0.0],
+            vel: [0.3, 0.0, 0.1],
+            acc: [0.0; 3],
+            support,
+        }
+    }
+
+    #[test]
+    fn a_foot_in_the_air_at_the_abort_comes_down_where_it_is_and_stands() {
+        let feet0 = [
+            foot([0.2, -0.08, 0.04], false),
+            foot([0.0, 0.08, 0.0], true),
+        ];
+        let start = landed(feet0, 0.0);
+        assert_eq!(start[0].pos, feet0[0].pos);
+        assert!(!start[0].support);
+        // It stops moving along the floor at once; the standing foot is left alone.
+        assert_eq!(start[0].vel[0], 0.0);
+        assert_eq!(start[1], feet0[1]);
+        let half = landed(feet0, 0.5 * LAND_S);
+        assert!((half[0].pos[2] - 0.02).abs() < 1e-12, "{:?}", half[0]);
+        assert!(half[0].vel[2] < 0.0 && !half[0].support);
+        let down = landed(feet0, LAND_S);
+        assert_eq!(down[0].pos, [0.2, -0.08, 0.0]);
+        assert!(down[0].support && down[0].vel[2].abs() < 1e-12);
+        assert_eq!(landed(feet0, 10.0)[0], down[0]);
+    }
+
+    #[test]
+    fn standing_feet_stay_as_they_were() {
+        let both = [foot([0.0, -0.08, 0.0], true), foot([0.0, 0.08, 0.0], true)];
+        assert_eq!(landed(both, 0.1), both);
+        let flying = [
+            foot([0.0, -0.08, 0.1], false),
+            foot([0.0, 0.08, 0.1], false),
+        ];
+        assert_eq!(landed(flying, 0.1), flying);
     }
 }

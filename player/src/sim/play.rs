@@ -55,6 +55,8 @@ pub struct PlayConfig {
     pub conventional: bool,
     /// The fridge door's actual latch force [N]; `None`: the thesis's 1.5 kgf.
     pub latch_force_n: Option<f64>,
+    /// Shove the robot's waist during the play.
+    pub shove: Option<super::plant::Shove>,
 }
 
 /// A played plan: its summary and, when asked for, the log's bytes (an MCAP file).
@@ -102,6 +104,7 @@ pub fn play(
     }
     let robot_model = RobotModel::hrp4();
     let mut plant = MujocoPlant::new(setup, &robot_model, &spec.initial_key, stream.dt())?;
+    plant.set_shove(cfg.shove);
     let key = robot_model
         .keyframe(&spec.initial_key)
         .ok_or_else(|| PlayError::Incompatible(format!("no key frame '{}'", spec.initial_key)))?;
