@@ -5,6 +5,9 @@ use crate::task::TaskSpec;
 use crate::timeline::Timeline;
 use crate::trajectory::ObjectRef;
 
+/// The deceleration at which the hands stop a frictionless object at its distance [m/s²].
+const BRAKE_MPS2: f64 = 2.0;
+
 /// The object's planned state along x: displacement [m], speed [m/s], whether it slides,
 /// whether the hands hold it at the planned distance.
 #[derive(Debug, Clone, Copy, Default)]
@@ -53,12 +56,30 @@ impl ObjectState {
             }
             if self.moving {
                 a = (f_planned - sign * o.sliding_force()) / o.mass_kg; // Eq. (65)
+                if o.friction == 0.0 {
+                    a = self.braked(spec, a);
+                }
             }
         } else if self.moving {
             // Released, it slides on until friction stops it.
             a = -sign * o.sliding_force() / o.mass_kg;
         }
         a
+    }
+
+    /// A frictionless object's acceleration `a` [m/s²], braked by the hands that hold it so
+    /// that it comes to rest at the planned distance: from where stopping at
+    /// [`BRAKE_MPS2`] takes all the distance left, the constant deceleration v² / (2 d) that
+    /// stops it there. Nothing else would: the fridge door, let go by its latch at 14.7 N,
+    /// reached the distance at 0.28 m/s and was stopped within one sample.
+    fn braked(&self, spec: &TaskSpec, a: f64) -> f64 {
+        let sign = spec.kind.sign();
+        let (v, left) = (sign * self.v, spec.phases.distance_m - sign * self.s);
+        if v > 0.0 && left > 0.0 && v * v >= 2.0 * BRAKE_MPS2 * left {
+            -sign * v * v / (2.0 * left)
+        } else {
+            a
+        }
     }
 
     /// One period of `dt` [s] at acceleration `a` [m/s²].

@@ -243,3 +243,39 @@ fn the_planned_hand_poses_are_reachable_by_the_arms() {
         }
     }
 }
+
+/// The fridge door, let go by its latch at 14.7 N, lurches open (the planned force over its
+/// 3 kg): the hand holding it brakes it to rest at the straight pull's 0.03 m, then the arc
+/// starts from rest. Without the braking it reached the distance at 0.28 m/s and stopped
+/// within one sample: the hand's reference changed speed at 55 m/s² there.
+#[test]
+fn the_fridge_door_is_braked_to_rest_at_its_distance() {
+    for task in [
+        "tasks/pull_fridge_door.toml",
+        "tasks/pull_fridge_door_fastest.toml",
+    ] {
+        let (spec, _, traj) = planned(task);
+        let dt = traj.dt;
+        let mut peak: f64 = 0.0;
+        for w in traj.samples.windows(2) {
+            let (a, b) = (&w[0], &w[1]);
+            let step = (b.hands[0].vel[0] - a.hands[0].vel[0]).abs() / dt;
+            // The lurch itself: the latch's force over the door's mass, about 5 m/s².
+            assert!(
+                step < 6.0,
+                "{task}: the hand's speed steps at {step} m/s² at {} s",
+                a.t
+            );
+            peak = peak.max(a.object.velocity.abs());
+        }
+        assert!(peak > 0.1, "{task}: the door lurches open ({peak} m/s)");
+        let arc = traj.phases.iter().find(|p| p.name == "arc").unwrap();
+        let at_arc = traj.samples.iter().find(|s| s.t >= arc.start).unwrap();
+        assert_eq!(at_arc.object.velocity, 0.0, "{task}");
+        let d = at_arc.object.displacement.abs();
+        assert!(
+            (d - spec.phases.distance_m).abs() < 1e-9,
+            "{task}: the door's straight pull ends at {d} m"
+        );
+    }
+}
