@@ -41,7 +41,7 @@ const HEEL_MARGIN_M: f64 = 0.02;
 /// The longest recovery after the unloading [s].
 const AFTER_MAX_S: f64 = 4.0;
 /// A foot in the air when the plan is abandoned comes straight down onto the floor in this
-/// long [s] (a swing's last tenth of its height lasts about as long).
+/// long [s]: from a 5 cm step height at 0.31 m/s at most (minimum jerk's 1.875 h / T).
 pub const LAND_S: f64 = 0.3;
 
 /// References that bring the robot back to standing from where the plan was left.
