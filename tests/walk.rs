@@ -315,7 +315,52 @@ fn push_walk_10kg_pushes_the_box_a_metre_while_walking() {
         open.fell || open.aborted_at_s.is_some() || open.object_displacement_m < 1.0,
         "open loop: {open:?}"
     );
+    a_push_abandoned_in_a_step_puts_the_foot_down(&plan);
     let _ = std::fs::remove_file(plan);
+}
+
+/// Shoved sideways in a step (80 N for 0.1 s at 6.0 s), push_walk_10kg's guard abandons the
+/// plan with a foot in the air; the recovery puts it down where it is and the robot stands on
+/// both feet. Before, the recovery held the foot where the abort left it, in the air, for the
+/// rest of the run.
+fn a_push_abandoned_in_a_step_puts_the_foot_down(plan: &Path) {
+    use wbc_compiler::format::log::PlayLog;
+    use wbc_compiler::stream::ReferenceStream;
+    use wbc_player::sim::plant::{SHOVE_S, Shove};
+    use wbc_player::sim::play::{PlayConfig, play};
+
+    let mut stream = ReferenceStream::open(plan).unwrap();
+    let mut cfg = PlayConfig {
+        log: true,
+        shove: Some(Shove {
+            at_s: 6.0,
+            duration_s: SHOVE_S,
+            force_n: [0.0, 80.0],
+        }),
+        ..PlayConfig::default()
+    };
+    cfg.controller = cfg.controller.walking();
+    let played = play(&mut stream, &cfg, &mut |_, _| {}).unwrap();
+    let s = &played.summary;
+    assert!(!s.fell, "{:?}", s.fall_reason);
+    let abort = s
+        .aborted_at_s
+        .expect("the shove makes the guard abandon the plan");
+    let log = PlayLog::from_bytes(played.log.as_deref().unwrap(), "shoved").unwrap();
+    let at_abort = log.feet.iter().find(|(t, _)| *t >= abort).unwrap();
+    assert!(
+        at_abort.1.support.contains(&false),
+        "the abort at {abort} s is in a step: {at_abort:?}"
+    );
+    let (t_end, end) = log.feet.last().unwrap();
+    assert!(*t_end > abort + 0.5, "{t_end} s");
+    assert_eq!(end.support, [true, true], "at {t_end} s: {end:?}");
+    for (foot, p) in end.target.iter().zip(end.actual) {
+        assert!(
+            foot[2].abs() < 1e-9 && p[2].abs() < 0.005,
+            "a foot off the floor at the end: {end:?}"
+        );
+    }
 }
 
 /// A 20 kg box pushed a metre while walking (push_walk_20kg, μ 0.3: 58.9 N to keep it
