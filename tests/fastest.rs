@@ -7,6 +7,7 @@ mod common;
 
 use common::{compile_bundled, repo, scratch_dir, stderr, task_variant, wbc};
 use serde_json::Value;
+use std::path::{Path, PathBuf};
 
 fn play(plan: &std::path::Path, extra: &[&str]) -> Value {
     let mut args = vec!["play", plan.to_str().unwrap(), "--json"];
@@ -133,22 +134,29 @@ fn a_refused_task_suggests_what_compiles() {
     );
 }
 
+/// Writes the walk `name` into `d`: `[distance_m, step_length_m, step_s, double_support_s]`
+/// [m, m, s, s], as `scripts/contract-truth.py` draws them.
+fn walk_task(d: &Path, name: &str, [distance, length, step, ds]: [f64; 4]) -> PathBuf {
+    let task = d.join(format!("{name}.toml"));
+    std::fs::write(
+        &task,
+        format!(
+            "name = \"{name}\"\nkind = \"walk\"\nmodel = {:?}\n[walk]\ndistance_m = {distance}\n\
+             step_length_m = {length}\nstep_s = {step}\ndouble_support_s = {ds}\n",
+            repo("models/hrp4.xml")
+        ),
+    )
+    .unwrap();
+    task
+}
+
 /// A gait of long quick steps (seed 8484's rand_3 of `scripts/contract-truth.py`: 0.268 m
 /// steps of 0.925 s) falls in MuJoCo and is refused; `--suggest` finds what stands: the step
 /// timing left to the compiler, shorter steps, slower steps.
 #[test]
 fn a_refused_walk_suggests_its_timing_shorter_steps_and_slower_steps() {
     let d = scratch_dir("fastest", "suggest_walk");
-    let task = d.join("long_steps.toml");
-    std::fs::write(
-        &task,
-        format!(
-            "name = \"long_steps\"\nkind = \"walk\"\nmodel = {:?}\n[walk]\n\
-             distance_m = 1.457\nstep_length_m = 0.268\nstep_s = 0.925\ndouble_support_s = 0.264\n",
-            repo("models/hrp4.xml")
-        ),
-    )
-    .unwrap();
+    let task = walk_task(&d, "long_steps", [1.457, 0.268, 0.925, 0.264]);
     let out = d.join("long_steps.mcap");
     let o = wbc(&[
         "compile",
@@ -180,16 +188,7 @@ fn a_refused_walk_suggests_its_timing_shorter_steps_and_slower_steps() {
 #[test]
 fn a_walk_that_strays_from_its_plan_compiles_with_a_warning() {
     let d = scratch_dir("fastest", "stray_walk");
-    let task = d.join("stray.toml");
-    std::fs::write(
-        &task,
-        format!(
-            "name = \"stray\"\nkind = \"walk\"\nmodel = {:?}\n[walk]\n\
-             distance_m = 1.998\nstep_length_m = 0.242\nstep_s = 0.695\ndouble_support_s = 0.215\n",
-            repo("models/hrp4.xml")
-        ),
-    )
-    .unwrap();
+    let task = walk_task(&d, "stray", [1.998, 0.242, 0.695, 0.215]);
     let out = d.join("stray.mcap");
     let o = wbc(&[
         "compile",

@@ -60,42 +60,13 @@ pub fn suggest(
     opts: &CompileOptions,
     trial: &dyn Trial,
 ) -> Vec<Suggestion> {
-    let strict = super::strict(opts);
-    let compile = |text: String| {
-        let source = TaskSource {
-            text,
-            ..task.clone()
-        };
-        super::compile(&source, &strict, Some(trial)).ok()
-    };
+    let compile = compiler(task, opts, trial);
     let mut out = Vec::new();
-    if !spec.free.any()
-        && let Some(text) = without_timing(&task.text)
-        && let Some(chosen) = compile(text).and_then(|o| o.chosen)
-    {
-        out.push(Suggestion {
-            what: "the timing left to wbc compile, which chooses".into(),
-            snippet: snippet(&chosen.durations),
-        });
+    if !spec.free.any() {
+        out.extend(timing_left_out(&task.text, "the timing", &compile));
     }
-    if let Some(s) = walking(task, spec, &compile) {
-        out.push(s);
-    }
-    for (name, ladder) in ladders(spec) {
-        for (table, key, v) in ladder {
-            let v = (v * 1000.0).round() / 1000.0;
-            let Some(text) = with(&task.text, table, key, v) else {
-                continue;
-            };
-            if compile(text).is_some() {
-                out.push(Suggestion {
-                    what: format!("{name} tried: {table}.{key} = {}", Short(v)),
-                    snippet: format!("[{table}]\n{key} = {v:?}"),
-                });
-                break;
-            }
-        }
-    }
+    out.extend(walking(task, spec, &compile));
+    out.extend(first_that_compiles(&task.text, ladders(spec), &compile));
     out
 }
 
@@ -110,23 +81,10 @@ pub fn suggest_walk(
     let Ok(spec) = WalkSpec::from_toml(&task.text, &task.origin) else {
         return Vec::new();
     };
-    let strict = super::strict(opts);
-    let compile = |text: String| {
-        let source = TaskSource {
-            text,
-            ..task.clone()
-        };
-        super::compile(&source, &strict, Some(trial)).ok()
-    };
+    let compile = compiler(task, opts, trial);
     let mut out = Vec::new();
-    if !spec.free.any()
-        && let Some(text) = without_timing(&task.text)
-        && let Some(chosen) = compile(text).and_then(|o| o.chosen)
-    {
-        out.push(Suggestion {
-            what: "the step timing left to wbc compile, which chooses".into(),
-            snippet: snippet(&chosen.durations),
-        });
+    if !spec.free.any() {
+        out.extend(timing_left_out(&task.text, "the step timing", &compile));
     }
     let w = &spec.walk;
     let mut ladders: Vec<(&str, Vec<Edit>)> = Vec::new();
@@ -138,13 +96,55 @@ pub fn suggest_walk(
         let slower = [1.15, 1.3, 1.5].map(|k| ("walk", "step_s", w.step_s * k));
         ladders.push(("the quickest steps", slower.into()));
     }
+    out.extend(first_that_compiles(&task.text, ladders, &compile));
+    out
+}
+
+/// A variant's text compiled as `task` is, strictly (refused when infeasible) and played by
+/// `trial`.
+fn compiler<'a>(
+    task: &'a TaskSource,
+    opts: &CompileOptions,
+    trial: &'a dyn Trial,
+) -> impl Fn(String) -> Option<super::Outcome> + 'a {
+    let strict = super::strict(opts);
+    move |text| {
+        let source = TaskSource {
+            text,
+            ..task.clone()
+        };
+        super::compile(&source, &strict, Some(trial)).ok()
+    }
+}
+
+/// The task `text` with its timing (`what`) left out, when that compiles: the timing the
+/// compiler chooses.
+fn timing_left_out(
+    text: &str,
+    what: &str,
+    compile: &dyn Fn(String) -> Option<super::Outcome>,
+) -> Option<Suggestion> {
+    let chosen = compile(without_timing(text)?)?.chosen?;
+    Some(Suggestion {
+        what: format!("{what} left to wbc compile, which chooses"),
+        snippet: snippet(&chosen.durations),
+    })
+}
+
+/// Per ladder, the first of its edits of `text` that compiles.
+fn first_that_compiles(
+    text: &str,
+    ladders: Vec<(&str, Vec<Edit>)>,
+    compile: &dyn Fn(String) -> Option<super::Outcome>,
+) -> Vec<Suggestion> {
+    let mut out = Vec::new();
     for (name, ladder) in ladders {
         for (table, key, v) in ladder {
             let v = (v * 1000.0).round() / 1000.0;
-            let Some(text) = with(&task.text, table, key, v) else {
+            let Some(edited) = with(text, table, key, v) else {
                 continue;
             };
-            if compile(text).is_some() {
+            if compile(edited).is_some() {
                 out.push(Suggestion {
                     what: format!("{name} tried: {table}.{key} = {}", Short(v)),
                     snippet: format!("[{table}]\n{key} = {v:?}"),
