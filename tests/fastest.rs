@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{compile_bundled, repo, scratch_dir, stderr, task_variant, wbc};
+use common::{compile_bundled, compile_refused, repo, scratch_dir, stderr, task_variant, wbc};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -116,16 +116,7 @@ fn the_fridge_door_without_its_timing_opens_to_30_degrees_within_5_s() {
 fn a_refused_task_suggests_what_compiles() {
     let d = scratch_dir("fastest", "suggest");
     let out = d.join("heavy.mcap");
-    let o = wbc(&[
-        "compile",
-        &repo("tasks/push_heavy_30kg.toml"),
-        "-o",
-        out.to_str().unwrap(),
-        "--suggest",
-    ]);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(!out.exists(), "no plan is written");
+    let err = compile_refused(&repo("tasks/push_heavy_30kg.toml"), &out, &["--suggest"]);
     assert!(err.contains("infeasible lean"), "{err}");
     assert!(
         err.contains("would compile with the largest mass tried: object.mass_kg = ")
@@ -158,16 +149,7 @@ fn a_refused_walk_suggests_its_timing_shorter_steps_and_slower_steps() {
     let d = scratch_dir("fastest", "suggest_walk");
     let task = walk_task(&d, "long_steps", [1.457, 0.268, 0.925, 0.264]);
     let out = d.join("long_steps.mcap");
-    let o = wbc(&[
-        "compile",
-        task.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--suggest",
-    ]);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(!out.exists(), "no plan is written");
+    let err = compile_refused(task.to_str().unwrap(), &out, &["--suggest"]);
     assert!(err.contains("the gait falls in MuJoCo"), "{err}");
     assert!(
         err.contains("_KNEE_P ran at its velocity limit (2.62 rad/s) in "),
@@ -260,19 +242,11 @@ fn compile_refuses_what_wbc_check_refuses_and_the_timing_chosen_passes_it() {
         + "approach_s = 1.0\nmove_s = 0.3\nrelease_s = 0.15\nhold_s = 1.0\n";
     std::fs::write(&timed, text).unwrap();
     let out = d.join("low_heavy_timed.mcap");
-    let o = wbc(&[
-        "compile",
-        timed.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = compile_refused(timed.to_str().unwrap(), &out, &[]);
     assert!(
         err.contains("the plan's generalized ZMP leaves its region at 0.010 s"),
         "{err}"
     );
-    assert!(!out.exists(), "no plan is written");
 }
 
 #[test]
@@ -370,19 +344,11 @@ fn walks_are_played_a_gait_that_falls_is_refused_naming_its_step_and_check_agree
         &task,
     );
     let long = d.join("long.mcap");
-    let o = wbc(&[
-        "compile",
-        task.to_str().unwrap(),
-        "-o",
-        long.to_str().unwrap(),
-    ]);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = compile_refused(task.to_str().unwrap(), &long, &[]);
     assert!(
         err.contains("the gait falls in MuJoCo at") && err.contains("in step"),
         "{err}"
     );
-    assert!(!long.exists(), "no plan is written");
     let o = wbc(&[
         "compile",
         task.to_str().unwrap(),

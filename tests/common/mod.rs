@@ -33,6 +33,18 @@ pub fn compile_bundled(task: &str, out: &Path, extra: &[&str]) {
     assert!(o.status.success(), "compile: {}", stderr(&o));
 }
 
+/// `wbc compile TASK -o OUT EXTRA…` that must refuse the task: exit code 2 and no plan
+/// written. Returns what it printed on stderr.
+pub fn compile_refused(task: &str, out: &Path, extra: &[&str]) -> String {
+    let mut args = vec!["compile", task, "-o", out.to_str().expect("a UTF-8 path")];
+    args.extend(extra);
+    let o = wbc(&args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!out.exists(), "no plan is written");
+    err
+}
+
 /// A path in the repository.
 pub fn repo(p: &str) -> String {
     repo_path(p).display().to_string()
